@@ -1,0 +1,61 @@
+#pragma once
+// voxbench::collision: one interface for "does the robot box at this pose hit the map?".
+//
+// Index:
+//   CollisionChecker - the interface; implementations must be thread-safe for concurrent const
+//                      queries (CForest and APS plan in several threads).
+//   CheckerKind      - "fcl" (reference) or "voxel" (fast, exact).
+//   makeChecker()    - builds the checker a config names.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "voxbench/core/error.hpp"
+#include "voxbench/core/geometry.hpp"
+
+namespace voxbench::env {
+class Map;
+}
+
+namespace voxbench::collision {
+
+/// Tests the oriented robot box against the occupied voxels of a map. Only occupied space
+/// collides; free and unknown space do not (FCL's treatment of fcl::OcTree).
+/// Implementations are immutable after construction and thread-safe.
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+
+  /// True when the box of size `box()` centred at `pose` overlaps an occupied voxel.
+  /// Thread-safe. Counts one check.
+  [[nodiscard]] virtual bool collides(const core::Pose& pose) const = 0;
+
+  /// The box size this checker tests (full extents, metres).
+  [[nodiscard]] virtual core::BoxSize box() const noexcept = 0;
+  /// "fcl" or "voxel".
+  [[nodiscard]] virtual std::string_view name() const noexcept = 0;
+  /// Bytes owned by the checker beyond the map itself.
+  [[nodiscard]] virtual std::size_t memoryBytes() const noexcept { return 0; }
+
+  /// Checks made so far by all threads (relaxed counter).
+  [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.load(std::memory_order_relaxed); }
+
+ protected:
+  void countCheck() const noexcept { checks_.fetch_add(1, std::memory_order_relaxed); }
+
+ private:
+  mutable std::atomic<std::uint64_t> checks_{0};
+};
+
+/// Builds the checker called `kind` ("fcl" or "voxel") for `map` and `box`. The map must
+/// outlive the checker. Unknown kinds are an error listing the valid names.
+[[nodiscard]] core::Result<std::unique_ptr<CollisionChecker>> makeChecker(std::string_view kind,
+                                                                          const env::Map& map,
+                                                                          const core::BoxSize& box);
+
+/// The checker names makeChecker() accepts.
+[[nodiscard]] const char* checkerNames() noexcept;
+
+}  // namespace voxbench::collision

@@ -1,0 +1,17 @@
+// The `voxbench` command line: run, export, info, bench, render, replay, figures, scene.
+#include <cstdio>
+
+#include "command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"voxbench: benchmark OMPL's optimizing planners on OctoMaps, headless"};
+  app.require_subcommand(1);
+  int exitCode = voxbench::app::kExitOk;
+  voxbench::app::addInfoCommand(app, exitCode);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return exitCode;
+}

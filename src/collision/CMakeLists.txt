@@ -1,0 +1,4 @@
+add_library(voxbench_collision STATIC checker.cpp fcl_checker.cpp)
+target_include_directories(voxbench_collision PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_features(voxbench_collision PUBLIC cxx_std_20)
+target_link_libraries(voxbench_collision PUBLIC voxbench_env PRIVATE fcl voxbench_warnings)
