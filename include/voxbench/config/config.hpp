@@ -7,6 +7,7 @@
 //   BenchmarkConfig                           - the whole validated aggregate.
 //   loadConfig(), parseConfig()               - YAML -> BenchmarkConfig, every error at once.
 //   toYaml()                                  - the resolved config, stored with the results.
+//   sameSettings()                            - equality ignoring provenance (file, lines).
 // Keys and their meaning are documented in the README ("Configuration reference").
 #include <cstdint>
 #include <filesystem>
@@ -34,12 +35,14 @@ enum class SpaceType { SE2, SE3, Dubins, Reeds };
 struct Bounds {
   double minx = -10, maxx = 10, miny = -10, maxy = 10, minz = 0, maxz = 2;
   double minyaw = -3.14159265358979, maxyaw = 3.14159265358979;
+  friend bool operator==(const Bounds&, const Bounds&) = default;
 };
 
 /// A planner name (canonical OMPL name) and a time budget in seconds.
 struct PlannerTime {
   std::string planner = "RRTstar";
   double time = 10.0;
+  friend bool operator==(const PlannerTime&, const PlannerTime&) = default;
 };
 
 /// One `planner_params: {Planner: {name: value}}` entry, with where it came from.
@@ -47,6 +50,7 @@ struct ParamOverride {
   std::string name;
   std::string value;  // as written in YAML; OMPL's ParamSet parses it
   int line = 0;       // 1-based line in the config file
+  friend bool operator==(const ParamOverride&, const ParamOverride&) = default;
 };
 
 /// How each run is isolated from the benchmark process.
@@ -86,6 +90,9 @@ struct BenchmarkConfig {
   double killGrace = 5.0;                  // isolation_grace, s beyond the time budget
   int maxProblemAttempts = 200;            // max_problem_attempts: candidate pairs per problem
   int maxSampleAttempts = 10000;           // max_sample_attempts: samples per valid pose
+
+  /// Every field, provenance included; see sameSettings() for the comparison without it.
+  friend bool operator==(const BenchmarkConfig&, const BenchmarkConfig&) = default;
 };
 
 /// Reads and validates `path`. Relative paths inside resolve against the file's folder.
@@ -97,7 +104,12 @@ struct BenchmarkConfig {
                                                         const std::string& sourceName,
                                                         const std::filesystem::path& baseDir);
 
-/// The resolved config as YAML (every key, defaults filled in, paths absolute).
+/// The resolved config as YAML (every key, defaults filled in, paths absolute, canonical
+/// planner names, `state_spaces:` list form). parseConfig() of it gives back the same settings.
 [[nodiscard]] std::string toYaml(const BenchmarkConfig& config);
+
+/// True when `a` and `b` configure the same benchmark: every field equal except the provenance
+/// (`sourceFile` and each ParamOverride's `line`). This is what a toYaml() round trip keeps.
+[[nodiscard]] bool sameSettings(const BenchmarkConfig& a, const BenchmarkConfig& b);
 
 }  // namespace voxbench::config
