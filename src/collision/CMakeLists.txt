@@ -1,4 +1,11 @@
-add_library(voxbench_collision STATIC checker.cpp fcl_checker.cpp)
+add_library(voxbench_collision STATIC
+  checker.cpp
+  fcl_checker.cpp
+  voxel_grid.cpp
+  voxel_checker.cpp
+  pose_sampler.cpp
+  synthetic_map.cpp
+  pose_file.cpp)
 target_include_directories(voxbench_collision PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_features(voxbench_collision PUBLIC cxx_std_20)
-target_link_libraries(voxbench_collision PUBLIC voxbench_env PRIVATE fcl voxbench_warnings)
+target_link_libraries(voxbench_collision PUBLIC voxbench_env PRIVATE fcl voxbench_octomap voxbench_warnings)

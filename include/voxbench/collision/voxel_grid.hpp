@@ -1,0 +1,112 @@
+#pragma once
+// voxbench::collision::VoxelGrid: the occupied cells of an OctoMap exactly as FCL's fcl::OcTree
+// sees them, stored as a sparse bricked bit grid for fast box queries.
+//
+// Index:
+//   VoxelGrid::build()   - walks the octree the way FCL's box-vs-OcTree traversal does.
+//   Brick, Chunk         - 64x4x4-cell bit bricks (one 64-bit word per x-row) grouped 4x16x16
+//                          into chunks; empty and full bricks are shared, empty chunks absent.
+//   boundary()           - FCL's own floating-point coordinate of every cell face.
+//
+// What counts as occupied (read from fcl/geometry/octree/octree-inl.h and
+// fcl/narrowphase/detail/traversal/octree/octree_solver-inl.h, FCL 0.7):
+//   - a leaf is occupied when its log-odds >= the tree's occupancy threshold (log-odds), free
+//     when <= 0, uncertain otherwise; only occupied leaves can collide;
+//   - an inner node is descended only when it is itself occupied (>= threshold): FCL prunes
+//     free and uncertain inner nodes without looking at their children;
+//   - a pruned (coarse) leaf is one big cube; here it is expanded into its finest cells, whose
+//     union is the same cube;
+//   - a cell's faces are FCL's: the root box [-2^d r/2, 2^d r/2] halved recursively with
+//     (min + max) * 0.5, so the SAT sees bit-identical voxel boxes.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace octomap {
+class OcTree;
+}
+
+namespace voxbench::collision {
+
+class VoxelGrid {
+ public:
+  static constexpr int kBrickX = 64, kBrickY = 4, kBrickZ = 4;    // cells per brick
+  static constexpr int kChunkX = 4, kChunkY = 16, kChunkZ = 16;   // bricks per chunk
+  static constexpr std::uint32_t kEmptyBrick = 0, kFullBrick = 1;  // shared brick ids
+
+  /// 16 x-rows of 64 cells; row index = y + 4 * z (cells within the brick), bit = x.
+  struct Brick {
+    std::array<std::uint64_t, kBrickY * kBrickZ> rows{};
+  };
+  /// Brick ids of a 4x16x16-brick chunk and, per brick layer z, a mask of its non-empty bricks
+  /// (bit = by * 4 + bx).
+  struct Chunk {
+    std::array<std::uint32_t, kChunkX * kChunkY * kChunkZ> bricks{};
+    std::array<std::uint64_t, kChunkZ> nonEmpty{};
+  };
+
+  /// An empty grid (no occupied cell).
+  VoxelGrid();
+
+  /// The occupied cells of `tree` as FCL sees them. Not thread-safe while building; the result is
+  /// immutable.
+  [[nodiscard]] static VoxelGrid build(const octomap::OcTree& tree);
+
+  /// True when no cell is occupied.
+  [[nodiscard]] bool empty() const noexcept { return occupiedCells_ == 0; }
+  /// Cells per axis of the grid (covers every occupied cell; cell 0 is octree key keyOrigin()).
+  [[nodiscard]] const std::array<int, 3>& dims() const noexcept { return dims_; }
+  [[nodiscard]] const std::array<int, 3>& keyOrigin() const noexcept { return keyOrigin_; }
+  [[nodiscard]] double resolution() const noexcept { return resolution_; }
+  /// FCL's coordinate of the lower face of cell `index` on `axis` (index in [0, dims()[axis]]).
+  [[nodiscard]] double boundary(int axis, int index) const noexcept {
+    return boundaries_[static_cast<std::size_t>(axis)][static_cast<std::size_t>(index)];
+  }
+  /// Pointer to the boundary table of `axis` (dims()[axis] + 1 entries).
+  [[nodiscard]] const double* boundaries(int axis) const noexcept {
+    return boundaries_[static_cast<std::size_t>(axis)].data();
+  }
+
+  /// True when grid cell (i, j, k) is occupied; cells outside the grid are free.
+  [[nodiscard]] bool occupied(int i, int j, int k) const noexcept;
+
+  /// The chunk at chunk coordinates (cx, cy, cz), or nullptr when it has no occupied cell or is
+  /// outside the grid.
+  [[nodiscard]] const Chunk* chunk(int cx, int cy, int cz) const noexcept {
+    if (cx < 0 || cy < 0 || cz < 0 || cx >= chunkDims_[0] || cy >= chunkDims_[1] || cz >= chunkDims_[2]) {
+      return nullptr;
+    }
+    const std::uint32_t id = chunkIds_[index(cx, cy, cz)];
+    return id == 0 ? nullptr : &chunks_[id];
+  }
+  [[nodiscard]] const Brick& brick(std::uint32_t id) const noexcept { return bricks_[id]; }
+  [[nodiscard]] const std::array<int, 3>& chunkDims() const noexcept { return chunkDims_; }
+
+  [[nodiscard]] std::size_t occupiedCells() const noexcept { return occupiedCells_; }
+  [[nodiscard]] std::size_t dataBricks() const noexcept { return bricks_.size() - 2; }
+  [[nodiscard]] std::size_t chunkCount() const noexcept { return chunks_.size() - 1; }
+  /// Bytes held by the grid (capacity of every table).
+  [[nodiscard]] std::size_t memoryBytes() const noexcept;
+
+ private:
+  [[nodiscard]] std::size_t index(int cx, int cy, int cz) const noexcept {
+    return static_cast<std::size_t>(cx) +
+           static_cast<std::size_t>(chunkDims_[0]) *
+               (static_cast<std::size_t>(cy) + static_cast<std::size_t>(chunkDims_[1]) * static_cast<std::size_t>(cz));
+  }
+  void fillBox(const std::array<int, 3>& lo, const std::array<int, 3>& hi);  // inclusive cell ranges
+  std::uint32_t& brickSlot(int bx, int by, int bz);
+  void finish();
+
+  double resolution_ = 0.0;
+  std::array<int, 3> dims_{};
+  std::array<int, 3> keyOrigin_{};
+  std::array<int, 3> chunkDims_{};
+  std::array<std::vector<double>, 3> boundaries_{};
+  std::vector<std::uint32_t> chunkIds_;  // dense over chunk coordinates, 0 = no chunk
+  std::vector<Chunk> chunks_;            // chunks_[0] is unused
+  std::vector<Brick> bricks_;            // bricks_[0] empty, bricks_[1] full
+  std::size_t occupiedCells_ = 0;
+};
+
+}  // namespace voxbench::collision

@@ -1,0 +1,169 @@
+// `voxbench bench collision --map MAP [--poses N] [--box X,Y,Z] [--seed S]` and
+// `voxbench bench collision --synthetic 1000x1000 [--resolution 0.2]`: FCL and the voxel checker
+// on the same seeded poses in one process; prints speed, latency, disagreements, build time and
+// memory. Exits 1 on any disagreement.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <octomap/OcTree.h>
+
+#include "command.hpp"
+#include "voxbench/collision/fcl_checker.hpp"
+#include "voxbench/collision/pose_file.hpp"
+#include "voxbench/collision/pose_sampler.hpp"
+#include "voxbench/collision/synthetic_map.hpp"
+#include "voxbench/collision/voxel_checker.hpp"
+#include "voxbench/env/map.hpp"
+
+namespace voxbench::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Timing {
+  double checksPerSecond = 0.0;
+  double p50ns = 0.0, p95ns = 0.0;
+  std::size_t collisions = 0;
+};
+
+// One untimed-per-call pass for throughput and answers, then a pass timing every call.
+Timing measure(const collision::CollisionChecker& checker, const std::vector<collision::PoseSample>& poses,
+               std::vector<char>& answers, bool separateLatencyPass) {
+  Timing t;
+  answers.resize(poses.size());
+  std::vector<double> latency;
+  latency.reserve(poses.size());
+  const auto start = Clock::now();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (separateLatencyPass) {
+      answers[i] = checker.collides(poses[i].pose) ? 1 : 0;
+    } else {
+      const auto a = Clock::now();
+      answers[i] = checker.collides(poses[i].pose) ? 1 : 0;
+      latency.push_back(static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+    }
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  t.checksPerSecond = static_cast<double>(poses.size()) / std::max(seconds, 1e-12);
+  if (separateLatencyPass) {
+    for (const auto& p : poses) {
+      const auto a = Clock::now();
+      const bool hit = checker.collides(p.pose);
+      latency.push_back(static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+      asm volatile("" : : "r"(hit));
+    }
+  }
+  for (char a : answers) t.collisions += static_cast<std::size_t>(a);
+  if (!latency.empty()) {
+    auto at = [&](double q) {
+      const auto k = static_cast<std::size_t>(q * static_cast<double>(latency.size() - 1));
+      std::nth_element(latency.begin(), latency.begin() + static_cast<std::ptrdiff_t>(k), latency.end());
+      return latency[k];
+    };
+    t.p50ns = at(0.50);
+    t.p95ns = at(0.95);
+  }
+  return t;
+}
+
+double mib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
+
+}  // namespace
+
+void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
+  struct Options {
+    std::string map, box = "1.5,1.5,0.5", synthetic;
+    std::size_t poses = 1000000;
+    std::uint64_t seed = 1;
+    double resolution = 0.2;
+    std::size_t pillars = 20000;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = benchCommand(app)->add_subcommand(
+      "collision", "FCL vs the voxel checker on the same random poses: speed, latency, disagreements, memory");
+  auto* mapOpt = cmd->add_option("--map", opt->map, "OctoMap file (.bt or .ot)");
+  cmd->add_option("--synthetic", opt->synthetic, "Build a sparse synthetic WxH-metre map instead (e.g. 1000x1000)")
+      ->excludes(mapOpt);
+  cmd->add_option("--resolution", opt->resolution, "Resolution of the synthetic map (m)")->capture_default_str();
+  cmd->add_option("--pillars", opt->pillars, "Pillars in the synthetic map")->capture_default_str();
+  cmd->add_option("--poses", opt->poses, "Number of poses (a quarter each: uniform/near-surface x yaw/SE3)")
+      ->capture_default_str();
+  cmd->add_option("--box", opt->box, "Box full extents X,Y,Z in metres")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Pose sampling seed")->capture_default_str();
+  cmd->callback([opt, &exitCode] {
+    exitCode = kExitFailure;
+    auto box = collision::parseBoxSize(opt->box);
+    if (!box) return (void)std::fprintf(stderr, "error: --box: %s\n", box.error().describe().c_str());
+    std::unique_ptr<env::Map> map;
+    if (!opt->synthetic.empty()) {
+      double w = 0, h = 0;
+      char x = 0;
+      if (std::sscanf(opt->synthetic.c_str(), "%lf%c%lf", &w, &x, &h) != 3 || x != 'x' || w <= 0 || h <= 0 ||
+          opt->resolution <= 0) {
+        return (void)std::fprintf(stderr, "error: --synthetic '%s': expected WxH in metres, e.g. 1000x1000\n",
+                                  opt->synthetic.c_str());
+      }
+      const auto t0 = Clock::now();
+      auto tree = collision::makeSyntheticTree(w, h, opt->resolution, opt->pillars, opt->seed);
+      map = std::make_unique<env::Map>(tree, "synthetic:" + opt->synthetic, "OcTree");
+      std::printf("synthetic map:    %s m at %.3f m, %zu pillars, built in %.2f s\n", opt->synthetic.c_str(),
+                  opt->resolution, opt->pillars, std::chrono::duration<double>(Clock::now() - t0).count());
+    } else if (!opt->map.empty()) {
+      auto loaded = env::loadMap(opt->map);
+      if (!loaded) return (void)std::fprintf(stderr, "error: %s\n", loaded.error().describe().c_str());
+      map = std::make_unique<env::Map>(std::move(loaded.value()));
+      std::printf("map:              %s\n", opt->map.c_str());
+    } else {
+      return (void)std::fprintf(stderr, "error: bench collision needs --map MAP or --synthetic WxH\n");
+    }
+    const env::MapStats& s = map->stats();
+    const core::Vec3 size = s.bounds.size();
+    std::printf("map size:         %.1f x %.1f x %.1f m at %.3f m, %zu occupied leaves, octree %.1f MiB\n", size.x,
+                size.y, size.z, s.resolution, s.occupiedLeaves, mib(s.memoryBytes));
+    std::printf("box:              %.3f x %.3f x %.3f m\n", box->x, box->y, box->z);
+
+    const collision::VoxelChecker voxel(*map, box.value());
+    const auto& g = voxel.grid();
+    std::printf("voxel build:      %.1f ms\n", std::chrono::duration<double, std::milli>(voxel.buildTime()).count());
+    std::printf("voxel memory:     %.2f MiB (%zu occupied cells, grid %d x %d x %d, %zu chunks, %zu data bricks)\n",
+                mib(voxel.memoryBytes()), g.occupiedCells(), g.dims()[0], g.dims()[1], g.dims()[2], g.chunkCount(),
+                g.dataBricks());
+    std::fflush(stdout);
+    if (opt->poses == 0) {
+      exitCode = kExitOk;
+      return;
+    }
+    const collision::FclChecker fcl(*map, box.value());
+    const auto poses = collision::samplePoses(*map, box.value(), opt->poses, opt->seed);
+    std::vector<char> fclAnswers, voxelAnswers;
+    const Timing tf = measure(fcl, poses, fclAnswers, false);
+    const Timing tv = measure(voxel, poses, voxelAnswers, true);
+    std::size_t disagreements = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (fclAnswers[i] == voxelAnswers[i]) continue;
+      if (++disagreements <= 10) {
+        const core::Pose& p = poses[i].pose;
+        std::printf("DISAGREE %s pose %.17g,%.17g,%.17g,%.17g,%.17g,%.17g fcl=%d voxel=%d\n",
+                    collision::poseKindName(poses[i].kind), p.x, p.y, p.z, p.roll, p.pitch, p.yaw, fclAnswers[i],
+                    voxelAnswers[i]);
+      }
+    }
+    std::printf("poses:            %zu (seed %llu; uniform/near-surface x yaw-only/SE3), %.1f%% collide\n",
+                poses.size(), static_cast<unsigned long long>(opt->seed),
+                100.0 * static_cast<double>(tf.collisions) / static_cast<double>(poses.size()));
+    std::printf("fcl:              %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns\n", tf.checksPerSecond, tf.p50ns,
+                tf.p95ns);
+    std::printf("voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns   (latency includes ~20 ns timer)\n",
+                tv.checksPerSecond, tv.p50ns, tv.p95ns);
+    std::printf("ratio:            %.1f x\n", tv.checksPerSecond / tf.checksPerSecond);
+    std::printf("disagreements:    %zu\n", disagreements);
+    exitCode = disagreements == 0 ? kExitOk : kExitFailure;
+  });
+}
+
+}  // namespace voxbench::app
