@@ -1,0 +1,65 @@
+#pragma once
+// voxbench::render voxel surface meshes: the exposed faces of an OcTree's occupied voxels.
+//
+// Index:
+//   VoxelVertex       - position (m) and an axis normal; 16 bytes.
+//   VoxelMeshOptions  - cut-away height and face merging.
+//   VoxelMesh         - triangle mesh (CPU side) with bounds and statistics.
+//   buildVoxelMesh()  - meshes an octomap::OcTree: culls internal faces, merges coplanar ones.
+//
+// Pruned coarse leaves (depth < 16) are expanded to finest-resolution cells, so a big leaf's
+// faces are culled against small neighbours exactly. Free and unknown space is not meshed.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "voxbench/core/error.hpp"
+#include "voxbench/core/geometry.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace voxbench::render {
+
+/// One mesh vertex: world position in metres and the face normal (unit axis, as int8).
+struct VoxelVertex {
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+  std::int8_t nx = 0, ny = 0, nz = 0, pad = 0;
+};
+static_assert(sizeof(VoxelVertex) == 16);
+
+/// How to mesh a map.
+struct VoxelMeshOptions {
+  /// Cut-away: cells whose centre lies above this height (m) are hidden, exposing the cut.
+  double cutAboveZ = std::numeric_limits<double>::infinity();
+  /// Merge coplanar exposed faces into larger rectangles (greedy, within 16^3 blocks).
+  bool mergeFaces = true;
+};
+
+/// A triangle mesh of exposed voxel faces; counter-clockwise front faces, normals outward.
+struct VoxelMesh {
+  std::vector<VoxelVertex> vertices;
+  std::vector<std::uint32_t> indices;  // 6 per quad
+  core::Aabb bounds{};                 // of the meshed (occupied, not cut) cells; empty() if none
+  double resolution = 0.0;             // m, the tree's finest cell size
+  std::size_t cells = 0;               // finest-resolution occupied cells meshed
+  std::size_t exposedFaces = 0;        // cell faces that border non-occupied space
+  std::size_t quads = 0;               // rectangles emitted after merging
+
+  [[nodiscard]] bool empty() const noexcept { return indices.empty(); }
+  [[nodiscard]] std::size_t triangleCount() const noexcept { return indices.size() / 3; }
+  /// CPU bytes held by vertices and indices.
+  [[nodiscard]] std::size_t memoryBytes() const noexcept {
+    return vertices.size() * sizeof(VoxelVertex) + indices.size() * sizeof(std::uint32_t);
+  }
+};
+
+/// Meshes the occupied leaves of `tree` (occupancy by the tree's own threshold).
+/// Errors when the mesh would exceed 2^32 vertices. Thread-safe for distinct trees; the tree
+/// is only read.
+[[nodiscard]] core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree,
+                                                     const VoxelMeshOptions& options = {});
+
+}  // namespace voxbench::render

@@ -1,0 +1,42 @@
+#version 330 core
+// Voxel surface: per-cell height colour (viridis control points from C++), hemisphere plus
+// key light, and thin cell-edge lines that fade out when cells get small on screen.
+in vec3 vPosition;
+in vec3 vNormal;
+
+uniform vec3 uColormap[9];
+uniform vec2 uHeightRange;   // z mapped to the ends of the colour map
+uniform vec3 uLightDir;      // unit vector towards the key light
+uniform float uResolution;   // cell size, m
+uniform float uEdgeStrength; // 0 = no cell edges
+
+out vec4 fragColor;
+
+vec3 colormap(float t) {
+  float x = clamp(t, 0.0, 1.0) * 8.0;
+  int i = min(int(x), 7);
+  return mix(uColormap[i], uColormap[i + 1], x - float(i));
+}
+
+void main() {
+  vec3 n = normalize(vNormal);
+  // The height of the centre of the cell this fragment belongs to (step a half cell inwards).
+  float z = vPosition.z - n.z * 0.5 * uResolution;
+  float cellZ = (floor(z / uResolution) + 0.5) * uResolution;
+  float span = max(uHeightRange.y - uHeightRange.x, 1e-6);
+  vec3 base = colormap((cellZ - uHeightRange.x) / span);
+
+  float key = max(dot(n, uLightDir), 0.0);
+  float sky = 0.5 + 0.5 * n.z;
+  float light = 0.38 + 0.22 * sky + 0.5 * key;
+
+  vec3 g = vPosition / uResolution;
+  vec3 w = max(fwidth(g), vec3(1e-6));
+  vec3 f = abs(fract(g + 0.5) - 0.5);
+  vec3 line = (1.0 - smoothstep(0.5 * w, 1.5 * w, f)) * (1.0 - abs(n));
+  float edge = max(line.x, max(line.y, line.z));
+  float cellPixels = 1.0 / max(w.x * (1.0 - abs(n.x)), max(w.y * (1.0 - abs(n.y)), w.z * (1.0 - abs(n.z))));
+  edge *= smoothstep(4.0, 10.0, cellPixels) * uEdgeStrength;
+
+  fragColor = vec4(base * light * (1.0 - edge), 1.0);
+}

@@ -1,0 +1,122 @@
+// `voxbench bench render --map MAP`: mesh build, draw, readback and PNG encode times, triangle
+// count and memory for one map at 1920x1080 (or --width/--height).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "command.hpp"
+#include "voxbench/env/map.hpp"
+#include "voxbench/render/camera.hpp"
+#include "voxbench/render/context.hpp"
+#include "voxbench/render/renderer.hpp"
+#include "voxbench/render/voxel_mesh.hpp"
+
+namespace voxbench::app {
+namespace {
+
+struct BenchRenderArgs {
+  std::string map;
+  int width = 1920, height = 1080, frames = 5, samples = 4;
+};
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+core::Status runBenchRender(const BenchRenderArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  if (a.frames < 1) return core::Error{"--frames must be at least 1"};
+  auto map = env::loadMap(a.map);
+  if (!map) return map.error();
+  auto t0 = Clock::now();
+  auto mesh = render::buildVoxelMesh(map->tree());
+  if (!mesh) return mesh.error();
+  const double meshMs = msSince(t0);
+
+  auto context = render::createContext();
+  if (!context) return context.error();
+  auto renderer = render::Renderer::create(**context);
+  if (!renderer) return renderer.error();
+  render::Renderer& r = **renderer;
+  t0 = Clock::now();
+  if (auto st = r.setMap(*mesh); !st) return st;
+  const double uploadMs = msSince(t0);
+
+  const double aspect = static_cast<double>(a.width) / a.height;
+  const core::Aabb box = mesh->empty() ? core::Aabb{{-1, -1, -1}, {1, 1, 1}} : mesh->bounds;
+  const render::OrbitView view = render::fitOrbit(box, aspect);
+  const auto s = box.size();
+  const render::Camera camera = render::orbitCamera(view, 0.5 * std::sqrt(s.x * s.x + s.y * s.y + s.z * s.z));
+  render::Scene scene;
+  render::FrameOptions frame{a.width, a.height, a.samples, false, {1, 1, 1, 1}};
+
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("voxbench-bench-render-" + std::to_string(::getpid()) + ".png");
+  std::vector<double> draw, readback, encode;
+  for (int i = 0; i < a.frames + 1; ++i) {  // the first frame warms up (shader JIT, allocation)
+    t0 = Clock::now();
+    if (auto st = r.beginFrame(frame); !st) return st;
+    r.drawScene(scene, camera);
+    r.finish();
+    const double d = msSince(t0);
+    t0 = Clock::now();
+    auto image = r.endFrame();
+    if (!image) return image.error();
+    const double rb = msSince(t0);
+    t0 = Clock::now();
+    if (auto st = render::writePng(*image, tmp); !st) return st;
+    const double enc = msSince(t0);
+    if (i > 0) draw.push_back(d), readback.push_back(rb), encode.push_back(enc);
+  }
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+
+  const auto& info = r.contextInfo();
+  std::printf("map:              %s\n", a.map.c_str());
+  std::printf("renderer:         %s (%s)\n", info.renderer.c_str(), info.version.c_str());
+  std::printf("image:            %dx%d, %d samples, %d frames (median)\n", a.width, a.height, r.stats().samples,
+              a.frames);
+  std::printf("cells meshed:     %zu (exposed faces %zu, merged quads %zu)\n", mesh->cells, mesh->exposedFaces,
+              mesh->quads);
+  std::printf("triangles:        %zu\n", mesh->triangleCount());
+  std::printf("mesh build:       %.1f ms\n", meshMs);
+  std::printf("mesh upload:      %.1f ms\n", uploadMs);
+  std::printf("draw:             %.1f ms\n", median(draw));
+  std::printf("readback:         %.1f ms\n", median(readback));
+  std::printf("png encode:       %.1f ms\n", median(encode));
+  std::printf("frame (draw+rb):  %.1f ms\n", median(draw) + median(readback));
+  std::printf("mesh memory:      %.1f MiB\n", static_cast<double>(mesh->memoryBytes()) / (1 << 20));
+  std::printf("gpu memory:       %.1f MiB (mesh + framebuffers)\n", static_cast<double>(r.stats().gpuBytes) / (1 << 20));
+  return {};
+}
+
+}  // namespace
+
+void addBenchRenderCommand(CLI::App& bench, int& exitCode) {
+  auto args = std::make_shared<BenchRenderArgs>();
+  auto* cmd = bench.add_subcommand("render", "Time mesh building, drawing, readback and PNG encoding of a map");
+  cmd->add_option("--map", args->map, "OctoMap file (.bt or .ot)")->required();
+  cmd->add_option("--width", args->width, "image width")->capture_default_str();
+  cmd->add_option("--height", args->height, "image height")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "timed frames (after one warm-up)")->capture_default_str();
+  cmd->add_option("--samples", args->samples, "MSAA samples")->capture_default_str();
+  cmd->callback([args, &exitCode] {
+    if (auto st = runBenchRender(*args); !st) {
+      std::fprintf(stderr, "error: bench render: %s\n", st.error().describe().c_str());
+      exitCode = kExitFailure;
+      return;
+    }
+    exitCode = kExitOk;
+  });
+}
+
+}  // namespace voxbench::app

@@ -1,0 +1,313 @@
+// `voxbench render`: a quick picture of a map, a start/goal box and paths, without a results
+// database. `voxbench bench render` (cmd_bench_render.cpp) times the same pipeline.
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
+#include "command.hpp"
+#include "voxbench/env/map.hpp"
+#include "voxbench/render/camera.hpp"
+#include "voxbench/render/context.hpp"
+#include "voxbench/render/renderer.hpp"
+#include "voxbench/render/voxel_mesh.hpp"
+#include "voxbench/ui/overlay.hpp"
+
+namespace voxbench::app {
+namespace {
+
+constexpr int kMaxImageSide = 16384;
+
+// Splits "a,b,c" into numbers; errors name the option.
+core::Result<std::vector<double>> parseNumbers(const std::string& text, const std::string& option, std::size_t minCount,
+                                              std::size_t maxCount) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      return core::Error{option + ": '" + item + "' is not a number (in '" + text + "')"};
+    }
+    if (!std::isfinite(v.back())) return core::Error{option + ": '" + item + "' is not finite"};
+  }
+  if (v.size() < minCount || v.size() > maxCount) {
+    return core::Error{option + ": expected " + std::to_string(minCount) +
+                       (maxCount > minCount ? ".." + std::to_string(maxCount) : std::string()) +
+                       " comma-separated numbers, got '" + text + "'"};
+  }
+  return v;
+}
+
+core::Result<core::Vec3> parseVec3(const std::string& text, const std::string& option) {
+  auto v = parseNumbers(text, option, 3, 3);
+  if (!v) return v.error();
+  return core::Vec3{(*v)[0], (*v)[1], (*v)[2]};
+}
+
+core::Result<core::Pose> parsePose(const std::string& text, const std::string& option) {
+  auto v = parseNumbers(text, option, 3, 4);
+  if (!v) return v.error();
+  core::Pose p;
+  p.x = (*v)[0], p.y = (*v)[1], p.z = (*v)[2];
+  p.yaw = v->size() > 3 ? (*v)[3] : 0.0;
+  return p;
+}
+
+// Reads "x,y,z[,yaw]" lines; blank lines, '#' comments and a non-numeric header line are skipped.
+core::Result<std::vector<core::Vec3>> readPathCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return core::Error{"cannot open path file " + path + ": " + std::strerror(errno)};
+  std::vector<core::Vec3> points;
+  std::string line;
+  int lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (lineNo == 1 && (std::isalpha(static_cast<unsigned char>(line[first])) != 0)) continue;  // header
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    auto v = parseNumbers(line, path + ":" + std::to_string(lineNo), 3, 4);
+    if (!v) return v.error();
+    points.push_back({(*v)[0], (*v)[1], (*v)[2]});
+  }
+  if (points.size() < 2) return core::Error{"path file " + path + " has fewer than 2 points"};
+  return points;
+}
+
+// Fails early (before any rendering) when the PNG could not be written.
+core::Status checkOutputPath(const std::string& out) {
+  const std::filesystem::path p(out);
+  if (p.filename().empty()) return core::Error{"--out " + out + " names a directory, not a file"};
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return core::Error{"cannot write " + out + ": no directory " + dir.string()};
+  if (::access(dir.c_str(), W_OK) != 0) return core::Error{"cannot write " + out + ": " + std::strerror(errno)};
+  if (std::filesystem::is_directory(p, ec)) return core::Error{"--out " + out + " is a directory"};
+  return {};
+}
+
+std::string formatVec(const glm::dvec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.2f, %.2f, %.2f", v.x, v.y, v.z);
+  return buf;
+}
+
+struct RenderArgs {
+  std::string map, out, title;
+  int width = 1280, height = 720, samples = 4;
+  std::string camera = "fit", fitTo = "auto";
+  double yaw = -60.0, pitch = 35.0, fov = 40.0, distance = NAN;
+  std::string target, start, goal, box = "1.5,1.5,0.5";
+  double cutZ = NAN, boxStep = 0.0;
+  std::vector<std::string> paths, labels;
+  bool noUi = false, transparent = false;
+};
+
+double pathLength(const std::vector<core::Vec3>& p) {
+  double len = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    len += std::sqrt((p[i].x - p[i - 1].x) * (p[i].x - p[i - 1].x) + (p[i].y - p[i - 1].y) * (p[i].y - p[i - 1].y) +
+                     (p[i].z - p[i - 1].z) * (p[i].z - p[i - 1].z));
+  }
+  return len;
+}
+
+core::Status runRender(const RenderArgs& a) {
+  if (a.width <= 0 || a.height <= 0 || a.width > kMaxImageSide || a.height > kMaxImageSide) {
+    return core::Error{"image size " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                       " is invalid: each side must be 1.." + std::to_string(kMaxImageSide)};
+  }
+  if (auto st = checkOutputPath(a.out); !st) return st;
+  if (a.labels.size() > a.paths.size()) return core::Error{"more --label options than --path options"};
+
+  auto map = env::loadMap(a.map);
+  if (!map) return map.error();
+
+  render::Scene scene;
+  core::BoxSize boxSize;
+  if (auto b = parseVec3(a.box, "--box"); !b) {
+    return b.error();
+  } else {
+    boxSize = {b->x, b->y, b->z};
+    if (!(boxSize.x > 0 && boxSize.y > 0 && boxSize.z > 0)) return core::Error{"--box: extents must be positive"};
+  }
+  std::vector<core::Vec3> problemPoints, pathPoints;
+  for (const auto& [text, color, name] :
+       {std::tuple{a.start, render::kStartColor, "--start"}, std::tuple{a.goal, render::kGoalColor, "--goal"}}) {
+    if (text.empty()) continue;
+    auto pose = parsePose(text, name);
+    if (!pose) return pose.error();
+    scene.boxes.push_back({*pose, boxSize, color});
+    problemPoints.push_back({pose->x, pose->y, pose->z});
+  }
+  for (std::size_t i = 0; i < a.paths.size(); ++i) {
+    auto pts = readPathCsv(a.paths[i]);
+    if (!pts) return pts.error();
+    render::PathLayer layer;
+    layer.label = i < a.labels.size() ? a.labels[i] : std::filesystem::path(a.paths[i]).stem().string();
+    layer.points = std::move(pts.value());
+    layer.color = render::okabeIto(i);
+    pathPoints.insert(pathPoints.end(), layer.points.begin(), layer.points.end());
+    if (a.boxStep > 0) {
+      render::Color ghost = layer.color;
+      ghost.a = 0.35f;
+      auto boxes = render::boxesAlongPath(layer.points, boxSize, ghost, a.boxStep);
+      scene.boxes.insert(scene.boxes.end(), boxes.begin(), boxes.end());
+    }
+    scene.paths.push_back(std::move(layer));
+  }
+
+  render::VoxelMeshOptions meshOptions;
+  if (!std::isnan(a.cutZ)) meshOptions.cutAboveZ = a.cutZ;
+  auto mesh = render::buildVoxelMesh(map->tree(), meshOptions);
+  if (!mesh) return mesh.error();
+  if (mesh->empty() && scene.boxes.empty() && scene.paths.empty()) {
+    return core::Error{"nothing to draw: " + a.map + " has no occupied voxels" +
+                       (std::isnan(a.cutZ) ? std::string() : " below --cut-z")};
+  }
+
+  const double aspect = static_cast<double>(a.width) / a.height;
+  const double boxPad = 0.5 * std::sqrt(boxSize.x * boxSize.x + boxSize.y * boxSize.y + boxSize.z * boxSize.z);
+  core::Aabb sceneBox = mesh->empty() ? render::boundsOfPoints(problemPoints, boxPad) : mesh->bounds;
+  if (!problemPoints.empty()) sceneBox = render::merge(sceneBox, render::boundsOfPoints(problemPoints, boxPad));
+  if (!pathPoints.empty()) sceneBox = render::merge(sceneBox, render::boundsOfPoints(pathPoints, boxPad));
+  core::Aabb fitBox = sceneBox;
+  std::string fitTo = a.fitTo;
+  if (fitTo == "auto") fitTo = !pathPoints.empty() || !problemPoints.empty() ? "problem" : "map";
+  if (fitTo == "map" && !mesh->empty()) {
+    fitBox = mesh->bounds;
+  } else if (fitTo == "problem" || fitTo == "paths") {
+    std::vector<core::Vec3> pts = fitTo == "paths" ? pathPoints : problemPoints;
+    if (fitTo == "problem") pts.insert(pts.end(), pathPoints.begin(), pathPoints.end());
+    if (pts.empty()) return core::Error{"--fit-to " + fitTo + ": no start/goal or paths given"};
+    fitBox = render::boundsOfPoints(pts, std::max(2.0 * boxPad, 1.0));
+  } else if (fitTo != "map") {
+    return core::Error{"--fit-to must be map, problem, paths or auto (got '" + a.fitTo + "')"};
+  }
+
+  render::Camera camera;
+  const double sceneRadius = 0.5 * std::sqrt(std::pow(sceneBox.size().x, 2) + std::pow(sceneBox.size().y, 2) +
+                                             std::pow(sceneBox.size().z, 2));
+  if (a.camera == "top") {
+    camera = render::topDownCamera(fitBox, aspect);
+    camera.eye.z = std::max(camera.eye.z, sceneBox.max.z + 1.0);
+    camera.farPlane = camera.eye.z - sceneBox.min.z + 1.0;
+  } else if (a.camera == "orbit" || a.camera == "fit") {
+    render::OrbitView view = render::fitOrbit(fitBox, aspect, a.yaw, a.pitch, a.fov);
+    if (!a.target.empty()) {
+      auto t = parseVec3(a.target, "--target");
+      if (!t) return t.error();
+      view.target = *t;
+    }
+    if (!std::isnan(a.distance)) {
+      if (!(a.distance > 0)) return core::Error{"--distance must be positive"};
+      view.distance = a.distance;
+    }
+    const glm::dvec3 tgt(view.target.x, view.target.y, view.target.z);
+    const glm::dvec3 c((sceneBox.min.x + sceneBox.max.x) / 2, (sceneBox.min.y + sceneBox.max.y) / 2,
+                       (sceneBox.min.z + sceneBox.max.z) / 2);
+    camera = render::orbitCamera(view, sceneRadius + glm::length(tgt - c));
+  } else {
+    return core::Error{"--camera must be orbit, top or fit (got '" + a.camera + "')"};
+  }
+  if (map->occupiedAt({camera.eye.x, camera.eye.y, camera.eye.z}) &&
+      (std::isnan(a.cutZ) || camera.eye.z <= a.cutZ)) {
+    return core::Error{"the camera eye (" + formatVec(camera.eye) +
+                       ") is inside an occupied voxel; change --distance, --pitch or --target"};
+  }
+  if (auto st = render::checkCamera(camera, sceneBox, aspect); !st) return st;
+
+  auto context = render::createContext();
+  if (!context) return context.error();
+  auto renderer = render::Renderer::create(**context);
+  if (!renderer) return renderer.error();
+  render::Renderer& r = **renderer;
+  if (auto st = r.setMap(*mesh); !st) return st;
+
+  std::unique_ptr<ui::Overlay> overlay;
+  if (!a.noUi) {
+    auto o = ui::Overlay::create(r);
+    if (!o) return o.error();
+    overlay = std::move(o.value());
+  }
+  render::FrameOptions frame;
+  frame.width = a.width;
+  frame.height = a.height;
+  frame.samples = a.samples;
+  frame.transparent = a.transparent;
+  if (auto st = r.beginFrame(frame); !st) return st;
+  r.drawScene(scene, camera);
+  if (overlay) {
+    std::vector<ui::LegendEntry> legend;
+    for (const auto& p : scene.paths) legend.push_back({p.label, p.color});
+    if (!a.start.empty()) legend.push_back({"start", render::kStartColor, true});
+    if (!a.goal.empty()) legend.push_back({"goal", render::kGoalColor, true});
+    ui::MetricsTable table{{"path", "length [m]", "waypoints"}, {}};
+    for (const auto& p : scene.paths) {
+      char len[32];
+      std::snprintf(len, sizeof len, "%.2f", pathLength(p.points));
+      table.rows.push_back({p.label, len, std::to_string(p.points.size())});
+    }
+    auto st = overlay->draw(a.width, a.height, [&](ui::Overlay& o) {
+      if (!a.title.empty()) o.title(a.title);
+      o.legend(legend);
+      if (!table.rows.empty()) o.metrics(table);
+    });
+    if (!st) return st;
+  }
+  auto image = r.endFrame();
+  if (!image) return image.error();
+  return render::writePng(*image, a.out);
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<RenderArgs>();
+  auto* cmd = app.add_subcommand("render", "Render a map, start/goal boxes and paths to a PNG (headless)");
+  cmd->add_option("--map", args->map, "OctoMap file (.bt or .ot)")->required();
+  cmd->add_option("--out", args->out, "output PNG file")->required();
+  cmd->add_option("--width", args->width, "image width in pixels (1..16384)")->capture_default_str();
+  cmd->add_option("--height", args->height, "image height in pixels (1..16384)")->capture_default_str();
+  cmd->add_option("--samples", args->samples, "MSAA samples (1 = off)")->capture_default_str();
+  cmd->add_option("--camera", args->camera, "orbit | top | fit")->capture_default_str();
+  cmd->add_option("--fit-to", args->fitTo, "what fit/top frame: map | problem | paths | auto")->capture_default_str();
+  cmd->add_option("--yaw", args->yaw, "orbit azimuth of the eye, degrees from +x")->capture_default_str();
+  cmd->add_option("--pitch", args->pitch, "orbit elevation, degrees (positive looks down)")->capture_default_str();
+  cmd->add_option("--distance", args->distance, "orbit distance in metres (default: fitted)");
+  cmd->add_option("--target", args->target, "orbit target x,y,z (default: fitted centre)");
+  cmd->add_option("--fov", args->fov, "vertical field of view, degrees")->capture_default_str();
+  cmd->add_option("--cut-z", args->cutZ, "hide voxels above this height (m)");
+  cmd->add_option("--path", args->paths, "path CSV (x,y,z[,yaw] per line); repeatable");
+  cmd->add_option("--label", args->labels, "legend label of the matching --path; repeatable");
+  cmd->add_option("--start", args->start, "start pose x,y,z,yaw (radians)");
+  cmd->add_option("--goal", args->goal, "goal pose x,y,z,yaw (radians)");
+  cmd->add_option("--box", args->box, "robot box extents X,Y,Z (m)")->capture_default_str();
+  cmd->add_option("--box-step", args->boxStep, "also draw translucent boxes every STEP m along paths");
+  cmd->add_option("--title", args->title, "title drawn at the top");
+  cmd->add_flag("--no-ui", args->noUi, "no title, legend or metrics overlay");
+  cmd->add_flag("--transparent", args->transparent, "transparent background");
+  cmd->callback([args, &exitCode] {
+    if (auto st = runRender(*args); !st) {
+      std::fprintf(stderr, "error: render: %s\n", st.error().describe().c_str());
+      exitCode = kExitFailure;
+      return;
+    }
+    exitCode = kExitOk;
+  });
+  addBenchRenderCommand(*benchCommand(app), exitCode);
+}
+
+}  // namespace voxbench::app

@@ -1,0 +1,489 @@
+// The offscreen renderer: MSAA framebuffer, voxel/box/line/ImGui programs, readback.
+#include "voxbench/render/renderer.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "gl_api.hpp"
+#include "gl_objects.hpp"
+#include "shader_program.hpp"
+
+namespace voxbench::render {
+
+using detail::Buffer;
+using detail::Framebuffer;
+using detail::Renderbuffer;
+using detail::ShaderProgram;
+using detail::Texture;
+using detail::VertexArray;
+
+namespace {
+
+constexpr std::size_t kFramebufferBudget = std::size_t{768} << 20;  // bytes of MSAA storage
+
+// Sets up attributes 0 (vec3 position) and 1 (normalized byte normal) of VoxelVertex.
+void voxelVertexLayout() {
+  gl::EnableVertexAttribArray(0);
+  gl::VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(VoxelVertex), reinterpret_cast<void*>(0));
+  gl::EnableVertexAttribArray(1);
+  gl::VertexAttribPointer(1, 3, GL_BYTE, GL_TRUE, sizeof(VoxelVertex),
+                          reinterpret_cast<void*>(offsetof(VoxelVertex, nx)));
+}
+
+// A unit cube [-0.5, 0.5]^3 with one quad (4 vertices) per face.
+void cubeGeometry(std::vector<VoxelVertex>& vertices, std::vector<std::uint32_t>& indices) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sign : {1, -1}) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;  // right-handed: cross(u, v) = +axis
+      const auto base = static_cast<std::uint32_t>(vertices.size());
+      const std::array<std::array<float, 2>, 4> c = {{{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}}};
+      for (const auto& uv : c) {
+        std::array<float, 3> p{};
+        p[axis] = 0.5f * static_cast<float>(sign);
+        p[u] = uv[0];
+        p[v] = uv[1];
+        VoxelVertex vert{p[0], p[1], p[2], 0, 0, 0, 0};
+        (axis == 0 ? vert.nx : axis == 1 ? vert.ny : vert.nz) = static_cast<std::int8_t>(127 * sign);
+        vertices.push_back(vert);
+      }
+      if (sign > 0) {
+        indices.insert(indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+      } else {
+        indices.insert(indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+      }
+    }
+  }
+}
+
+glm::vec4 toVec4(const Color& c) { return {c.r, c.g, c.b, c.a}; }
+
+}  // namespace
+
+struct Renderer::Impl {
+  GlContext* context = nullptr;
+  ShaderProgram voxelProgram, boxProgram, lineProgram, imguiProgram;
+
+  VertexArray mapVao;
+  Buffer mapVbo, mapIbo;
+  GLsizei mapIndexCount = 0;
+  core::Aabb mapBounds{};
+  double mapResolution = 0.1;
+  std::size_t mapBytes = 0;
+
+  VertexArray cubeVao;
+  Buffer cubeVbo, cubeIbo;
+
+  VertexArray lineVao;
+  Buffer lineVbo;
+
+  VertexArray imguiVao;
+  Buffer imguiVbo, imguiIbo;
+  Texture fontTexture;
+
+  Framebuffer msFbo, resolveFbo;
+  Renderbuffer msColor, msDepth, resolveColor;
+  int fbWidth = 0, fbHeight = 0, fbSamples = 0;
+
+  FrameOptions frame;
+  bool inFrame = false;
+  FrameStats stats;
+
+  core::Status init();
+  core::Status allocateTargets(int width, int height, int samples);
+  void drawPaths(const Scene& scene, const glm::mat4& viewProj);
+};
+
+core::Status Renderer::Impl::init() {
+  struct Spec {
+    ShaderProgram* program;
+    std::vector<std::string> files;
+  };
+  for (auto& [program, files] : std::vector<Spec>{{&voxelProgram, {"voxel.vert", "voxel.frag"}},
+                                                  {&boxProgram, {"box.vert", "box.frag"}},
+                                                  {&lineProgram, {"line.vert", "line.geom", "line.frag"}},
+                                                  {&imguiProgram, {"imgui.vert", "imgui.frag"}}}) {
+    auto built = ShaderProgram::fromFiles(files);
+    if (!built) return built.error();
+    *program = std::move(built.value());
+  }
+
+  std::vector<VoxelVertex> cubeVerts;
+  std::vector<std::uint32_t> cubeIdx;
+  cubeGeometry(cubeVerts, cubeIdx);
+  cubeVao = VertexArray::create();
+  cubeVbo = Buffer::create();
+  cubeIbo = Buffer::create();
+  gl::BindVertexArray(cubeVao.id());
+  gl::BindBuffer(GL_ARRAY_BUFFER, cubeVbo.id());
+  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeVerts.size() * sizeof(VoxelVertex)), cubeVerts.data(),
+                 GL_STATIC_DRAW);
+  gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, cubeIbo.id());
+  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeIdx.size() * 4), cubeIdx.data(), GL_STATIC_DRAW);
+  voxelVertexLayout();
+
+  lineVao = VertexArray::create();
+  lineVbo = Buffer::create();
+  gl::BindVertexArray(lineVao.id());
+  gl::BindBuffer(GL_ARRAY_BUFFER, lineVbo.id());
+  gl::EnableVertexAttribArray(0);
+  gl::VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), reinterpret_cast<void*>(0));
+
+  imguiVao = VertexArray::create();
+  imguiVbo = Buffer::create();
+  imguiIbo = Buffer::create();
+  gl::BindVertexArray(imguiVao.id());
+  gl::BindBuffer(GL_ARRAY_BUFFER, imguiVbo.id());
+  gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, imguiIbo.id());
+  gl::EnableVertexAttribArray(0);
+  gl::VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert),
+                          reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
+  gl::EnableVertexAttribArray(1);
+  gl::VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert),
+                          reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+  gl::EnableVertexAttribArray(2);
+  gl::VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert),
+                          reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  gl::BindVertexArray(0);
+  return gl::checkError("creating the renderer's buffers");
+}
+
+core::Status Renderer::Impl::allocateTargets(int width, int height, int samples) {
+  if (width == fbWidth && height == fbHeight && samples == fbSamples && msFbo) return {};
+  msFbo.reset(), resolveFbo.reset(), msColor.reset(), msDepth.reset(), resolveColor.reset();
+  fbWidth = fbHeight = fbSamples = 0;
+  msColor = Renderbuffer::create();
+  gl::BindRenderbuffer(GL_RENDERBUFFER, msColor.id());
+  gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8, width, height);
+  msDepth = Renderbuffer::create();
+  gl::BindRenderbuffer(GL_RENDERBUFFER, msDepth.id());
+  gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH24_STENCIL8, width, height);
+  resolveColor = Renderbuffer::create();
+  gl::BindRenderbuffer(GL_RENDERBUFFER, resolveColor.id());
+  gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, width, height);
+  if (auto st = gl::checkError("allocating a " + std::to_string(width) + "x" + std::to_string(height) + " framebuffer");
+      !st) {
+    return st;
+  }
+  msFbo = Framebuffer::create();
+  gl::BindFramebuffer(GL_FRAMEBUFFER, msFbo.id());
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msColor.id());
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, msDepth.id());
+  if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    return core::Error{"the multisampled framebuffer is incomplete"};
+  }
+  resolveFbo = Framebuffer::create();
+  gl::BindFramebuffer(GL_FRAMEBUFFER, resolveFbo.id());
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolveColor.id());
+  if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    return core::Error{"the resolve framebuffer is incomplete"};
+  }
+  fbWidth = width, fbHeight = height, fbSamples = samples;
+  return {};
+}
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Renderer::~Renderer() = default;
+
+core::Result<std::unique_ptr<Renderer>> Renderer::create(GlContext& context) {
+  auto impl = std::make_unique<Impl>();
+  impl->context = &context;
+  if (auto st = impl->init(); !st) return st.error();
+  return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
+}
+
+core::Status Renderer::setMap(const VoxelMesh& mesh) {
+  Impl& m = *impl_;
+  m.mapVao = VertexArray::create();
+  m.mapVbo = Buffer::create();
+  m.mapIbo = Buffer::create();
+  gl::BindVertexArray(m.mapVao.id());
+  gl::BindBuffer(GL_ARRAY_BUFFER, m.mapVbo.id());
+  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(VoxelVertex)),
+                 mesh.vertices.data(), GL_STATIC_DRAW);
+  gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.mapIbo.id());
+  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+                 mesh.indices.data(), GL_STATIC_DRAW);
+  voxelVertexLayout();
+  gl::BindVertexArray(0);
+  m.mapIndexCount = static_cast<GLsizei>(mesh.indices.size());
+  m.mapBounds = mesh.bounds;
+  m.mapResolution = mesh.resolution > 0 ? mesh.resolution : 0.1;
+  m.mapBytes = mesh.memoryBytes();
+  m.stats.mapTriangles = mesh.triangleCount();
+  return gl::checkError("uploading the map mesh");
+}
+
+const core::Aabb& Renderer::mapBounds() const noexcept { return impl_->mapBounds; }
+const FrameStats& Renderer::stats() const noexcept { return impl_->stats; }
+const ContextInfo& Renderer::contextInfo() const noexcept { return impl_->context->info(); }
+
+core::Status Renderer::setFontAtlas(ImFontAtlas& atlas) {
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  atlas.GetTexDataAsRGBA32(&pixels, &w, &h);
+  impl_->fontTexture = Texture::create();
+  gl::BindTexture(GL_TEXTURE_2D, impl_->fontTexture.id());
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl::PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  atlas.SetTexID(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(impl_->fontTexture.id())));
+  return gl::checkError("uploading the font atlas");
+}
+
+core::Status Renderer::beginFrame(const FrameOptions& options) {
+  Impl& m = *impl_;
+  const ContextInfo& info = m.context->info();
+  const int limit = std::min(info.maxRenderbufferSize, info.maxViewport);
+  if (options.width <= 0 || options.height <= 0) {
+    return core::Error{"image size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                       " is invalid: width and height must be positive"};
+  }
+  if (options.width > limit || options.height > limit) {
+    return core::Error{"image size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                       " exceeds the GL driver's limit of " + std::to_string(limit) + " pixels per side"};
+  }
+  int samples = std::clamp(options.samples, 1, std::max(1, info.maxSamples));
+  const auto pixels = static_cast<std::size_t>(options.width) * static_cast<std::size_t>(options.height);
+  while (samples > 1 && pixels * static_cast<std::size_t>(samples) * 8 > kFramebufferBudget) samples /= 2;
+  if (auto st = m.allocateTargets(options.width, options.height, samples); !st) return st;
+  m.frame = options;
+  m.frame.samples = samples;
+  m.stats.samples = samples;
+  m.stats.gpuBytes = m.mapBytes + pixels * (static_cast<std::size_t>(samples) * 8 + 4);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, m.msFbo.id());
+  gl::Viewport(0, 0, options.width, options.height);
+  gl::Disable(GL_SCISSOR_TEST);
+  gl::DepthMask(GL_TRUE);
+  if (options.transparent) {
+    gl::ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  } else {
+    gl::ClearColor(options.background.r, options.background.g, options.background.b, 1.0f);
+  }
+  gl::ClearDepth(1.0);
+  gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  m.inFrame = true;
+  return gl::checkError("starting a frame");
+}
+
+void Renderer::drawScene(const Scene& scene, const Camera& camera) {
+  Impl& m = *impl_;
+  assert(m.inFrame && "drawScene() outside beginFrame()/endFrame()");
+  const double aspect = static_cast<double>(m.frame.width) / m.frame.height;
+  const glm::mat4 viewProj = camera.projectionMatrix(aspect) * camera.viewMatrix();
+  const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
+  glm::dvec3 right = glm::cross(forward, camera.up);
+  right = glm::length(right) > 1e-9 ? glm::normalize(right) : glm::dvec3(1, 0, 0);
+  const glm::vec3 lightDir = glm::normalize(glm::vec3(-0.5 * right - 0.35 * forward + glm::dvec3(0, 0, 0.8)));
+
+  gl::Enable(GL_DEPTH_TEST);
+  gl::DepthFunc(GL_LESS);
+  gl::DepthMask(GL_TRUE);
+  gl::Enable(GL_CULL_FACE);
+  gl::CullFace(GL_BACK);
+  gl::Disable(GL_BLEND);
+
+  if (scene.showMap && m.mapIndexCount > 0) {
+    ShaderProgram& p = m.voxelProgram;
+    p.use();
+    p.set("uViewProj", viewProj);
+    std::array<float, 27> cmap{};
+    for (std::size_t i = 0; i < kViridisPoints.size(); ++i) {
+      cmap[i * 3] = kViridisPoints[i].r, cmap[i * 3 + 1] = kViridisPoints[i].g, cmap[i * 3 + 2] = kViridisPoints[i].b;
+    }
+    gl::Uniform3fv(p.uniform("uColormap"), 9, cmap.data());
+    const double zMin = std::isnan(scene.style.colorMinZ) ? m.mapBounds.min.z : scene.style.colorMinZ;
+    const double zMax = std::isnan(scene.style.colorMaxZ) ? m.mapBounds.max.z : scene.style.colorMaxZ;
+    p.set("uHeightRange", glm::vec2(static_cast<float>(zMin), static_cast<float>(zMax)));
+    p.set("uLightDir", lightDir);
+    p.set("uResolution", static_cast<float>(m.mapResolution));
+    p.set("uEdgeStrength", scene.style.edgeStrength);
+    gl::BindVertexArray(m.mapVao.id());
+    gl::DrawElements(GL_TRIANGLES, m.mapIndexCount, GL_UNSIGNED_INT, nullptr);
+  }
+
+  auto drawBoxes = [&](bool translucent) {
+    ShaderProgram& p = m.boxProgram;
+    p.use();
+    p.set("uViewProj", viewProj);
+    p.set("uLightDir", lightDir);
+    p.set("uOutlinePx", std::max(1.0f, static_cast<float>(m.frame.height) / 600.0f));
+    gl::BindVertexArray(m.cubeVao.id());
+    for (const BoxInstance& box : scene.boxes) {
+      if ((box.color.a < 0.999f) != translucent) continue;
+      const auto r = core::rotation(box.pose);
+      glm::mat4 rot(1.0f);
+      glm::mat3 normal(1.0f);
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) {
+          rot[col][row] = static_cast<float>(r[row * 3 + col]);
+          normal[col][row] = rot[col][row];
+        }
+      }
+      glm::mat4 model = glm::mat4(1.0f);
+      model[3] = glm::vec4(static_cast<float>(box.pose.x), static_cast<float>(box.pose.y),
+                           static_cast<float>(box.pose.z), 1.0f);
+      const glm::vec3 size(static_cast<float>(box.size.x), static_cast<float>(box.size.y),
+                           static_cast<float>(box.size.z));
+      model = model * rot * glm::mat4(glm::vec4(size.x, 0, 0, 0), glm::vec4(0, size.y, 0, 0),
+                                      glm::vec4(0, 0, size.z, 0), glm::vec4(0, 0, 0, 1));
+      p.set("uModel", model);
+      gl::UniformMatrix3fv(p.uniform("uNormalMatrix"), 1, GL_FALSE, &normal[0][0]);
+      p.set("uSize", size);
+      p.set("uColor", toVec4(box.color));
+      gl::DrawElements(GL_TRIANGLES, 36, GL_UNSIGNED_INT, nullptr);
+    }
+  };
+  drawBoxes(false);
+
+  gl::Enable(GL_BLEND);
+  gl::BlendEquation(GL_FUNC_ADD);
+  gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  m.drawPaths(scene, viewProj);
+
+  gl::DepthMask(GL_FALSE);
+  gl::DepthFunc(GL_LESS);
+  gl::Enable(GL_CULL_FACE);
+  drawBoxes(true);
+  gl::DepthMask(GL_TRUE);
+  gl::BindVertexArray(0);
+}
+
+void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {
+  const float width = scene.style.lineWidthPx > 0 ? scene.style.lineWidthPx
+                                                  : std::max(2.0f, static_cast<float>(frame.height) / 220.0f);
+  const float halo = std::max(1.0f, width * 0.35f);
+  ShaderProgram& p = lineProgram;
+  p.use();
+  p.set("uViewProj", viewProj);
+  p.set("uViewport", glm::vec2(static_cast<float>(frame.width), static_cast<float>(frame.height)));
+  gl::BindVertexArray(lineVao.id());
+  gl::Disable(GL_CULL_FACE);
+  std::vector<float> xyz;
+  for (const PathLayer& path : scene.paths) {
+    if (path.points.size() < 2) continue;
+    xyz.clear();
+    for (const auto& q : path.points) {
+      xyz.insert(xyz.end(), {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z)});
+    }
+    gl::BindBuffer(GL_ARRAY_BUFFER, lineVbo.id());
+    gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_STREAM_DRAW);
+    const auto count = static_cast<GLsizei>(path.points.size());
+    auto pass = [&](float halfWidth, Color c, GLenum depthFunc, bool depthWrite, float bias) {
+      p.set("uHalfWidth", halfWidth);
+      p.set("uColor", toVec4(c));
+      p.set("uDepthBias", bias);
+      gl::DepthFunc(depthFunc);
+      gl::DepthMask(depthWrite ? GL_TRUE : GL_FALSE);
+      gl::DrawArrays(GL_LINE_STRIP, 0, count);
+    };
+    if (path.showOccluded) {
+      Color faint = path.color;
+      faint.a *= 0.3f;
+      pass(width * 0.35f, faint, GL_GREATER, false, 0.0f);
+    }
+    // The core is biased a little further forward than its halo so it always wins the depth test.
+    pass(width * 0.5f + halo, Color{1.0f, 1.0f, 1.0f, 0.9f * path.color.a}, GL_LESS, true, 4e-4f);
+    pass(width * 0.5f, path.color, GL_LEQUAL, true, 4.2e-4f);
+  }
+  gl::DepthFunc(GL_LESS);
+  gl::DepthMask(GL_TRUE);
+}
+
+void Renderer::drawImGui(const ImDrawData& data) {
+  Impl& m = *impl_;
+  assert(m.inFrame && "drawImGui() outside beginFrame()/endFrame()");
+  if (data.CmdListsCount == 0) return;
+  gl::Enable(GL_BLEND);
+  gl::BlendEquation(GL_FUNC_ADD);
+  gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl::Disable(GL_CULL_FACE);
+  gl::Disable(GL_DEPTH_TEST);
+  gl::Enable(GL_SCISSOR_TEST);
+  const float l = data.DisplayPos.x, r = data.DisplayPos.x + data.DisplaySize.x;
+  const float t = data.DisplayPos.y, b = data.DisplayPos.y + data.DisplaySize.y;
+  const glm::mat4 proj = {{2.0f / (r - l), 0, 0, 0},
+                          {0, 2.0f / (t - b), 0, 0},
+                          {0, 0, -1, 0},
+                          {(r + l) / (l - r), (t + b) / (b - t), 0, 1}};
+  ShaderProgram& p = m.imguiProgram;
+  p.use();
+  p.set("uProjection", proj);
+  p.set("uTexture", 0);
+  gl::ActiveTexture(GL_TEXTURE0);
+  gl::BindVertexArray(m.imguiVao.id());
+  for (int n = 0; n < data.CmdListsCount; ++n) {
+    const ImDrawList* list = data.CmdLists[n];
+    gl::BindBuffer(GL_ARRAY_BUFFER, m.imguiVbo.id());
+    gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(list->VtxBuffer.Size) * sizeof(ImDrawVert),
+                   list->VtxBuffer.Data, GL_STREAM_DRAW);
+    gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.imguiIbo.id());
+    gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(list->IdxBuffer.Size) * sizeof(ImDrawIdx),
+                   list->IdxBuffer.Data, GL_STREAM_DRAW);
+    for (const ImDrawCmd& cmd : list->CmdBuffer) {
+      if (cmd.UserCallback != nullptr) {
+        if (cmd.UserCallback != ImDrawCallback_ResetRenderState) cmd.UserCallback(list, &cmd);
+        continue;
+      }
+      const float x1 = std::max(cmd.ClipRect.x - l, 0.0f), y1 = std::max(cmd.ClipRect.y - t, 0.0f);
+      const float x2 = std::min(cmd.ClipRect.z - l, static_cast<float>(m.frame.width));
+      const float y2 = std::min(cmd.ClipRect.w - t, static_cast<float>(m.frame.height));
+      if (x2 <= x1 || y2 <= y1) continue;
+      gl::Scissor(static_cast<GLint>(x1), static_cast<GLint>(static_cast<float>(m.frame.height) - y2),
+                  static_cast<GLsizei>(x2 - x1), static_cast<GLsizei>(y2 - y1));
+      gl::BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::intptr_t>(cmd.GetTexID())));
+      gl::DrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
+                                 sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+                                 reinterpret_cast<void*>(cmd.IdxOffset * sizeof(ImDrawIdx)),
+                                 static_cast<GLint>(cmd.VtxOffset));
+    }
+  }
+  gl::Disable(GL_SCISSOR_TEST);
+  gl::Enable(GL_DEPTH_TEST);
+  gl::BindVertexArray(0);
+}
+
+void Renderer::finish() { gl::Finish(); }
+
+core::Result<Image> Renderer::endFrame() {
+  Impl& m = *impl_;
+  assert(m.inFrame && "endFrame() without beginFrame()");
+  m.inFrame = false;
+  const int w = m.frame.width, h = m.frame.height;
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, m.msFbo.id());
+  gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolveFbo.id());
+  gl::BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, m.resolveFbo.id());
+  gl::ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+  Image raw(w, h);
+  gl::ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, raw.pixels.data());
+  gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (auto st = gl::checkError("reading the frame back"); !st) return st.error();
+  Image out(w, h);
+  const std::size_t rowBytes = static_cast<std::size_t>(w) * 4;
+  for (int y = 0; y < h; ++y) {
+    std::memcpy(out.pixels.data() + static_cast<std::size_t>(y) * rowBytes,
+                raw.pixels.data() + static_cast<std::size_t>(h - 1 - y) * rowBytes, rowBytes);
+  }
+  if (m.frame.transparent) {
+    // The framebuffer holds premultiplied colour; PNG wants straight alpha.
+    for (std::size_t i = 0; i < out.pixels.size(); i += 4) {
+      const int a = out.pixels[i + 3];
+      if (a == 0 || a == 255) continue;
+      for (int c = 0; c < 3; ++c) {
+        out.pixels[i + c] = static_cast<std::uint8_t>(std::min(255, (out.pixels[i + c] * 255 + a / 2) / a));
+      }
+    }
+  } else {
+    for (std::size_t i = 3; i < out.pixels.size(); i += 4) out.pixels[i] = 255;
+  }
+  return out;
+}
+
+}  // namespace voxbench::render

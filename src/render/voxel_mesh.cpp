@@ -1,0 +1,266 @@
+// Voxel surface meshing: occupied leaves -> a sparse bit grid of finest cells in 16^3 blocks
+// -> exposed faces by bit arithmetic -> greedy rectangles per 16x16 slice.
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <unordered_map>
+
+#include "voxbench/render/voxel_mesh.hpp"
+
+namespace voxbench::render {
+namespace {
+
+constexpr int kBlock = 16;                  // cells per block side
+constexpr int kBlockShift = 4;
+constexpr std::uint32_t kRowMask = 0xFFFFu;
+constexpr int kKeyOrigin = 32768;           // octomap's tree_max_val
+
+// One 16^3 block: rows[z * 16 + y] holds the occupancy of x = 0..15 as bits.
+struct Block {
+  std::array<std::uint16_t, kBlock * kBlock> rows{};
+};
+
+using BlockKey = std::uint64_t;
+
+BlockKey packKey(int bx, int by, int bz) {
+  return (static_cast<BlockKey>(bx) << 32) | (static_cast<BlockKey>(by) << 16) | static_cast<BlockKey>(bz);
+}
+
+class BlockGrid {
+ public:
+  Block& at(int bx, int by, int bz) { return blocks_[packKey(bx, by, bz)]; }
+  const Block* find(int bx, int by, int bz) const {
+    if (bx < 0 || by < 0 || bz < 0) return nullptr;
+    auto it = blocks_.find(packKey(bx, by, bz));
+    return it == blocks_.end() ? nullptr : &it->second;
+  }
+  const std::unordered_map<BlockKey, Block>& blocks() const { return blocks_; }
+
+  // Marks cells [x0, x0+n) x {y} x {z} occupied.
+  void setRun(int x0, int n, int y, int z) {
+    const int by = y >> kBlockShift, bz = z >> kBlockShift;
+    const int row = (z & (kBlock - 1)) * kBlock + (y & (kBlock - 1));
+    int x = x0;
+    const int xEnd = x0 + n;
+    while (x < xEnd) {
+      const int bx = x >> kBlockShift;
+      const int lo = x & (kBlock - 1);
+      const int hi = std::min(kBlock, lo + (xEnd - x));
+      const std::uint32_t bits = ((hi - lo) >= 32 ? ~0u : ((1u << (hi - lo)) - 1u)) << lo;
+      Block* blk = cached(bx, by, bz);
+      blk->rows[row] = static_cast<std::uint16_t>(blk->rows[row] | (bits & kRowMask));
+      x += hi - lo;
+    }
+  }
+
+ private:
+  Block* cached(int bx, int by, int bz) {
+    const BlockKey k = packKey(bx, by, bz);
+    if (last_ == nullptr || lastKey_ != k) {
+      last_ = &blocks_[k];
+      lastKey_ = k;
+    }
+    return last_;
+  }
+
+  std::unordered_map<BlockKey, Block> blocks_;
+  Block* last_ = nullptr;
+  BlockKey lastKey_ = ~BlockKey{0};
+};
+
+class Mesher {
+ public:
+  Mesher(VoxelMesh& mesh, double res) : mesh_(mesh), res_(res) {}
+
+  // Emits the rectangle of a face perpendicular to `axis` (0 x, 1 y, 2 z) at plane coordinate
+  // `plane` (cells), spanning [u0, u0+w) on axis uAxis and [v0, v0+h) on vAxis.
+  void quad(int axis, int sign, int plane, int uAxis, int u0, int w, int vAxis, int v0, int h) {
+    std::array<int, 3> p{};
+    p[axis] = plane;
+    p[uAxis] = u0;
+    p[vAxis] = v0;
+    std::array<int, 3> du{}, dv{};
+    du[uAxis] = w;
+    dv[vAxis] = h;
+    // Orient counter-clockwise seen from outside: cross(du, dv) must point along sign * axis.
+    const int crossAxis = 3 - uAxis - vAxis;
+    const bool uvRightHanded = ((uAxis + 1) % 3) == vAxis;
+    const bool flip = (crossAxis == axis) && ((uvRightHanded ? 1 : -1) != sign);
+    const auto base = static_cast<std::uint32_t>(mesh_.vertices.size());
+    VoxelVertex v;
+    v.nx = static_cast<std::int8_t>(axis == 0 ? sign * 127 : 0);
+    v.ny = static_cast<std::int8_t>(axis == 1 ? sign * 127 : 0);
+    v.nz = static_cast<std::int8_t>(axis == 2 ? sign * 127 : 0);
+    const std::array<std::array<int, 2>, 4> corners = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+    for (const auto& c : corners) {
+      v.x = coord(p[0] + c[0] * du[0] + c[1] * dv[0]);
+      v.y = coord(p[1] + c[0] * du[1] + c[1] * dv[1]);
+      v.z = coord(p[2] + c[0] * du[2] + c[1] * dv[2]);
+      mesh_.vertices.push_back(v);
+    }
+    if (!flip) {
+      mesh_.indices.insert(mesh_.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    } else {
+      mesh_.indices.insert(mesh_.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+    }
+    ++mesh_.quads;
+  }
+
+ private:
+  float coord(int cell) const { return static_cast<float>((cell - kKeyOrigin) * res_); }
+  VoxelMesh& mesh_;
+  double res_;
+};
+
+// Greedy rectangles over a 16x16 bit plane (rows v, bits u); calls emit(u0, w, v0, h).
+template <typename Emit>
+void greedy(std::array<std::uint32_t, kBlock>& plane, bool merge, Emit&& emit) {
+  for (int v = 0; v < kBlock; ++v) {
+    while (plane[v] != 0) {
+      const int u0 = std::countr_zero(plane[v]);
+      int w = 1;
+      if (merge) {
+        w = std::countr_one(plane[v] >> u0);
+      }
+      const std::uint32_t run = ((1u << w) - 1u) << u0;
+      int h = 1;
+      if (merge) {
+        while (v + h < kBlock && (plane[v + h] & run) == run) {
+          plane[v + h] &= ~run;
+          ++h;
+        }
+      }
+      plane[v] &= ~run;
+      emit(u0, w, v, h);
+    }
+  }
+}
+
+}  // namespace
+
+core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelMeshOptions& options) {
+  VoxelMesh mesh;
+  const double res = tree.getResolution();
+  mesh.resolution = res;
+  const unsigned maxDepth = tree.getTreeDepth();
+
+  // Highest cell z index to keep: centre (kz - origin + 0.5) * res <= cutAboveZ.
+  long maxKz = 65535;
+  if (std::isfinite(options.cutAboveZ)) {
+    maxKz = static_cast<long>(std::floor(options.cutAboveZ / res - 0.5)) + kKeyOrigin;
+  }
+
+  BlockGrid grid;
+  std::array<long, 3> lo{65536, 65536, 65536}, hi{-1, -1, -1};
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::OcTreeKey k = it.getIndexKey();
+    const int n = 1 << (maxDepth - it.getDepth());
+    const int zEnd = static_cast<int>(std::min<long>(k[2] + n - 1, maxKz));
+    if (zEnd < k[2]) continue;
+    for (int z = k[2]; z <= zEnd; ++z) {
+      for (int y = k[1]; y < k[1] + n; ++y) grid.setRun(k[0], n, y, z);
+    }
+    mesh.cells += static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * static_cast<std::size_t>(zEnd - k[2] + 1);
+    const std::array<long, 3> top{k[0] + n - 1, k[1] + n - 1, zEnd};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min<long>(lo[a], k[a]);
+      hi[a] = std::max<long>(hi[a], top[a]);
+    }
+  }
+  if (mesh.cells == 0) return mesh;
+  mesh.bounds = {{(lo[0] - kKeyOrigin) * res, (lo[1] - kKeyOrigin) * res, (lo[2] - kKeyOrigin) * res},
+                 {(hi[0] + 1 - kKeyOrigin) * res, (hi[1] + 1 - kKeyOrigin) * res, (hi[2] + 1 - kKeyOrigin) * res}};
+
+  Mesher mesher(mesh, res);
+  static const Block kEmpty{};
+  std::array<std::array<std::uint32_t, kBlock>, kBlock> planes{};  // [slice][row]
+  for (const auto& [key, blk] : grid.blocks()) {
+    const int bx = static_cast<int>(key >> 32), by = static_cast<int>((key >> 16) & 0xFFFF),
+              bz = static_cast<int>(key & 0xFFFF);
+    const int ox = bx * kBlock, oy = by * kBlock, oz = bz * kBlock;
+    auto nb = [&](int dx, int dy, int dz) -> const Block& {
+      const Block* b = grid.find(bx + dx, by + dy, bz + dz);
+      return b ? *b : kEmpty;
+    };
+    const Block& px = nb(1, 0, 0);
+    const Block& mx = nb(-1, 0, 0);
+    const Block& py = nb(0, 1, 0);
+    const Block& my = nb(0, -1, 0);
+    const Block& pz = nb(0, 0, 1);
+    const Block& mz = nb(0, 0, -1);
+    auto row = [&](const Block& b, int y, int z) -> std::uint32_t { return b.rows[z * kBlock + y]; };
+
+    for (int sign : {1, -1}) {
+      // Faces perpendicular to x: bits over x; transpose into planes[x][z] with bits over y.
+      for (auto& p : planes) p.fill(0);
+      for (int z = 0; z < kBlock; ++z) {
+        for (int y = 0; y < kBlock; ++y) {
+          const std::uint32_t b = row(blk, y, z);
+          if (b == 0) continue;
+          const std::uint32_t other = sign > 0 ? ((b >> 1) | ((row(px, y, z) & 1u) << 15))
+                                               : (((b << 1) | (row(mx, y, z) >> 15)) & kRowMask);
+          std::uint32_t face = b & ~other;
+          mesh.exposedFaces += static_cast<std::size_t>(std::popcount(face));
+          while (face) {
+            const int x = std::countr_zero(face);
+            face &= face - 1;
+            planes[x][z] |= 1u << y;
+          }
+        }
+      }
+      for (int x = 0; x < kBlock; ++x) {
+        greedy(planes[x], options.mergeFaces, [&](int u0, int w, int v0, int h) {
+          mesher.quad(0, sign, ox + x + (sign > 0 ? 1 : 0), 1, oy + u0, w, 2, oz + v0, h);
+        });
+      }
+      // Faces perpendicular to y: planes[y][z] with bits over x.
+      for (auto& p : planes) p.fill(0);
+      for (int z = 0; z < kBlock; ++z) {
+        for (int y = 0; y < kBlock; ++y) {
+          const std::uint32_t b = row(blk, y, z);
+          if (b == 0) continue;
+          std::uint32_t other = 0;
+          if (sign > 0) other = y + 1 < kBlock ? row(blk, y + 1, z) : row(py, 0, z);
+          else other = y > 0 ? row(blk, y - 1, z) : row(my, kBlock - 1, z);
+          const std::uint32_t face = b & ~other;
+          mesh.exposedFaces += static_cast<std::size_t>(std::popcount(face));
+          planes[y][z] = face;
+        }
+      }
+      for (int y = 0; y < kBlock; ++y) {
+        greedy(planes[y], options.mergeFaces, [&](int u0, int w, int v0, int h) {
+          mesher.quad(1, sign, oy + y + (sign > 0 ? 1 : 0), 0, ox + u0, w, 2, oz + v0, h);
+        });
+      }
+      // Faces perpendicular to z: planes[z][y] with bits over x.
+      for (auto& p : planes) p.fill(0);
+      for (int z = 0; z < kBlock; ++z) {
+        for (int y = 0; y < kBlock; ++y) {
+          const std::uint32_t b = row(blk, y, z);
+          if (b == 0) continue;
+          std::uint32_t other = 0;
+          if (sign > 0) other = z + 1 < kBlock ? row(blk, y, z + 1) : row(pz, y, 0);
+          else other = z > 0 ? row(blk, y, z - 1) : row(mz, y, kBlock - 1);
+          const std::uint32_t face = b & ~other;
+          mesh.exposedFaces += static_cast<std::size_t>(std::popcount(face));
+          planes[z][y] = face;
+        }
+      }
+      for (int z = 0; z < kBlock; ++z) {
+        greedy(planes[z], options.mergeFaces, [&](int u0, int w, int v0, int h) {
+          mesher.quad(2, sign, oz + z + (sign > 0 ? 1 : 0), 0, ox + u0, w, 1, oy + v0, h);
+        });
+      }
+    }
+    if (mesh.vertices.size() > 0xFFFFFF00u) {
+      return core::Error{"voxel mesh exceeds 2^32 vertices; use --cut-z or a coarser map"};
+    }
+  }
+  return mesh;
+}
+
+}  // namespace voxbench::render

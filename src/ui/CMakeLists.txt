@@ -1,0 +1,5 @@
+# voxbench_ui: Dear ImGui panels over render frames (title, legend, metrics table).
+add_library(voxbench_ui STATIC overlay.cpp)
+target_include_directories(voxbench_ui PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_features(voxbench_ui PUBLIC cxx_std_20)
+target_link_libraries(voxbench_ui PUBLIC voxbench_render PRIVATE voxbench_warnings)
