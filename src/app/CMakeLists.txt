@@ -1,2 +1,7 @@
 add_executable(voxbench main.cpp cmd_info.cpp)
 target_link_libraries(voxbench PRIVATE voxbench_env CLI11::CLI11 voxbench_warnings)
+if(TARGET voxbench_render)
+  target_sources(voxbench PRIVATE cmd_render.cpp cmd_bench_render.cpp)
+  target_link_libraries(voxbench PRIVATE voxbench_render voxbench_ui)
+  target_compile_definitions(voxbench PRIVATE VOXBENCH_WITH_RENDER)
+endif()

@@ -10,6 +10,17 @@ namespace voxbench::app {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 
+/// The `bench` parent subcommand (collision, render, planning, isolation...), created on first use.
+inline CLI::App* benchCommand(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; })) return sub;
+  auto* bench = app.add_subcommand("bench", "Benchmark commands that print speed and memory figures");
+  bench->require_subcommand(1);
+  return bench;
+}
+
 void addInfoCommand(CLI::App& app, int& exitCode);
+/// `render` and `bench render` (only when built with VOXBENCH_BUILD_RENDER, VOXBENCH_WITH_RENDER).
+void addRenderCommand(CLI::App& app, int& exitCode);
+void addBenchRenderCommand(CLI::App& bench, int& exitCode);
 
 }  // namespace voxbench::app

@@ -8,6 +8,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exitCode = voxbench::app::kExitOk;
   voxbench::app::addInfoCommand(app, exitCode);
+#ifdef VOXBENCH_WITH_RENDER
+  voxbench::app::addRenderCommand(app, exitCode);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
