@@ -36,10 +36,13 @@ find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 
-# OMPL 1.5 exports variables, not targets: wrap them in an imported target.
+# OMPL 1.5 exports variables, not targets: wrap them in an interface target. Its
+# OMPL_LIBRARIES also names boost and ODE .so files that only their -dev packages provide; we
+# link libompl alone (its own shared-library dependencies load at run time).
+find_library(VOXBENCH_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
 add_library(voxbench_ompl INTERFACE)
 target_include_directories(voxbench_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(voxbench_ompl INTERFACE ${OMPL_LIBRARIES})
+target_link_libraries(voxbench_ompl INTERFACE ${VOXBENCH_OMPL_LIBRARY})
 
 add_library(voxbench_octomap INTERFACE)
 target_include_directories(voxbench_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})

@@ -18,9 +18,17 @@ inline CLI::App* benchCommand(CLI::App& app) {
   return bench;
 }
 
+/// Prints `message` as "error: ..." on stderr.
+void printError(const std::string& message);
+
 void addInfoCommand(CLI::App& app, int& exitCode);
 /// `render` and `bench render` (only when built with VOXBENCH_BUILD_RENDER, VOXBENCH_WITH_RENDER).
 void addRenderCommand(CLI::App& app, int& exitCode);
 void addBenchRenderCommand(CLI::App& bench, int& exitCode);
+void addRunCommand(CLI::App& app, int& exitCode);
+void addExportCommand(CLI::App& app, int& exitCode);
+/// `collide` (pose file -> 1/0 per line) and `bench collision` (FCL vs voxel checker).
+void addCollideCommand(CLI::App& app, int& exitCode);
+void addBenchCollisionCommand(CLI::App& app, int& exitCode);
 
 }  // namespace voxbench::app

@@ -21,7 +21,7 @@ std::string formatDuration(double seconds) {
   return buf;
 }
 
-Progress::Progress(std::FILE* out, std::size_t total, std::size_t alreadyDone)
+Progress::Progress(std::FILE* out, double total, double alreadyDone)
     : out_(out),
       total_(total),
       done_(alreadyDone),
@@ -39,17 +39,17 @@ void Progress::setLabel(std::string label) {
   draw(false);
 }
 
-void Progress::advance(std::size_t n) {
+void Progress::advance(double n) {
   done_ = std::min(total_, done_ + n);
-  draw(done_ == total_);
+  draw(done_ >= total_);
 }
 
 double Progress::etaSeconds() const {
-  const std::size_t fresh = done_ - startDone_;
-  if (fresh == 0) return -1.0;
+  const double fresh = done_ - startDone_;
+  if (fresh <= 0) return -1.0;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  return elapsed / static_cast<double>(fresh) * static_cast<double>(total_ - done_);
+  return elapsed / fresh * (total_ - done_);
 }
 
 void Progress::message(const std::string& line) {
@@ -66,7 +66,7 @@ void Progress::draw(bool force) {
   const auto minGap = tty_ ? std::chrono::milliseconds(100) : std::chrono::milliseconds(5000);
   if (!force && now - lastDraw_ < minGap) return;
   lastDraw_ = now;
-  const double frac = total_ ? static_cast<double>(done_) / static_cast<double>(total_) : 1.0;
+  const double frac = total_ > 0 ? done_ / total_ : 1.0;
   const std::string eta = formatDuration(etaSeconds());
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   if (tty_) {
@@ -74,11 +74,11 @@ void Progress::draw(bool force) {
     const int filled = static_cast<int>(frac * kWidth);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '-');
-    std::fprintf(out_, "\r\033[2K[%s] %zu/%zu %3.0f%%  elapsed %s  ETA %s  %s", bar.c_str(), done_,
-                 total_, frac * 100.0, formatDuration(elapsed).c_str(), eta.c_str(), label_.c_str());
+    std::fprintf(out_, "\r\033[2K[%s] %3.0f%%  elapsed %s  ETA %s  %s", bar.c_str(), frac * 100.0,
+                 formatDuration(elapsed).c_str(), eta.c_str(), label_.c_str());
   } else {
-    std::fprintf(out_, "progress %zu/%zu (%.0f%%) elapsed %s ETA %s: %s\n", done_, total_,
-                 frac * 100.0, formatDuration(elapsed).c_str(), eta.c_str(), label_.c_str());
+    std::fprintf(out_, "progress %.0f%% elapsed %s ETA %s: %s\n", frac * 100.0, formatDuration(elapsed).c_str(),
+                 eta.c_str(), label_.c_str());
   }
   std::fflush(out_);
 }
@@ -90,7 +90,7 @@ void Progress::finish() {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (tty_) std::fprintf(out_, "\r\033[2K");
-  std::fprintf(out_, "done %zu/%zu in %s\n", done_, total_, formatDuration(elapsed).c_str());
+  std::fprintf(out_, "finished in %s\n", formatDuration(elapsed).c_str());
   std::fflush(out_);
 }
 

@@ -11,9 +11,10 @@ namespace voxbench::core {
 
 class Progress {
  public:
-  /// `out` is borrowed (usually stderr). `alreadyDone` counts work finished before (resume):
-  /// it shows in the count but not in the rate used for the ETA.
-  Progress(std::FILE* out, std::size_t total, std::size_t alreadyDone = 0);
+  /// `out` is borrowed (usually stderr; nullptr: silent). Work is measured in any unit (e.g.
+  /// seconds of planning budget). `alreadyDone` is work finished before (resume): it shows in
+  /// the bar but not in the rate used for the ETA.
+  Progress(std::FILE* out, double total, double alreadyDone = 0);
   ~Progress();
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
@@ -21,13 +22,13 @@ class Progress {
   /// Sets what is being worked on now (e.g. "SE2 problem 3/25 RRTstar run 2").
   void setLabel(std::string label);
   /// Marks `n` more units done and redraws (throttled).
-  void advance(std::size_t n = 1);
+  void advance(double n = 1);
   /// Prints a message above the bar without breaking it.
   void message(const std::string& line);
   /// Ends the bar with a final line.
   void finish();
 
-  [[nodiscard]] std::size_t done() const noexcept { return done_; }
+  [[nodiscard]] double done() const noexcept { return done_; }
   [[nodiscard]] bool isTerminal() const noexcept { return tty_; }
   /// Seconds left at the current rate; negative when not yet known.
   [[nodiscard]] double etaSeconds() const;
@@ -35,7 +36,7 @@ class Progress {
  private:
   void draw(bool force);
   std::FILE* out_;
-  std::size_t total_, done_, startDone_;
+  double total_, done_, startDone_;
   std::string label_;
   bool tty_;
   bool finished_ = false;

@@ -1,0 +1,75 @@
+#pragma once
+// voxbench::bench experiment: the paper's protocol, end to end.
+//
+// For each state space: `epochs` problems, each a seeded random start/goal pair that is valid,
+// far enough apart and solvable (the solvability planner finds an exact solution in its time);
+// a long ground-truth run per problem; then every planner `batch_size` times per problem.
+// Every planner run happens in its own child process (config `isolation: process`), seeded from
+// the recorded seed, so that a crash is recorded and the benchmark goes on. Each finished run is
+// committed to the results database at once; `resume` skips what is already stored.
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <random>
+#include <string>
+#include <utility>
+
+#include "voxbench/bench/records.hpp"
+#include "voxbench/bench/store.hpp"
+#include "voxbench/collision/checker.hpp"
+#include "voxbench/config/config.hpp"
+#include "voxbench/env/map.hpp"
+
+namespace voxbench::bench {
+
+/// Samples a start/goal candidate: both valid (in bounds, box collision-free) and at least
+/// min_euclidean_dist_start_to_goal apart. Planar spaces put the box centre at robot_z; SE3
+/// samples z within the bounds; orientations are yaw-only. Deterministic for a given `rng`.
+/// Fails with a message that says which pose could not be sampled and why it may be.
+[[nodiscard]] core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(
+    const config::BenchmarkConfig& config, const collision::CollisionChecker& checker, config::SpaceType space,
+    std::mt19937_64& rng);
+
+/// The seed of problem `index` of `space`.
+[[nodiscard]] std::uint64_t problemSeed(const config::BenchmarkConfig& config, config::SpaceType space, int index);
+/// The seed of run `run` of `planner` on problem `index` of `space`.
+[[nodiscard]] std::uint64_t runSeed(const config::BenchmarkConfig& config, config::SpaceType space, int index,
+                                    const std::string& planner, int run);
+
+struct ExperimentOptions {
+  bool resume = false;             // skip runs already in the database
+  std::FILE* progress = stderr;    // nullptr: silent
+};
+
+/// Counts per planner after the experiment.
+struct PlannerSummary {
+  int runs = 0, exact = 0, approximate = 0, none = 0, crash = 0, abort = 0, outOfMemory = 0;
+  std::map<std::string, int> failures;  // "SIGSEGV" -> count
+};
+
+struct ExperimentSummary {
+  int runsDone = 0;      // run in this invocation
+  int runsSkipped = 0;   // already stored (resume)
+  int problemsGenerated = 0;
+  double wallSeconds = 0.0;
+  std::map<std::string, std::map<std::string, PlannerSummary>> bySpace;  // space -> planner -> counts
+};
+
+/// Runs the configured benchmark into `store`. `map` and `checker` must outlive the call.
+/// Errors (an unsamplable start, a database failure) stop it; finished runs stay stored.
+[[nodiscard]] core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& config,
+                                                            const env::Map& map,
+                                                            const collision::CollisionChecker& checker,
+                                                            ResultStore& store, const ExperimentOptions& options);
+
+/// The planners' resolved OMPL parameters (after planner_params), per planner, as
+/// "name = value" lines; computed in a child process so that this process creates no OMPL
+/// RNG. Errors list every unknown parameter or bad value.
+[[nodiscard]] core::Result<std::map<std::string, std::vector<std::pair<std::string, std::string>>>>
+resolvePlannerSettings(const config::BenchmarkConfig& config, const env::Map& map,
+                       const collision::CollisionChecker& checker);
+
+/// A multi-line summary table of `summary` (for the terminal).
+[[nodiscard]] std::string formatSummary(const ExperimentSummary& summary);
+
+}  // namespace voxbench::bench

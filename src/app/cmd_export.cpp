@@ -1,0 +1,52 @@
+// `voxbench export DB --ompl-log FILE | --csv FILE`.
+#include <cstdio>
+
+#include "command.hpp"
+#include "voxbench/bench/export.hpp"
+#include "voxbench/bench/store.hpp"
+
+namespace voxbench::app {
+
+void addExportCommand(CLI::App& app, int& exitCode) {
+  struct Args {
+    std::string db, log, csv;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("export", "Export a results database to OMPL's .log format or CSV");
+  cmd->add_option("db", args->db, "Results database")->required();
+  cmd->add_option("--ompl-log", args->log, "OMPL benchmark log to write (one per state space)");
+  cmd->add_option("--csv", args->csv, "CSV file to write, one row per run");
+  cmd->callback([args, &exitCode] {
+    if (args->log.empty() && args->csv.empty()) {
+      printError("export: give --ompl-log FILE and/or --csv FILE");
+      exitCode = kExitFailure;
+      return;
+    }
+    auto store = bench::ResultStore::openReadOnly(args->db);
+    if (!store) {
+      printError(store.error().describe());
+      exitCode = kExitFailure;
+      return;
+    }
+    if (!args->log.empty()) {
+      auto files = bench::exportOmplLog(store.value(), args->log);
+      if (!files) {
+        printError(files.error().describe());
+        exitCode = kExitFailure;
+        return;
+      }
+      for (const auto& f : files.value()) std::printf("wrote %s\n", f.c_str());
+    }
+    if (!args->csv.empty()) {
+      if (auto s = bench::exportCsv(store.value(), args->csv); !s) {
+        printError(s.error().describe());
+        exitCode = kExitFailure;
+        return;
+      }
+      std::printf("wrote %s\n", args->csv.c_str());
+    }
+    exitCode = kExitOk;
+  });
+}
+
+}  // namespace voxbench::app

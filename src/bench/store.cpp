@@ -1,0 +1,493 @@
+#include "voxbench/bench/store.hpp"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "voxbench/bench/run_columns.hpp"
+
+namespace voxbench::bench {
+namespace {
+
+// A prepared statement, finalized on scope exit.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const std::string& sql) { rc_ = sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr); }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  [[nodiscard]] bool ok() const { return rc_ == SQLITE_OK; }
+  sqlite3_stmt* get() { return s_; }
+
+  void bind(int i, double v) {
+    if (std::isfinite(v)) {
+      sqlite3_bind_double(s_, i, v);
+    } else {
+      sqlite3_bind_null(s_, i);
+    }
+  }
+  void bind(int i, std::optional<double> v) {
+    if (v) {
+      bind(i, *v);
+    } else {
+      sqlite3_bind_null(s_, i);
+    }
+  }
+  void bindInt(int i, std::int64_t v) { sqlite3_bind_int64(s_, i, v); }
+  void bind(int i, const std::string& v) { sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT); }
+  int step() { return sqlite3_step(s_); }
+  void reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+
+  double real(int c) {
+    return sqlite3_column_type(s_, c) == SQLITE_NULL ? std::numeric_limits<double>::quiet_NaN()
+                                                     : sqlite3_column_double(s_, c);
+  }
+  std::optional<double> optReal(int c) {
+    if (sqlite3_column_type(s_, c) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(s_, c);
+  }
+  std::int64_t integer(int c) { return sqlite3_column_int64(s_, c); }
+  std::string text(int c) {
+    const auto* t = sqlite3_column_text(s_, c);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+
+ private:
+  sqlite3_stmt* s_ = nullptr;
+  int rc_ = SQLITE_ERROR;
+};
+
+constexpr const char* kSchema = R"SQL(
+CREATE TABLE IF NOT EXISTS experiments
+  (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512),
+   totaltime REAL, timelimit REAL, memorylimit REAL, runcount INTEGER,
+   version VARCHAR(128), hostname VARCHAR(1024), cpuinfo TEXT,
+   date DATETIME, seed VARCHAR(24), setup TEXT);
+CREATE TABLE IF NOT EXISTS plannerConfigs
+  (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512) NOT NULL, settings TEXT);
+CREATE TABLE IF NOT EXISTS enums
+  (name VARCHAR(512), value INTEGER, description TEXT, PRIMARY KEY (name, value));
+CREATE TABLE IF NOT EXISTS progress
+  (runid INTEGER, time REAL, best_cost REAL, PRIMARY KEY (runid, time),
+   FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
+CREATE TABLE IF NOT EXISTS vb_meta (key TEXT PRIMARY KEY, value TEXT);
+CREATE TABLE IF NOT EXISTS vb_problems
+  (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER REFERENCES experiments(id),
+   space TEXT NOT NULL, idx INTEGER NOT NULL, seed INTEGER, attempts INTEGER,
+   start_x REAL, start_y REAL, start_z REAL, start_roll REAL, start_pitch REAL, start_yaw REAL,
+   goal_x REAL, goal_y REAL, goal_z REAL, goal_roll REAL, goal_pitch REAL, goal_yaw REAL,
+   gt_planner TEXT, gt_time REAL, gt_status INTEGER, gt_length REAL, gt_metres REAL,
+   gt_smoothness REAL, gt_path TEXT, UNIQUE (space, idx));
+CREATE TABLE IF NOT EXISTS vb_paths
+  (runid INTEGER PRIMARY KEY REFERENCES runs(id) ON DELETE CASCADE, states TEXT);
+CREATE TABLE IF NOT EXISTS vb_rejected
+  (id INTEGER PRIMARY KEY AUTOINCREMENT, space TEXT, idx INTEGER, attempt INTEGER, reason TEXT);
+)SQL";
+
+std::string runsTableSql() {
+  std::string sql =
+      "CREATE TABLE IF NOT EXISTS runs (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER, "
+      "plannerid INTEGER";
+  for (const RunColumn& c : runColumns()) sql += ", " + c.column() + " " + c.type;
+  sql += ", seed INTEGER, vb_problem_id INTEGER, failure TEXT"
+         ", FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE"
+         ", FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
+         "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);";
+  return sql;
+}
+
+}  // namespace
+
+ResultStore::ResultStore(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
+ResultStore::ResultStore(ResultStore&& o) noexcept : db_(o.db_), path_(std::move(o.path_)) { o.db_ = nullptr; }
+ResultStore& ResultStore::operator=(ResultStore&& o) noexcept {
+  if (this != &o) {
+    sqlite3_close(db_);
+    db_ = o.db_;
+    path_ = std::move(o.path_);
+    o.db_ = nullptr;
+  }
+  return *this;
+}
+ResultStore::~ResultStore() { sqlite3_close(db_); }
+
+core::Error ResultStore::sqlError(const std::string& what) const {
+  return core::Error{path_.string() + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_) : "no database")};
+}
+
+core::Status ResultStore::exec(const std::string& sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    return core::Error{path_.string() + ": " + msg};
+  }
+  return {};
+}
+
+core::Result<ResultStore> ResultStore::open(const std::filesystem::path& path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+    std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    return core::Error{path.string() + ": cannot open results database: " + msg};
+  }
+  ResultStore store(db, path);
+  sqlite3_busy_timeout(db, 5000);
+  if (auto s = store.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;"); !s) {
+    return core::Error{path.string() + ": not a usable SQLite database (" + s.error().message + ")"};
+  }
+  if (auto s = store.createSchema(); !s) return s.error();
+  return store;
+}
+
+core::Result<ResultStore> ResultStore::openReadOnly(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return core::Error{path.string() + ": results database not found"};
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    return core::Error{path.string() + ": cannot open results database: " + msg};
+  }
+  ResultStore store(db, path);
+  sqlite3_busy_timeout(db, 5000);
+  Stmt check(db, "SELECT count(*) FROM sqlite_master WHERE name IN ('runs','experiments','vb_problems')");
+  if (!check.ok() || check.step() != SQLITE_ROW) {
+    return core::Error{path.string() + ": not a voxbench results database (" + sqlite3_errmsg(db) + ")"};
+  }
+  if (check.integer(0) < 3) return core::Error{path.string() + ": not a voxbench results database (tables missing)"};
+  return store;
+}
+
+core::Status ResultStore::createSchema() {
+  if (auto s = exec(std::string("BEGIN;") + kSchema + runsTableSql()); !s) {
+    (void)exec("ROLLBACK;");
+    return core::Error{path_.string() + ": cannot create the results schema: " + s.error().message};
+  }
+  // OMPL's status enum, plus voxbench's out-of-memory value.
+  Stmt ins(db_, "INSERT OR IGNORE INTO enums VALUES ('status', ?, ?)");
+  for (int v = 0; v < kRunStatusCount; ++v) {
+    ins.bindInt(1, v);
+    ins.bind(2, std::string(statusName(static_cast<RunStatus>(v))));
+    if (ins.step() != SQLITE_DONE) {
+      (void)exec("ROLLBACK;");
+      return sqlError("cannot write enums");
+    }
+    ins.reset();
+  }
+  return exec("COMMIT;");
+}
+
+core::Result<std::optional<std::string>> ResultStore::meta(const std::string& key) {
+  Stmt q(db_, "SELECT value FROM vb_meta WHERE key = ?");
+  if (!q.ok()) return sqlError("cannot read vb_meta");
+  q.bind(1, key);
+  const int rc = q.step();
+  if (rc == SQLITE_ROW) return std::optional<std::string>(q.text(0));
+  if (rc == SQLITE_DONE) return std::optional<std::string>();
+  return sqlError("cannot read vb_meta");
+}
+
+core::Status ResultStore::setMeta(const std::string& key, const std::string& value) {
+  Stmt q(db_, "INSERT OR REPLACE INTO vb_meta (key, value) VALUES (?, ?)");
+  q.bind(1, key);
+  q.bind(2, value);
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write vb_meta");
+  return {};
+}
+
+core::Result<std::int64_t> ResultStore::ensureExperiment(const ExperimentRow& row) {
+  {
+    Stmt q(db_, "SELECT id FROM experiments WHERE name = ?");
+    q.bind(1, row.name);
+    if (q.ok() && q.step() == SQLITE_ROW) return q.integer(0);
+  }
+  Stmt q(db_,
+         "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname, "
+         "cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  q.bind(1, row.name);
+  q.bind(2, row.totalTime);
+  q.bind(3, row.timeLimit);
+  q.bind(4, row.memoryLimit);
+  q.bindInt(5, row.runCount);
+  q.bind(6, row.version);
+  q.bind(7, row.hostname);
+  q.bind(8, row.cpuinfo);
+  q.bind(9, row.date);
+  q.bind(10, row.seed);
+  q.bind(11, row.setup);
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write experiments");
+  return static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+}
+
+core::Status ResultStore::setExperimentTotalTime(std::int64_t experimentId, double seconds) {
+  Stmt q(db_, "UPDATE experiments SET totaltime = ? WHERE id = ?");
+  q.bind(1, seconds);
+  q.bindInt(2, experimentId);
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot update experiments");
+  return {};
+}
+
+core::Result<std::int64_t> ResultStore::ensurePlanner(const std::string& name, const std::string& settings) {
+  {
+    Stmt q(db_, "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?");
+    q.bind(1, name);
+    q.bind(2, settings);
+    if (q.ok() && q.step() == SQLITE_ROW) return q.integer(0);
+  }
+  Stmt q(db_, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
+  q.bind(1, name);
+  q.bind(2, settings);
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write plannerConfigs");
+  return static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+}
+
+core::Result<std::int64_t> ResultStore::insertProblem(std::int64_t experimentId, Problem& p) {
+  Stmt q(db_,
+         "INSERT INTO vb_problems (experimentid, space, idx, seed, attempts, start_x, start_y, start_z, "
+         "start_roll, start_pitch, start_yaw, goal_x, goal_y, goal_z, goal_roll, goal_pitch, goal_yaw, "
+         "gt_planner, gt_time, gt_status, gt_length, gt_metres, gt_smoothness, gt_path) "
+         "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  int i = 1;
+  q.bindInt(i++, experimentId);
+  q.bind(i++, p.space);
+  q.bindInt(i++, p.index);
+  q.bindInt(i++, static_cast<std::int64_t>(p.seed));
+  q.bindInt(i++, p.attempts);
+  for (const core::Pose* pose : {&p.start, &p.goal}) {
+    q.bind(i++, pose->x);
+    q.bind(i++, pose->y);
+    q.bind(i++, pose->z);
+    q.bind(i++, pose->roll);
+    q.bind(i++, pose->pitch);
+    q.bind(i++, pose->yaw);
+  }
+  q.bind(i++, p.gtPlanner);
+  q.bind(i++, p.gtTime);
+  q.bindInt(i++, static_cast<int>(p.gtStatus));
+  q.bind(i++, p.gtLength);
+  q.bind(i++, p.gtMetricLength);
+  q.bind(i++, p.gtSmoothness);
+  q.bind(i++, posesToJson(p.gtPath));
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write vb_problems");
+  p.id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  return p.id;
+}
+
+core::Status ResultStore::insertRejected(const std::string& space, int index, int attempt, const std::string& reason) {
+  Stmt q(db_, "INSERT INTO vb_rejected (space, idx, attempt, reason) VALUES (?,?,?,?)");
+  q.bind(1, space);
+  q.bindInt(2, index);
+  q.bindInt(3, attempt);
+  q.bind(4, reason);
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write vb_rejected");
+  return {};
+}
+
+core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std::int64_t plannerId,
+                                                  std::int64_t problemId, const RunRecord& run) {
+  const auto& cols = runColumns();
+  std::string sql = "INSERT INTO runs (experimentid, plannerid";
+  std::string values = "?,?";
+  for (const RunColumn& c : cols) {
+    sql += ", " + c.column();
+    values += ",?";
+  }
+  sql += ", seed, vb_problem_id, failure) VALUES (" + values + ",?,?,?)";
+  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
+  auto fail = [this](const std::string& what) -> core::Error {
+    core::Error e = sqlError(what);
+    (void)exec("ROLLBACK;");
+    return e;
+  };
+  std::int64_t runId = 0;
+  {
+    Stmt q(db_, sql);
+    if (!q.ok()) return fail("cannot prepare the runs insert");
+    int i = 1;
+    q.bindInt(i++, experimentId);
+    q.bindInt(i++, plannerId);
+    for (const RunColumn& c : cols) q.bind(i++, c.value(run));
+    q.bindInt(i++, static_cast<std::int64_t>(run.seed));
+    q.bindInt(i++, problemId);
+    q.bind(i++, run.failure);
+    if (q.step() != SQLITE_DONE) return fail("cannot write runs");
+    runId = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  }
+  {
+    Stmt q(db_, "INSERT OR REPLACE INTO progress (runid, time, best_cost) VALUES (?,?,?)");
+    for (const ProgressPoint& p : run.progress) {
+      q.bindInt(1, runId);
+      q.bind(2, p.time);
+      q.bind(3, p.bestCost);
+      if (q.step() != SQLITE_DONE) return fail("cannot write progress");
+      q.reset();
+    }
+  }
+  {
+    Stmt q(db_, "INSERT INTO vb_paths (runid, states) VALUES (?, ?)");
+    q.bindInt(1, runId);
+    q.bind(2, posesToJson(run.path));
+    if (q.step() != SQLITE_DONE) return fail("cannot write vb_paths");
+  }
+  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit the run");
+  return runId;
+}
+
+core::Result<std::vector<ExperimentRow>> ResultStore::experiments() {
+  Stmt q(db_,
+         "SELECT id, name, totaltime, timelimit, memorylimit, runcount, version, hostname, cpuinfo, date, "
+         "seed, setup FROM experiments ORDER BY id");
+  if (!q.ok()) return sqlError("cannot read experiments");
+  std::vector<ExperimentRow> out;
+  while (q.step() == SQLITE_ROW) {
+    ExperimentRow r;
+    r.id = q.integer(0);
+    r.name = q.text(1);
+    r.totalTime = q.real(2);
+    r.timeLimit = q.real(3);
+    r.memoryLimit = q.real(4);
+    r.runCount = static_cast<int>(q.integer(5));
+    r.version = q.text(6);
+    r.hostname = q.text(7);
+    r.cpuinfo = q.text(8);
+    r.date = q.text(9);
+    r.seed = q.text(10);
+    r.setup = q.text(11);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+core::Result<std::vector<PlannerRow>> ResultStore::planners() {
+  Stmt q(db_, "SELECT id, name, settings FROM plannerConfigs ORDER BY id");
+  if (!q.ok()) return sqlError("cannot read plannerConfigs");
+  std::vector<PlannerRow> out;
+  while (q.step() == SQLITE_ROW) out.push_back({q.integer(0), q.text(1), q.text(2)});
+  return out;
+}
+
+namespace {
+constexpr const char* kProblemSelect =
+    "SELECT id, space, idx, seed, attempts, start_x, start_y, start_z, start_roll, start_pitch, start_yaw, "
+    "goal_x, goal_y, goal_z, goal_roll, goal_pitch, goal_yaw, gt_planner, gt_time, gt_status, gt_length, "
+    "gt_metres, gt_smoothness, gt_path FROM vb_problems";
+
+Problem readProblem(Stmt& q) {
+  Problem p;
+  int c = 0;
+  p.id = q.integer(c++);
+  p.space = q.text(c++);
+  p.index = static_cast<int>(q.integer(c++));
+  p.seed = static_cast<std::uint64_t>(q.integer(c++));
+  p.attempts = static_cast<int>(q.integer(c++));
+  for (core::Pose* pose : {&p.start, &p.goal}) {
+    pose->x = q.real(c++);
+    pose->y = q.real(c++);
+    pose->z = q.real(c++);
+    pose->roll = q.real(c++);
+    pose->pitch = q.real(c++);
+    pose->yaw = q.real(c++);
+  }
+  p.gtPlanner = q.text(c++);
+  p.gtTime = q.real(c++);
+  p.gtStatus = static_cast<RunStatus>(q.integer(c++));
+  p.gtLength = q.real(c++);
+  p.gtMetricLength = q.real(c++);
+  p.gtSmoothness = q.real(c++);
+  auto path = posesFromJson(q.text(c++));
+  if (path) p.gtPath = std::move(path.value());
+  return p;
+}
+}  // namespace
+
+core::Result<std::optional<Problem>> ResultStore::findProblem(const std::string& space, int index) {
+  Stmt q(db_, std::string(kProblemSelect) + " WHERE space = ? AND idx = ?");
+  if (!q.ok()) return sqlError("cannot read vb_problems");
+  q.bind(1, space);
+  q.bindInt(2, index);
+  if (q.step() == SQLITE_ROW) return std::optional<Problem>(readProblem(q));
+  return std::optional<Problem>();
+}
+
+core::Result<std::vector<Problem>> ResultStore::problems() {
+  Stmt q(db_, std::string(kProblemSelect) + " ORDER BY id");
+  if (!q.ok()) return sqlError("cannot read vb_problems");
+  std::vector<Problem> out;
+  while (q.step() == SQLITE_ROW) out.push_back(readProblem(q));
+  return out;
+}
+
+core::Result<bool> ResultStore::hasRun(std::int64_t experimentId, std::int64_t plannerId, int problemIndex,
+                                       int runIndex) {
+  Stmt q(db_, "SELECT 1 FROM runs WHERE experimentid = ? AND plannerid = ? AND problem = ? AND run = ?");
+  if (!q.ok()) return sqlError("cannot read runs");
+  q.bindInt(1, experimentId);
+  q.bindInt(2, plannerId);
+  q.bindInt(3, problemIndex);
+  q.bindInt(4, runIndex);
+  return q.step() == SQLITE_ROW;
+}
+
+core::Result<std::size_t> ResultStore::runCount() {
+  Stmt q(db_, "SELECT count(*) FROM runs");
+  if (!q.ok() || q.step() != SQLITE_ROW) return sqlError("cannot read runs");
+  return static_cast<std::size_t>(q.integer(0));
+}
+
+core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_t> experimentId) {
+  const auto& cols = runColumns();
+  std::string sql = "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name";
+  for (const RunColumn& c : cols) sql += ", r." + c.column();
+  sql += " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
+  if (experimentId) sql += " WHERE r.experimentid = ?";
+  sql += " ORDER BY r.id";
+  Stmt q(db_, sql);
+  if (!q.ok()) return sqlError("cannot read runs");
+  if (experimentId) q.bindInt(1, *experimentId);
+  std::vector<StoredRun> out;
+  std::map<std::int64_t, std::size_t> byId;
+  while (q.step() == SQLITE_ROW) {
+    StoredRun s;
+    s.id = q.integer(0);
+    s.experimentId = q.integer(1);
+    s.plannerId = q.integer(2);
+    s.problemId = q.integer(3);
+    s.record.seed = static_cast<std::uint64_t>(q.integer(4));
+    s.record.failure = q.text(5);
+    s.record.planner = q.text(6);
+    s.record.space = q.text(7);
+    int c = 8;
+    for (const RunColumn& col : cols) col.set(s.record, q.optReal(c++));
+    byId[s.id] = out.size();
+    out.push_back(std::move(s));
+  }
+  {
+    Stmt p(db_, "SELECT runid, time, best_cost FROM progress ORDER BY runid, time");
+    if (!p.ok()) return sqlError("cannot read progress");
+    while (p.step() == SQLITE_ROW) {
+      auto it = byId.find(p.integer(0));
+      if (it != byId.end()) out[it->second].record.progress.push_back({p.real(1), p.real(2)});
+    }
+  }
+  {
+    Stmt p(db_, "SELECT runid, states FROM vb_paths");
+    if (!p.ok()) return sqlError("cannot read vb_paths");
+    while (p.step() == SQLITE_ROW) {
+      auto it = byId.find(p.integer(0));
+      if (it == byId.end()) continue;
+      auto path = posesFromJson(p.text(1));
+      if (!path) return core::Error{path_.string() + ": run " + std::to_string(it->first) + ": " + path.error().message};
+      out[it->second].record.path = std::move(path.value());
+    }
+  }
+  return out;
+}
+
+}  // namespace voxbench::bench

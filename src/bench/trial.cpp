@@ -1,0 +1,161 @@
+#include "voxbench/bench/trial.hpp"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "voxbench/planning/metrics.hpp"
+#include "voxbench/planning/planners.hpp"
+#include "voxbench/planning/space.hpp"
+
+namespace voxbench::bench {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+std::uint32_t omplSeed(std::uint64_t seed) noexcept {
+  return static_cast<std::uint32_t>(seed % 0xFFFFFFFEull) + 1u;
+}
+
+bool seedOmpl(std::uint64_t seed) {
+  const std::uint32_t s = omplSeed(seed);
+  ompl::RNG::setSeed(s);
+  return ompl::RNG::getSeed() == s;
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+RunStatus toStatus(ob::PlannerStatus::StatusType s) {
+  const int v = static_cast<int>(s);
+  if (v >= 0 && v <= static_cast<int>(RunStatus::Abort)) return static_cast<RunStatus>(v);
+  return RunStatus::Unknown;
+}
+
+// Recorded on the planner's thread(s); read after solve() returns.
+struct ProgressLog {
+  std::mutex mutex;
+  std::chrono::steady_clock::time_point start;
+  std::vector<ProgressPoint> points;
+};
+
+long long propertyValue(const ob::Planner& planner, const std::string& name) {
+  const auto& props = planner.getPlannerProgressProperties();
+  auto it = props.find(name);
+  if (it == props.end()) return -1;
+  try {
+    return std::stoll(it->second());
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+}  // namespace
+
+RunRecord runTrial(const TrialSpec& spec) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunRecord rec;
+  rec.planner = spec.planner;
+  rec.space = std::string(config::spaceName(spec.space));
+  rec.problemIndex = spec.problemIndex;
+  rec.runIndex = spec.runIndex;
+  rec.seed = spec.seed;
+  rec.length = rec.smoothness = rec.metricLength = kNaN;
+  rec.interpolatedLength = rec.interpolatedSmoothness = rec.interpolatedMetricLength = kNaN;
+  rec.normalizedLength = rec.goalDistance = rec.timeToFirstSolution = rec.bestCost = kNaN;
+
+  auto ctx = planning::makeContext(spec.space, *spec.config, *spec.checker, spec.mapResolution);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(ctx->si);
+  ob::ScopedState<> start(ctx->space), goal(ctx->space);
+  planning::setPose(*ctx, spec.start, start.get());
+  planning::setPose(*ctx, spec.goal, goal.get());
+  pdef->setStartAndGoalStates(start, goal, spec.config->goalTolerance);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(ctx->si));
+
+  auto made = planning::makePlanner(spec.planner, ctx->si, *spec.config);
+  if (!made) {
+    rec.status = RunStatus::Unknown;
+    rec.failure = made.error().describe();
+    return rec;
+  }
+  ob::PlannerPtr planner = made.value();
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  ProgressLog progress;
+  progress.points.reserve(1024);
+  pdef->setIntermediateSolutionCallback(
+      [&progress](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
+        std::lock_guard lock(progress.mutex);
+        progress.points.push_back({t, cost.value()});
+      });
+
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  progress.start = std::chrono::steady_clock::now();
+  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(spec.timeLimit));
+  const auto solved0 = std::chrono::steady_clock::now();
+  rec.time = std::chrono::duration<double>(solved0 - progress.start).count();
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  rec.memoryMb = std::max(0.0, static_cast<double>(after.ru_maxrss - before.ru_maxrss) / 1024.0);
+
+  rec.status = toStatus(status);
+  rec.collisionChecks = ctx->checks();
+  rec.iterations = propertyValue(*planner, "iterations INTEGER");
+  {
+    ob::PlannerData data(ctx->si);
+    planner->getPlannerData(data);
+    rec.graphStates = static_cast<long long>(data.numVertices());
+    rec.graphMotions = static_cast<long long>(data.numEdges());
+  }
+
+  if (pdef->hasSolution()) {
+    rec.solved = true;
+    rec.exact = pdef->hasExactSolution();
+    rec.goalDistance = pdef->getSolutionDifference();
+    if (rec.exact && rec.status != RunStatus::ExactSolution) rec.status = RunStatus::ExactSolution;
+    if (!rec.exact && rec.status == RunStatus::ExactSolution) rec.status = RunStatus::ApproximateSolution;
+    const auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    const planning::PathMetrics m =
+        planning::computeMetrics(*ctx, *path, static_cast<unsigned int>(spec.config->interpolationParameter));
+    rec.pathStates = static_cast<long long>(m.states);
+    rec.length = m.length;
+    rec.smoothness = m.smoothness;
+    rec.metricLength = m.metricLength;
+    rec.interpolatedStates = static_cast<long long>(m.interpolatedStates);
+    rec.interpolatedLength = m.interpolatedLength;
+    rec.interpolatedSmoothness = m.interpolatedSmoothness;
+    rec.interpolatedMetricLength = m.interpolatedMetricLength;
+    rec.bestCost = path->cost(pdef->getOptimizationObjective()).value();
+    if (spec.groundTruthMetres > 0) rec.normalizedLength = planning::normalizedLength(m.metricLength, spec.groundTruthMetres);
+    rec.path.reserve(path->getStateCount());
+    for (std::size_t i = 0; i < path->getStateCount(); ++i) rec.path.push_back(planning::poseOf(*ctx, path->getState(i)));
+  }
+  {
+    std::lock_guard lock(progress.mutex);
+    rec.progress = progress.points;
+  }
+  // Only planners that report intermediate solutions tell when their first one came.
+  if (!rec.progress.empty()) rec.timeToFirstSolution = rec.progress.front().time;
+  // Planners that never report intermediate solutions still get their final point.
+  if (rec.solved && (rec.progress.empty() || rec.progress.back().bestCost > rec.bestCost + 1e-9)) {
+    rec.progress.push_back({rec.time, rec.bestCost});
+  }
+  rec.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return rec;
+}
+
+}  // namespace voxbench::bench

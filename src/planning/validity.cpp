@@ -1,0 +1,92 @@
+#include "voxbench/planning/validity.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+
+#include "voxbench/planning/space.hpp"
+
+namespace voxbench::planning {
+namespace ob = ompl::base;
+
+BoxValidityChecker::BoxValidityChecker(const ob::SpaceInformationPtr& si, const PlanningContext& ctx,
+                                       const collision::CollisionChecker& checker)
+    : ob::StateValidityChecker(si), ctx_(ctx), checker_(checker) {}
+
+bool BoxValidityChecker::isValid(const ob::State* state) const {
+  if (!si_->satisfiesBounds(state)) return false;
+  checks_.fetch_add(1, std::memory_order_relaxed);
+  return !checker_.collides(poseOf(ctx_, state));
+}
+
+ResolutionMotionValidator::ResolutionMotionValidator(const ob::SpaceInformationPtr& si, const PlanningContext& ctx,
+                                                     double resolution, double boxRadius)
+    : ob::MotionValidator(si), ctx_(ctx), resolution_(resolution), boxRadius_(boxRadius) {}
+
+namespace {
+// Rotation angle between the orientations of two states (radians).
+double rotationAngle(const PlanningContext& ctx, const ob::State* a, const ob::State* b) {
+  if (ctx.type == config::SpaceType::SE3) {
+    const auto& ra = a->as<ob::SE3StateSpace::StateType>()->rotation();
+    const auto& rb = b->as<ob::SE3StateSpace::StateType>()->rotation();
+    const double dot = std::min(1.0, std::abs(ra.w * rb.w + ra.x * rb.x + ra.y * rb.y + ra.z * rb.z));
+    return 2.0 * std::acos(dot);
+  }
+  if (ctx.type == config::SpaceType::SE2) {
+    double d = std::abs(b->as<ob::SE2StateSpace::StateType>()->getYaw() -
+                        a->as<ob::SE2StateSpace::StateType>()->getYaw());
+    if (d > M_PI) d = 2.0 * M_PI - d;
+    return d;
+  }
+  return 0.0;  // Dubins/Reeds curves: rotation is bounded by travel / turning radius
+}
+}  // namespace
+
+unsigned int ResolutionMotionValidator::steps(const ob::State* a, const ob::State* b) const {
+  // Box-centre travel plus the arc swept by the box's far corner when turning in place.
+  const double sweep = metricDistance(ctx_, a, b) + rotationAngle(ctx_, a, b) * boxRadius_;
+  return std::max(1u, static_cast<unsigned int>(std::ceil(sweep / resolution_)));
+}
+
+bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  if (!si_->isValid(s2)) return false;
+  const unsigned int n = steps(s1, s2);
+  if (n <= 1) return true;
+  ob::State* test = si_->allocState();
+  bool ok = true;
+  for (unsigned int i = 1; i < n && ok; ++i) {
+    si_->getStateSpace()->interpolate(s1, s2, static_cast<double>(i) / n, test);
+    ok = si_->isValid(test);
+  }
+  si_->freeState(test);
+  return ok;
+}
+
+bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
+                                            std::pair<ob::State*, double>& lastValid) const {
+  const unsigned int n = steps(s1, s2);
+  ob::State* test = si_->allocState();
+  bool ok = true;
+  for (unsigned int i = 1; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    if (i == n) {
+      si_->copyState(test, s2);
+    } else {
+      si_->getStateSpace()->interpolate(s1, s2, t, test);
+    }
+    if (!si_->isValid(test)) {
+      const double lastT = static_cast<double>(i - 1) / n;
+      if (lastValid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, lastT, lastValid.first);
+      lastValid.second = lastT;
+      ok = false;
+      break;
+    }
+  }
+  si_->freeState(test);
+  return ok;
+}
+
+}  // namespace voxbench::planning

@@ -1,0 +1,1 @@
+voxbench_add_test(test_bench SOURCES bench_test.cpp LIBS voxbench_bench voxbench_collision SQLite::SQLite3)
