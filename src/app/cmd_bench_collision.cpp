@@ -3,6 +3,7 @@
 // on the same seeded poses in one process; prints speed, latency, disagreements, build time and
 // memory. Exits 1 on any disagreement.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -29,6 +30,7 @@ struct Timing {
   double checksPerSecond = 0.0;
   double p50ns = 0.0, p95ns = 0.0;
   std::size_t collisions = 0;
+  std::array<double, 4> kindNs{};  // summed latency per PoseKind
 };
 
 // One untimed-per-call pass for throughput and answers, then a pass timing every call.
@@ -46,6 +48,7 @@ Timing measure(const collision::CollisionChecker& checker, const std::vector<col
       const auto a = Clock::now();
       answers[i] = checker.collides(poses[i].pose) ? 1 : 0;
       latency.push_back(static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+      t.kindNs[static_cast<std::size_t>(poses[i].kind)] += latency.back();
     }
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -55,6 +58,7 @@ Timing measure(const collision::CollisionChecker& checker, const std::vector<col
       const auto a = Clock::now();
       const bool hit = checker.collides(p.pose);
       latency.push_back(static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+      t.kindNs[static_cast<std::size_t>(p.kind)] += latency.back();
       asm volatile("" : : "r"(hit));
     }
   }
@@ -158,8 +162,21 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
                 100.0 * static_cast<double>(tf.collisions) / static_cast<double>(poses.size()));
     std::printf("fcl:              %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns\n", tf.checksPerSecond, tf.p50ns,
                 tf.p95ns);
-    std::printf("voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns   (latency includes ~20 ns timer)\n",
+    std::printf("voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns   (latency includes ~28 ns of timer)\n",
                 tv.checksPerSecond, tv.p50ns, tv.p95ns);
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::size_t n = 0, hits = 0;
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        if (static_cast<std::size_t>(poses[i].kind) != k) continue;
+        ++n;
+        hits += static_cast<std::size_t>(fclAnswers[i]);
+      }
+      if (n == 0) continue;
+      const double dn = static_cast<double>(n);
+      std::printf("  %-12s    %5.1f%% collide   fcl %8.0f ns/check   voxel %6.0f ns/check   ratio %6.1f\n",
+                  collision::poseKindName(static_cast<collision::PoseKind>(k)), 100.0 * static_cast<double>(hits) / dn,
+                  tf.kindNs[k] / dn, tv.kindNs[k] / dn, tf.kindNs[k] / std::max(tv.kindNs[k], 1.0));
+    }
     std::printf("ratio:            %.1f x\n", tv.checksPerSecond / tf.checksPerSecond);
     std::printf("disagreements:    %zu\n", disagreements);
     exitCode = disagreements == 0 ? kExitOk : kExitFailure;

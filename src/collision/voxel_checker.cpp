@@ -29,31 +29,26 @@ inline int ceilInt(double x) noexcept {
   return (static_cast<double>(t) < y ? t + 1 : t) - 8;
 }
 
-// One robot axis m seen along a grid x-row: the body coordinate is l(s) = r * s + off(j, k), with
-// s = x - c0 in cells.
+// One robot axis m seen along a grid x-row: the body coordinate is l(s) = r * s + off(j, k) with
+// s = x - c0 in cells and off = ry * dy + rz * dz. |l| <= w holds for s between (wLo - off) * invR
+// and (wHi - off) * invR, with wLo/wHi = -/+ w ordered by the sign of r.
 struct Slab {
-  double r = 0.0;      // R(0, m)
-  double invR = 0.0;   // 1 / r (unused when flat)
-  bool flat = true;    // r == 0 (to the last denormal): l does not depend on s
-  double ry = 0.0;     // R(1, m)
-  double rz = 0.0;     // R(2, m)
-  double wIn = 0.0;    // half side minus margin: centres inside the box
-  double wOut = 0.0;   // half side plus the cell's half projection plus margin
+  bool flat = true;  // r == 0 (to the last denormal): l does not depend on s
+  double invR = 0.0;
+  double ry = 0.0, rz = 0.0;
+  double inLo = 0.0, inHi = 0.0;    // +-(half side - margin): centres inside the box
+  double outLo = 0.0, outHi = 0.0;  // +-(half side + the cell's half projection + margin)
+  double inW = 0.0, outW = 0.0;     // the unsigned widths, for flat slabs
 };
-
-// Narrows [lo, hi] to the s with |r s + off| <= w. Returns false when empty.
-inline bool clip(const Slab& slab, double off, double w, double& lo, double& hi) noexcept {
-  if (slab.flat) return std::abs(off) <= w;
-  double a = (-w - off) * slab.invR, b = (w - off) * slab.invR;
-  if (a > b) std::swap(a, b);
-  lo = std::max(lo, a);
-  hi = std::min(hi, b);
-  return lo <= hi;
-}
 
 struct ShellRow {
   int base, j, k;
   std::uint64_t bits;
+};
+
+// The cell ranges [a, b] of one row (empty when a > b).
+struct Range {
+  int a, b;
 };
 
 }  // namespace
@@ -67,6 +62,29 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : grid
 bool VoxelChecker::collides(const core::Pose& pose) const {
   countCheck();
   if (grid_.empty()) return false;
+
+  const double invRes = 1.0 / grid_.resolution();
+  const auto& dims = grid_.dims();
+  {
+    // Rotation-free filters (the three sincos of the rotation cost more than most queries):
+    // the cube around the box's bounding sphere must reach a non-empty brick, and an occupied
+    // cell containing the box centre is a certain hit.
+    const double radius = 0.5 * std::sqrt(box_.x * box_.x + box_.y * box_.y + box_.z * box_.z) * invRes + 1.0;
+    const double u[3] = {(pose.x - grid_.boundary(0, 0)) * invRes, (pose.y - grid_.boundary(1, 0)) * invRes,
+                         (pose.z - grid_.boundary(2, 0)) * invRes};
+    int cubeLo[3], cubeHi[3];
+    for (int a = 0; a < 3; ++a) {
+      if (!(u[a] + radius >= 0.0 && u[a] - radius <= static_cast<double>(dims[a]))) return false;  // also NaN
+      cubeLo[a] = std::max(floorInt(std::max(u[a] - radius, -4.0)), 0);
+      cubeHi[a] = std::min(floorInt(std::min(u[a] + radius, dims[a] + 4.0)), dims[a] - 1);
+    }
+    if (!grid_.anyBrickIn(cubeLo, cubeHi)) return false;
+    if (std::min(box_.x, std::min(box_.y, box_.z)) * invRes > 1e-3 &&
+        grid_.occupied(floorInt(std::clamp(u[0], -4.0, dims[0] + 4.0)), floorInt(std::clamp(u[1], -4.0, dims[1] + 4.0)),
+                       floorInt(std::clamp(u[2], -4.0, dims[2] + 4.0)))) {
+      return true;
+    }
+  }
 
   // The rotation exactly as FclChecker hands it to FCL.
   const core::QuaternionWxyz q = core::quaternion(pose);
@@ -86,8 +104,6 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   rb.maxB = std::max(rb.B[0], std::max(rb.B[1], rb.B[2]));
 
   // Grid units: cell (i, j, k) spans [i, i + 1] x [j, j + 1] x [k, k + 1].
-  const double invRes = 1.0 / grid_.resolution();
-  const auto& dims = grid_.dims();
   double c[3], e[3], Bu[3];
   int lo[3], hi[3];
   for (int m = 0; m < 3; ++m) Bu[m] = rb.B[m] * invRes;
@@ -106,35 +122,99 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   Slab slabs[3];
   for (int m = 0; m < 3; ++m) {
     Slab& s = slabs[m];
-    s.r = rb.R[0][m];
-    s.flat = std::abs(s.r) < 1e-200;
-    s.invR = s.flat ? 0.0 : 1.0 / s.r;
+    const double r = rb.R[0][m];
+    s.flat = std::abs(r) < 1e-200;
+    s.invR = s.flat ? 0.0 : 1.0 / r;
     s.ry = rb.R[1][m];
     s.rz = rb.R[2][m];
-    const double halfProjection = 0.5 * (rb.Q[0][m] + rb.Q[1][m] + rb.Q[2][m]);
-    s.wIn = Bu[m] - kMargin;
-    s.wOut = Bu[m] + halfProjection + kMargin;
+    s.inW = Bu[m] - kMargin;
+    s.outW = Bu[m] + 0.5 * (rb.Q[0][m] + rb.Q[1][m] + rb.Q[2][m]) + kMargin;
+    const double sign = r > 0 ? 1.0 : -1.0;
+    s.inLo = -sign * s.inW;
+    s.inHi = sign * s.inW;
+    s.outLo = -sign * s.outW;
+    s.outHi = sign * s.outW;
   }
   const double xOut = e[0] + 0.5 + kMargin;
+  const double maxX = dims[0] + 4.0;
+  // Cells of row (dy, dz) whose centre is inside the box, clipped to [xa, xb].
+  auto innerRange = [&](const double off[3], int xa, int xb) {
+    double sLo = -1e300, sHi = 1e300;
+    for (int m = 0; m < 3; ++m) {
+      const Slab& s = slabs[m];
+      if (s.flat) {
+        if (std::abs(off[m]) > s.inW) return Range{1, 0};
+        continue;
+      }
+      sLo = std::max(sLo, (s.inLo - off[m]) * s.invR);
+      sHi = std::min(sHi, (s.inHi - off[m]) * s.invR);
+    }
+    return Range{std::max(ceilInt(std::clamp(sLo + c[0] - 0.5, -4.0, maxX)), xa),
+                 std::min(floorInt(std::clamp(sHi + c[0] - 0.5, -4.0, maxX)), xb)};
+  };
+  // Cells of the row not separated from the box along any face axis, clipped to [xa, xb].
+  auto outerRange = [&](const double off[3], int xa, int xb) {
+    double sLo = -xOut, sHi = xOut;
+    for (int m = 0; m < 3; ++m) {
+      const Slab& s = slabs[m];
+      if (s.flat) {
+        if (std::abs(off[m]) > s.outW) return Range{1, 0};
+        continue;
+      }
+      sLo = std::max(sLo, (s.outLo - off[m]) * s.invR);
+      sHi = std::min(sHi, (s.outHi - off[m]) * s.invR);
+    }
+    return Range{std::max(ceilInt(std::clamp(sLo + c[0] - 0.5, -4.0, maxX)), xa),
+                 std::min(floorInt(std::clamp(sHi + c[0] - 0.5, -4.0, maxX)), xb)};
+  };
+  auto offsets = [&](int j, int k, double off[3]) {
+    const double dy = j + 0.5 - c[1], dz = k + 0.5 - c[2];
+    for (int m = 0; m < 3; ++m) off[m] = slabs[m].ry * dy + slabs[m].rz * dz;
+  };
+
+  constexpr int kBX = VoxelGrid::kBrickX;
+  // Quick accept: an occupied cell whose centre is inside the box, on the 3 x 3 x-rows nearest
+  // the centre (most colliding poses end here).
+  {
+    const int jc = std::clamp(floorInt(std::clamp(c[1], -4.0, dims[1] + 4.0)), lo[1], hi[1]);
+    const int kc = std::clamp(floorInt(std::clamp(c[2], -4.0, dims[2] + 4.0)), lo[2], hi[2]);
+    static constexpr int kOrder[3] = {0, -1, 1};
+    for (int dk : kOrder) {
+      const int k = kc + dk;
+      if (k < lo[2] || k > hi[2]) continue;
+      for (int dj : kOrder) {
+        const int j = jc + dj;
+        if (j < lo[1] || j > hi[1]) continue;
+        bool any = false;
+        for (int b = lo[0] / kBX; b <= hi[0] / kBX && !any; ++b) any = grid_.rowWord(b, j, k) != 0;
+        if (!any) continue;
+        double off[3];
+        offsets(j, k, off);
+        const Range in = innerRange(off, lo[0], hi[0]);
+        for (int b = in.a / kBX; in.a <= in.b && b <= in.b / kBX; ++b) {
+          const int first = std::max(in.a, b * kBX) - b * kBX, last = std::min(in.b, b * kBX + kBX - 1) - b * kBX;
+          if ((grid_.rowWord(b, j, k) & bitRange(first, last)) != 0) return true;
+        }
+      }
+    }
+  }
 
   ShellRow shell[96];
   int shellCount = 0;
   const double* bx = grid_.boundaries(0);
   const double* by = grid_.boundaries(1);
   const double* bz = grid_.boundaries(2);
-  auto exact = [&](int i, int j, int k) {
-    const double cellLo[3] = {bx[i], by[j], bz[k]};
-    const double cellHi[3] = {bx[i + 1], by[j + 1], bz[k + 1]};
-    return detail::fclBoxBoxIntersect(cellLo, cellHi, rb);
-  };
   auto exactRow = [&](const ShellRow& row) {
     for (std::uint64_t bits = row.bits; bits != 0; bits &= bits - 1) {
-      if (exact(row.base + std::countr_zero(bits), row.j, row.k)) return true;
+      const int i = row.base + std::countr_zero(bits);
+      const double cellLo[3] = {bx[i], by[row.j], bz[row.k]};
+      const double cellHi[3] = {bx[i + 1], by[row.j + 1], bz[row.k + 1]};
+      if (detail::fclBoxBoxIntersect(cellLo, cellHi, rb)) return true;
     }
     return false;
   };
 
-  constexpr int kCellsX = VoxelGrid::kBrickX * VoxelGrid::kChunkX;
+  constexpr int kCellsX = kBX * VoxelGrid::kChunkX;
   constexpr int kCellsY = VoxelGrid::kBrickY * VoxelGrid::kChunkY;
   constexpr int kCellsZ = VoxelGrid::kBrickZ * VoxelGrid::kChunkZ;
   for (int cz = lo[2] / kCellsZ; cz <= hi[2] / kCellsZ; ++cz) {
@@ -142,8 +222,8 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
       for (int cx = lo[0] / kCellsX; cx <= hi[0] / kCellsX; ++cx) {
         const VoxelGrid::Chunk* chunk = grid_.chunk(cx, cy, cz);
         if (chunk == nullptr) continue;
-        const int bx0 = std::max(lo[0] / VoxelGrid::kBrickX - cx * VoxelGrid::kChunkX, 0);
-        const int bx1 = std::min(hi[0] / VoxelGrid::kBrickX - cx * VoxelGrid::kChunkX, VoxelGrid::kChunkX - 1);
+        const int bx0 = std::max(lo[0] / kBX - cx * VoxelGrid::kChunkX, 0);
+        const int bx1 = std::min(hi[0] / kBX - cx * VoxelGrid::kChunkX, VoxelGrid::kChunkX - 1);
         const int by0 = std::max(lo[1] / VoxelGrid::kBrickY - cy * VoxelGrid::kChunkY, 0);
         const int by1 = std::min(hi[1] / VoxelGrid::kBrickY - cy * VoxelGrid::kChunkY, VoxelGrid::kChunkY - 1);
         const int bz0 = std::max(lo[2] / VoxelGrid::kBrickZ - cz * VoxelGrid::kChunkZ, 0);
@@ -151,54 +231,45 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
         const std::uint64_t columns = bitRange(bx0, bx1) * 0x1111111111111111ull;
         const std::uint64_t rows = bitRange(by0 * VoxelGrid::kChunkX, by1 * VoxelGrid::kChunkX + VoxelGrid::kChunkX - 1);
         for (int lbz = bz0; lbz <= bz1; ++lbz) {
+          const int z0 = (cz * VoxelGrid::kChunkZ + lbz) * VoxelGrid::kBrickZ;
+          const int ka = std::max(lo[2], z0) - z0, kb = std::min(hi[2], z0 + VoxelGrid::kBrickZ - 1) - z0;
+          const std::uint64_t kSpread = bitRange(4 * ka, 4 * kb + 3) & 0x1111ull;
           for (std::uint64_t m = chunk->nonEmpty[static_cast<std::size_t>(lbz)] & columns & rows; m != 0; m &= m - 1) {
             const int b = std::countr_zero(m);
             const int lbx = b % VoxelGrid::kChunkX, lby = b / VoxelGrid::kChunkX;
-            const VoxelGrid::Brick& brick = grid_.brick(
-                chunk->bricks[static_cast<std::size_t>(lbx + VoxelGrid::kChunkX * (lby + VoxelGrid::kChunkY * lbz))]);
-            const int base = (cx * VoxelGrid::kChunkX + lbx) * VoxelGrid::kBrickX;
+            const std::uint32_t id =
+                chunk->bricks[static_cast<std::size_t>(lbx + VoxelGrid::kChunkX * (lby + VoxelGrid::kChunkY * lbz))];
             const int y0 = (cy * VoxelGrid::kChunkY + lby) * VoxelGrid::kBrickY;
-            const int z0 = (cz * VoxelGrid::kChunkZ + lbz) * VoxelGrid::kBrickZ;
-            const int xa = std::max(lo[0], base), xb = std::min(hi[0], base + VoxelGrid::kBrickX - 1);
+            const int ja = std::max(lo[1], y0) - y0, jb = std::min(hi[1], y0 + VoxelGrid::kBrickY - 1) - y0;
+            std::uint64_t wanted = grid_.rowSummary(id) & (bitRange(ja, jb) * kSpread);
+            if (wanted == 0) continue;
+            const VoxelGrid::Brick& brick = grid_.brick(id);
+            const int base = (cx * VoxelGrid::kChunkX + lbx) * kBX;
+            const int xa = std::max(lo[0], base), xb = std::min(hi[0], base + kBX - 1);
             const std::uint64_t xMask = bitRange(xa - base, xb - base);
-            for (int k = std::max(lo[2], z0); k <= std::min(hi[2], z0 + VoxelGrid::kBrickZ - 1); ++k) {
-              const double dz = k + 0.5 - c[2];
-              for (int j = std::max(lo[1], y0); j <= std::min(hi[1], y0 + VoxelGrid::kBrickY - 1); ++j) {
-                const std::uint64_t word =
-                    brick.rows[static_cast<std::size_t>((j - y0) + VoxelGrid::kBrickY * (k - z0))] & xMask;
-                if (word == 0) continue;
-                const double dy = j + 0.5 - c[1];
-                double off[3];
-                for (int s = 0; s < 3; ++s) off[s] = slabs[s].ry * dy + slabs[s].rz * dz;
-                // Certain hits: centres inside the box.
-                double inLo = -1e300, inHi = 1e300;
-                bool inside = true;
-                for (int s = 0; s < 3 && inside; ++s) inside = clip(slabs[s], off[s], slabs[s].wIn, inLo, inHi);
-                std::uint64_t innerMask = 0;
-                if (inside) {
-                  const int ia = std::max(ceilInt(std::max(inLo + c[0] - 0.5, -4.0)), xa);
-                  const int ib = std::min(floorInt(std::min(inHi + c[0] - 0.5, dims[0] + 4.0)), xb);
-                  if (ia <= ib) {
-                    innerMask = bitRange(ia - base, ib - base);
-                    if ((word & innerMask) != 0) return true;
-                  }
-                }
-                // Possible hits: not separated along any face axis.
-                double outLo = -xOut, outHi = xOut;
-                bool near = true;
-                for (int s = 0; s < 3 && near; ++s) near = clip(slabs[s], off[s], slabs[s].wOut, outLo, outHi);
-                if (!near) continue;
-                const int oa = std::max(ceilInt(std::max(outLo + c[0] - 0.5, -4.0)), xa);
-                const int ob = std::min(floorInt(std::min(outHi + c[0] - 0.5, dims[0] + 4.0)), xb);
-                if (oa > ob) continue;
-                const std::uint64_t candidates = word & bitRange(oa - base, ob - base) & ~innerMask;
+            for (; wanted != 0; wanted &= wanted - 1) {
+              const int r = std::countr_zero(wanted);
+              const std::uint64_t word = brick.rows[static_cast<std::size_t>(r)] & xMask;
+              if (word == 0) continue;
+              const int j = y0 + r % VoxelGrid::kBrickY, k = z0 + r / VoxelGrid::kBrickY;
+              double off[3];
+              offsets(j, k, off);
+              const Range out = outerRange(off, xa, xb);
+              if (out.a > out.b) continue;
+              std::uint64_t candidates = word & bitRange(out.a - base, out.b - base);
+              if (candidates == 0) continue;
+              const Range in = innerRange(off, xa, xb);
+              if (in.a <= in.b) {
+                const std::uint64_t innerMask = bitRange(in.a - base, in.b - base);
+                if ((candidates & innerMask) != 0) return true;
+                candidates &= ~innerMask;
                 if (candidates == 0) continue;
-                const ShellRow row{base, j, k, candidates};
-                if (shellCount < static_cast<int>(std::size(shell))) {
-                  shell[shellCount++] = row;
-                } else if (exactRow(row)) {
-                  return true;
-                }
+              }
+              const ShellRow row{base, j, k, candidates};
+              if (shellCount < static_cast<int>(std::size(shell))) {
+                shell[shellCount++] = row;
+              } else if (exactRow(row)) {
+                return true;
               }
             }
           }

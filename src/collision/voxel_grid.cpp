@@ -51,7 +51,7 @@ constexpr std::uint64_t bitRange(int lo, int hi) noexcept {  // bits lo..hi incl
 
 }  // namespace
 
-VoxelGrid::VoxelGrid() : chunks_(1), bricks_(2) { bricks_[kFullBrick].rows.fill(~0ull); }
+VoxelGrid::VoxelGrid() : chunks_(1), bricks_(2), rowSummaries_{0, 0xFFFF} { bricks_[kFullBrick].rows.fill(~0ull); }
 
 VoxelGrid VoxelGrid::build(const octomap::OcTree& tree) {
   VoxelGrid g;
@@ -166,6 +166,12 @@ void VoxelGrid::finish() {
   }
   kept.shrink_to_fit();
   bricks_ = std::move(kept);
+  rowSummaries_.assign(bricks_.size(), 0);
+  for (std::size_t id = 0; id < bricks_.size(); ++id) {
+    for (std::size_t r = 0; r < bricks_[id].rows.size(); ++r) {
+      if (bricks_[id].rows[r] != 0) rowSummaries_[id] = static_cast<std::uint16_t>(rowSummaries_[id] | (1u << r));
+    }
+  }
   chunks_.shrink_to_fit();
 }
 
@@ -180,10 +186,38 @@ bool VoxelGrid::occupied(int i, int j, int k) const noexcept {
   return ((row >> (i % kBrickX)) & 1u) != 0;
 }
 
+bool VoxelGrid::anyBrickIn(const int lo[3], const int hi[3]) const noexcept {
+  constexpr int kCells[3] = {kBrickX * kChunkX, kBrickY * kChunkY, kBrickZ * kChunkZ};
+  int a[3], b[3];
+  for (int d = 0; d < 3; ++d) {
+    a[d] = std::max(lo[d], 0);
+    b[d] = std::min(hi[d], dims_[d] - 1);
+    if (a[d] > b[d]) return false;
+  }
+  for (int cz = a[2] / kCells[2]; cz <= b[2] / kCells[2]; ++cz) {
+    for (int cy = a[1] / kCells[1]; cy <= b[1] / kCells[1]; ++cy) {
+      for (int cx = a[0] / kCells[0]; cx <= b[0] / kCells[0]; ++cx) {
+        const Chunk* c = chunk(cx, cy, cz);
+        if (c == nullptr) continue;
+        const int bx0 = std::max(a[0] / kBrickX - cx * kChunkX, 0), bx1 = std::min(b[0] / kBrickX - cx * kChunkX, kChunkX - 1);
+        const int by0 = std::max(a[1] / kBrickY - cy * kChunkY, 0), by1 = std::min(b[1] / kBrickY - cy * kChunkY, kChunkY - 1);
+        const int bz0 = std::max(a[2] / kBrickZ - cz * kChunkZ, 0), bz1 = std::min(b[2] / kBrickZ - cz * kChunkZ, kChunkZ - 1);
+        const std::uint64_t mask = (bitRange(bx0, bx1) * 0x1111111111111111ull) &
+                                   bitRange(by0 * kChunkX, by1 * kChunkX + kChunkX - 1);
+        for (int z = bz0; z <= bz1; ++z) {
+          if ((c->nonEmpty[static_cast<std::size_t>(z)] & mask) != 0) return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
 std::size_t VoxelGrid::memoryBytes() const noexcept {
   std::size_t bytes = sizeof(*this) + chunkIds_.capacity() * sizeof(std::uint32_t) +
                       chunks_.capacity() * sizeof(Chunk) + bricks_.capacity() * sizeof(Brick);
   for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
+  bytes += rowSummaries_.capacity() * sizeof(std::uint16_t);
   return bytes;
 }
 

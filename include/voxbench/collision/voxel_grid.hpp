@@ -80,6 +80,19 @@ class VoxelGrid {
     return id == 0 ? nullptr : &chunks_[id];
   }
   [[nodiscard]] const Brick& brick(std::uint32_t id) const noexcept { return bricks_[id]; }
+  /// True when a non-empty brick overlaps the inclusive cell box [lo, hi] (clamped to the grid).
+  [[nodiscard]] bool anyBrickIn(const int lo[3], const int hi[3]) const noexcept;
+  /// Bit r set when row r of brick `id` has an occupied cell.
+  [[nodiscard]] std::uint16_t rowSummary(std::uint32_t id) const noexcept { return rowSummaries_[id]; }
+  /// Occupancy bits of cells [64 bx, 64 bx + 63] of x-row (j, k) (bit = x - 64 bx); 0 outside.
+  [[nodiscard]] std::uint64_t rowWord(int bx, int j, int k) const noexcept {
+    const int by = j / kBrickY, bz = k / kBrickZ;
+    const Chunk* c = chunk(bx / kChunkX, by / kChunkY, bz / kChunkZ);
+    if (c == nullptr || j < 0 || k < 0 || bx < 0) return 0;
+    const std::uint32_t id =
+        c->bricks[static_cast<std::size_t>(bx % kChunkX + kChunkX * (by % kChunkY + kChunkY * (bz % kChunkZ)))];
+    return bricks_[id].rows[static_cast<std::size_t>(j % kBrickY + kBrickY * (k % kBrickZ))];
+  }
   [[nodiscard]] const std::array<int, 3>& chunkDims() const noexcept { return chunkDims_; }
 
   [[nodiscard]] std::size_t occupiedCells() const noexcept { return occupiedCells_; }
@@ -106,6 +119,7 @@ class VoxelGrid {
   std::vector<std::uint32_t> chunkIds_;  // dense over chunk coordinates, 0 = no chunk
   std::vector<Chunk> chunks_;            // chunks_[0] is unused
   std::vector<Brick> bricks_;            // bricks_[0] empty, bricks_[1] full
+  std::vector<std::uint16_t> rowSummaries_;  // per brick: non-empty rows
   std::size_t occupiedCells_ = 0;
 };
 
