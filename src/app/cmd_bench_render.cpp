@@ -20,7 +20,7 @@ namespace {
 
 struct BenchRenderArgs {
   std::string map;
-  int width = 1920, height = 1080, frames = 5, samples = 4;
+  int width = 1920, height = 1080, frames = 5, samples = 4, lod = -1;
 };
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -38,9 +38,26 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   auto map = env::loadMap(a.map);
   if (!map) return map.error();
   auto t0 = Clock::now();
-  auto mesh = render::buildVoxelMesh(map->tree());
-  if (!mesh) return mesh.error();
-  const double meshMs = msSince(t0);
+  auto fullMesh = render::buildVoxelMesh(map->tree());
+  if (!fullMesh) return fullMesh.error();
+  const double fullMeshMs = msSince(t0);
+  const std::size_t fullTriangles = fullMesh->triangleCount();
+  const core::Aabb box = fullMesh->empty() ? core::Aabb{{-1, -1, -1}, {1, 1, 1}} : fullMesh->bounds;
+  const double aspect = static_cast<double>(a.width) / a.height;
+  const render::OrbitView view = render::fitOrbit(box, aspect);
+  const auto s = box.size();
+  const render::Camera camera = render::orbitCamera(view, 0.5 * std::sqrt(s.x * s.x + s.y * s.y + s.z * s.z));
+  render::VoxelMeshOptions options;
+  options.lodLevel = a.lod >= 0 ? a.lod
+                                : render::chooseLodLevel(map->resolution(), view.distance, view.fovYDeg, 0.0, a.height);
+  double meshMs = fullMeshMs;
+  core::Result<render::VoxelMesh> mesh = std::move(fullMesh);
+  if (options.lodLevel > 0) {
+    t0 = Clock::now();
+    mesh = render::buildVoxelMesh(map->tree(), options);
+    if (!mesh) return mesh.error();
+    meshMs = msSince(t0);
+  }
 
   auto context = render::createContext();
   if (!context) return context.error();
@@ -51,11 +68,6 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   if (auto st = r.setMap(*mesh); !st) return st;
   const double uploadMs = msSince(t0);
 
-  const double aspect = static_cast<double>(a.width) / a.height;
-  const core::Aabb box = mesh->empty() ? core::Aabb{{-1, -1, -1}, {1, 1, 1}} : mesh->bounds;
-  const render::OrbitView view = render::fitOrbit(box, aspect);
-  const auto s = box.size();
-  const render::Camera camera = render::orbitCamera(view, 0.5 * std::sqrt(s.x * s.x + s.y * s.y + s.z * s.z));
   render::Scene scene;
   render::FrameOptions frame{a.width, a.height, a.samples, false, {1, 1, 1, 1}};
 
@@ -85,6 +97,9 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   std::printf("renderer:         %s (%s)\n", info.renderer.c_str(), info.version.c_str());
   std::printf("image:            %dx%d, %d samples, %d frames (median)\n", a.width, a.height, r.stats().samples,
               a.frames);
+  std::printf("full detail:      %zu triangles, mesh built in %.1f ms\n", fullTriangles, fullMeshMs);
+  std::printf("level of detail:  %d (cells %.3f m, automatic: cells up to 2.5 px at the fitted distance)\n", mesh->lodLevel,
+              mesh->resolution);
   std::printf("cells meshed:     %zu (exposed faces %zu, merged quads %zu)\n", mesh->cells, mesh->exposedFaces,
               mesh->quads);
   std::printf("triangles:        %zu\n", mesh->triangleCount());
@@ -109,6 +124,7 @@ void addBenchRenderCommand(CLI::App& bench, int& exitCode) {
   cmd->add_option("--height", args->height, "image height")->capture_default_str();
   cmd->add_option("--frames", args->frames, "timed frames (after one warm-up)")->capture_default_str();
   cmd->add_option("--samples", args->samples, "MSAA samples")->capture_default_str();
+  cmd->add_option("--lod", args->lod, "level of detail (default: automatic)");
   cmd->callback([args, &exitCode] {
     if (auto st = runBenchRender(*args); !st) {
       std::fprintf(stderr, "error: bench render: %s\n", st.error().describe().c_str());

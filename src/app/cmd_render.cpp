@@ -111,6 +111,7 @@ struct RenderArgs {
   double yaw = -60.0, pitch = 35.0, fov = 40.0, distance = NAN;
   std::string target, start, goal, box = "1.5,1.5,0.5";
   double cutZ = NAN, boxStep = 0.0;
+  int lod = -1;
   std::vector<std::string> paths, labels;
   bool noUi = false, transparent = false;
 };
@@ -169,25 +170,23 @@ core::Status runRender(const RenderArgs& a) {
     scene.paths.push_back(std::move(layer));
   }
 
-  render::VoxelMeshOptions meshOptions;
-  if (!std::isnan(a.cutZ)) meshOptions.cutAboveZ = a.cutZ;
-  auto mesh = render::buildVoxelMesh(map->tree(), meshOptions);
-  if (!mesh) return mesh.error();
-  if (mesh->empty() && scene.boxes.empty() && scene.paths.empty()) {
+  const core::Aabb mapBox = render::occupiedBounds(map->tree(), std::isnan(a.cutZ) ? INFINITY : a.cutZ);
+  const bool mapEmpty = !(mapBox.min.x <= mapBox.max.x);
+  if (mapEmpty && scene.boxes.empty() && scene.paths.empty()) {
     return core::Error{"nothing to draw: " + a.map + " has no occupied voxels" +
                        (std::isnan(a.cutZ) ? std::string() : " below --cut-z")};
   }
 
   const double aspect = static_cast<double>(a.width) / a.height;
   const double boxPad = 0.5 * std::sqrt(boxSize.x * boxSize.x + boxSize.y * boxSize.y + boxSize.z * boxSize.z);
-  core::Aabb sceneBox = mesh->empty() ? render::boundsOfPoints(problemPoints, boxPad) : mesh->bounds;
+  core::Aabb sceneBox = mapEmpty ? render::boundsOfPoints(problemPoints, boxPad) : mapBox;
   if (!problemPoints.empty()) sceneBox = render::merge(sceneBox, render::boundsOfPoints(problemPoints, boxPad));
   if (!pathPoints.empty()) sceneBox = render::merge(sceneBox, render::boundsOfPoints(pathPoints, boxPad));
   core::Aabb fitBox = sceneBox;
   std::string fitTo = a.fitTo;
   if (fitTo == "auto") fitTo = !pathPoints.empty() || !problemPoints.empty() ? "problem" : "map";
-  if (fitTo == "map" && !mesh->empty()) {
-    fitBox = mesh->bounds;
+  if (fitTo == "map" && !mapEmpty) {
+    fitBox = mapBox;
   } else if (fitTo == "problem" || fitTo == "paths") {
     std::vector<core::Vec3> pts = fitTo == "paths" ? pathPoints : problemPoints;
     if (fitTo == "problem") pts.insert(pts.end(), pathPoints.begin(), pathPoints.end());
@@ -228,6 +227,16 @@ core::Status runRender(const RenderArgs& a) {
                        ") is inside an occupied voxel; change --distance, --pitch or --target"};
   }
   if (auto st = render::checkCamera(camera, sceneBox, aspect); !st) return st;
+
+  render::VoxelMeshOptions meshOptions;
+  if (!std::isnan(a.cutZ)) meshOptions.cutAboveZ = a.cutZ;
+  meshOptions.lodLevel =
+      a.lod >= 0 ? a.lod
+                 : render::chooseLodLevel(map->resolution(), glm::length(camera.target - camera.eye),
+                                          camera.projection == render::Projection::kPerspective ? camera.fovYDeg : 0.0,
+                                          camera.orthoHeight, a.height);
+  auto mesh = render::buildVoxelMesh(map->tree(), meshOptions);
+  if (!mesh) return mesh.error();
 
   auto context = render::createContext();
   if (!context) return context.error();
@@ -290,6 +299,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--target", args->target, "orbit target x,y,z (default: fitted centre)");
   cmd->add_option("--fov", args->fov, "vertical field of view, degrees")->capture_default_str();
   cmd->add_option("--cut-z", args->cutZ, "hide voxels above this height (m)");
+  cmd->add_option("--lod", args->lod,
+                  "level of detail: 0 = finest cells, L = cells 2^L larger; default: automatic (cells up to 2.5 px at the target)");
   cmd->add_option("--path", args->paths, "path CSV (x,y,z[,yaw] per line); repeatable");
   cmd->add_option("--label", args->labels, "legend label of the matching --path; repeatable");
   cmd->add_option("--start", args->start, "start pose x,y,z,yaw (radians)");

@@ -73,7 +73,7 @@ class BlockGrid {
 
 class Mesher {
  public:
-  Mesher(VoxelMesh& mesh, double res) : mesh_(mesh), res_(res) {}
+  Mesher(VoxelMesh& mesh, double res, int origin) : mesh_(mesh), res_(res), origin_(origin) {}
 
   // Emits the rectangle of a face perpendicular to `axis` (0 x, 1 y, 2 z) at plane coordinate
   // `plane` (cells), spanning [u0, u0+w) on axis uAxis and [v0, v0+h) on vAxis.
@@ -110,9 +110,10 @@ class Mesher {
   }
 
  private:
-  float coord(int cell) const { return static_cast<float>((cell - kKeyOrigin) * res_); }
+  float coord(int cell) const { return static_cast<float>((cell - origin_) * res_); }
   VoxelMesh& mesh_;
   double res_;
+  int origin_;
 };
 
 // Greedy rectangles over a 16x16 bit plane (rows v, bits u); calls emit(u0, w, v0, h).
@@ -143,22 +144,26 @@ void greedy(std::array<std::uint32_t, kBlock>& plane, bool merge, Emit&& emit) {
 
 core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelMeshOptions& options) {
   VoxelMesh mesh;
-  const double res = tree.getResolution();
-  mesh.resolution = res;
   const unsigned maxDepth = tree.getTreeDepth();
+  const int lod = std::clamp(options.lodLevel, 0, static_cast<int>(maxDepth) - 1);
+  const double res = tree.getResolution() * static_cast<double>(1 << lod);
+  const int origin = kKeyOrigin >> lod;
+  mesh.resolution = res;
+  mesh.lodLevel = lod;
 
   // Highest cell z index to keep: centre (kz - origin + 0.5) * res <= cutAboveZ.
   long maxKz = 65535;
   if (std::isfinite(options.cutAboveZ)) {
-    maxKz = static_cast<long>(std::floor(options.cutAboveZ / res - 0.5)) + kKeyOrigin;
+    maxKz = static_cast<long>(std::floor(options.cutAboveZ / res - 0.5)) + origin;
   }
 
   BlockGrid grid;
   std::array<long, 3> lo{65536, 65536, 65536}, hi{-1, -1, -1};
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
-    const octomap::OcTreeKey k = it.getIndexKey();
-    const int n = 1 << (maxDepth - it.getDepth());
+    const octomap::OcTreeKey fine = it.getIndexKey();
+    const std::array<int, 3> k{fine[0] >> lod, fine[1] >> lod, fine[2] >> lod};
+    const int n = std::max(1, (1 << (maxDepth - it.getDepth())) >> lod);
     const int zEnd = static_cast<int>(std::min<long>(k[2] + n - 1, maxKz));
     if (zEnd < k[2]) continue;
     for (int z = k[2]; z <= zEnd; ++z) {
@@ -172,10 +177,10 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
     }
   }
   if (mesh.cells == 0) return mesh;
-  mesh.bounds = {{(lo[0] - kKeyOrigin) * res, (lo[1] - kKeyOrigin) * res, (lo[2] - kKeyOrigin) * res},
-                 {(hi[0] + 1 - kKeyOrigin) * res, (hi[1] + 1 - kKeyOrigin) * res, (hi[2] + 1 - kKeyOrigin) * res}};
+  mesh.bounds = {{(lo[0] - origin) * res, (lo[1] - origin) * res, (lo[2] - origin) * res},
+                 {(hi[0] + 1 - origin) * res, (hi[1] + 1 - origin) * res, (hi[2] + 1 - origin) * res}};
 
-  Mesher mesher(mesh, res);
+  Mesher mesher(mesh, res, origin);
   static const Block kEmpty{};
   std::array<std::array<std::uint32_t, kBlock>, kBlock> planes{};  // [slice][row]
   for (const auto& [key, blk] : grid.blocks()) {
@@ -261,6 +266,33 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
     }
   }
   return mesh;
+}
+
+core::Aabb occupiedBounds(const octomap::OcTree& tree, double cutAboveZ) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  core::Aabb b{{kInf, kInf, kInf}, {-kInf, -kInf, -kInf}};
+  const double res = tree.getResolution();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double half = it.getSize() / 2;
+    const octomap::point3d c = it.getCoordinate();
+    const double zLo = c.z() - half;
+    if (zLo + 0.5 * res > cutAboveZ) continue;
+    const double zHi = std::min(c.z() + half, (std::floor(cutAboveZ / res - 0.5) + 1.0) * res);
+    b.min = {std::min(b.min.x, c.x() - half), std::min(b.min.y, c.y() - half), std::min(b.min.z, zLo)};
+    b.max = {std::max(b.max.x, c.x() + half), std::max(b.max.y, c.y() + half), std::max(b.max.z, zHi)};
+  }
+  return b;
+}
+
+int chooseLodLevel(double resolution, double distance, double fovYDeg, double orthoHeight, int imageHeight,
+                   double maxCellPixels) {
+  if (!(resolution > 0) || imageHeight <= 0) return 0;
+  const double metresPerPixel =
+      fovYDeg > 0 ? 2.0 * distance * std::tan(fovYDeg * M_PI / 360.0) / imageHeight : orthoHeight / imageHeight;
+  int level = 0;
+  while (level < 12 && resolution * static_cast<double>(2 << level) <= maxCellPixels * metresPerPixel) ++level;
+  return level;
 }
 
 }  // namespace voxbench::render

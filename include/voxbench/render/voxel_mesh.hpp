@@ -36,6 +36,9 @@ struct VoxelMeshOptions {
   double cutAboveZ = std::numeric_limits<double>::infinity();
   /// Merge coplanar exposed faces into larger rectangles (greedy, within 16^3 blocks).
   bool mergeFaces = true;
+  /// Level of detail: 0 meshes finest cells; level L meshes cells 2^L times larger, each
+  /// occupied when any finest cell inside is (see chooseLodLevel()).
+  int lodLevel = 0;
 };
 
 /// A triangle mesh of exposed voxel faces; counter-clockwise front faces, normals outward.
@@ -43,7 +46,8 @@ struct VoxelMesh {
   std::vector<VoxelVertex> vertices;
   std::vector<std::uint32_t> indices;  // 6 per quad
   core::Aabb bounds{};                 // of the meshed (occupied, not cut) cells; empty() if none
-  double resolution = 0.0;             // m, the tree's finest cell size
+  double resolution = 0.0;             // m, the meshed cell size (tree resolution * 2^lodLevel)
+  int lodLevel = 0;
   std::size_t cells = 0;               // finest-resolution occupied cells meshed
   std::size_t exposedFaces = 0;        // cell faces that border non-occupied space
   std::size_t quads = 0;               // rectangles emitted after merging
@@ -61,5 +65,17 @@ struct VoxelMesh {
 /// is only read.
 [[nodiscard]] core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree,
                                                      const VoxelMeshOptions& options = {});
+
+/// The bounds of the occupied leaves of `tree` below `cutAboveZ` (what buildVoxelMesh at level 0
+/// would cover), without meshing; an empty optional-like Aabb (min > max) when none.
+[[nodiscard]] core::Aabb occupiedBounds(const octomap::OcTree& tree,
+                                        double cutAboveZ = std::numeric_limits<double>::infinity());
+
+/// The coarsest level of detail whose cells still look at most `maxCellPixels` tall at
+/// `distance` metres from a perspective camera of vertical fov `fovYDeg` (or an orthographic
+/// one showing `orthoHeight` m when fovYDeg <= 0) in an image `imageHeight` pixels tall.
+/// Level 0 when the finest cells are already that large. Pure; thread-safe.
+[[nodiscard]] int chooseLodLevel(double resolution, double distance, double fovYDeg, double orthoHeight,
+                                 int imageHeight, double maxCellPixels = 2.5);
 
 }  // namespace voxbench::render

@@ -1,0 +1,96 @@
+// `voxbench render` bad-input handling: clear message, non-zero exit, no PNG left behind.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int exitCode;
+  std::string output;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(VOXBENCH_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::filesystem::path tmpPng(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("voxbench-cli-" + std::to_string(::getpid()) + "-" + name + ".png");
+}
+
+const std::string kMap = std::string("--map ") + VOXBENCH_ASSETS_DIR + "/maps/forest_gen_forest0.bt";
+
+TEST(RenderCli, AMissingMapFailsWithItsName) {
+  const auto out = tmpPng("missing");
+  const CliRun r = run("render --map /nonexistent/map.bt --out " + out.string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find("/nonexistent/map.bt"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(RenderCli, AnUnwritableOutputFailsBeforeRendering) {
+  const CliRun r = run("render " + kMap + " --out /nonexistent-dir/x.png");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find("/nonexistent-dir"), std::string::npos) << r.output;
+}
+
+TEST(RenderCli, ZeroAndHugeSizesFail) {
+  const auto out = tmpPng("size");
+  for (const char* size : {"--width 0", "--height 100000"}) {
+    const CliRun r = run("render " + kMap + " --out " + out.string() + " " + size);
+    EXPECT_EQ(r.exitCode, 1) << size;
+    EXPECT_NE(r.output.find("image size"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+TEST(RenderCli, ACameraLookingAwayFails) {
+  const auto out = tmpPng("away");
+  const CliRun r = run("render " + kMap + " --out " + out.string() +
+                    " --camera orbit --target 500,500,0 --distance 5 --width 64 --height 48");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find("looks at nothing"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(RenderCli, ACameraInsideAnObstacleFails) {
+  const auto out = tmpPng("inside");
+  // The forest floor is occupied at z = 0.05 everywhere.
+  const CliRun r = run("render " + kMap + " --out " + out.string() +
+                    " --camera orbit --target 0,0,0.05 --distance 0.01 --pitch 0 --width 64 --height 48");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find("inside an occupied voxel"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(RenderCli, ABadPathFileNamesTheLine) {
+  const auto csv = std::filesystem::temp_directory_path() / ("voxbench-cli-" + std::to_string(::getpid()) + ".csv");
+  {
+    FILE* f = fopen(csv.c_str(), "w");
+    fputs("0,0,1\n1,oops,1\n", f);
+    fclose(f);
+  }
+  const CliRun r = run("render " + kMap + " --out " + tmpPng("csv").string() + " --path " + csv.string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.output.find(csv.string() + ":2"), std::string::npos) << r.output;
+  std::filesystem::remove(csv);
+}
+
+TEST(RenderCli, ASmallPictureIsWritten) {
+  const auto out = tmpPng("ok");
+  const CliRun r = run("render " + kMap + " --out " + out.string() + " --width 96 --height 64 --start=-3,-3,1,0.5");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove(out);
+}
+
+}  // namespace

@@ -1,0 +1,155 @@
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "voxbench/render/scene.hpp"
+#include "voxbench/render/voxel_mesh.hpp"
+
+namespace voxbench::render {
+namespace {
+
+// Marks the finest cell containing (x, y, z) occupied.
+void occupy(octomap::OcTree& tree, double x, double y, double z) { tree.updateNode(x, y, z, true); }
+
+// Fills an n^3 block of cells starting at cell-aligned corner c (cells of size res).
+void occupyBlock(octomap::OcTree& tree, octomap::point3d c, int n) {
+  const double r = tree.getResolution();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) occupy(tree, c.x() + (i + 0.5) * r, c.y() + (j + 0.5) * r, c.z() + (k + 0.5) * r);
+}
+
+TEST(VoxelMesh, AnEmptyTreeGivesAnEmptyMesh) {
+  octomap::OcTree tree(0.1);
+  auto mesh = buildVoxelMesh(tree);
+  ASSERT_TRUE(mesh);
+  EXPECT_TRUE(mesh->empty());
+}
+
+TEST(VoxelMesh, OneVoxelHasSixFacesAndTwelveTriangles) {
+  octomap::OcTree tree(0.1);
+  occupy(tree, 0.05, 0.05, 0.05);
+  auto mesh = buildVoxelMesh(tree);
+  ASSERT_TRUE(mesh);
+  EXPECT_EQ(mesh->exposedFaces, 6u);
+  EXPECT_EQ(mesh->triangleCount(), 12u);
+  EXPECT_NEAR(mesh->bounds.min.x, 0.0, 1e-9);
+  EXPECT_NEAR(mesh->bounds.max.z, 0.1, 1e-9);
+}
+
+TEST(VoxelMesh, TwoNeighboursShareNoInternalFace) {
+  octomap::OcTree tree(0.1);
+  occupy(tree, 0.05, 0.05, 0.05);
+  occupy(tree, 0.15, 0.05, 0.05);
+  VoxelMeshOptions noMerge;
+  noMerge.mergeFaces = false;
+  auto culled = buildVoxelMesh(tree, noMerge);
+  ASSERT_TRUE(culled);
+  EXPECT_EQ(culled->exposedFaces, 10u);
+  EXPECT_EQ(culled->quads, 10u);
+  auto merged = buildVoxelMesh(tree);
+  EXPECT_EQ(merged->quads, 6u);  // the four long sides merge
+}
+
+TEST(VoxelMesh, NeighboursAcrossBlockBordersAreCulled) {
+  octomap::OcTree tree(0.1);
+  // Cells at x = -0.05 and 0.05 straddle the key origin, which is a 16-cell block border.
+  occupy(tree, -0.05, 0.05, 0.05);
+  occupy(tree, 0.05, 0.05, 0.05);
+  VoxelMeshOptions noMerge;
+  noMerge.mergeFaces = false;
+  EXPECT_EQ(buildVoxelMesh(tree, noMerge)->exposedFaces, 10u);
+}
+
+TEST(VoxelMesh, NormalsPointOutwardsAndWindingIsCounterClockwise) {
+  octomap::OcTree tree(0.1);
+  occupy(tree, 0.05, 0.05, 0.05);
+  auto mesh = buildVoxelMesh(tree);
+  for (std::size_t t = 0; t < mesh->indices.size(); t += 3) {
+    const VoxelVertex& a = mesh->vertices[mesh->indices[t]];
+    const VoxelVertex& b = mesh->vertices[mesh->indices[t + 1]];
+    const VoxelVertex& c = mesh->vertices[mesh->indices[t + 2]];
+    const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
+    const double vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    EXPECT_GT(nx * a.nx + ny * a.ny + nz * a.nz, 0.0) << "triangle " << t / 3;
+    // Outward: the normal points away from the voxel centre.
+    const double cx = a.x - 0.05, cy = a.y - 0.05, cz = a.z - 0.05;
+    EXPECT_GE(cx * a.nx + cy * a.ny + cz * a.nz, 0.0);
+  }
+}
+
+TEST(VoxelMesh, APrunedCoarseLeafIsMeshedAsItsFullCube) {
+  octomap::OcTree tree(0.1);
+  occupyBlock(tree, {0.0f, 0.0f, 0.0f}, 4);  // 4^3 identical cells prune into one depth-14 leaf
+  tree.prune();
+  std::size_t leaves = 0, coarse = 0;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it, ++leaves) coarse += it.getDepth() < 16;
+  ASSERT_EQ(leaves, 1u);
+  ASSERT_EQ(coarse, 1u);
+  auto mesh = buildVoxelMesh(tree);
+  EXPECT_EQ(mesh->cells, 64u);
+  EXPECT_EQ(mesh->exposedFaces, 6u * 16u);
+  EXPECT_EQ(mesh->quads, 6u);
+  EXPECT_NEAR(mesh->bounds.max.x, 0.4, 1e-6);
+  EXPECT_NEAR(mesh->bounds.max.z, 0.4, 1e-6);
+}
+
+TEST(VoxelMesh, ACoarseLeafCullsTheFaceItSharesWithASmallNeighbour) {
+  octomap::OcTree tree(0.1);
+  occupyBlock(tree, {0.0f, 0.0f, 0.0f}, 2);
+  tree.prune();
+  occupy(tree, 0.25, 0.05, 0.05);  // touches the +x face of the 2x2x2 leaf
+  VoxelMeshOptions noMerge;
+  noMerge.mergeFaces = false;
+  auto mesh = buildVoxelMesh(tree, noMerge);
+  EXPECT_EQ(mesh->cells, 9u);
+  EXPECT_EQ(mesh->exposedFaces, 24u + 6u - 2u);
+}
+
+TEST(VoxelMesh, CutAwayHidesCellsAboveTheHeightAndExposesTheCut) {
+  octomap::OcTree tree(0.1);
+  occupyBlock(tree, {0.0f, 0.0f, 0.0f}, 4);
+  VoxelMeshOptions cut;
+  cut.cutAboveZ = 0.2;  // keeps cells with centres at 0.05 and 0.15
+  auto mesh = buildVoxelMesh(tree, cut);
+  EXPECT_EQ(mesh->cells, 32u);
+  EXPECT_NEAR(mesh->bounds.max.z, 0.2, 1e-6);
+  EXPECT_EQ(mesh->quads, 6u);
+}
+
+TEST(VoxelMesh, FreeSpaceIsNotMeshed) {
+  octomap::OcTree tree(0.1);
+  tree.updateNode(0.05, 0.05, 0.05, false);
+  EXPECT_TRUE(buildVoxelMesh(tree)->empty());
+}
+
+TEST(VoxelMesh, CoarserLevelsOfDetailMergeCells) {
+  octomap::OcTree tree(0.1);
+  occupy(tree, 0.05, 0.05, 0.05);
+  occupy(tree, 0.35, 0.05, 0.05);
+  VoxelMeshOptions lod;
+  lod.lodLevel = 2;  // 0.4 m cells: both fall into one
+  auto mesh = buildVoxelMesh(tree, lod);
+  EXPECT_NEAR(mesh->resolution, 0.4, 1e-9);
+  EXPECT_EQ(mesh->quads, 6u);
+}
+
+TEST(ChooseLod, KeepsFinestCellsWhenTheyAreLargeOnScreen) {
+  EXPECT_EQ(chooseLodLevel(0.1, 2.0, 40.0, 0.0, 1080), 0);
+  // 1080 px over 2 * 100 * tan(20 deg) = 72.8 m: 0.067 m/px; cells up to 2.5 px = 0.17 m: 0.1 m (level 1)
+  EXPECT_EQ(chooseLodLevel(0.05, 100.0, 40.0, 0.0, 1080), 1);
+  EXPECT_EQ(chooseLodLevel(0.05, 0.0, 0.0, 1000.0, 1000), 5);  // orthographic, 1 m/px: 1.6 m cells
+}
+
+TEST(BoxesAlongPath, PlacesBoxesEveryStepWithTheSegmentYaw) {
+  const std::vector<core::Vec3> pts{{0, 0, 0}, {2, 0, 0}, {2, 2, 0}};
+  const auto boxes = boxesAlongPath(pts, {}, kStartColor, 1.0);
+  ASSERT_EQ(boxes.size(), 5u);  // 0, 1, 2 (corner), 3, end
+  EXPECT_NEAR(boxes[1].pose.x, 1.0, 1e-9);
+  EXPECT_NEAR(boxes[1].pose.yaw, 0.0, 1e-9);
+  EXPECT_NEAR(boxes[3].pose.y, 1.0, 1e-9);
+  EXPECT_NEAR(boxes[3].pose.yaw, M_PI / 2, 1e-9);
+}
+
+}  // namespace
+}  // namespace voxbench::render
