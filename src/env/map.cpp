@@ -174,6 +174,19 @@ core::Result<std::shared_ptr<octomap::OcTree>> loadText(const fs::path& path, co
     const std::string why = reasonFrom(capture.text());
     return Error{name + ": truncated or corrupt OctoMap data" + (why.empty() ? "" : " (" + why + ")")};
   }
+  // The reader does not notice data that ends early: compare with the header's node count.
+  std::size_t declared = 0;
+  {
+    std::ifstream header(path, std::ios::binary);
+    std::string l;
+    while (std::getline(header, l) && l != "data") {
+      if (l.rfind("size ", 0) == 0) declared = std::strtoul(l.c_str() + 5, nullptr, 10);
+    }
+  }
+  if (declared != 0 && abstract->size() != declared) {
+    return Error{name + ": truncated or corrupt OctoMap data (read " + std::to_string(abstract->size()) +
+                 " nodes, the header declares " + std::to_string(declared) + ")"};
+  }
   if (auto* plain = dynamic_cast<octomap::OcTree*>(abstract.get())) {
     abstract.release();
     return std::shared_ptr<octomap::OcTree>(plain);

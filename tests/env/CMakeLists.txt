@@ -1,0 +1,1 @@
+voxbench_add_test(test_env SOURCES map_test.cpp LIBS voxbench_env voxbench_octomap)
