@@ -140,7 +140,10 @@ RunRecord runTrial(const TrialSpec& spec) {
     rec.interpolatedSmoothness = m.interpolatedSmoothness;
     rec.interpolatedMetricLength = m.interpolatedMetricLength;
     rec.bestCost = path->cost(pdef->getOptimizationObjective()).value();
-    if (spec.groundTruthMetres > 0) rec.normalizedLength = planning::normalizedLength(m.metricLength, spec.groundTruthMetres);
+    // An approximate path stops short of the goal: its length is not comparable to the ground truth.
+    if (spec.groundTruthMetres > 0 && rec.exact) {
+      rec.normalizedLength = planning::normalizedLength(m.metricLength, spec.groundTruthMetres);
+    }
     rec.path.reserve(path->getStateCount());
     for (std::size_t i = 0; i < path->getStateCount(); ++i) rec.path.push_back(planning::poseOf(*ctx, path->getState(i)));
   }

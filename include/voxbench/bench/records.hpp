@@ -78,7 +78,7 @@ struct RunRecord {
   double interpolatedLength = 0.0;
   double interpolatedSmoothness = 0.0;
   double interpolatedMetricLength = 0.0;
-  double normalizedLength = 0.0; // 100 x metricLength / ground truth metricLength
+  double normalizedLength = 0.0; // 100 x metricLength / ground truth metricLength (exact solutions only)
   double goalDistance = 0.0;     // OMPL's solution difference (0 for exact)
   double timeToFirstSolution = 0.0;
   double bestCost = 0.0;
