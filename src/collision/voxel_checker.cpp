@@ -207,6 +207,13 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   auto exactRow = [&](const ShellRow& row) {
     for (std::uint64_t bits = row.bits; bits != 0; bits &= bits - 1) {
       const int i = row.base + std::countr_zero(bits);
+      int leafLo[3], leafHi[3];
+      if (grid_.coarseLeaf(i, row.j, row.k, leafLo, leafHi)) {  // FCL tests the whole cube
+        const double cubeLo[3] = {bx[leafLo[0]], by[leafLo[1]], bz[leafLo[2]]};
+        const double cubeHi[3] = {bx[leafHi[0] + 1], by[leafHi[1] + 1], bz[leafHi[2] + 1]};
+        if (detail::fclBoxBoxIntersect(cubeLo, cubeHi, rb)) return true;
+        continue;
+      }
       const double cellLo[3] = {bx[i], by[row.j], bz[row.k]};
       const double cellHi[3] = {bx[i + 1], by[row.j + 1], bz[row.k + 1]};
       if (detail::fclBoxBoxIntersect(cellLo, cellHi, rb)) return true;

@@ -49,6 +49,10 @@ constexpr std::uint64_t bitRange(int lo, int hi) noexcept {  // bits lo..hi incl
   return (~0ull >> (63 - (hi - lo))) << lo;
 }
 
+std::uint64_t packCell(int i, int j, int k) noexcept {
+  return static_cast<std::uint64_t>(i) | (static_cast<std::uint64_t>(j) << 21) | (static_cast<std::uint64_t>(k) << 42);
+}
+
 }  // namespace
 
 VoxelGrid::VoxelGrid() : chunks_(1), bricks_(2), rowSummaries_{0, 0xFFFF} { bricks_[kFullBrick].rows.fill(~0ull); }
@@ -93,6 +97,12 @@ VoxelGrid VoxelGrid::build(const octomap::OcTree& tree) {
   }
 
   for (const Leaf& l : leaves) {
+    if (l.size > 1) {
+      const int log2 = std::countr_zero(static_cast<unsigned>(l.size));
+      g.coarseLeaves_.emplace(packCell(l.key[0] - lo[0], l.key[1] - lo[1], l.key[2] - lo[2]),
+                              static_cast<std::uint8_t>(log2));
+      g.coarseSizes_ |= 1u << log2;
+    }
     g.fillBox({l.key[0] - lo[0], l.key[1] - lo[1], l.key[2] - lo[2]},
               {l.key[0] - lo[0] + l.size - 1, l.key[1] - lo[1] + l.size - 1, l.key[2] - lo[2] + l.size - 1});
   }
@@ -186,6 +196,25 @@ bool VoxelGrid::occupied(int i, int j, int k) const noexcept {
   return ((row >> (i % kBrickX)) & 1u) != 0;
 }
 
+bool VoxelGrid::coarseLeaf(int i, int j, int k, int lo[3], int hi[3]) const {
+  if (coarseSizes_ == 0) return false;
+  const int cell[3] = {i, j, k};
+  for (std::uint32_t sizes = coarseSizes_; sizes != 0; sizes &= sizes - 1) {
+    const int log2 = std::countr_zero(sizes);
+    const int side = 1 << log2;
+    int first[3];
+    for (int a = 0; a < 3; ++a) first[a] = ((cell[a] + keyOrigin_[a]) & ~(side - 1)) - keyOrigin_[a];
+    const auto it = coarseLeaves_.find(packCell(first[0], first[1], first[2]));
+    if (it == coarseLeaves_.end() || it->second != log2) continue;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = first[a];
+      hi[a] = first[a] + side - 1;
+    }
+    return true;
+  }
+  return false;
+}
+
 bool VoxelGrid::anyBrickIn(const int lo[3], const int hi[3]) const noexcept {
   constexpr int kCells[3] = {kBrickX * kChunkX, kBrickY * kChunkY, kBrickZ * kChunkZ};
   int a[3], b[3];
@@ -218,6 +247,8 @@ std::size_t VoxelGrid::memoryBytes() const noexcept {
                       chunks_.capacity() * sizeof(Chunk) + bricks_.capacity() * sizeof(Brick);
   for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
   bytes += rowSummaries_.capacity() * sizeof(std::uint16_t);
+  // unordered_map: a bucket pointer each, and a node (next pointer + key + value, rounded) per leaf.
+  bytes += coarseLeaves_.bucket_count() * sizeof(void*) + coarseLeaves_.size() * 32;
   return bytes;
 }
 

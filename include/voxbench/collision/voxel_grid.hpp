@@ -20,6 +20,7 @@
 //     (min + max) * 0.5, so the SAT sees bit-identical voxel boxes.
 #include <array>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace octomap {
@@ -66,6 +67,10 @@ class VoxelGrid {
   [[nodiscard]] const double* boundaries(int axis) const noexcept {
     return boundaries_[static_cast<std::size_t>(axis)].data();
   }
+
+  /// When occupied cell (i, j, k) comes from a pruned coarse leaf, that leaf's inclusive cell
+  /// range (FCL tests the leaf as one box; near-exact ties round differently on its cells).
+  [[nodiscard]] bool coarseLeaf(int i, int j, int k, int lo[3], int hi[3]) const;
 
   /// True when grid cell (i, j, k) is occupied; cells outside the grid are free.
   [[nodiscard]] bool occupied(int i, int j, int k) const noexcept;
@@ -121,6 +126,8 @@ class VoxelGrid {
   std::vector<Brick> bricks_;            // bricks_[0] empty, bricks_[1] full
   std::vector<std::uint16_t> rowSummaries_;  // per brick: non-empty rows
   std::size_t occupiedCells_ = 0;
+  std::unordered_map<std::uint64_t, std::uint8_t> coarseLeaves_;  // lowest cell -> log2(side)
+  std::uint32_t coarseSizes_ = 0;                                 // bit s: some leaf has side 2^s
 };
 
 }  // namespace voxbench::collision

@@ -1,0 +1,42 @@
+// Randomised agreement of the voxel checker with FCL on the bundled maps (small enough for CI).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "voxbench/collision/fcl_checker.hpp"
+#include "voxbench/collision/pose_sampler.hpp"
+#include "voxbench/collision/voxel_checker.hpp"
+#include "voxbench/env/map.hpp"
+
+namespace voxbench::collision {
+namespace {
+
+void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses, std::uint64_t seed) {
+  auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
+  ASSERT_TRUE(map.ok()) << map.error().describe();
+  const FclChecker fcl(map.value(), box);
+  const VoxelChecker voxel(map.value(), box);
+  std::size_t disagreements = 0, collisions = 0;
+  for (const PoseSample& s : samplePoses(map.value(), box, poses, seed)) {
+    const bool expected = fcl.collides(s.pose);
+    collisions += expected ? 1 : 0;
+    if (voxel.collides(s.pose) != expected && ++disagreements <= 5) {
+      ADD_FAILURE() << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y << "," << s.pose.z << ","
+                    << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw << ": fcl says " << expected;
+    }
+  }
+  EXPECT_EQ(disagreements, 0u);
+  EXPECT_GT(collisions, poses / 10);  // the sample exercises both answers
+  EXPECT_LT(collisions, poses);
+}
+
+TEST(Agreement, VoxelCheckerAnswersLikeFclOnTwentyThousandForestPoses) {
+  expectAgreement("forest_gen_forest0.bt", {1.5, 1.5, 0.5}, 20000, 11);
+}
+
+TEST(Agreement, VoxelCheckerAnswersLikeFclForALongThinBoxOnTheBotanbotMap) {
+  expectAgreement("vox_nav_botanbot_f.bt", {4.0, 0.4, 0.4}, 10000, 12);
+}
+
+}  // namespace
+}  // namespace voxbench::collision

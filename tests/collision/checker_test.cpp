@@ -1,0 +1,186 @@
+// Hand-built octomaps with known answers, run against both checkers (FCL and voxel).
+// Resolution 0.5 m keeps every cell face exactly representable, so "touching" is exact.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <memory>
+
+#include "voxbench/collision/checker.hpp"
+#include "voxbench/collision/synthetic_map.hpp"
+#include "voxbench/collision/voxel_checker.hpp"
+#include "voxbench/env/map.hpp"
+
+namespace voxbench::collision {
+namespace {
+
+constexpr double kRes = 0.5;
+
+// Tree with 0.5 m cells; cell (i, j, k) spans [i, i + 1] * 0.5 m on each axis.
+std::shared_ptr<octomap::OcTree> emptyTree() { return std::make_shared<octomap::OcTree>(kRes); }
+
+octomap::OcTreeKey cellKey(const octomap::OcTree& tree, int i, int j, int k) {
+  return tree.coordToKey((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes);
+}
+
+void occupy(octomap::OcTree& tree, int i, int j, int k) {
+  tree.setNodeValue(cellKey(tree, i, j, k), tree.getClampingThresMaxLog());
+}
+
+env::Map toMap(std::shared_ptr<octomap::OcTree> tree) {
+  tree->updateInnerOccupancy();
+  return env::Map(std::move(tree), "test", "OcTree");
+}
+
+core::Pose at(double x, double y, double z, double yaw = 0.0, double roll = 0.0, double pitch = 0.0) {
+  return core::Pose{x, y, z, roll, pitch, yaw};
+}
+
+class BothCheckers : public ::testing::TestWithParam<const char*> {
+ protected:
+  std::unique_ptr<CollisionChecker> make(const env::Map& map, core::BoxSize box) {
+    auto checker = makeChecker(GetParam(), map, box);
+    EXPECT_TRUE(checker.ok());
+    return std::move(checker.value());
+  }
+};
+
+// One occupied cell spanning [0, 0.5]^3.
+env::Map singleCell() {
+  auto tree = emptyTree();
+  occupy(*tree, 0, 0, 0);
+  return toMap(tree);
+}
+
+TEST_P(BothCheckers, BoxWhoseFaceExactlyTouchesAVoxelFaceCollides) {
+  const env::Map map = singleCell();
+  auto checker = make(map, {1.0, 1.0, 1.0});
+  EXPECT_TRUE(checker->collides(at(1.0, 0.25, 0.25)));    // box x in [0.5, 1.5]
+  EXPECT_TRUE(checker->collides(at(0.25, -0.5, 0.25)));   // box y in [-1, 0]
+  EXPECT_TRUE(checker->collides(at(0.25, 0.25, 1.0)));    // box z in [0.5, 1.5]
+  EXPECT_TRUE(checker->collides(at(1.0, 1.0, 1.0)));      // touching at the corner (0.5, 0.5, 0.5)
+}
+
+TEST_P(BothCheckers, BoxJustApartFromAVoxelIsFree) {
+  const env::Map map = singleCell();
+  auto checker = make(map, {1.0, 1.0, 1.0});
+  EXPECT_FALSE(checker->collides(at(1.0 + 1e-9, 0.25, 0.25)));
+  EXPECT_FALSE(checker->collides(at(0.25, -0.5 - 1e-9, 0.25)));
+  EXPECT_FALSE(checker->collides(at(0.25, 0.25, 1.0 + 1e-9)));
+  EXPECT_FALSE(checker->collides(at(1.0 + 1e-9, 1.0, 1.0)));
+}
+
+TEST_P(BothCheckers, BoxRotated45DegreesAcrossAVoxelCornerCollidesOnlyWhenItsFaceReachesTheCorner) {
+  // A 1 m cube yawed by 45 degrees, moved along the diagonal away from the cell corner (0.5, 0.5):
+  // its face is 0.5 m from its centre along the diagonal, so it reaches the corner while
+  // d * sqrt(2) <= 0.5, i.e. d <= 0.3536. Its axis-aligned bounds reach the cell until d = 0.707.
+  const env::Map map = singleCell();
+  auto checker = make(map, {1.0, 1.0, 0.4});
+  EXPECT_TRUE(checker->collides(at(0.5 + 0.34, 0.5 + 0.34, 0.25, M_PI / 4)));
+  EXPECT_FALSE(checker->collides(at(0.5 + 0.37, 0.5 + 0.37, 0.25, M_PI / 4)));
+  EXPECT_FALSE(checker->collides(at(0.5 + 0.6, 0.5 + 0.6, 0.25, M_PI / 4)));
+  EXPECT_TRUE(checker->collides(at(0.5 + 0.37, 0.5 + 0.37, 0.25, 0.0)));  // unrotated it overlaps
+}
+
+TEST_P(BothCheckers, BoxLargerThanTheWholeMapCollides) {
+  const env::Map map = singleCell();
+  auto checker = make(map, {100.0, 100.0, 100.0});
+  EXPECT_TRUE(checker->collides(at(3.0, -7.0, 11.0, 0.3, 0.2, 0.1)));
+}
+
+TEST_P(BothCheckers, PosesOutsideTheMapBoundsAreFree) {
+  const env::Map map = singleCell();
+  auto checker = make(map, {1.0, 1.0, 1.0});
+  EXPECT_FALSE(checker->collides(at(1000.0, 0.0, 0.0)));
+  EXPECT_FALSE(checker->collides(at(0.0, -1000.0, 0.0)));
+  EXPECT_FALSE(checker->collides(at(0.0, 0.0, 1e6)));
+}
+
+TEST_P(BothCheckers, FreeUnknownAndUncertainSpaceDoesNotCollide) {
+  auto tree = emptyTree();
+  tree->setOccupancyThres(0.7);  // so that log-odds 0.1 is uncertain, neither free nor occupied
+  occupy(*tree, 10, 0, 0);       // far away, occupied
+  for (int i = 0; i < 4; ++i) tree->setNodeValue(cellKey(*tree, i, 0, 0), tree->getClampingThresMinLog());  // free
+  tree->setNodeValue(cellKey(*tree, 0, 2, 0), 0.1f);  // uncertain: 0 < log-odds < threshold
+  const env::Map map = toMap(tree);
+  auto checker = make(map, {1.0, 1.0, 1.0});
+  EXPECT_FALSE(checker->collides(at(1.0, 0.25, 0.25)));   // over free cells
+  EXPECT_FALSE(checker->collides(at(0.25, 1.25, 0.25)));  // over the uncertain cell
+  EXPECT_FALSE(checker->collides(at(0.25, 0.25, 3.0)));   // unknown space
+  EXPECT_TRUE(checker->collides(at(5.25, 0.25, 0.25)));   // the occupied cell
+}
+
+TEST_P(BothCheckers, PrunedCoarseLeafCollidesAsOneBigCube) {
+  auto tree = emptyTree();
+  // A depth-14 leaf: 4 x 4 x 4 cells = the cube [0, 2]^3 m.
+  setLeaf(*tree, cellKey(*tree, 0, 0, 0), tree->getTreeDepth() - 2, tree->getClampingThresMaxLog());
+  const env::Map map = toMap(tree);
+  auto checker = make(map, {0.25, 0.25, 0.25});
+  EXPECT_TRUE(checker->collides(at(1.0, 1.0, 1.0)));
+  EXPECT_TRUE(checker->collides(at(1.9, 0.1, 1.5)));
+  EXPECT_TRUE(checker->collides(at(2.125, 1.0, 1.0)));  // touching the face x = 2
+  EXPECT_FALSE(checker->collides(at(2.125 + 1e-9, 1.0, 1.0)));
+  EXPECT_FALSE(checker->collides(at(1.0, 1.0, -0.2)));
+  // Decimal sizes make "touching" a matter of rounding; the voxel checker rounds like FCL on the
+  // big cube, not like its 0.5 m cells: 2.1 - 0.1 rounds onto the face x = 2 for FCL.
+  auto decimal = make(map, {0.2, 0.2, 0.2});
+  EXPECT_TRUE(decimal->collides(at(2.1, 1.0, 1.0)));
+}
+
+TEST_P(BothCheckers, LongThinBoxNextToAWallCollidesAtOneHeadingAndNotTheOther) {
+  auto tree = emptyTree();
+  for (int j = -10; j < 10; ++j) {  // wall x in [2.0, 2.5], y in [-5, 5], z in [0, 2]
+    for (int k = 0; k < 4; ++k) occupy(*tree, 4, j, k);
+  }
+  const env::Map map = toMap(tree);
+  auto checker = make(map, {4.0, 0.4, 0.4});
+  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, 0.0)));        // along x: reaches x = 2.2
+  EXPECT_FALSE(checker->collides(at(0.2, 0.0, 1.0, M_PI / 2)));  // along y: x in [0, 0.4]
+  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, M_PI)));       // backwards is still along x
+  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, 0.0, M_PI / 2)));         // rolled about x: still along x
+  EXPECT_FALSE(checker->collides(at(0.2, 0.0, 1.0, 0.0, 0.0, M_PI / 2)));   // pitched upright: x in [0, 0.4]
+}
+
+TEST_P(BothCheckers, OccupiedLeafUnderAnUncertainInnerNodeIsIgnoredAsFclDoes) {
+  auto tree = emptyTree();
+  tree->setOccupancyThres(0.7);
+  occupy(*tree, 0, 0, 0);
+  tree->updateInnerOccupancy();
+  // Lower every ancestor below the occupancy threshold without touching the leaf.
+  octomap::OcTreeNode* node = tree->getRoot();
+  const octomap::OcTreeKey key = cellKey(*tree, 0, 0, 0);
+  for (unsigned d = 0; d + 1 < tree->getTreeDepth(); ++d) {
+    node->setLogOdds(0.1f);
+    node = tree->getNodeChild(node, octomap::computeChildIdx(key, static_cast<int>(tree->getTreeDepth() - 1 - d)));
+  }
+  const env::Map map(tree, "test", "OcTree");
+  auto checker = make(map, {1.0, 1.0, 1.0});
+  EXPECT_FALSE(checker->collides(at(0.25, 0.25, 0.25)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Checkers, BothCheckers, ::testing::Values("fcl", "voxel"),
+                         [](const ::testing::TestParamInfo<const char*>& param) { return std::string(param.param); });
+
+TEST(MakeChecker, KnowsTheVoxelCheckerAndListsValidNamesForUnknownOnes) {
+  const env::Map map = singleCell();
+  auto voxel = makeChecker("voxel", map, {1.0, 1.0, 1.0});
+  ASSERT_TRUE(voxel.ok());
+  EXPECT_EQ(voxel.value()->name(), "voxel");
+  auto bad = makeChecker("bvh", map, {1.0, 1.0, 1.0});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("fcl, voxel"), std::string::npos);
+}
+
+TEST(VoxelChecker, StoresAPrunedLeafAsItsCellsAndReportsItsMemory) {
+  auto tree = emptyTree();
+  setLeaf(*tree, cellKey(*tree, 0, 0, 0), tree->getTreeDepth() - 2, tree->getClampingThresMaxLog());
+  const env::Map map = toMap(tree);
+  const VoxelChecker checker(map, {1.0, 1.0, 1.0});
+  EXPECT_EQ(checker.grid().occupiedCells(), 64u);
+  EXPECT_TRUE(checker.grid().occupied(3, 3, 3));
+  EXPECT_FALSE(checker.grid().occupied(4, 3, 3));
+  EXPECT_GT(checker.memoryBytes(), 0u);
+}
+
+}  // namespace
+}  // namespace voxbench::collision
