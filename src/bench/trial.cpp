@@ -2,10 +2,13 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <thread>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -49,6 +52,18 @@ struct ProgressLog {
   std::chrono::steady_clock::time_point start;
   std::vector<ProgressPoint> points;
 };
+
+// Both sources in time order, keeping only points that improve the best cost.
+std::vector<ProgressPoint> mergeProgress(const std::vector<ProgressPoint>& a, const std::vector<ProgressPoint>& b) {
+  std::vector<ProgressPoint> all(a);
+  all.insert(all.end(), b.begin(), b.end());
+  std::stable_sort(all.begin(), all.end(), [](const ProgressPoint& x, const ProgressPoint& y) { return x.time < y.time; });
+  std::vector<ProgressPoint> out;
+  for (const ProgressPoint& p : all) {
+    if (out.empty() || p.bestCost < out.back().bestCost - 1e-12) out.push_back(p);
+  }
+  return out;
+}
 
 long long propertyValue(const ob::Planner& planner, const std::string& name) {
   const auto& props = planner.getPlannerProgressProperties();
@@ -102,11 +117,39 @@ RunRecord runTrial(const TrialSpec& spec) {
         progress.points.push_back({t, cost.value()});
       });
 
+  // A watcher thread samples only what is safe to read while the planner runs: the problem
+  // definition's solution set, which OMPL guards with a mutex. It catches planners that report
+  // no intermediate solutions (PRM*, AIT*, FMT*, ...), with a delay of at most one period.
+  // Planner internals (progress properties) are never read from here.
+  std::atomic<bool> solving{true};
+  std::vector<ProgressPoint> watched;
+  watched.reserve(256);
+  auto watch = [&] {
+    std::size_t seen = 0;
+    while (solving.load(std::memory_order_acquire)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      const std::size_t count = pdef->getSolutionCount();
+      if (count == seen) continue;
+      seen = count;
+      double best = std::numeric_limits<double>::infinity();
+      for (const ob::PlannerSolution& s : pdef->getSolutions()) {
+        if (!s.approximate_) best = std::min(best, s.cost_.value());
+      }
+      if (std::isfinite(best)) {
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
+        watched.push_back({t, best});
+      }
+    }
+  };
+
   rusage before{};
   getrusage(RUSAGE_SELF, &before);
   progress.start = std::chrono::steady_clock::now();
+  std::thread watcher(watch);
   const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(spec.timeLimit));
   const auto solved0 = std::chrono::steady_clock::now();
+  solving.store(false, std::memory_order_release);
+  watcher.join();
   rec.time = std::chrono::duration<double>(solved0 - progress.start).count();
   rusage after{};
   getrusage(RUSAGE_SELF, &after);
@@ -149,12 +192,11 @@ RunRecord runTrial(const TrialSpec& spec) {
   }
   {
     std::lock_guard lock(progress.mutex);
-    rec.progress = progress.points;
+    rec.progress = mergeProgress(progress.points, watched);
   }
-  // Only planners that report intermediate solutions tell when their first one came.
   if (!rec.progress.empty()) rec.timeToFirstSolution = rec.progress.front().time;
-  // Planners that never report intermediate solutions still get their final point.
-  if (rec.solved && (rec.progress.empty() || rec.progress.back().bestCost > rec.bestCost + 1e-9)) {
+  // The final exact solution is the last point (some planners improve it after their last report).
+  if (rec.exact && (rec.progress.empty() || rec.progress.back().bestCost > rec.bestCost + 1e-9)) {
     rec.progress.push_back({rec.time, rec.bestCost});
   }
   rec.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

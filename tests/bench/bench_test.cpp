@@ -1,6 +1,7 @@
 // Bench: seeded problem generation, process isolation, the results store, the experiment end
 // to end with resume, and the OMPL .log round trip through ompl_benchmark_statistics.
 #include <gtest/gtest.h>
+#include <ompl/util/Console.h>
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
@@ -19,6 +20,7 @@
 #include "voxbench/bench/export.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/store.hpp"
+#include "voxbench/bench/trial.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/config/config.hpp"
 #include "voxbench/env/map.hpp"
@@ -31,6 +33,7 @@ using bench::RunStatus;
 class BenchTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
     dir_ = new testing::TempDir();
     mapPath_ = new fs::path(testing::writeBt(testing::wallWithGap(), *dir_ / "wall.bt"));
     auto loaded = env::loadMap(*mapPath_);
@@ -300,6 +303,35 @@ TEST_F(BenchTest, RunsAreReproducibleFromTheirRecordedSeed) {
   }
   ASSERT_FALSE(paths[0].empty());
   EXPECT_EQ(paths[0], paths[1]);
+}
+
+TEST_F(BenchTest, ProgressIsRecordedRaceFreeForBitStarAndForPlannersWithoutCallbacks) {
+  // BIT*'s progress properties race with a sampling thread in OMPL's Benchmark; voxbench records
+  // progress from the intermediate-solution callback and the mutex-guarded solution set only.
+  auto cfg = parse(yaml("BITstar"));
+  collision::FclChecker checker(*map_, cfg.robotBody);
+  for (const char* planner : {"BITstar", "PRMstar", "AITstar"}) {
+    for (int i = 0; i < 4; ++i) {
+      bench::TrialSpec spec;
+      spec.config = &cfg;
+      spec.checker = &checker;
+      spec.mapResolution = map_->resolution();
+      spec.planner = planner;
+      spec.timeLimit = 0.3;
+      spec.start = {-6, -6, 1.0, 0, 0, 0};
+      spec.goal = {6, 8, 1.0, 0, 0, 0};  // around the wall, through the gap
+      const bench::RunRecord r = bench::runTrial(spec);
+      ASSERT_TRUE(r.exact) << planner << " " << bench::statusName(r.status);
+      ASSERT_FALSE(r.progress.empty()) << planner;
+      for (std::size_t k = 1; k < r.progress.size(); ++k) {
+        EXPECT_LE(r.progress[k - 1].time, r.progress[k].time);
+        EXPECT_LT(r.progress[k].bestCost, r.progress[k - 1].bestCost) << "only improvements are kept";
+      }
+      EXPECT_NEAR(r.progress.back().bestCost, r.bestCost, 1e-6) << "ends at the returned solution";
+      EXPECT_GE(r.timeToFirstSolution, 0.0);
+      EXPECT_LE(r.timeToFirstSolution, r.time + 0.05) << planner;
+    }
+  }
 }
 
 // Counts rows of `sql` in the database at `db`.
