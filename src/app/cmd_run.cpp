@@ -45,6 +45,12 @@ int run(const RunArgs& args) {
     printError(checker.error().describe());
     return kExitFailure;
   }
+  // Planner parameters are checked before a database is created.
+  auto settings = bench::resolvePlannerSettings(config, map.value(), *checker.value());
+  if (!settings) {
+    printError(settings.error().describe());
+    return kExitFailure;
+  }
   std::error_code ec;
   if (config.resultsOutputFile.has_parent_path()) fs::create_directories(config.resultsOutputFile.parent_path(), ec);
   auto store = bench::ResultStore::open(config.resultsOutputFile);
@@ -58,10 +64,15 @@ int run(const RunArgs& args) {
   bench::ExperimentOptions options;
   options.resume = args.resume;
   options.progress = args.quiet ? nullptr : stderr;
+  options.plannerSettings = std::move(settings.value());
   auto summary = bench::runExperiment(config, map.value(), *checker.value(), store.value(), options);
   if (!summary) {
     printError(summary.error().describe());
-    std::fprintf(stderr, "finished runs are kept in %s; continue with --resume\n", config.resultsOutputFile.c_str());
+    auto kept = store->runCount();
+    if (kept && kept.value() > 0) {
+      std::fprintf(stderr, "the %zu finished runs are kept in %s; continue with --resume\n", kept.value(),
+                   config.resultsOutputFile.c_str());
+    }
     return kExitFailure;
   }
   std::fputs(bench::formatSummary(summary.value()).c_str(), stdout);

@@ -197,7 +197,7 @@ core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(const config::Be
   return std::make_pair(start.value(), goal.value());
 }
 
-core::Result<std::map<std::string, std::vector<std::pair<std::string, std::string>>>> resolvePlannerSettings(
+core::Result<PlannerSettings> resolvePlannerSettings(
     const config::BenchmarkConfig& config, const env::Map& map, const collision::CollisionChecker& checker) {
   auto work = [&] {
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
@@ -227,7 +227,7 @@ core::Result<std::map<std::string, std::vector<std::pair<std::string, std::strin
     for (const auto& d : j.at("errors")) e.details.push_back(d.get<std::string>());
     return e;
   }
-  std::map<std::string, std::vector<std::pair<std::string, std::string>>> out;
+  PlannerSettings out;
   for (const auto& [name, params] : j.at("settings").items()) {
     for (const auto& kv : params) out[name].emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
   }
@@ -275,7 +275,9 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
     seedOmpl(config.seed);  // once per process, before any RNG: in-process runs depend on their order
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   }
-  auto settings = resolvePlannerSettings(config, map, checker);
+  core::Result<PlannerSettings> settings =
+      options.plannerSettings ? core::Result<PlannerSettings>(*options.plannerSettings)
+                              : resolvePlannerSettings(config, map, checker);
   if (!settings) return settings.error();
   std::map<std::string, std::int64_t> plannerIds;
   for (const std::string& name : config.selectedPlanners) {

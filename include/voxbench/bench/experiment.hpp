@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <optional>
+#include <vector>
 #include <random>
 #include <string>
 #include <utility>
@@ -36,9 +38,15 @@ namespace voxbench::bench {
 [[nodiscard]] std::uint64_t runSeed(const config::BenchmarkConfig& config, config::SpaceType space, int index,
                                     const std::string& planner, int run);
 
+/// Each planner's resolved OMPL parameters, as (name, value) pairs.
+using PlannerSettings = std::map<std::string, std::vector<std::pair<std::string, std::string>>>;
+
 struct ExperimentOptions {
   bool resume = false;             // skip runs already in the database
   std::FILE* progress = stderr;    // nullptr: silent
+  /// Settings from resolvePlannerSettings(), if the caller already has them (it validates the
+  /// config's planner_params before creating a database); computed here otherwise.
+  std::optional<PlannerSettings> plannerSettings;
 };
 
 /// Counts per planner after the experiment.
@@ -65,8 +73,7 @@ struct ExperimentSummary {
 /// The planners' resolved OMPL parameters (after planner_params), per planner, as
 /// "name = value" lines; computed in a child process so that this process creates no OMPL
 /// RNG. Errors list every unknown parameter or bad value.
-[[nodiscard]] core::Result<std::map<std::string, std::vector<std::pair<std::string, std::string>>>>
-resolvePlannerSettings(const config::BenchmarkConfig& config, const env::Map& map,
+[[nodiscard]] core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConfig& config, const env::Map& map,
                        const collision::CollisionChecker& checker);
 
 /// A multi-line summary table of `summary` (for the terminal).

@@ -1,0 +1,137 @@
+// The command line on bad input: a clear `error:` message naming the file, key or line, a
+// non-zero exit, no stack dump, and nothing lost.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "../support/synthetic_map.hpp"
+
+namespace voxbench {
+namespace {
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& args) {
+  Outcome o;
+  const std::string cmd = std::string(VOXBENCH_BINARY) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.output.append(buf.data(), n);
+  const int status = ::pclose(p);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return o;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override { map_ = testing::writeBt(testing::wallWithGap(), dir_ / "wall.bt"); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::string config(const std::string& extra) const {
+    return "octomap_file: " + map_.string() +
+           "\nselected_planners: [RRTstar]\nplanner_timeout: 0.2\nepochs: 1\nbatch_size: 1\n"
+           "state_space_bounds: {minx: -9, maxx: 9, miny: -9, maxy: 9, minz: 0.5, maxz: 1.5, minyaw: -3, maxyaw: 3}\n"
+           "robot_body_dimens: {x: 1.0, y: 0.6, z: 0.4}\nrobot_z: 1.0\nmin_euclidean_dist_start_to_goal: 5\n"
+           "solvability_check: {planner: RRTstar, time: 0.5}\nground_truth: {planner: RRTstar, time: 0.5}\n" +
+           extra;
+  }
+  static void expectCleanFailure(const Outcome& o) {
+    EXPECT_EQ(o.code, 1) << o.output;
+    EXPECT_NE(o.output.find("error: "), std::string::npos) << o.output;
+    EXPECT_EQ(o.output.find("terminate called"), std::string::npos) << "no uncaught exception: " << o.output;
+    EXPECT_EQ(o.output.find("Aborted"), std::string::npos) << o.output;
+  }
+
+  testing::TempDir dir_;
+  fs::path map_;
+};
+
+TEST_F(Cli, AMalformedConfigNamesTheFileAndLine) {
+  const fs::path cfg = write("bad.yaml", config("planner_timeout: [1.0\n"));
+  const Outcome o = run("run " + cfg.string() + " --out " + (dir_ / "x.db").string());
+  expectCleanFailure(o);
+  EXPECT_NE(o.output.find("bad.yaml:"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("malformed YAML"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x.db")) << "nothing is created for a config that does not load";
+}
+
+TEST_F(Cli, AnUnknownPlannerListsTheValidNames) {
+  const fs::path cfg = write("planner.yaml", config("").replace(config("").find("[RRTstar]"), 9, "[RRTstar, Dijkstra]"));
+  const Outcome o = run("run " + cfg.string() + " --out " + (dir_ / "x.db").string());
+  expectCleanFailure(o);
+  EXPECT_NE(o.output.find("planner.yaml:2: selected_planners[1]"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("BITstar"), std::string::npos) << "lists the valid names: " << o.output;
+}
+
+TEST_F(Cli, AnUnknownPlannerParameterFailsBeforeAnyRun) {
+  const fs::path cfg = write("param.yaml", config("planner_params:\n  RRTstar: {rang: 2.0}\n"));
+  const fs::path db = dir_ / "param.db";
+  const Outcome o = run("run " + cfg.string() + " --out " + db.string());
+  expectCleanFailure(o);
+  EXPECT_NE(o.output.find("param.yaml:13: planner_params.RRTstar.rang"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("range"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(db)) << "no database is created for a config that fails validation";
+}
+
+TEST_F(Cli, AMissingMapIsAClearError) {
+  const fs::path cfg = write("missing.yaml", config("").replace(0, 14 + map_.string().size(), "octomap_file: nowhere.bt"));
+  const Outcome o = run("run " + cfg.string());
+  expectCleanFailure(o);
+  EXPECT_NE(o.output.find("nowhere.bt"), std::string::npos) << o.output;
+  const Outcome info = run("info " + (dir_ / "nowhere.bt").string());
+  expectCleanFailure(info);
+  EXPECT_NE(info.output.find("map file not found"), std::string::npos) << info.output;
+}
+
+TEST_F(Cli, ACorruptMapIsAClearError) {
+  const fs::path bad = write("corrupt.bt", "# Octomap OcTree binary file\nid OcTree\nsize 99999\nres 0.1\ndata\n\x01\x02");
+  const Outcome o = run("info " + bad.string());
+  expectCleanFailure(o);
+  EXPECT_NE(o.output.find("corrupt.bt: truncated or corrupt OctoMap data"), std::string::npos) << o.output;
+  const fs::path cfg = write("corrupt.yaml", config("").replace(0, 14 + map_.string().size(), "octomap_file: " + bad.string()));
+  expectCleanFailure(run("run " + cfg.string() + " --out " + (dir_ / "c.db").string()));
+}
+
+TEST_F(Cli, AStartThatCannotBeSampledSaysWhyAndKeepsTheDatabase) {
+  // Bounds inside the wall: every start collides.
+  const fs::path cfg = write("walled.yaml",
+                             config("max_sample_attempts: 300\n")
+                                 .replace(config("").find("{minx: -9, maxx: 9, miny: -9, maxy: 9"), 37,
+                                          "{minx: -0.1, maxx: 0.1, miny: -5, maxy: 0"));
+  const fs::path db = dir_ / "walled.db";
+  const Outcome o = run("run " + cfg.string() + " --out " + db.string());
+  expectCleanFailure(o);
+  EXPECT_NE(o.output.find("no valid start found in 300 samples"), std::string::npos) << o.output;
+  EXPECT_TRUE(fs::exists(db)) << "the database stays (with its config and rejected candidates)";
+}
+
+TEST_F(Cli, ExportOfAMissingOrForeignDatabaseIsAClearError) {
+  expectCleanFailure(run("export " + (dir_ / "none.db").string() + " --csv " + (dir_ / "x.csv").string()));
+  const fs::path text = write("notes.db", "not a database");
+  const Outcome o = run("export " + text.string() + " --csv " + (dir_ / "x.csv").string());
+  expectCleanFailure(o);
+  EXPECT_NE(o.output.find("notes.db"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x.csv"));
+}
+
+TEST_F(Cli, UsageErrorsExitWithCodeTwo) {
+  EXPECT_EQ(run("run").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+}  // namespace
+}  // namespace voxbench
