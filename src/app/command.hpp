@@ -30,5 +30,7 @@ void addExportCommand(CLI::App& app, int& exitCode);
 /// `collide` (pose file -> 1/0 per line) and `bench collision` (FCL vs voxel checker).
 void addCollideCommand(CLI::App& app, int& exitCode);
 void addBenchCollisionCommand(CLI::App& app, int& exitCode);
+/// `bench isolation`: the per-run cost of a child process vs in-process; exits 1 above 5 %.
+void addBenchIsolationCommand(CLI::App& app, int& exitCode);
 
 }  // namespace voxbench::app
