@@ -265,5 +265,33 @@ TEST_F(IsolationTest, CForestAndApsWithFourInstancesPlanRaceFreeWithBothCheckers
   }
 }
 
+// Planners that add solutions with ProblemDefinition::addSolutionPath(path, approximate, ...)
+// (APS, FMT*, DebugFaultPlanner) leave PlannerSolution::cost_ at its default, 0; the solution-set
+// watcher in trial.cpp (47e8087) takes that as the cost, records a 0 point, and then drops the
+// real final point. Disabled until trial.cpp uses `s.opt_ ? s.cost_.value() : s.length_`.
+TEST_F(IsolationTest, DISABLED_TheLastProgressPointIsTheSolutionsCostForPlannersThatLeaveCostUnset) {
+  const auto cfg = parse("DebugFaultPlanner, AnytimePathShortening",
+                         "planner_timeout: 0.3\nbatch_size: 1\nparallel_instances: 2\nisolation: none\n");
+  auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);
+  ASSERT_TRUE(checker.ok());
+  for (const char* planner : {"DebugFaultPlanner", "AnytimePathShortening"}) {
+    bench::TrialSpec spec;
+    spec.config = &cfg;
+    spec.checker = checker.value().get();
+    spec.mapResolution = map_->resolution();
+    spec.space = config::SpaceType::SE2;
+    spec.planner = planner;
+    spec.timeLimit = 0.3;
+    spec.start = {-5, -5, 1, 0, 0, 0};
+    spec.goal = {-5, 5, 1, 0, 0, 0};
+    const bench::RunRecord r = bench::runTrial(spec);
+    SCOPED_TRACE(planner);
+    ASSERT_TRUE(r.exact);
+    ASSERT_FALSE(r.progress.empty());
+    EXPECT_NEAR(r.progress.back().bestCost, r.bestCost, 1e-9) << "the final point is the solution's cost";
+    for (const auto& p : r.progress) EXPECT_GT(p.bestCost, 0.0) << "at " << p.time << " s";
+  }
+}
+
 }  // namespace
 }  // namespace voxbench
