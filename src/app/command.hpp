@@ -4,6 +4,17 @@
 // Library code returns Results; only this layer prints messages and chooses exit codes.
 #include <CLI/CLI.hpp>
 
+#ifdef VOXBENCH_WITH_RENDER
+#include <filesystem>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "voxbench/bench/records.hpp"
+#include "voxbench/ui/explorer.hpp"
+#endif
+
 namespace voxbench::app {
 
 /// Exit codes: 0 ok, 1 runtime failure (bad input, missing file), 2 usage error (CLI11's).
@@ -25,7 +36,27 @@ void addInfoCommand(CLI::App& app, int& exitCode);
 /// `render` and `bench render` (only when built with VOXBENCH_BUILD_RENDER, VOXBENCH_WITH_RENDER).
 void addRenderCommand(CLI::App& app, int& exitCode);
 void addBenchRenderCommand(CLI::App& bench, int& exitCode);
+#ifdef VOXBENCH_WITH_RENDER
+/// `scene SCRIPT` (cmd_scene.cpp), `replay DB` (cmd_replay.cpp), `figures DB` (cmd_figures.cpp).
+void addSceneCommand(CLI::App& app, int& exitCode);
+void addReplayCommand(CLI::App& app, int& exitCode);
+void addFiguresCommand(CLI::App& app, int& exitCode);
+
+/// A results database read as plain data for the render side (cmd_replay.cpp).
+struct TrialSource {
+  ui::TrialData data;                                         // problems, runs, paths
+  std::filesystem::path mapPath;                              // --map or vb_meta.map
+  std::vector<bench::RunRecord> runs;                         // every run, as stored
+  std::map<std::string, double> timeLimits;                   // per space, s
+  std::map<std::pair<std::string, int>, double> groundTruthCost;  // (space, problem) -> OMPL length
+};
+/// Reads `db` (read-only); `mapOverride` replaces vb_meta.map when non-empty.
+[[nodiscard]] core::Result<TrialSource> loadTrialData(const std::filesystem::path& db,
+                                                      const std::filesystem::path& mapOverride);
+#endif
 void addRunCommand(CLI::App& app, int& exitCode);
+/// `bench planning`: the same problems with the FCL and the voxel checker (cmd_bench_planning.cpp).
+void addBenchPlanningCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);
 /// `collide` (pose file -> 1/0 per line) and `bench collision` (FCL vs voxel checker).
 void addCollideCommand(CLI::App& app, int& exitCode);

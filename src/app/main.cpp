@@ -19,9 +19,13 @@ int main(int argc, char** argv) {
   voxbench::app::addInfoCommand(app, exitCode);
   voxbench::app::addCollideCommand(app, exitCode);
   voxbench::app::addBenchCollisionCommand(app, exitCode);
+  voxbench::app::addBenchPlanningCommand(app, exitCode);
   voxbench::app::addBenchIsolationCommand(app, exitCode);
 #ifdef VOXBENCH_WITH_RENDER
   voxbench::app::addRenderCommand(app, exitCode);
+  voxbench::app::addSceneCommand(app, exitCode);
+  voxbench::app::addReplayCommand(app, exitCode);
+  voxbench::app::addFiguresCommand(app, exitCode);
 #endif
   try {
     app.parse(argc, argv);

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/time.h>
 #include <sys/wait.h>
@@ -58,6 +59,7 @@ void memoryNow(std::size_t& virtualBytes, std::size_t& residentBytes) {
 
 [[noreturn]] void childMain(int fd, const std::function<std::string()>& work, const ChildLimits& limits) {
   gResultFd = fd;
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed benchmark takes its running child with it
   ::signal(SIGPIPE, SIG_IGN);
   if (limits.memoryMb > 0) {
     std::size_t virt = 0, res = 0;
