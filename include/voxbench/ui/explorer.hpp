@@ -1,0 +1,115 @@
+#pragma once
+// voxbench::ui explorer: the scene of a map and stored benchmark trials, driven by widgets.
+//
+// Index:
+//   TrialProblem / TrialRun / TrialData - plain data of a results database (the app fills it
+//                   from bench::ResultStore; ui never links bench or OMPL).
+//   ExplorerOptions - font and picture defaults.
+//   Explorer        - owns the widget registry (View/..., Layers/..., Trial/..., Replay/...),
+//                     builds render::Scene + camera from it and renders a frame, with the
+//                     widget panels drawn by ImGui when Layers/UI is on.
+//   arcLengthPose() - the pose at a fraction of a path's arc length (for Replay/Time).
+//
+// Widgets (see Explorer::create for ranges):
+//   View/Camera/Mode (fit | orbit | top), View/Camera/Yaw, View/Camera/Pitch,
+//   View/Camera/Distance (0 = fitted), View/CutZ, Layers/Voxels, Layers/Boxes, Layers/Paths,
+//   Layers/Legend, Layers/UI, Trial/Space, Trial/Problem, Trial/Run (-1 = first exact run
+//   of each planner), Trial/Planners/<name>, Trial/GroundTruth, Replay/Robot, Replay/Time.
+// Not thread-safe; the renderer's context must be current on the calling thread.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "voxbench/core/error.hpp"
+#include "voxbench/core/geometry.hpp"
+#include "voxbench/render/camera.hpp"
+#include "voxbench/render/image.hpp"
+#include "voxbench/render/renderer.hpp"
+#include "voxbench/render/scene.hpp"
+#include "voxbench/render/voxel_mesh.hpp"
+#include "voxbench/ui/overlay.hpp"
+#include "voxbench/ui/widgets.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace voxbench::ui {
+
+/// A stored problem: start, goal and ground-truth path.
+struct TrialProblem {
+  std::string space;
+  int index = 0;
+  core::Pose start{}, goal{};
+  std::vector<core::Pose> groundTruth;
+};
+
+/// A stored run's outcome and path. `status` is the runs.status value (6 = exact).
+struct TrialRun {
+  std::string planner, space;
+  int problem = 0, run = 0;
+  int status = 0;
+  double length = 0.0;  // metres (0 when unsolved)
+  std::vector<core::Pose> path;
+};
+
+/// What the explorer shows. `planners` in display (colour) order; `spaces` as stored.
+struct TrialData {
+  std::vector<std::string> spaces, planners;
+  std::vector<TrialProblem> problems;
+  std::vector<TrialRun> runs;
+  core::BoxSize box{};
+  std::string title;  // e.g. the database name
+};
+
+/// The pose at fraction `t` in [0, 1] of `path`'s arc length (xyz interpolated, yaw of the
+/// segment, roll/pitch interpolated); the only pose of a 1-state path; a default pose if empty.
+[[nodiscard]] core::Pose arcLengthPose(const std::vector<core::Pose>& path, double t);
+
+/// Fonts and defaults.
+struct ExplorerOptions {
+  OverlayOptions overlay{};
+};
+
+class Explorer {
+ public:
+  /// Registers the widgets for `data` (one checkbox per planner) over the map `tree`.
+  /// `renderer`'s context must stay current; `tree` must outlive the explorer.
+  [[nodiscard]] static core::Result<std::unique_ptr<Explorer>> create(render::Renderer& renderer,
+                                                                      const octomap::OcTree& tree, TrialData data,
+                                                                      const ExplorerOptions& options = {});
+  ~Explorer();
+  Explorer(const Explorer&) = delete;
+  Explorer& operator=(const Explorer&) = delete;
+
+  /// The scene state.
+  [[nodiscard]] WidgetRegistry& widgets() noexcept { return widgets_; }
+  [[nodiscard]] const TrialData& data() const noexcept { return data_; }
+
+  /// The selected problem (Trial/Space + Trial/Problem); an error lists the problems that exist.
+  [[nodiscard]] core::Result<const TrialProblem*> selectedProblem() const;
+  /// The runs drawn: per enabled planner, the run Trial/Run of the selected problem (or its
+  /// first exact run when Trial/Run is -1). Errors when Trial/Run names a run that no enabled
+  /// planner has, listing the runs that exist.
+  [[nodiscard]] core::Result<std::vector<const TrialRun*>> selectedRuns() const;
+
+  /// Renders one `width` x `height` frame of the current widget state.
+  [[nodiscard]] core::Result<render::Image> render(int width, int height);
+
+ private:
+  Explorer(render::Renderer& renderer, const octomap::OcTree& tree, TrialData data, std::unique_ptr<Overlay> overlay);
+  [[nodiscard]] core::Status ensureMesh(double cutZ, int lod);
+
+  render::Renderer& renderer_;
+  const octomap::OcTree& tree_;
+  TrialData data_;
+  std::unique_ptr<Overlay> overlay_;
+  WidgetRegistry widgets_;
+  core::Aabb mapBounds_{};
+  std::optional<std::pair<double, int>> meshKey_;
+};
+
+}  // namespace voxbench::ui

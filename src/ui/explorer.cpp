@@ -1,0 +1,270 @@
+// The explorer: widgets -> scene + camera -> frame, with the widget panels drawn by ImGui.
+#include "voxbench/ui/explorer.hpp"
+
+#include <imgui.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+namespace voxbench::ui {
+namespace {
+
+double dist(const core::Pose& a, const core::Pose& b) {
+  return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+}
+
+std::vector<core::Vec3> points(const std::vector<core::Pose>& path) {
+  std::vector<core::Vec3> out;
+  out.reserve(path.size());
+  for (const auto& p : path) out.push_back({p.x, p.y, p.z});
+  return out;
+}
+
+std::size_t plannerIndex(const TrialData& data, const std::string& planner) {
+  const auto it = std::find(data.planners.begin(), data.planners.end(), planner);
+  return static_cast<std::size_t>(it - data.planners.begin());
+}
+
+constexpr render::Color kGroundTruthColor = render::rgb(40, 40, 40);
+
+}  // namespace
+
+core::Pose arcLengthPose(const std::vector<core::Pose>& path, double t) {
+  if (path.empty()) return {};
+  if (path.size() == 1) return path.front();
+  t = std::clamp(t, 0.0, 1.0);
+  double total = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) total += dist(path[i - 1], path[i]);
+  double target = t * total;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double seg = dist(path[i - 1], path[i]);
+    if (target <= seg || i + 1 == path.size()) {
+      const double u = seg > 0 ? std::clamp(target / seg, 0.0, 1.0) : 0.0;
+      const core::Pose& a = path[i - 1];
+      const core::Pose& b = path[i];
+      core::Pose p;
+      p.x = a.x + u * (b.x - a.x);
+      p.y = a.y + u * (b.y - a.y);
+      p.z = a.z + u * (b.z - a.z);
+      p.roll = a.roll + u * (b.roll - a.roll);
+      p.pitch = a.pitch + u * (b.pitch - a.pitch);
+      double dy = std::remainder(b.yaw - a.yaw, 2 * M_PI);
+      p.yaw = a.yaw + u * dy;  // the states' own headings (Dubins/Reeds-Shepp paths may reverse)
+      return p;
+    }
+    target -= seg;
+  }
+  return path.back();
+}
+
+Explorer::Explorer(render::Renderer& renderer, const octomap::OcTree& tree, TrialData data,
+                   std::unique_ptr<Overlay> overlay)
+    : renderer_(renderer), tree_(tree), data_(std::move(data)), overlay_(std::move(overlay)) {}
+
+Explorer::~Explorer() = default;
+
+core::Result<std::unique_ptr<Explorer>> Explorer::create(render::Renderer& renderer, const octomap::OcTree& tree,
+                                                         TrialData data, const ExplorerOptions& options) {
+  auto overlay = Overlay::create(renderer, options.overlay);
+  if (!overlay) return overlay.error();
+  auto e = std::unique_ptr<Explorer>(new Explorer(renderer, tree, std::move(data), std::move(overlay.value())));
+  e->mapBounds_ = render::occupiedBounds(tree);
+  if (!(e->mapBounds_.min.x <= e->mapBounds_.max.x)) e->mapBounds_ = {{-1, -1, 0}, {1, 1, 1}};
+  WidgetRegistry& w = e->widgets_;
+  w.addEnum("View/Camera/Mode", {"fit", "orbit", "top"}, 0,
+            "fit: orbit framing the problem; orbit: orbit framing the map; top: orthographic from above");
+  w.addFloat("View/Camera/Yaw", -60.0, -180.0, 180.0, "azimuth of the eye, degrees from +x");
+  w.addFloat("View/Camera/Pitch", 40.0, -10.0, 89.9, "elevation of the eye, degrees (positive looks down)");
+  w.addFloat("View/Camera/Distance", 0.0, 0.0, 10000.0, "orbit distance in metres; 0 = fitted");
+  const double zLo = std::floor(e->mapBounds_.min.z), zHi = std::ceil(e->mapBounds_.max.z + 1e-9);
+  w.addFloat("View/CutZ", zHi, zLo, zHi, "hide voxels above this height (m)");
+  w.addBool("Layers/Voxels", true, "the map");
+  w.addBool("Layers/Boxes", true, "start and goal boxes");
+  w.addBool("Layers/Paths", true, "the planners' paths");
+  w.addBool("Layers/Legend", true, "the legend panel");
+  w.addBool("Layers/UI", false, "these widget panels");
+  std::vector<std::string> spaces = e->data_.spaces.empty() ? std::vector<std::string>{"-"} : e->data_.spaces;
+  w.addEnum("Trial/Space", spaces, 0, "state space");
+  int maxProblem = 0, maxRun = 0;
+  for (const auto& p : e->data_.problems) maxProblem = std::max(maxProblem, p.index);
+  for (const auto& r : e->data_.runs) maxRun = std::max(maxRun, r.run);
+  w.addInt("Trial/Problem", 0, 0, maxProblem, "problem index in the space");
+  w.addInt("Trial/Run", -1, -1, maxRun, "run index; -1 = each planner's first exact run");
+  for (std::size_t i = 0; i < e->data_.planners.size(); ++i) {
+    Widget& pw = w.addBool("Trial/Planners/" + e->data_.planners[i], true, "show this planner's path");
+    pw.swatch = render::okabeIto(i);
+  }
+  w.addBool("Trial/GroundTruth", false, "the ground-truth path");
+  w.addBool("Replay/Robot", false, "the robot box at Replay/Time along each path");
+  w.addFloat("Replay/Time", 1.0, 0.0, 1.0, "fraction of each path's arc length");
+  return e;
+}
+
+core::Result<const TrialProblem*> Explorer::selectedProblem() const {
+  const std::string& space = widgets_.getEnum("Trial/Space");
+  const long long index = widgets_.getInt("Trial/Problem");
+  std::string have;
+  for (const auto& p : data_.problems) {
+    if (p.space != space) continue;
+    if (p.index == index) return &p;
+    have += (have.empty() ? "" : ", ") + std::to_string(p.index);
+  }
+  return core::Error{"no problem " + std::to_string(index) + " in space " + space +
+                     (have.empty() ? std::string(" (the space has no problems)") : "; problems: " + have)};
+}
+
+core::Result<std::vector<const TrialRun*>> Explorer::selectedRuns() const {
+  auto problem = selectedProblem();
+  if (!problem) return problem.error();
+  const long long runIndex = widgets_.getInt("Trial/Run");
+  std::vector<const TrialRun*> out;
+  std::set<int> existing;
+  for (const auto& planner : data_.planners) {
+    if (!widgets_.getBool("Trial/Planners/" + planner)) continue;
+    const TrialRun* chosen = nullptr;
+    for (const auto& r : data_.runs) {
+      if (r.planner != planner || r.space != (*problem)->space || r.problem != (*problem)->index) continue;
+      existing.insert(r.run);
+      if (runIndex >= 0 ? r.run == runIndex : (r.status == 6 && (!chosen || r.run < chosen->run))) chosen = &r;
+    }
+    if (chosen) out.push_back(chosen);
+  }
+  if (runIndex >= 0 && out.empty()) {
+    std::string have;
+    for (int r : existing) have += (have.empty() ? "" : ", ") + std::to_string(r);
+    return core::Error{"no run " + std::to_string(runIndex) + " of problem " + std::to_string((*problem)->index) +
+                       " in space " + (*problem)->space + " for the planners shown" +
+                       (have.empty() ? std::string(" (no runs stored)") : "; runs: " + have)};
+  }
+  return out;
+}
+
+core::Status Explorer::ensureMesh(double cutZ, int lod) {
+  if (meshKey_ && meshKey_->first == cutZ && meshKey_->second == lod) return {};
+  render::VoxelMeshOptions o;
+  o.cutAboveZ = cutZ;
+  o.lodLevel = lod;
+  auto mesh = render::buildVoxelMesh(tree_, o);
+  if (!mesh) return mesh.error();
+  if (auto st = renderer_.setMap(*mesh); !st) return st;
+  meshKey_ = std::pair{cutZ, lod};
+  return {};
+}
+
+core::Result<render::Image> Explorer::render(int width, int height) {
+  const WidgetRegistry& w = widgets_;
+  render::Scene scene;
+  scene.showMap = w.getBool("Layers/Voxels");
+  const TrialProblem* problem = nullptr;
+  std::vector<const TrialRun*> runs;
+  if (!data_.problems.empty()) {
+    auto p = selectedProblem();
+    if (!p) return p.error();
+    problem = *p;
+    auto r = selectedRuns();
+    if (!r) return r.error();
+    runs = std::move(r.value());
+  }
+  std::vector<core::Vec3> focus;
+  std::vector<LegendEntry> legend;
+  const double replayT = w.getFloat("Replay/Time");
+  const bool robot = w.getBool("Replay/Robot");
+  auto addPath = [&](const std::vector<core::Pose>& path, const std::string& label, render::Color color) {
+    render::PathLayer layer;
+    layer.label = label;
+    layer.points = points(path);
+    layer.color = color;
+    focus.insert(focus.end(), layer.points.begin(), layer.points.end());
+    if (robot && !path.empty()) {
+      render::Color c = color;
+      c.a = 0.9f;
+      scene.boxes.push_back({arcLengthPose(path, replayT), data_.box, c});
+    }
+    legend.push_back({label, color});
+    scene.paths.push_back(std::move(layer));
+  };
+  if (problem) {
+    if (w.getBool("Layers/Paths")) {
+      for (const TrialRun* r : runs) {
+        char label[160];
+        std::snprintf(label, sizeof label, "%s%s  %.1f m", r->planner.c_str(), r->status == 6 ? "" : " (approx.)",
+                      r->length);
+        addPath(r->path, label, render::okabeIto(plannerIndex(data_, r->planner)));
+      }
+    }
+    if (w.getBool("Trial/GroundTruth") && !problem->groundTruth.empty()) {
+      addPath(problem->groundTruth, "ground truth", kGroundTruthColor);
+    }
+    focus.push_back({problem->start.x, problem->start.y, problem->start.z});
+    focus.push_back({problem->goal.x, problem->goal.y, problem->goal.z});
+    if (w.getBool("Layers/Boxes")) {
+      scene.boxes.push_back({problem->start, data_.box, render::kStartColor});
+      scene.boxes.push_back({problem->goal, data_.box, render::kGoalColor});
+      legend.push_back({"start", render::kStartColor, true});
+      legend.push_back({"goal", render::kGoalColor, true});
+    }
+  }
+
+  const double aspect = static_cast<double>(width) / height;
+  const double boxPad = 0.5 * std::sqrt(data_.box.x * data_.box.x + data_.box.y * data_.box.y + data_.box.z * data_.box.z);
+  const double cutZ = w.getFloat("View/CutZ");
+  core::Aabb mapBox = mapBounds_;
+  mapBox.max.z = std::max(mapBox.min.z, std::min(mapBox.max.z, cutZ));
+  core::Aabb sceneBox = focus.empty() ? mapBox : render::merge(mapBox, render::boundsOfPoints(focus, boxPad));
+  const core::Aabb problemBox = focus.empty() ? mapBox : render::boundsOfPoints(focus, std::max(2.0 * boxPad, 1.0));
+  const std::string& mode = w.getEnum("View/Camera/Mode");
+  const double sceneRadius = 0.5 * std::sqrt(std::pow(sceneBox.size().x, 2) + std::pow(sceneBox.size().y, 2) +
+                                             std::pow(sceneBox.size().z, 2));
+  render::Camera camera;
+  if (mode == "top") {
+    camera = render::topDownCamera(sceneBox, aspect);
+    camera.eye.z = std::max(camera.eye.z, sceneBox.max.z + 1.0);
+    camera.farPlane = camera.eye.z - sceneBox.min.z + 1.0;
+  } else {
+    render::OrbitView view = render::fitOrbit(mode == "fit" ? problemBox : mapBox, aspect, w.getFloat("View/Camera/Yaw"),
+                                              w.getFloat("View/Camera/Pitch"), 40.0);
+    if (w.getFloat("View/Camera/Distance") > 0) view.distance = w.getFloat("View/Camera/Distance");
+    const glm::dvec3 target(view.target.x, view.target.y, view.target.z);
+    const glm::dvec3 centre((sceneBox.min.x + sceneBox.max.x) / 2, (sceneBox.min.y + sceneBox.max.y) / 2,
+                            (sceneBox.min.z + sceneBox.max.z) / 2);
+    camera = render::orbitCamera(view, sceneRadius + glm::length(target - centre));
+  }
+  if (auto st = render::checkCamera(camera, sceneBox, aspect); !st) return st.error();
+  if (scene.showMap) {
+    const int lod = render::chooseLodLevel(
+        tree_.getResolution(), glm::length(camera.target - camera.eye),
+        camera.projection == render::Projection::kPerspective ? camera.fovYDeg : 0.0, camera.orthoHeight, height);
+    if (auto st = ensureMesh(cutZ, lod); !st) return st.error();
+  }
+
+  render::FrameOptions frame;
+  frame.width = width;
+  frame.height = height;
+  frame.samples = 4;
+  if (auto st = renderer_.beginFrame(frame); !st) return st.error();
+  renderer_.drawScene(scene, camera);
+  const bool ui = w.getBool("Layers/UI");
+  const bool showLegend = w.getBool("Layers/Legend") && !legend.empty();
+  if (ui || showLegend) {
+    std::string title = data_.title;
+    if (problem) {
+      title += (title.empty() ? "" : ": ") + problem->space + ", problem " + std::to_string(problem->index);
+    }
+    auto st = overlay_->draw(width, height, [&](Overlay& o) {
+      if (!title.empty()) o.title(title);
+      if (showLegend) o.legend(legend, ui ? Corner::kBottomRight : Corner::kTopRight);
+      if (ui) {
+        const float pad = o.fontSize() * 0.5f;
+        ImGui::GetStyle().Alpha = 1.0f;
+        widgets_.drawPanels(static_cast<float>(width), pad, pad, {"Trial"});
+      }
+    });
+    if (!st) return st.error();
+  }
+  return renderer_.endFrame();
+}
+
+}  // namespace voxbench::ui
