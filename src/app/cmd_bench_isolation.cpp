@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <ompl/util/Console.h>
@@ -58,8 +59,8 @@ Stats statsOf(std::vector<double> v) {
   return s;
 }
 
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // A planar config for a map without one: SE2, a 1.0 x 0.7 x 0.5 m box, bounds inset 1 m from
@@ -153,29 +154,48 @@ int run(const IsolationArgs& args) {
   std::fflush(stdout);
 
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  const auto work = [&spec] { return bench::toJson(bench::runTrial(spec)); };
+  // The work stamps when it began and ended (steady_clock is CLOCK_MONOTONIC, one clock for
+  // every process), so that a run splits into start (fork, child setup), work and finish (result
+  // through the pipe, child exit, wait, parse).
+  const auto work = [&spec] {
+    const double begin = nowSeconds();
+    std::string json = bench::toJson(bench::runTrial(spec));
+    char stamp[64];
+    std::snprintf(stamp, sizeof stamp, "%.9f %.9f\n", begin, nowSeconds());
+    return stamp + json;
+  };
   bench::ChildLimits limits;
   limits.wallSeconds = args.time + config.killGrace;
   limits.memoryMb = config.maxMemoryMb;
 
   // Interleaved, so that drift (other load, a warming cache) falls on both sides alike.
   std::vector<double> inChild, inProcess, empty;
+  std::vector<double> startChild, startProcess, workChild, workProcess, finishChild, finishProcess;
   int solvedChild = 0, solvedProcess = 0;
   for (int i = 0; i < args.runs; ++i) {
     spec.runIndex = i;
     spec.seed = bench::runSeed(config, config::SpaceType::SE2, 0, *planner, i);
     for (const bool child : {true, false}) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = nowSeconds();
       const bench::ChildOutcome out = child ? bench::runInChild(work, limits) : bench::runInProcess(work);
-      auto rec = out.kind == bench::ChildOutcome::Kind::Ok ? bench::runFromJson(out.payload)
-                                                          : core::Result<bench::RunRecord>(core::Error{out.message});
-      const double wall = secondsSince(t0);
+      double begin = t0, end = t0;
+      std::size_t eol = std::string::npos;
+      if (out.kind == bench::ChildOutcome::Kind::Ok && std::sscanf(out.payload.c_str(), "%lf %lf", &begin, &end) == 2) {
+        eol = out.payload.find('\n');
+      }
+      auto rec = eol != std::string::npos
+                     ? bench::runFromJson(std::string_view(out.payload).substr(eol + 1))
+                     : core::Result<bench::RunRecord>(core::Error{out.message.empty() ? "no result" : out.message});
+      const double wall = nowSeconds() - t0;
       if (!rec) {
         printError(std::string(child ? "child" : "in-process") + " run " + std::to_string(i) + " failed: " +
                    rec.error().message);
         return kExitFailure;
       }
       (child ? inChild : inProcess).push_back(wall);
+      (child ? startChild : startProcess).push_back(begin - t0);
+      (child ? workChild : workProcess).push_back(end - begin);
+      (child ? finishChild : finishProcess).push_back(t0 + wall - end);
       if (rec->solved) ++(child ? solvedChild : solvedProcess);
     }
   }
@@ -196,6 +216,11 @@ int run(const IsolationArgs& args) {
   row("run in a child process", c);
   row("run in this process", p);
   row("empty child (fork+pipe+wait)", e);
+  std::printf("  median split, child vs in-process: start %.2f vs %.2f ms, work %.2f vs %.2f ms, finish %.2f vs "
+              "%.2f ms\n",
+              statsOf(startChild).median * 1e3, statsOf(startProcess).median * 1e3, statsOf(workChild).median * 1e3,
+              statsOf(workProcess).median * 1e3, statsOf(finishChild).median * 1e3,
+              statsOf(finishProcess).median * 1e3);
   std::printf("  solved: %d/%d in children, %d/%d in process\n", solvedChild, args.runs, solvedProcess, args.runs);
   const double overhead = c.median - p.median;
   const double percent = 100.0 * overhead / args.time;
