@@ -45,5 +45,5 @@ goal_tolerance: 0.2
 min_euclidean_dist_start_to_goal: 20.0
 motion_check_resolution: 0.1
 max_memory: 4096
-collision_checker: fcl
+collision_checker: fcl          # the paper's checker; voxel gives the same answers faster
 isolation: process

@@ -39,5 +39,5 @@ goal_tolerance: 0.2           # paper: 0.2
 min_euclidean_dist_start_to_goal: 20.0        # m (paper: 85 m on a 200 x 100 m map)
 motion_check_resolution: 0.1  # m: the map's voxel size
 max_memory: 4096              # MB per run (paper: 4096)
-collision_checker: fcl
+collision_checker: voxel        # exact (the same answers as FCL), and much faster
 isolation: process

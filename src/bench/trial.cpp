@@ -133,7 +133,9 @@ RunRecord runTrial(const TrialSpec& spec) {
       seen = count;
       double best = std::numeric_limits<double>::infinity();
       for (const ob::PlannerSolution& s : pdef->getSolutions()) {
-        if (!s.approximate_) best = std::min(best, s.cost_.value());
+        // Solutions added without an objective (APS, FMT*, addSolutionPath) carry no cost
+        // (OMPL leaves it 0): their path length is the cost of the path-length objective.
+        if (!s.approximate_) best = std::min(best, s.opt_ ? s.cost_.value() : s.length_);
       }
       if (std::isfinite(best)) {
         const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();

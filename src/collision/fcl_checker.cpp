@@ -12,13 +12,13 @@ namespace voxbench::collision {
 struct FclChecker::Impl {
   std::shared_ptr<fcl::OcTreed> tree;
   std::shared_ptr<fcl::Boxd> boxGeometry;
-  std::unique_ptr<fcl::CollisionObjectd> treeObject;
 };
 
 FclChecker::FclChecker(const env::Map& map, const core::BoxSize& box) : impl_(std::make_unique<Impl>()), box_(box) {
   impl_->tree = std::make_shared<fcl::OcTreed>(map.sharedTree());
   impl_->boxGeometry = std::make_shared<fcl::Boxd>(box.x, box.y, box.z);
-  impl_->treeObject = std::make_unique<fcl::CollisionObjectd>(impl_->tree, fcl::Transform3d::Identity());
+  impl_->boxGeometry->computeLocalAABB();
+  impl_->tree->computeLocalAABB();  // as a CollisionObject would; done once, before any query
 }
 
 FclChecker::~FclChecker() = default;
@@ -31,10 +31,11 @@ bool FclChecker::collides(const core::Pose& pose) const {
   fcl::Transform3d tf = fcl::Transform3d::Identity();
   tf.linear() = rotation.toRotationMatrix();
   tf.translation() = fcl::Vector3d(pose.x, pose.y, pose.z);
-  const fcl::CollisionObjectd boxObject(impl_->boxGeometry, tf);
   fcl::CollisionRequestd request;  // one contact is enough to say "collides"
   fcl::CollisionResultd result;
-  fcl::collide(&boxObject, impl_->treeObject.get(), request, result);
+  // The geometry-level overload: no per-call CollisionObject, whose constructor would write the
+  // shared box's local AABB from several threads at once (CForest, APS).
+  fcl::collide(impl_->boxGeometry.get(), tf, impl_->tree.get(), fcl::Transform3d::Identity(), request, result);
   return result.isCollision();
 }
 

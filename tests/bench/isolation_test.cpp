@@ -269,7 +269,7 @@ TEST_F(IsolationTest, CForestAndApsWithFourInstancesPlanRaceFreeWithBothCheckers
 // (APS, FMT*, DebugFaultPlanner) leave PlannerSolution::cost_ at its default, 0; the solution-set
 // watcher in trial.cpp (47e8087) takes that as the cost, records a 0 point, and then drops the
 // real final point. Disabled until trial.cpp uses `s.opt_ ? s.cost_.value() : s.length_`.
-TEST_F(IsolationTest, DISABLED_TheLastProgressPointIsTheSolutionsCostForPlannersThatLeaveCostUnset) {
+TEST_F(IsolationTest, TheLastProgressPointIsTheSolutionsCostForPlannersThatLeaveCostUnset) {
   const auto cfg = parse("DebugFaultPlanner, AnytimePathShortening",
                          "planner_timeout: 0.3\nbatch_size: 1\nparallel_instances: 2\nisolation: none\n");
   auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);

@@ -599,7 +599,7 @@ TEST(ToYaml, WritesEveryKeyWithCanonicalNamesAndAbsolutePaths) {
                           "motion_check_resolution:",
                           "planner_params:",
                           "parallel_instances:",
-                          "collision_checker: fcl",
+                          "collision_checker: voxel",
                           "isolation: process",
                           "isolation_grace:",
                           "max_problem_attempts:",

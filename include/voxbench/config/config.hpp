@@ -85,7 +85,7 @@ struct BenchmarkConfig {
   double motionCheckResolution = 0.0;      // motion_check_resolution, m; 0 = map resolution
   std::map<std::string, std::vector<ParamOverride>> plannerParams;  // planner_params
   int parallelInstances = 8;               // parallel_instances (CForest, APS)
-  std::string collisionChecker = "fcl";    // collision_checker: fcl | voxel
+  std::string collisionChecker = "voxel";  // collision_checker: voxel (default, exact) | fcl (reference)
   Isolation isolation = Isolation::Process;  // isolation: process | none
   double killGrace = 5.0;                  // isolation_grace, s beyond the time budget
   int maxProblemAttempts = 200;            // max_problem_attempts: candidate pairs per problem
