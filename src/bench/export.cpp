@@ -1,5 +1,6 @@
 #include "voxbench/bench/export.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -12,16 +13,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The shortest text that reads back as the same double.
+std::string shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 std::string fmtValue(const std::optional<double>& v, const std::string& type) {
   if (!v) return "";  // the parser stores an empty value as NULL
-  std::ostringstream o;
-  if (type == "REAL") {
-    o.precision(17);
-    o << *v;
-  } else {
-    o << static_cast<long long>(*v);
-  }
-  return o.str();
+  if (type == "REAL") return shortest(*v);
+  return std::to_string(static_cast<long long>(*v));
 }
 
 // Writes `text` to `path` through a temporary file and a rename: no half-written file remains.
@@ -51,7 +53,6 @@ core::Status writeAtomically(const fs::path& path, const std::string& text) {
 std::string omplLog(const ExperimentRow& e, const std::vector<StoredRun>& runs,
                     const std::vector<PlannerRow>& planners) {
   std::ostringstream o;
-  o.precision(17);
   // e.version is "OMPL 1.5.2"; the log's first line is "OMPL version 1.5.2".
   const auto gap = e.version.find(' ');
   o << (gap == std::string::npos ? std::string("OMPL") : e.version.substr(0, gap)) << " version "
@@ -63,10 +64,10 @@ std::string omplLog(const ExperimentRow& e, const std::vector<StoredRun>& runs,
   o << "<<<|\n" << e.setup << (e.setup.empty() || e.setup.back() == '\n' ? "" : "\n") << "|>>>\n";
   o << "<<<|\n" << e.cpuinfo << "\n|>>>\n";
   o << e.seed << " is the random seed\n";
-  o << e.timeLimit << " seconds per run\n";
-  o << e.memoryLimit << " MB per run\n";
+  o << shortest(e.timeLimit) << " seconds per run\n";
+  o << shortest(e.memoryLimit) << " MB per run\n";
   o << e.runCount << " runs per planner\n";
-  o << e.totalTime << " seconds spent to collect the data\n";
+  o << shortest(e.totalTime) << " seconds spent to collect the data\n";
   o << "1 enum type\n";
   o << "status";
   // OMPL's status enum; voxbench's out-of-memory is exported as Crash, the nearest OMPL value.
@@ -118,7 +119,7 @@ std::string omplLog(const ExperimentRow& e, const std::vector<StoredRun>& runs,
     o << "best cost REAL\n";
     o << mine.size() << " runs\n";
     for (const StoredRun* r : mine) {
-      for (const ProgressPoint& p : r->record.progress) o << p.time << "," << p.bestCost << ",;";
+      for (const ProgressPoint& p : r->record.progress) o << shortest(p.time) << "," << shortest(p.bestCost) << ",;";
       o << "\n";
     }
     o << ".\n";
@@ -168,7 +169,6 @@ core::Status exportCsv(ResultStore& store, const fs::path& path) {
   std::map<std::int64_t, double> gt;
   for (const auto& p : problems.value()) gt[p.id] = p.gtMetricLength;
   std::ostringstream o;
-  o.precision(12);
   o << "space,planner,seed";
   for (const RunColumn& c : runColumns()) o << "," << c.column();
   o << ",failure,ground_truth_metres\n";
@@ -177,7 +177,7 @@ core::Status exportCsv(ResultStore& store, const fs::path& path) {
     for (const RunColumn& c : runColumns()) o << "," << fmtValue(c.value(r.record), c.type);
     o << "," << csvEscape(r.record.failure) << ",";
     auto it = gt.find(r.problemId);
-    if (it != gt.end()) o << it->second;
+    if (it != gt.end()) o << shortest(it->second);
     o << "\n";
   }
   return writeAtomically(path, o.str());
