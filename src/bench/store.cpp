@@ -97,7 +97,15 @@ std::string runsTableSql() {
   sql += ", seed INTEGER, vb_problem_id INTEGER, failure TEXT"
          ", FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE"
          ", FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
-         "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);";
+         "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);"
+         // The views ompl_benchmark_statistics adds and Planner Arena reads. voxbench stores one
+         // configuration per planner name, so each planner's configuration is its best one.
+         "CREATE VIEW IF NOT EXISTS bestPlannerConfigsPerExperiment AS "
+         "SELECT plannerid, experimentid, AVG(solved) AS avg_solved, AVG(time) AS avg_total_time "
+         "FROM runs GROUP BY plannerid, experimentid ORDER BY avg_solved DESC, avg_total_time ASC;"
+         "CREATE VIEW IF NOT EXISTS bestPlannerConfigs AS "
+         "SELECT plannerid, AVG(solved) AS avg_solved, AVG(time) AS avg_total_time "
+         "FROM runs GROUP BY plannerid ORDER BY avg_solved DESC, avg_total_time ASC;";
   return sql;
 }
 

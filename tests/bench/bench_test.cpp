@@ -90,6 +90,20 @@ testing::TempDir* BenchTest::dir_ = nullptr;
 fs::path* BenchTest::mapPath_ = nullptr;
 env::Map* BenchTest::map_ = nullptr;
 
+// Counts rows of `sql` in the database at `db`.
+long long countRows(const fs::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  long long n = -1;
+  if (sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW) {
+    n = sqlite3_column_int64(s, 0);
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(h);
+  return n;
+}
+
 TEST_F(BenchTest, ProblemGenerationIsIdenticalForTheSameSeedAndDiffersForAnother) {
   const auto cfg = parse(yaml("RRTstar"));
   collision::FclChecker checker(*map_, cfg.robotBody);
@@ -269,6 +283,11 @@ TEST_F(BenchTest, TheExperimentFillsTheDatabaseAndResumeAddsNothingTwice) {
     EXPECT_EQ(resumed->runsDone, 0);
     EXPECT_EQ(resumed->runsSkipped, 4);
     EXPECT_EQ(store->runCount().value(), 4u);
+    // Planner Arena's tables and views are there.
+    EXPECT_EQ(countRows(db, "SELECT count(*) FROM bestPlannerConfigs"), 2);
+    EXPECT_EQ(countRows(db, "SELECT count(*) FROM bestPlannerConfigsPerExperiment"), 2);
+    EXPECT_EQ(countRows(db, "SELECT count(*) FROM enums WHERE name = 'status'"), 10);
+    EXPECT_EQ(countRows(db, "SELECT count(*) FROM progress"), countRows(db, "SELECT count(*) FROM progress WHERE best_cost > 0"));
     auto meta = store->meta("config_yaml");
     ASSERT_TRUE(meta.ok() && meta.value());
     EXPECT_EQ(*meta.value(), config::toYaml(cfg)) << "the resolved config is stored";
@@ -332,20 +351,6 @@ TEST_F(BenchTest, ProgressIsRecordedRaceFreeForBitStarAndForPlannersWithoutCallb
       EXPECT_LE(r.timeToFirstSolution, r.time + 0.05) << planner;
     }
   }
-}
-
-// Counts rows of `sql` in the database at `db`.
-long long countRows(const fs::path& db, const std::string& sql) {
-  sqlite3* h = nullptr;
-  sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* s = nullptr;
-  long long n = -1;
-  if (sqlite3_prepare_v2(h, sql.c_str(), -1, &s, nullptr) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW) {
-    n = sqlite3_column_int64(s, 0);
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(h);
-  return n;
 }
 
 TEST_F(BenchTest, KillMinus9DuringARunThenResumeLosesNothingAndDuplicatesNothing) {
