@@ -21,6 +21,7 @@ struct RunArgs {
   std::string config;
   std::string out;
   bool resume = false;
+  bool force = false;
   std::string checker;
   bool quiet = false;
 };
@@ -52,6 +53,9 @@ int run(const RunArgs& args) {
     return kExitFailure;
   }
   std::error_code ec;
+  if (args.force) {
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(config.resultsOutputFile.string() + suffix, ec);
+  }
   if (config.resultsOutputFile.has_parent_path()) fs::create_directories(config.resultsOutputFile.parent_path(), ec);
   auto store = bench::ResultStore::open(config.resultsOutputFile);
   if (!store) {
@@ -88,7 +92,8 @@ void addRunCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("config", args->config, "YAML configuration (see the README's configuration reference)")
       ->required();
   cmd->add_option("--out,-o", args->out, "Results database (overrides results_output_file)");
-  cmd->add_flag("--resume", args->resume, "Continue a database: skip every run already stored");
+  auto* resume = cmd->add_flag("--resume", args->resume, "Continue a database: skip every run already stored");
+  cmd->add_flag("--force", args->force, "Delete an existing results database first and start over")->excludes(resume);
   cmd->add_option("--checker", args->checker, "Collision checker (overrides collision_checker): fcl | voxel");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
   cmd->callback([args, &exitCode] { exitCode = run(*args); });

@@ -253,7 +253,7 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
     if (!count) return count.error();
     if (count.value() > 0) {
       return Error{store.path().string() + ": the database already holds " + std::to_string(count.value()) +
-                   " runs; pass --resume to continue it, or choose another --out"};
+                   " runs; pass --resume to continue it, --force to start over, or choose another --out"};
     }
   }
   if (!stored.value()) {
@@ -315,7 +315,6 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
     auto expId = store.ensureExperiment(row);
     if (!expId) return expId.error();
     const auto expStart = std::chrono::steady_clock::now();
-    auto& spaceSummary = summary.bySpace[spaceStr];
 
     for (int pi = 0; pi < config.epochs; ++pi) {
       auto found = store.findProblem(spaceStr, pi);
@@ -426,7 +425,6 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
           const RunRecord rec = executeTrial(spec);
           if (auto id = store.insertRun(expId.value(), pid, problem.id, rec); !id) return id.error();
           ++summary.runsDone;
-          tally(spaceSummary[planner], rec);
           if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort || rec.status == RunStatus::OutOfMemory) {
             progress.message("warning: " + runLabel(rec) + ": " + std::string(statusName(rec.status)) + " (" +
                              rec.failure + "); recorded, continuing");
@@ -439,6 +437,11 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
     }
   }
   progress.finish();
+  // The summary covers every run in the database, including those of earlier (resumed) sessions.
+  auto all = store.runs();
+  if (!all) return all.error();
+  summary.bySpace.clear();
+  for (const StoredRun& r : all.value()) tally(summary.bySpace[r.record.space][r.record.planner], r.record);
   summary.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }
