@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <climits>
 #include <cmath>
 
 #include "box_box_sat.hpp"
@@ -36,26 +37,90 @@ struct Slab {
   bool flat = true;  // r == 0 (to the last denormal): l does not depend on s
   double invR = 0.0;
   double ry = 0.0, rz = 0.0;
-  double inLo = 0.0, inHi = 0.0;    // +-(half side - margin): centres inside the box
-  double outLo = 0.0, outHi = 0.0;  // +-(half side + the cell's half projection + margin)
-  double inW = 0.0, outW = 0.0;     // the unsigned widths, for flat slabs
 };
+
+// The cells (s = 1) or 4^3 blocks (s = 4) of grid row (j, k) whose centres lie within the half
+// widths w[m] along the three robot axes (and within xLimit of the centre along x), set up once per
+// query so that a row costs a few multiply-adds. In index units the bounds of slab m are
+// base - gy * j - gz * k; slabs whose axis is orthogonal to x ("flat") test |fy j + fz k + f0| <= w.
+// The cell ranges [a, b] of one row (empty when a > b).
+struct Range {
+  int a, b;
+};
+
+struct RowClassifier {
+  double lo[3], hi[3], gy[3], gz[3];
+  double fy[3], fz[3], f0[3], fw[3];
+  int n = 0, nf = 0;
+  double xLo = 0.0, xHi = 0.0, maxX = 0.0;
+  bool never = false;  // some width is negative: no centre qualifies
+
+  RowClassifier(const Slab slabs[3], const double c[3], const double w[3], double xLimit, double s, double maxIndex) {
+    maxX = maxIndex;
+    xLo = (-xLimit - 0.5 * s + c[0]) / s;
+    xHi = (xLimit - 0.5 * s + c[0]) / s;
+    for (int m = 0; m < 3; ++m) {
+      if (w[m] < 0.0) never = true;
+      const Slab& sl = slabs[m];
+      const double sy = sl.ry * s, sz = sl.rz * s, o = sl.ry * (0.5 * s - c[1]) + sl.rz * (0.5 * s - c[2]);
+      if (sl.flat) {
+        fy[nf] = sy;
+        fz[nf] = sz;
+        f0[nf] = o;
+        fw[nf] = w[m];
+        ++nf;
+        continue;
+      }
+      const double half = std::abs(w[m] * sl.invR), shift = -o * sl.invR - 0.5 * s + c[0];
+      lo[n] = (shift - half) / s;
+      hi[n] = (shift + half) / s;
+      gy[n] = sl.ry * sl.invR;
+      gz[n] = sl.rz * sl.invR;
+      ++n;
+    }
+  }
+
+  // The qualifying index range of row (j, k), clipped to [xa, xb]; empty when a > b.
+  [[nodiscard]] Range row(int j, int k, int xa, int xb) const noexcept {
+    const double dj = j, dk = k;
+    for (int f = 0; f < nf; ++f) {
+      if (std::abs(fy[f] * dj + fz[f] * dk + f0[f]) > fw[f]) return Range{1, 0};
+    }
+    double a = xLo, b = xHi;
+    for (int m = 0; m < n; ++m) {
+      const double t = gy[m] * dj + gz[m] * dk;
+      a = std::max(a, lo[m] - t);
+      b = std::min(b, hi[m] - t);
+    }
+    if (!(a <= b)) return Range{1, 0};
+    return Range{std::max(ceilInt(std::clamp(a, -4.0, maxX)), xa), std::min(floorInt(std::clamp(b, -4.0, maxX)), xb)};
+  }
+};
+
+// FclChecker's rotation, bit for bit: core::quaternion() and Eigen's toRotationMatrix(), with
+// sin/cos of a zero angle replaced by their exact values (yaw-only poses skip four libm calls).
+Eigen::Matrix3d fclRotation(const core::Pose& p) noexcept {
+  const double hr = p.roll / 2, hp = p.pitch / 2, hy = p.yaw / 2;
+  const double cr = hr == 0 ? 1.0 : std::cos(hr), sr = hr == 0 ? hr : std::sin(hr);
+  const double cp = hp == 0 ? 1.0 : std::cos(hp), sp = hp == 0 ? hp : std::sin(hp);
+  const double cy = std::cos(hy), sy = std::sin(hy);
+  const core::QuaternionWxyz q{cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+                               cr * cp * sy - sr * sp * cy};
+  return Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
+}
 
 struct ShellRow {
   int base, j, k;
   std::uint64_t bits;
 };
 
-// The cell ranges [a, b] of one row (empty when a > b).
-struct Range {
-  int a, b;
-};
 
 }  // namespace
 
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : grid_(), box_(box) {
   const auto start = std::chrono::steady_clock::now();
   grid_ = VoxelGrid::build(map.tree());
+  blocks_ = VoxelGrid::coarsen(grid_);
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
 }
 
@@ -87,8 +152,7 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   }
 
   // The rotation exactly as FclChecker hands it to FCL.
-  const core::QuaternionWxyz q = core::quaternion(pose);
-  const Eigen::Matrix3d M = Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
+  const Eigen::Matrix3d M = fclRotation(pose);
   detail::RobotBox rb{};
   const double side[3] = {box_.x, box_.y, box_.z};
   for (int i = 0; i < 3; ++i) {
@@ -120,6 +184,7 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   }
 
   Slab slabs[3];
+  double qSum[3];
   for (int m = 0; m < 3; ++m) {
     Slab& s = slabs[m];
     const double r = rb.R[0][m];
@@ -127,54 +192,33 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
     s.invR = s.flat ? 0.0 : 1.0 / r;
     s.ry = rb.R[1][m];
     s.rz = rb.R[2][m];
-    s.inW = Bu[m] - kMargin;
-    s.outW = Bu[m] + 0.5 * (rb.Q[0][m] + rb.Q[1][m] + rb.Q[2][m]) + kMargin;
-    const double sign = r > 0 ? 1.0 : -1.0;
-    s.inLo = -sign * s.inW;
-    s.inHi = sign * s.inW;
-    s.outLo = -sign * s.outW;
-    s.outHi = sign * s.outW;
+    qSum[m] = rb.Q[0][m] + rb.Q[1][m] + rb.Q[2][m];
   }
-  const double xOut = e[0] + 0.5 + kMargin;
-  const double maxX = dims[0] + 4.0;
-  // Cells of row (dy, dz) whose centre is inside the box, clipped to [xa, xb].
-  auto innerRange = [&](const double off[3], int xa, int xb) {
-    double sLo = -1e300, sHi = 1e300;
-    for (int m = 0; m < 3; ++m) {
-      const Slab& s = slabs[m];
-      if (s.flat) {
-        if (std::abs(off[m]) > s.inW) return Range{1, 0};
-        continue;
-      }
-      sLo = std::max(sLo, (s.inLo - off[m]) * s.invR);
-      sHi = std::min(sHi, (s.inHi - off[m]) * s.invR);
+  // Half widths along each robot axis, for cells (s = 1) and 4^3 blocks (s = 4): "in" holds the
+  // centres of cells/blocks lying inside the box, "out" those of cells/blocks that may touch it.
+  const auto& bdims = blocks_.dims();
+  const double maxX = dims[0] + 4.0, maxBlockX = bdims[0] + 4.0;
+  double w[3];
+  for (int m = 0; m < 3; ++m) w[m] = Bu[m] - kMargin;
+  const RowClassifier cellIn(slabs, c, w, 1e300, 1.0, maxX);
+  for (int m = 0; m < 3; ++m) w[m] = Bu[m] + 0.5 * qSum[m] + kMargin;
+  const RowClassifier cellOut(slabs, c, w, e[0] + 0.5 + kMargin, 1.0, maxX);
+  for (int m = 0; m < 3; ++m) w[m] = Bu[m] - 2.0 * qSum[m] - kMargin;
+  const RowClassifier blockIn(slabs, c, w, 1e300, 4.0, maxBlockX);
+  for (int m = 0; m < 3; ++m) w[m] = Bu[m] + 2.0 * qSum[m] + kMargin;
+  const RowClassifier blockOut(slabs, c, w, e[0] + 2.0 + kMargin, 4.0, maxBlockX);
+  // Bits [a, b] of row (j, k) of `g`, word by word; calls f(base, word) for non-zero words.
+  constexpr int kBX = VoxelGrid::kBrickX;
+  auto anyIn = [](const VoxelGrid& g, Range r, int j, int k) {
+    for (int b = r.a / kBX; r.a <= r.b && b <= r.b / kBX; ++b) {
+      const int first = std::max(r.a, b * kBX) - b * kBX, last = std::min(r.b, b * kBX + kBX - 1) - b * kBX;
+      if ((g.rowWord(b, j, k) & bitRange(first, last)) != 0) return true;
     }
-    return Range{std::max(ceilInt(std::clamp(sLo + c[0] - 0.5, -4.0, maxX)), xa),
-                 std::min(floorInt(std::clamp(sHi + c[0] - 0.5, -4.0, maxX)), xb)};
-  };
-  // Cells of the row not separated from the box along any face axis, clipped to [xa, xb].
-  auto outerRange = [&](const double off[3], int xa, int xb) {
-    double sLo = -xOut, sHi = xOut;
-    for (int m = 0; m < 3; ++m) {
-      const Slab& s = slabs[m];
-      if (s.flat) {
-        if (std::abs(off[m]) > s.outW) return Range{1, 0};
-        continue;
-      }
-      sLo = std::max(sLo, (s.outLo - off[m]) * s.invR);
-      sHi = std::min(sHi, (s.outHi - off[m]) * s.invR);
-    }
-    return Range{std::max(ceilInt(std::clamp(sLo + c[0] - 0.5, -4.0, maxX)), xa),
-                 std::min(floorInt(std::clamp(sHi + c[0] - 0.5, -4.0, maxX)), xb)};
-  };
-  auto offsets = [&](int j, int k, double off[3]) {
-    const double dy = j + 0.5 - c[1], dz = k + 0.5 - c[2];
-    for (int m = 0; m < 3; ++m) off[m] = slabs[m].ry * dy + slabs[m].rz * dz;
+    return false;
   };
 
-  constexpr int kBX = VoxelGrid::kBrickX;
-  // Quick accept: an occupied cell whose centre is inside the box, on the 3 x 3 x-rows nearest
-  // the centre (most colliding poses end here).
+  // 1. Quick accept: an occupied cell whose centre is inside the box, on the 3 x 3 x-rows nearest
+  //    the centre (most colliding poses end here).
   {
     const int jc = std::clamp(floorInt(std::clamp(c[1], -4.0, dims[1] + 4.0)), lo[1], hi[1]);
     const int kc = std::clamp(floorInt(std::clamp(c[2], -4.0, dims[2] + 4.0)), lo[2], hi[2]);
@@ -185,15 +229,33 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
       for (int dj : kOrder) {
         const int j = jc + dj;
         if (j < lo[1] || j > hi[1]) continue;
-        bool any = false;
-        for (int b = lo[0] / kBX; b <= hi[0] / kBX && !any; ++b) any = grid_.rowWord(b, j, k) != 0;
-        if (!any) continue;
-        double off[3];
-        offsets(j, k, off);
-        const Range in = innerRange(off, lo[0], hi[0]);
-        for (int b = in.a / kBX; in.a <= in.b && b <= in.b / kBX; ++b) {
-          const int first = std::max(in.a, b * kBX) - b * kBX, last = std::min(in.b, b * kBX + kBX - 1) - b * kBX;
-          if ((grid_.rowWord(b, j, k) & bitRange(first, last)) != 0) return true;
+        const Range in = cellIn.row(j, k, lo[0], hi[0]);
+        if (in.a <= in.b && anyIn(grid_, in, j, k)) return true;
+      }
+    }
+  }
+
+  // 2. Coarse hit search, from the centre out: a non-empty 4^3 block lying inside the box holds an
+  //    occupied cell inside the box.
+  if (!blockIn.never) {
+    const int bLo[3] = {lo[0] / 4, lo[1] / 4, lo[2] / 4}, bHi[3] = {hi[0] / 4, hi[1] / 4, hi[2] / 4};
+    const int jc = std::clamp(floorInt(std::clamp(c[1] * 0.25, -4.0, bdims[1] + 4.0)), bLo[1], bHi[1]);
+    const int kc = std::clamp(floorInt(std::clamp(c[2] * 0.25, -4.0, bdims[2] + 4.0)), bLo[2], bHi[2]);
+    for (int dk = 0; kc - dk >= bLo[2] || kc + dk <= bHi[2]; ++dk) {
+      for (int sk = 0; sk < (dk == 0 ? 1 : 2); ++sk) {
+        const int k = sk == 0 ? kc + dk : kc - dk;
+        if (k < bLo[2] || k > bHi[2]) continue;
+        for (int dj = 0; jc - dj >= bLo[1] || jc + dj <= bHi[1]; ++dj) {
+          bool anyHere = false;
+          for (int sj = 0; sj < (dj == 0 ? 1 : 2); ++sj) {
+            const int j = sj == 0 ? jc + dj : jc - dj;
+            if (j < bLo[1] || j > bHi[1]) continue;
+            const Range in = blockIn.row(j, k, bLo[0], bHi[0]);
+            if (in.a > in.b) continue;
+            anyHere = true;
+            if (anyIn(blocks_, in, j, k)) return true;
+          }
+          if (!anyHere && dj > 0) break;  // the inner region is convex: past its edge in j
         }
       }
     }
@@ -221,63 +283,44 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
     return false;
   };
 
-  constexpr int kCellsX = kBX * VoxelGrid::kChunkX;
-  constexpr int kCellsY = VoxelGrid::kBrickY * VoxelGrid::kChunkY;
-  constexpr int kCellsZ = VoxelGrid::kBrickZ * VoxelGrid::kChunkZ;
-  for (int cz = lo[2] / kCellsZ; cz <= hi[2] / kCellsZ; ++cz) {
-    for (int cy = lo[1] / kCellsY; cy <= hi[1] / kCellsY; ++cy) {
-      for (int cx = lo[0] / kCellsX; cx <= hi[0] / kCellsX; ++cx) {
-        const VoxelGrid::Chunk* chunk = grid_.chunk(cx, cy, cz);
-        if (chunk == nullptr) continue;
-        const int bx0 = std::max(lo[0] / kBX - cx * VoxelGrid::kChunkX, 0);
-        const int bx1 = std::min(hi[0] / kBX - cx * VoxelGrid::kChunkX, VoxelGrid::kChunkX - 1);
-        const int by0 = std::max(lo[1] / VoxelGrid::kBrickY - cy * VoxelGrid::kChunkY, 0);
-        const int by1 = std::min(hi[1] / VoxelGrid::kBrickY - cy * VoxelGrid::kChunkY, VoxelGrid::kChunkY - 1);
-        const int bz0 = std::max(lo[2] / VoxelGrid::kBrickZ - cz * VoxelGrid::kChunkZ, 0);
-        const int bz1 = std::min(hi[2] / VoxelGrid::kBrickZ - cz * VoxelGrid::kChunkZ, VoxelGrid::kChunkZ - 1);
-        const std::uint64_t columns = bitRange(bx0, bx1) * 0x1111111111111111ull;
-        const std::uint64_t rows = bitRange(by0 * VoxelGrid::kChunkX, by1 * VoxelGrid::kChunkX + VoxelGrid::kChunkX - 1);
-        for (int lbz = bz0; lbz <= bz1; ++lbz) {
-          const int z0 = (cz * VoxelGrid::kChunkZ + lbz) * VoxelGrid::kBrickZ;
-          const int ka = std::max(lo[2], z0) - z0, kb = std::min(hi[2], z0 + VoxelGrid::kBrickZ - 1) - z0;
-          const std::uint64_t kSpread = bitRange(4 * ka, 4 * kb + 3) & 0x1111ull;
-          for (std::uint64_t m = chunk->nonEmpty[static_cast<std::size_t>(lbz)] & columns & rows; m != 0; m &= m - 1) {
-            const int b = std::countr_zero(m);
-            const int lbx = b % VoxelGrid::kChunkX, lby = b / VoxelGrid::kChunkX;
-            const std::uint32_t id =
-                chunk->bricks[static_cast<std::size_t>(lbx + VoxelGrid::kChunkX * (lby + VoxelGrid::kChunkY * lbz))];
-            const int y0 = (cy * VoxelGrid::kChunkY + lby) * VoxelGrid::kBrickY;
-            const int ja = std::max(lo[1], y0) - y0, jb = std::min(hi[1], y0 + VoxelGrid::kBrickY - 1) - y0;
-            std::uint64_t wanted = grid_.rowSummary(id) & (bitRange(ja, jb) * kSpread);
-            if (wanted == 0) continue;
-            const VoxelGrid::Brick& brick = grid_.brick(id);
-            const int base = (cx * VoxelGrid::kChunkX + lbx) * kBX;
-            const int xa = std::max(lo[0], base), xb = std::min(hi[0], base + kBX - 1);
-            const std::uint64_t xMask = bitRange(xa - base, xb - base);
-            for (; wanted != 0; wanted &= wanted - 1) {
-              const int r = std::countr_zero(wanted);
-              const std::uint64_t word = brick.rows[static_cast<std::size_t>(r)] & xMask;
-              if (word == 0) continue;
-              const int j = y0 + r % VoxelGrid::kBrickY, k = z0 + r / VoxelGrid::kBrickY;
-              double off[3];
-              offsets(j, k, off);
-              const Range out = outerRange(off, xa, xb);
-              if (out.a > out.b) continue;
-              std::uint64_t candidates = word & bitRange(out.a - base, out.b - base);
+  // 3. Every 4^3 block row that may touch the box; in its candidate blocks, every cell row.
+  for (int bk = lo[2] / 4; bk <= hi[2] / 4; ++bk) {
+    for (int bj = lo[1] / 4; bj <= hi[1] / 4; ++bj) {
+      const Range ob = blockOut.row(bj, bk, lo[0] / 4, hi[0] / 4);
+      if (ob.a > ob.b) continue;
+      int first = INT_MAX, last = -1;  // occupied candidate blocks
+      for (int b = ob.a / kBX; b <= ob.b / kBX; ++b) {
+        const int f = std::max(ob.a, b * kBX) - b * kBX, l = std::min(ob.b, b * kBX + kBX - 1) - b * kBX;
+        const std::uint64_t word = blocks_.rowWord(b, bj, bk) & bitRange(f, l);
+        if (word == 0) continue;
+        first = std::min(first, b * kBX + std::countr_zero(word));
+        last = b * kBX + 63 - std::countl_zero(word);
+      }
+      if (last < 0) continue;
+      const int xa = std::max(lo[0], 4 * first), xb = std::min(hi[0], 4 * last + 3);
+      const int k0 = std::max(lo[2], 4 * bk), k1 = std::min(hi[2], 4 * bk + 3);
+      const int j0 = std::max(lo[1], 4 * bj), j1 = std::min(hi[1], 4 * bj + 3);
+      for (int k = k0; k <= k1; ++k) {
+        for (int j = j0; j <= j1; ++j) {
+          const Range out = cellOut.row(j, k, xa, xb);
+          if (out.a > out.b) continue;
+          for (int b = out.a / kBX; b <= out.b / kBX; ++b) {
+            const int base = b * kBX;
+            const int f = std::max(out.a, base) - base, l = std::min(out.b, base + kBX - 1) - base;
+            std::uint64_t candidates = grid_.rowWord(b, j, k) & bitRange(f, l);
+            if (candidates == 0) continue;
+            const Range in = cellIn.row(j, k, std::max(out.a, base), std::min(out.b, base + kBX - 1));
+            if (in.a <= in.b) {
+              const std::uint64_t innerMask = bitRange(in.a - base, in.b - base);
+              if ((candidates & innerMask) != 0) return true;
+              candidates &= ~innerMask;
               if (candidates == 0) continue;
-              const Range in = innerRange(off, xa, xb);
-              if (in.a <= in.b) {
-                const std::uint64_t innerMask = bitRange(in.a - base, in.b - base);
-                if ((candidates & innerMask) != 0) return true;
-                candidates &= ~innerMask;
-                if (candidates == 0) continue;
-              }
-              const ShellRow row{base, j, k, candidates};
-              if (shellCount < static_cast<int>(std::size(shell))) {
-                shell[shellCount++] = row;
-              } else if (exactRow(row)) {
-                return true;
-              }
+            }
+            const ShellRow row{base, j, k, candidates};
+            if (shellCount < static_cast<int>(std::size(shell))) {
+              shell[shellCount++] = row;
+            } else if (exactRow(row)) {
+              return true;
             }
           }
         }

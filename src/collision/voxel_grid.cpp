@@ -110,6 +110,59 @@ VoxelGrid VoxelGrid::build(const octomap::OcTree& tree) {
   return g;
 }
 
+VoxelGrid VoxelGrid::coarsen(const VoxelGrid& fine) {
+  constexpr int kF = 4;
+  VoxelGrid g;
+  if (fine.empty()) return g;
+  g.resolution_ = fine.resolution_ * kF;
+  const std::array<int, 3> cellsPerChunk{kBrickX * kChunkX, kBrickY * kChunkY, kBrickZ * kChunkZ};
+  for (int a = 0; a < 3; ++a) {
+    g.dims_[a] = (fine.dims_[a] + kF - 1) / kF;
+    g.chunkDims_[a] = (g.dims_[a] + cellsPerChunk[a] - 1) / cellsPerChunk[a];
+  }
+  g.chunkIds_.assign(static_cast<std::size_t>(g.chunkDims_[0]) * static_cast<std::size_t>(g.chunkDims_[1]) *
+                         static_cast<std::size_t>(g.chunkDims_[2]),
+                     0u);
+  for (int cz = 0; cz < fine.chunkDims_[2]; ++cz) {
+    for (int cy = 0; cy < fine.chunkDims_[1]; ++cy) {
+      for (int cx = 0; cx < fine.chunkDims_[0]; ++cx) {
+        const Chunk* c = fine.chunk(cx, cy, cz);
+        if (c == nullptr) continue;
+        for (std::size_t s = 0; s < c->bricks.size(); ++s) {
+          const std::uint32_t id = c->bricks[s];
+          if (id == kEmptyBrick) continue;
+          const int bx = cx * kChunkX + static_cast<int>(s % kChunkX);
+          const int by = cy * kChunkY + static_cast<int>((s / kChunkX) % kChunkY);
+          const int bz = cz * kChunkZ + static_cast<int>(s / (kChunkX * kChunkY));
+          // A fine brick's 64 x-cells are 16 blocks of one coarse brick column.
+          for (int r = 0; r < kBrickY * kBrickZ; ++r) {
+            const std::uint64_t w = fine.bricks_[id].rows[static_cast<std::size_t>(r)];
+            if (w == 0) continue;
+            std::uint64_t bits = 0;
+            for (int b = 0; b < kBrickX / kF; ++b) {
+              if (((w >> (kF * b)) & 0xFull) != 0) bits |= 1ull << b;
+            }
+            const int j = by * kBrickY + r % kBrickY, k = bz * kBrickZ + r / kBrickY;
+            g.orRow(bx / kF, j / kF, k / kF, bits << ((bx % kF) * (kBrickX / kF)));
+          }
+        }
+      }
+    }
+  }
+  g.finish();
+  return g;
+}
+
+void VoxelGrid::orRow(int bx, int j, int k, std::uint64_t bits) {
+  std::uint32_t& slot = brickSlot(bx, j / kBrickY, k / kBrickZ);
+  if (slot == kFullBrick) return;
+  if (slot == kEmptyBrick) {
+    slot = static_cast<std::uint32_t>(bricks_.size());
+    bricks_.emplace_back();
+  }
+  bricks_[slot].rows[static_cast<std::size_t>(j % kBrickY + kBrickY * (k % kBrickZ))] |= bits;
+}
+
 std::uint32_t& VoxelGrid::brickSlot(int bx, int by, int bz) {
   const std::size_t c = index(bx / kChunkX, by / kChunkY, bz / kChunkZ);
   if (chunkIds_[c] == 0) {

@@ -38,5 +38,9 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclForALongThinBoxOnTheBotanbotMap) {
   expectAgreement("vox_nav_botanbot_f.bt", {4.0, 0.4, 0.4}, 10000, 12);
 }
 
+TEST(Agreement, VoxelCheckerAnswersLikeFclForABoxThatHoldsWholeBlocksOnTheForestMap) {
+  expectAgreement("forest_gen_forest0.bt", {3.0, 2.0, 1.2}, 10000, 13);
+}
+
 }  // namespace
 }  // namespace voxbench::collision

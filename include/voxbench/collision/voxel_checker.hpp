@@ -27,7 +27,7 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] bool collides(const core::Pose& pose) const override;
   [[nodiscard]] core::BoxSize box() const noexcept override { return box_; }
   [[nodiscard]] std::string_view name() const noexcept override { return "voxel"; }
-  [[nodiscard]] std::size_t memoryBytes() const noexcept override { return grid_.memoryBytes(); }
+  [[nodiscard]] std::size_t memoryBytes() const noexcept override { return grid_.memoryBytes() + blocks_.memoryBytes(); }
 
   [[nodiscard]] const VoxelGrid& grid() const noexcept { return grid_; }
   /// Wall time spent building the grid.
@@ -35,6 +35,7 @@ class VoxelChecker final : public CollisionChecker {
 
  private:
   VoxelGrid grid_;
+  VoxelGrid blocks_;  // 4^3-block occupancy of grid_
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };

@@ -7,6 +7,7 @@
 //   Brick, Chunk         - 64x4x4-cell bit bricks (one 64-bit word per x-row) grouped 4x16x16
 //                          into chunks; empty and full bricks are shared, empty chunks absent.
 //   boundary()           - FCL's own floating-point coordinate of every cell face.
+//   coarsen()            - the 4x4x4-block occupancy grid the checker uses as a coarse level.
 //
 // What counts as occupied (read from fcl/geometry/octree/octree-inl.h and
 // fcl/narrowphase/detail/traversal/octree/octree_solver-inl.h, FCL 0.7):
@@ -52,6 +53,11 @@ class VoxelGrid {
   /// The occupied cells of `tree` as FCL sees them. Not thread-safe while building; the result is
   /// immutable.
   [[nodiscard]] static VoxelGrid build(const octomap::OcTree& tree);
+
+  /// The 4x4x4-block occupancy of `fine`: cell (I, J, K) of the result is occupied when any of the
+  /// fine cells [4I, 4I + 3] x [4J, 4J + 3] x [4K, 4K + 3] is. Only the bit grid is filled (no
+  /// boundaries, no coarse leaves): it is a filter for box queries, not a map.
+  [[nodiscard]] static VoxelGrid coarsen(const VoxelGrid& fine);
 
   /// True when no cell is occupied.
   [[nodiscard]] bool empty() const noexcept { return occupiedCells_ == 0; }
@@ -113,6 +119,7 @@ class VoxelGrid {
                (static_cast<std::size_t>(cy) + static_cast<std::size_t>(chunkDims_[1]) * static_cast<std::size_t>(cz));
   }
   void fillBox(const std::array<int, 3>& lo, const std::array<int, 3>& hi);  // inclusive cell ranges
+  void orRow(int bx, int j, int k, std::uint64_t bits);                       // row (j, k) of brick column bx
   std::uint32_t& brickSlot(int bx, int by, int bz);
   void finish();
 
