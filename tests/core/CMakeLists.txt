@@ -1,0 +1,1 @@
+voxbench_add_test(test_core SOURCES core_test.cpp LIBS voxbench_core)
