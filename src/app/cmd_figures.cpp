@@ -134,7 +134,7 @@ core::Status runFigures(const FiguresArgs& a) {
     }
     plot::BoxChart length{"Normalized path length in " + space, "path length [% of the ground-truth length]",
                           plot::boxSeries(runs, plot::Metric::kNormalizedLength), 100.0,
-                          "ground truth = 100 (exact solutions only)", 0.0};
+                          "ground truth = 100 (exact solutions only)", std::nullopt};
     if (auto st = chart("length_" + space, plot::boxCsv(length.series),
                         [&](ui::Overlay& o, const plot::Rect& r) { plot::drawBoxChart(o, r, length); });
         !st) {
@@ -194,6 +194,7 @@ core::Status runFigures(const FiguresArgs& a) {
       }
       auto shown = e.selectedRuns();
       if (!shown) return shown.error();
+      if (auto st = w.set("View/CutZ", e.suggestedCutZ()); !st) return st;
       for (const ui::TrialRun* r : *shown) {
         char row[256];
         std::snprintf(row, sizeof row, "%s,%d,%s,%d,%d,%.6g\n", space.c_str(), problem, r->planner.c_str(), r->run,

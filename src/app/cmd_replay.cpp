@@ -2,6 +2,7 @@
 // trial, from the results database only (nothing is re-planned). Also the database -> plain
 // ui::TrialData conversion shared with `scene` and `figures`.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -81,6 +82,7 @@ struct ReplayArgs {
   bool groundTruth = false, ui = false;
   std::string camera = "fit";
   double yaw = -60.0, pitch = 50.0;
+  double cutZ = NAN;  // NaN: Explorer::suggestedCutZ()
 };
 
 core::Status setWidget(ui::WidgetRegistry& w, const std::string& path, const ui::WidgetValue& v) {
@@ -167,6 +169,7 @@ core::Status runReplay(const ReplayArgs& a) {
   }
   auto runs = e.selectedRuns();
   if (!runs) return core::Error{a.db + ": " + runs.error().message};
+  if (auto st = setWidget(w, "View/CutZ", std::isnan(a.cutZ) ? e.suggestedCutZ() : a.cutZ); !st) return st;
 
   std::error_code ec;
   const std::filesystem::path out(a.out);
@@ -211,6 +214,7 @@ void addReplayCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--camera", a->camera, "fit | orbit | top")->capture_default_str();
   cmd->add_option("--yaw", a->yaw, "camera yaw, degrees")->capture_default_str();
   cmd->add_option("--pitch", a->pitch, "camera pitch, degrees")->capture_default_str();
+  cmd->add_option("--cut-z", a->cutZ, "hide voxels above this height (m); default: 0.5 m above the paths");
   cmd->add_flag("--ground-truth", a->groundTruth, "also draw the ground-truth path");
   cmd->add_flag("--ui", a->ui, "draw the explorer's widget panels");
   cmd->callback([a, &exitCode] {

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "voxbench/render/color.hpp"
+#include "voxbench/ui/explorer.hpp"
 
 namespace voxbench::plot {
 namespace {
@@ -52,11 +53,13 @@ float textWidth(float size, const std::string& s) {
 
 // Text rotated 90 degrees counter-clockwise (reading bottom to top), centred at `centre`.
 void verticalText(ImDrawList& dl, float size, ImVec2 centre, ImU32 color, const std::string& s) {
+  // Drawn horizontally where no glyph is clipped (the display centre), then rotated into place.
+  const ImVec2 drawAt(ImGui::GetIO().DisplaySize.x / 2, ImGui::GetIO().DisplaySize.y / 2);
   const int first = dl.VtxBuffer.Size;
-  text(dl, size, centre, color, s, Align::kCenter);
+  text(dl, size, drawAt, color, s, Align::kCenter);
   for (int i = first; i < dl.VtxBuffer.Size; ++i) {
     ImVec2& p = dl.VtxBuffer[i].pos;
-    const float dx = p.x - centre.x, dy = p.y - centre.y;
+    const float dx = p.x - drawAt.x, dy = p.y - drawAt.y;
     p = ImVec2(centre.x + dy, centre.y - dx);
   }
 }
@@ -244,7 +247,7 @@ void drawBoxChart(ui::Overlay& overlay, const Rect& area, const BoxChart& chart)
       text(dl, f * 0.85f, ImVec2(plot.x0 + f * 0.5f, cy), kGrey, "no exact solution");
       continue;
     }
-    const render::Color c = render::okabeIto(i);
+    const render::Color c = ui::plannerColor(i);
     const BoxStats& b = s.stats;
     dl.AddLine(ImVec2(x(b.whiskerLow), cy), ImVec2(x(b.q1), cy), kInk, lw);
     dl.AddLine(ImVec2(x(b.q3), cy), ImVec2(x(b.whiskerHigh), cy), kInk, lw);
@@ -271,7 +274,7 @@ void drawProgressChart(ui::Overlay& overlay, const Rect& area, const ProgressCha
       lo = std::min(lo, c.q1[k]);
       hi = std::max(hi, c.q3[k]);
     }
-    labels.push_back(any ? c.planner : c.planner + " (none)");
+    labels.push_back(any ? c.planner : c.planner + " (no cost progress)");
   }
   if (chart.referenceLine) lo = std::min(lo, *chart.referenceLine), hi = std::max(hi, *chart.referenceLine);
   if (!std::isfinite(lo)) lo = 0.0, hi = 1.0;
@@ -295,7 +298,7 @@ void drawProgressChart(ui::Overlay& overlay, const Rect& area, const ProgressCha
   dl.PushClipRect(ImVec2(plot.x0, plot.y0), ImVec2(plot.x1, plot.y1), true);
   for (std::size_t i = 0; i < chart.curves.size(); ++i) {
     const auto& c = chart.curves[i];
-    const ImU32 band = col(render::okabeIto(i), 0.16f);
+    const ImU32 band = col(ui::plannerColor(i), 0.16f);
     for (std::size_t k = 1; k < c.time.size(); ++k) {
       if (!std::isfinite(c.median[k - 1]) || !std::isfinite(c.median[k])) continue;
       dl.AddQuadFilled(ImVec2(x(c.time[k - 1]), y(c.q3[k - 1])), ImVec2(x(c.time[k]), y(c.q3[k])),
@@ -306,7 +309,7 @@ void drawProgressChart(ui::Overlay& overlay, const Rect& area, const ProgressCha
     const auto& c = chart.curves[i];
     std::vector<ImVec2> pts;
     auto flush = [&] {
-      if (pts.size() >= 2) dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), col(render::okabeIto(i)), 0,
+      if (pts.size() >= 2) dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), col(ui::plannerColor(i)), 0,
                                           std::max(2.0f, f * 0.14f));
       pts.clear();
     };
@@ -325,7 +328,7 @@ void drawProgressChart(ui::Overlay& overlay, const Rect& area, const ProgressCha
   float ly = plot.y0 + f * 0.6f;
   for (std::size_t i = 0; i < chart.curves.size(); ++i) {
     const float lx = plot.x1 + f;
-    dl.AddLine(ImVec2(lx, ly), ImVec2(lx + f * 1.4f, ly), col(render::okabeIto(i)), std::max(2.0f, f * 0.18f));
+    dl.AddLine(ImVec2(lx, ly), ImVec2(lx + f * 1.4f, ly), col(ui::plannerColor(i)), std::max(2.0f, f * 0.18f));
     text(dl, f, ImVec2(lx + f * 1.9f, ly), kInk, labels[i]);
     ly += f * 1.45f;
   }

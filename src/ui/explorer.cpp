@@ -32,6 +32,15 @@ constexpr render::Color kGroundTruthColor = render::rgb(40, 40, 40);
 
 }  // namespace
 
+render::Color plannerColor(std::size_t i) noexcept {
+  static constexpr render::Color kTol[8] = {render::rgb(51, 34, 136),  render::rgb(136, 204, 238),
+                                            render::rgb(17, 119, 51),  render::rgb(153, 153, 51),
+                                            render::rgb(136, 34, 85),  render::rgb(204, 102, 119),
+                                            render::rgb(68, 170, 153), render::rgb(221, 204, 119)};
+  i %= 16;
+  return i < 8 ? render::okabeIto(i) : kTol[i - 8];
+}
+
 core::Pose arcLengthPose(const std::vector<core::Pose>& path, double t) {
   if (path.empty()) return {};
   if (path.size() == 1) return path.front();
@@ -95,7 +104,7 @@ core::Result<std::unique_ptr<Explorer>> Explorer::create(render::Renderer& rende
   w.addInt("Trial/Run", -1, -1, maxRun, "run index; -1 = each planner's first exact run");
   for (std::size_t i = 0; i < e->data_.planners.size(); ++i) {
     Widget& pw = w.addBool("Trial/Planners/" + e->data_.planners[i], true, "show this planner's path");
-    pw.swatch = render::okabeIto(i);
+    pw.swatch = plannerColor(i);
   }
   w.addBool("Trial/GroundTruth", false, "the ground-truth path");
   w.addBool("Replay/Robot", false, "the robot box at Replay/Time along each path");
@@ -140,6 +149,23 @@ core::Result<std::vector<const TrialRun*>> Explorer::selectedRuns() const {
                        (have.empty() ? std::string(" (no runs stored)") : "; runs: " + have)};
   }
   return out;
+}
+
+double Explorer::suggestedCutZ() const {
+  const Widget* cut = widgets_.find("View/CutZ");
+  double top = -INFINITY;
+  auto problem = selectedProblem();
+  if (problem) {
+    top = std::max({top, (*problem)->start.z, (*problem)->goal.z});
+    auto runs = selectedRuns();
+    if (runs) {
+      for (const TrialRun* r : *runs) {
+        for (const auto& p : r->path) top = std::max(top, p.z);
+      }
+    }
+  }
+  if (!std::isfinite(top)) return cut->max;
+  return std::clamp(std::ceil((top + 0.5 * data_.box.z + 0.5) * 10.0) / 10.0, cut->min, cut->max);
 }
 
 core::Status Explorer::ensureMesh(double cutZ, int lod) {
@@ -190,9 +216,13 @@ core::Result<render::Image> Explorer::render(int width, int height) {
     if (w.getBool("Layers/Paths")) {
       for (const TrialRun* r : runs) {
         char label[160];
-        std::snprintf(label, sizeof label, "%s%s  %.1f m", r->planner.c_str(), r->status == 6 ? "" : " (approx.)",
-                      r->length);
-        addPath(r->path, label, render::okabeIto(plannerIndex(data_, r->planner)));
+        if (r->length > 0) {
+          std::snprintf(label, sizeof label, "%s%s  %.1f m", r->planner.c_str(), r->status == 6 ? "" : " (approx.)",
+                        r->length);
+        } else {
+          std::snprintf(label, sizeof label, "%s%s", r->planner.c_str(), r->status == 6 ? "" : " (approx.)");
+        }
+        addPath(r->path, label, plannerColor(plannerIndex(data_, r->planner)));
       }
     }
     if (w.getBool("Trial/GroundTruth") && !problem->groundTruth.empty()) {
@@ -218,19 +248,32 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   const std::string& mode = w.getEnum("View/Camera/Mode");
   const double sceneRadius = 0.5 * std::sqrt(std::pow(sceneBox.size().x, 2) + std::pow(sceneBox.size().y, 2) +
                                              std::pow(sceneBox.size().z, 2));
+  // With a legend at the top right, frame the scene in the left 70% of the image.
+  const bool showLegend = w.getBool("Layers/Legend") && !legend.empty() && !w.getBool("Layers/UI");
+  const double fitAspect = showLegend ? aspect * 0.7 : aspect;
   render::Camera camera;
   if (mode == "top") {
-    camera = render::topDownCamera(sceneBox, aspect);
+    camera = render::topDownCamera(sceneBox, fitAspect);
     camera.eye.z = std::max(camera.eye.z, sceneBox.max.z + 1.0);
     camera.farPlane = camera.eye.z - sceneBox.min.z + 1.0;
   } else {
-    render::OrbitView view = render::fitOrbit(mode == "fit" ? problemBox : mapBox, aspect, w.getFloat("View/Camera/Yaw"),
+    render::OrbitView view = render::fitOrbit(mode == "fit" ? problemBox : mapBox, fitAspect, w.getFloat("View/Camera/Yaw"),
                                               w.getFloat("View/Camera/Pitch"), 40.0);
     if (w.getFloat("View/Camera/Distance") > 0) view.distance = w.getFloat("View/Camera/Distance");
     const glm::dvec3 target(view.target.x, view.target.y, view.target.z);
     const glm::dvec3 centre((sceneBox.min.x + sceneBox.max.x) / 2, (sceneBox.min.y + sceneBox.max.y) / 2,
                             (sceneBox.min.z + sceneBox.max.z) / 2);
     camera = render::orbitCamera(view, sceneRadius + glm::length(target - centre));
+  }
+  if (showLegend) {
+    const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
+    const glm::dvec3 right = glm::normalize(glm::cross(forward, camera.up));
+    const double visibleWidth =
+        camera.projection == render::Projection::kPerspective
+            ? 2.0 * glm::length(camera.target - camera.eye) * std::tan(glm::radians(camera.fovYDeg) / 2) * aspect
+            : camera.orthoHeight * aspect;
+    camera.eye += right * (0.15 * visibleWidth);
+    camera.target += right * (0.15 * visibleWidth);
   }
   if (auto st = render::checkCamera(camera, sceneBox, aspect); !st) return st.error();
   if (scene.showMap) {
@@ -247,7 +290,6 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   if (auto st = renderer_.beginFrame(frame); !st) return st.error();
   renderer_.drawScene(scene, camera);
   const bool ui = w.getBool("Layers/UI");
-  const bool showLegend = w.getBool("Layers/Legend") && !legend.empty();
   if (ui || showLegend) {
     std::string title = data_.title;
     if (problem) {
@@ -255,11 +297,12 @@ core::Result<render::Image> Explorer::render(int width, int height) {
     }
     auto st = overlay_->draw(width, height, [&](Overlay& o) {
       if (!title.empty()) o.title(title);
-      if (showLegend) o.legend(legend, ui ? Corner::kBottomRight : Corner::kTopRight);
+      // With the panels shown, the Trial panel's colour swatches are the legend.
+      if (showLegend && !ui) o.legend(legend, Corner::kTopRight);
       if (ui) {
         const float pad = o.fontSize() * 0.5f;
         ImGui::GetStyle().Alpha = 1.0f;
-        widgets_.drawPanels(static_cast<float>(width), pad, pad, {"Trial"});
+        widgets_.drawPanels(static_cast<float>(width), pad, o.fontSize() * 2.2f, {"Trial"});
       }
     });
     if (!st) return st.error();

@@ -10,7 +10,7 @@
 //   ProgressChart / drawProgressChart() - median lines and quartile bands over time, with legend.
 //   renderChart()   - one white frame of `width` x `height` with `draw` run inside the overlay.
 //
-// Planner colours are render::okabeIto(i) by the planner's index in the series given.
+// Planner colours are ui::plannerColor(i) by the planner's index in the series given.
 // Drawing functions must run inside ui::Overlay::draw(); not thread-safe (ImGui state).
 #include <functional>
 #include <optional>

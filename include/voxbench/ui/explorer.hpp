@@ -8,6 +8,7 @@
 //   Explorer        - owns the widget registry (View/..., Layers/..., Trial/..., Replay/...),
 //                     builds render::Scene + camera from it and renders a frame, with the
 //                     widget panels drawn by ImGui when Layers/UI is on.
+//   plannerColor()  - 16 distinguishable planner colours (figures and renders agree).
 //   arcLengthPose() - the pose at a fraction of a path's arc length (for Replay/Time).
 //
 // Widgets (see Explorer::create for ranges):
@@ -65,6 +66,10 @@ struct TrialData {
   std::string title;  // e.g. the database name
 };
 
+/// The colour of the planner at display index `i`: the eight Okabe-Ito colours, then eight of
+/// Paul Tol's muted palette, so 16 planners get distinct colours (cycles after 16).
+[[nodiscard]] render::Color plannerColor(std::size_t i) noexcept;
+
 /// The pose at fraction `t` in [0, 1] of `path`'s arc length (xyz interpolated, yaw of the
 /// segment, roll/pitch interpolated); the only pose of a 1-state path; a default pose if empty.
 [[nodiscard]] core::Pose arcLengthPose(const std::vector<core::Pose>& path, double t);
@@ -95,6 +100,11 @@ class Explorer {
   /// first exact run when Trial/Run is -1). Errors when Trial/Run names a run that no enabled
   /// planner has, listing the runs that exist.
   [[nodiscard]] core::Result<std::vector<const TrialRun*>> selectedRuns() const;
+
+  /// A View/CutZ that keeps everything up to half a metre above the highest state of the
+  /// selected runs and problem (clamped to the widget's range): the robot's surroundings
+  /// without the canopy above. The map's top when nothing is selected.
+  [[nodiscard]] double suggestedCutZ() const;
 
   /// Renders one `width` x `height` frame of the current widget state.
   [[nodiscard]] core::Result<render::Image> render(int width, int height);
