@@ -49,7 +49,8 @@ core::Result<TrialSource> loadTrialData(const std::filesystem::path& dbPath, con
   for (auto& r : *runs) {
     const bench::RunRecord& rec = r.record;
     d.runs.push_back({rec.planner, rec.space, rec.problemIndex, rec.runIndex, static_cast<int>(rec.status),
-                      rec.solved ? rec.metricLength : 0.0, rec.path});
+                      rec.solved ? rec.metricLength : 0.0,
+                      rec.interpolatedPath.empty() ? rec.path : rec.interpolatedPath});
     src.runs.push_back(std::move(r.record));
   }
   // The map: --map, else vb_meta.map (relative paths against the database's folder).

@@ -379,7 +379,7 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
           problem.gtLength = best.length;
           problem.gtMetricLength = best.metricLength;
           problem.gtSmoothness = best.smoothness;
-          problem.gtPath = best.path;
+          problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
           accepted = true;
         }
         if (!accepted) {

@@ -93,6 +93,9 @@ std::string toJson(const RunRecord& r) {
   json path = json::array();
   for (const auto& p : r.path) path.push_back(poseJson(p));
   j["path"] = std::move(path);
+  json dense = json::array();
+  for (const auto& p : r.interpolatedPath) dense.push_back(poseJson(p));
+  j["interp_path"] = std::move(dense);
   return j.dump();
 }
 
@@ -133,6 +136,9 @@ core::Result<RunRecord> runFromJson(std::string_view text) {
                             p.at(1).is_null() ? std::numeric_limits<double>::quiet_NaN() : p.at(1).get<double>()});
     }
     for (const auto& p : j.at("path")) r.path.push_back(poseFrom(p));
+    if (j.contains("interp_path")) {
+      for (const auto& p : j.at("interp_path")) r.interpolatedPath.push_back(poseFrom(p));
+    }
     return r;
   } catch (const std::exception& e) {
     return core::Error{std::string("corrupt run record: ") + e.what()};

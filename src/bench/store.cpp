@@ -84,7 +84,7 @@ CREATE TABLE IF NOT EXISTS vb_problems
    gt_planner TEXT, gt_time REAL, gt_status INTEGER, gt_length REAL, gt_metres REAL,
    gt_smoothness REAL, gt_path TEXT, UNIQUE (space, idx));
 CREATE TABLE IF NOT EXISTS vb_paths
-  (runid INTEGER PRIMARY KEY REFERENCES runs(id) ON DELETE CASCADE, states TEXT);
+  (runid INTEGER PRIMARY KEY REFERENCES runs(id) ON DELETE CASCADE, states TEXT, interpolated TEXT);
 CREATE TABLE IF NOT EXISTS vb_rejected
   (id INTEGER PRIMARY KEY AUTOINCREMENT, space TEXT, idx INTEGER, attempt INTEGER, reason TEXT);
 )SQL";
@@ -177,6 +177,13 @@ core::Status ResultStore::createSchema() {
   if (auto s = exec(std::string("BEGIN;") + kSchema + runsTableSql()); !s) {
     (void)exec("ROLLBACK;");
     return core::Error{path_.string() + ": cannot create the results schema: " + s.error().message};
+  }
+  // Databases from before vb_paths.interpolated get the column (empty for their runs).
+  if (!hasColumn("vb_paths", "interpolated")) {
+    if (auto s = exec("ALTER TABLE vb_paths ADD COLUMN interpolated TEXT;"); !s) {
+      (void)exec("ROLLBACK;");
+      return s.error();
+    }
   }
   // OMPL's status enum, plus voxbench's out-of-memory value.
   Stmt ins(db_, "INSERT OR IGNORE INTO enums VALUES ('status', ?, ?)");
@@ -339,9 +346,10 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     }
   }
   {
-    Stmt q(db_, "INSERT INTO vb_paths (runid, states) VALUES (?, ?)");
+    Stmt q(db_, "INSERT INTO vb_paths (runid, states, interpolated) VALUES (?, ?, ?)");
     q.bindInt(1, runId);
     q.bind(2, posesToJson(run.path));
+    q.bind(3, posesToJson(run.interpolatedPath));
     if (q.step() != SQLITE_DONE) return fail("cannot write vb_paths");
   }
   if (auto s = exec("COMMIT;"); !s) return fail("cannot commit the run");
@@ -443,6 +451,13 @@ core::Result<bool> ResultStore::hasRun(std::int64_t experimentId, std::int64_t p
   return q.step() == SQLITE_ROW;
 }
 
+bool ResultStore::hasColumn(const std::string& table, const std::string& column) {
+  Stmt q(db_, "SELECT count(*) FROM pragma_table_info(?) WHERE name = ?");
+  q.bind(1, table);
+  q.bind(2, column);
+  return q.ok() && q.step() == SQLITE_ROW && q.integer(0) > 0;
+}
+
 core::Result<std::size_t> ResultStore::runCount() {
   Stmt q(db_, "SELECT count(*) FROM runs");
   if (!q.ok() || q.step() != SQLITE_ROW) return sqlError("cannot read runs");
@@ -485,7 +500,9 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
     }
   }
   {
-    Stmt p(db_, "SELECT runid, states FROM vb_paths");
+    // Databases written before vb_paths.interpolated existed have only the states.
+    const bool hasDense = hasColumn("vb_paths", "interpolated");
+    Stmt p(db_, hasDense ? "SELECT runid, states, interpolated FROM vb_paths" : "SELECT runid, states FROM vb_paths");
     if (!p.ok()) return sqlError("cannot read vb_paths");
     while (p.step() == SQLITE_ROW) {
       auto it = byId.find(p.integer(0));
@@ -493,6 +510,11 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
       auto path = posesFromJson(p.text(1));
       if (!path) return core::Error{path_.string() + ": run " + std::to_string(it->first) + ": " + path.error().message};
       out[it->second].record.path = std::move(path.value());
+      if (hasDense && !p.text(2).empty()) {
+        auto dense = posesFromJson(p.text(2));
+        if (!dense) return core::Error{path_.string() + ": run " + std::to_string(it->first) + ": " + dense.error().message};
+        out[it->second].record.interpolatedPath = std::move(dense.value());
+      }
     }
   }
   return out;

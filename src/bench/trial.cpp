@@ -174,8 +174,9 @@ RunRecord runTrial(const TrialSpec& spec) {
     if (rec.exact && rec.status != RunStatus::ExactSolution) rec.status = RunStatus::ExactSolution;
     if (!rec.exact && rec.status == RunStatus::ExactSolution) rec.status = RunStatus::ApproximateSolution;
     const auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-    const planning::PathMetrics m =
-        planning::computeMetrics(*ctx, *path, static_cast<unsigned int>(spec.config->interpolationParameter));
+    og::PathGeometric dense(ctx->si);
+    const planning::PathMetrics m = planning::computeMetrics(
+        *ctx, *path, static_cast<unsigned int>(spec.config->interpolationParameter), &dense);
     rec.pathStates = static_cast<long long>(m.states);
     rec.length = m.length;
     rec.smoothness = m.smoothness;
@@ -191,6 +192,10 @@ RunRecord runTrial(const TrialSpec& spec) {
     }
     rec.path.reserve(path->getStateCount());
     for (std::size_t i = 0; i < path->getStateCount(); ++i) rec.path.push_back(planning::poseOf(*ctx, path->getState(i)));
+    rec.interpolatedPath.reserve(dense.getStateCount());
+    for (std::size_t i = 0; i < dense.getStateCount(); ++i) {
+      rec.interpolatedPath.push_back(planning::poseOf(*ctx, dense.getState(i)));
+    }
   }
   {
     std::lock_guard lock(progress.mutex);

@@ -14,7 +14,7 @@ double metricLength(const PlanningContext& ctx, const ompl::geometric::PathGeome
 }
 
 PathMetrics computeMetrics(const PlanningContext& ctx, const ompl::geometric::PathGeometric& path,
-                           unsigned int interpolationStates) {
+                           unsigned int interpolationStates, ompl::geometric::PathGeometric* interpolated) {
   PathMetrics m;
   m.states = path.getStateCount();
   m.length = path.length();
@@ -26,6 +26,7 @@ PathMetrics computeMetrics(const PlanningContext& ctx, const ompl::geometric::Pa
   m.interpolatedLength = dense.length();
   m.interpolatedSmoothness = dense.smoothness();
   m.interpolatedMetricLength = metricLength(ctx, dense);
+  if (interpolated) *interpolated = std::move(dense);
   return m;
 }
 

@@ -270,6 +270,9 @@ TEST_F(BenchTest, TheExperimentFillsTheDatabaseAndResumeAddsNothingTwice) {
     ASSERT_EQ(runs->size(), 4u);
     for (const auto& r : runs.value()) {
       EXPECT_TRUE(r.record.solved) << r.record.planner;
+      EXPECT_EQ(r.record.interpolatedPath.size(), static_cast<std::size_t>(std::max<long long>(120, r.record.pathStates)))
+          << "the dense path is stored for renderers";
+      EXPECT_EQ(r.record.interpolatedPath.front(), r.record.path.front());
       EXPECT_GT(r.record.normalizedLength, 50.0);
       EXPECT_GT(r.record.collisionChecks, 0u);
     }

@@ -91,6 +91,9 @@ struct RunRecord {
   std::string failure;           // crash signal name, abort reason, error text
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
+  /// The solution interpolated to interpolation_parameter states along the space's own motions
+  /// (arcs for DUBINS/REEDS): what a renderer draws. Empty for old databases.
+  std::vector<core::Pose> interpolatedPath;
 };
 
 [[nodiscard]] std::string toJson(const RunRecord& r);

@@ -94,6 +94,7 @@ class ResultStore {
  private:
   ResultStore(sqlite3* db, std::filesystem::path path);
   [[nodiscard]] core::Status createSchema();
+  [[nodiscard]] bool hasColumn(const std::string& table, const std::string& column);
   [[nodiscard]] core::Error sqlError(const std::string& what) const;
   sqlite3* db_ = nullptr;
   std::filesystem::path path_;

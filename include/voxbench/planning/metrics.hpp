@@ -28,8 +28,10 @@ struct PathMetrics {
 
 /// All metrics of `path`; the interpolated ones on a copy interpolated to `interpolationStates`
 /// states (OMPL's PathGeometric::interpolate(count); a path with more states is left as is).
+/// When `interpolated` is given, it receives the interpolated copy.
 [[nodiscard]] PathMetrics computeMetrics(const PlanningContext& ctx, const ompl::geometric::PathGeometric& path,
-                                         unsigned int interpolationStates);
+                                         unsigned int interpolationStates,
+                                         ompl::geometric::PathGeometric* interpolated = nullptr);
 
 /// 100 x metres / ground-truth metres; never clamped (a run that beats the ground truth stays below 100).
 [[nodiscard]] double normalizedLength(double metres, double groundTruthMetres) noexcept;
