@@ -137,6 +137,10 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     std::printf("voxel memory:     %.2f MiB (%zu occupied cells, grid %d x %d x %d, %zu chunks, %zu data bricks)\n",
                 mib(voxel.memoryBytes()), g.occupiedCells(), g.dims()[0], g.dims()[1], g.dims()[2], g.chunkCount(),
                 g.dataBricks());
+    const auto& df = voxel.field();
+    std::printf("distance field:   %d^3-cell blocks (%.3f m), %zu tiles, %.2f MiB, saturates at %.2f m\n",
+                df.cellsPerBlock(), df.cellsPerBlock() * g.resolution(), df.tileCount(), mib(df.memoryBytes()),
+                df.saturation());
     std::fflush(stdout);
     if (opt->poses == 0) {
       exitCode = kExitOk;

@@ -2,6 +2,7 @@ add_library(voxbench_collision STATIC
   checker.cpp
   fcl_checker.cpp
   voxel_grid.cpp
+  distance_field.cpp
   voxel_checker.cpp
   pose_sampler.cpp
   synthetic_map.cpp

@@ -24,6 +24,8 @@ constexpr std::uint64_t bitRange(int lo, int hi) noexcept {  // bits lo..hi, 0 <
 
 // floor() and ceil() for x >= -8 without a libm call; the margins make the last-ulp rounding harmless.
 inline int floorInt(double x) noexcept { return static_cast<int>(x + 8.0) - 8; }
+// floor() for |x| < 2^30.
+inline int floorWide(double x) noexcept { return static_cast<int>(x + 1073741824.0) - 1073741824; }
 inline int ceilInt(double x) noexcept {
   const double y = x + 8.0;
   const int t = static_cast<int>(y);
@@ -121,6 +123,17 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : grid
   const auto start = std::chrono::steady_clock::now();
   grid_ = VoxelGrid::build(map.tree());
   blocks_ = VoxelGrid::coarsen(grid_);
+  radius_ = 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
+  const double side[3] = {box.x, box.y, box.z};
+  const double minSide = std::max(std::min(box.x, std::min(box.y, box.z)), 1e-9);
+  double sub2 = 0.0;
+  for (int m = 0; m < 3; ++m) {
+    sub_[m] = std::clamp(static_cast<int>(std::ceil(side[m] / minSide - 1e-9)), 1, 8);
+    sub2 += (side[m] / sub_[m]) * (side[m] / sub_[m]);
+  }
+  subRadius_ = 0.5 * std::sqrt(sub2);
+  slack_ = 1e-6 * grid_.resolution() + 1e-9;
+  field_ = DistanceField::build(grid_, radius_ + 0.2, 0.1);
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
 }
 
@@ -144,6 +157,13 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
       cubeHi[a] = std::min(floorInt(std::min(u[a] + radius, dims[a] + 4.0)), dims[a] - 1);
     }
     if (!grid_.anyBrickIn(cubeLo, cubeHi)) return false;
+    // The clearance of the centre's block exceeds the bounding sphere.
+    if (!field_.empty()) {
+      const double invK = 1.0 / field_.cellsPerBlock();
+      if (field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK)) > radius_ + slack_) {
+        return false;
+      }
+    }
     if (std::min(box_.x, std::min(box_.y, box_.z)) * invRes > 1e-3 &&
         grid_.occupied(floorInt(std::clamp(u[0], -4.0, dims[0] + 4.0)), floorInt(std::clamp(u[1], -4.0, dims[1] + 4.0)),
                        floorInt(std::clamp(u[2], -4.0, dims[2] + 4.0)))) {
@@ -166,6 +186,32 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   rb.T[1] = pose.y;
   rb.T[2] = pose.z;
   rb.maxB = std::max(rb.B[0], std::max(rb.B[1], rb.B[2]));
+
+  // Sphere cover: every sub-box of the sub_ grid lies in a ball of subRadius_ around its centre; when
+  // each ball's block has more clearance than that, nothing touches the box.
+  if (!field_.empty()) {
+    const double invKRes = invRes / field_.cellsPerBlock();
+    const double o0 = grid_.boundary(0, 0), o1 = grid_.boundary(1, 0), o2 = grid_.boundary(2, 0);
+    bool allFree = true;
+    for (int a = 0; a < sub_[0] && allFree; ++a) {
+      const double sa = (2.0 * a + 1.0 - sub_[0]) / sub_[0] * rb.B[0];
+      for (int b = 0; b < sub_[1] && allFree; ++b) {
+        const double sb = (2.0 * b + 1.0 - sub_[1]) / sub_[1] * rb.B[1];
+        for (int d = 0; d < sub_[2]; ++d) {
+          const double sd = (2.0 * d + 1.0 - sub_[2]) / sub_[2] * rb.B[2];
+          const double p0 = rb.T[0] + rb.R[0][0] * sa + rb.R[0][1] * sb + rb.R[0][2] * sd;
+          const double p1 = rb.T[1] + rb.R[1][0] * sa + rb.R[1][1] * sb + rb.R[1][2] * sd;
+          const double p2 = rb.T[2] + rb.R[2][0] * sa + rb.R[2][1] * sb + rb.R[2][2] * sd;
+          if (!(field_.lowerBound(floorWide((p0 - o0) * invKRes), floorWide((p1 - o1) * invKRes),
+                                  floorWide((p2 - o2) * invKRes)) > subRadius_ + slack_)) {
+            allFree = false;
+            break;
+          }
+        }
+      }
+    }
+    if (allFree) return false;
+  }
 
   // Grid units: cell (i, j, k) spans [i, i + 1] x [j, j + 1] x [k, k + 1].
   double c[3], e[3], Bu[3];

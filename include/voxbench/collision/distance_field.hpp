@@ -1,0 +1,71 @@
+#pragma once
+// voxbench::collision::DistanceField: a conservative clearance map over blocks of k^3 cells of a
+// VoxelGrid, for quick "free" answers.
+//
+// Index:
+//   DistanceField::build() - stamps, from every occupied block, the block-to-block gap distance
+//                            (sqrt(sum max(|d|-1, 0)^2) blocks: no point of one block is closer
+//                            to any point of the other) into sparse 8^3-block tiles.
+//   lowerBound()           - metres: no occupied cell is closer than this to any point of the block.
+//
+// Values are uint8 counts of unit() metres, rounded down (a true lower bound, also after
+// floating-point rounding); 255 means "at least saturation()". Blocks far from every occupied block
+// have no tile and read 255. Block coordinates are grid cell indices divided by k (floor), so any
+// point of the grid's frame, inside the grid or not, has a block.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace voxbench::collision {
+
+class VoxelGrid;
+
+class DistanceField {
+ public:
+  static constexpr int kTile = 8;  // blocks per tile side
+
+  DistanceField() = default;
+
+  /// Clearance of `grid` up to at least `saturation` metres, with blocks of the smallest power-of-two
+  /// cell count whose side is >= `minBlock` metres, made coarser while the work (stamped block
+  /// visits) or the tile memory would exceed the budgets.
+  [[nodiscard]] static DistanceField build(const VoxelGrid& grid, double saturation, double minBlock,
+                                           std::size_t maxBytes = std::size_t{96} << 20,
+                                           std::size_t maxWork = std::size_t{600} << 20);
+
+  [[nodiscard]] bool empty() const noexcept { return cellsPerBlock_ == 0; }
+  /// Cells per block side (a power of two) and its log2.
+  [[nodiscard]] int cellsPerBlock() const noexcept { return cellsPerBlock_; }
+  [[nodiscard]] int log2CellsPerBlock() const noexcept { return log2_; }
+  /// Metres per stored count.
+  [[nodiscard]] double unit() const noexcept { return unit_; }
+  [[nodiscard]] double saturation() const noexcept { return 255.0 * unit_; }
+
+  /// Stored count for block (bx, by, bz) (block = floor(cell index / k)); 255 when saturated.
+  [[nodiscard]] std::uint8_t at(int bx, int by, int bz) const noexcept {
+    const unsigned x = static_cast<unsigned>(bx - origin_[0]), y = static_cast<unsigned>(by - origin_[1]),
+                   z = static_cast<unsigned>(bz - origin_[2]);
+    if (x >= extent_[0] || y >= extent_[1] || z >= extent_[2]) return 255;
+    const std::uint32_t id =
+        tileIds_[(x / kTile) + tileDims_[0] * ((y / kTile) + tileDims_[1] * static_cast<std::size_t>(z / kTile))];
+    if (id == 0) return 255;
+    return tiles_[id][(x % kTile) + kTile * ((y % kTile) + kTile * (z % kTile))];
+  }
+  /// Lower bound (metres) on the distance from any point of block (bx, by, bz) to an occupied cell.
+  [[nodiscard]] double lowerBound(int bx, int by, int bz) const noexcept { return at(bx, by, bz) * unit_; }
+
+  [[nodiscard]] std::size_t tileCount() const noexcept { return tiles_.size() - 1; }
+  [[nodiscard]] std::size_t memoryBytes() const noexcept;
+
+ private:
+  using Tile = std::array<std::uint8_t, kTile * kTile * kTile>;
+  int cellsPerBlock_ = 0, log2_ = 0;
+  double unit_ = 0.0;
+  std::array<int, 3> origin_{};       // block coordinate of the first block of tile 0
+  std::array<unsigned, 3> extent_{};  // blocks covered by the tile table, per axis
+  std::array<std::size_t, 3> tileDims_{};
+  std::vector<std::uint32_t> tileIds_;  // 0 = saturated
+  std::vector<Tile> tiles_;             // tiles_[0] unused
+};
+
+}  // namespace voxbench::collision

@@ -1,0 +1,206 @@
+#include "voxbench/collision/distance_field.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "voxbench/collision/voxel_grid.hpp"
+
+namespace voxbench::collision {
+
+namespace {
+
+// Dense bit set over a block grid.
+struct BlockBits {
+  std::array<int, 3> dims{};
+  std::vector<std::uint64_t> words;
+  [[nodiscard]] std::size_t index(int x, int y, int z) const noexcept {
+    return static_cast<std::size_t>(x) +
+           static_cast<std::size_t>(dims[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims[1]) * static_cast<std::size_t>(z));
+  }
+  void set(int x, int y, int z) noexcept {
+    const std::size_t i = index(x, y, z);
+    words[i / 64] |= 1ull << (i % 64);
+  }
+  [[nodiscard]] bool get(int x, int y, int z) const noexcept {
+    if (x < 0 || y < 0 || z < 0 || x >= dims[0] || y >= dims[1] || z >= dims[2]) return false;
+    const std::size_t i = index(x, y, z);
+    return ((words[i / 64] >> (i % 64)) & 1u) != 0;
+  }
+};
+
+// The k^3-block occupancy of `grid` (k a power of two, 2^log2).
+BlockBits occupiedBlocks(const VoxelGrid& grid, int log2) {
+  const int k = 1 << log2;
+  BlockBits bits;
+  for (int a = 0; a < 3; ++a) bits.dims[a] = (grid.dims()[a] + k - 1) / k;
+  bits.words.assign((static_cast<std::size_t>(bits.dims[0]) * static_cast<std::size_t>(bits.dims[1]) *
+                         static_cast<std::size_t>(bits.dims[2]) +
+                     63) / 64,
+                    0);
+  constexpr int kBX = VoxelGrid::kBrickX, kBY = VoxelGrid::kBrickY, kBZ = VoxelGrid::kBrickZ;
+  const auto& cd = grid.chunkDims();
+  for (int cz = 0; cz < cd[2]; ++cz) {
+    for (int cy = 0; cy < cd[1]; ++cy) {
+      for (int cx = 0; cx < cd[0]; ++cx) {
+        const VoxelGrid::Chunk* c = grid.chunk(cx, cy, cz);
+        if (c == nullptr) continue;
+        for (std::size_t s = 0; s < c->bricks.size(); ++s) {
+          const std::uint32_t id = c->bricks[s];
+          if (id == VoxelGrid::kEmptyBrick) continue;
+          const int bx = cx * VoxelGrid::kChunkX + static_cast<int>(s % VoxelGrid::kChunkX);
+          const int by = cy * VoxelGrid::kChunkY + static_cast<int>((s / VoxelGrid::kChunkX) % VoxelGrid::kChunkY);
+          const int bz = cz * VoxelGrid::kChunkZ + static_cast<int>(s / (VoxelGrid::kChunkX * VoxelGrid::kChunkY));
+          const VoxelGrid::Brick& b = grid.brick(id);
+          for (int r = 0; r < kBY * kBZ; ++r) {
+            std::uint64_t w = b.rows[static_cast<std::size_t>(r)];
+            if (w == 0) continue;
+            const int j = by * kBY + r % kBY, kk = bz * kBZ + r / kBY;
+            while (w != 0) {
+              const int x = bx * kBX + std::countr_zero(w);
+              const int blockX = x >> log2;
+              bits.set(blockX, j >> log2, kk >> log2);
+              // Skip the rest of this block's cells in the word.
+              const int next = (blockX + 1) * k - bx * kBX;
+              w = next >= 64 ? 0 : (w & (~0ull << next));
+            }
+          }
+        }
+      }
+    }
+  }
+  return bits;
+}
+
+}  // namespace
+
+DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, double minBlock, std::size_t maxBytes,
+                                   std::size_t maxWork) {
+  DistanceField df;
+  if (grid.empty()) return df;
+  int log2 = 0;
+  while (log2 < 10 && (1 << log2) * grid.resolution() < minBlock * (1 - 1e-9)) ++log2;
+
+  for (;; ++log2) {
+    const int k = 1 << log2;
+    const double blockMetres = k * grid.resolution();
+    const int smax = std::max(1, static_cast<int>(std::ceil(saturation / blockMetres)) + 1);
+    const BlockBits occ = occupiedBlocks(grid, log2);
+    // Surface blocks: an occupied block all of whose 26 neighbours are occupied is never the
+    // nearest one (a neighbour towards any outside point is at least as near in the gap metric).
+    auto forEachOccupied = [&occ](auto&& fn) {
+      const std::size_t nx = static_cast<std::size_t>(occ.dims[0]), ny = static_cast<std::size_t>(occ.dims[1]);
+      for (std::size_t w = 0; w < occ.words.size(); ++w) {
+        for (std::uint64_t bits = occ.words[w]; bits != 0; bits &= bits - 1) {
+          const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+          fn(std::array<int, 3>{static_cast<int>(i % nx), static_cast<int>((i / nx) % ny), static_cast<int>(i / (nx * ny))});
+        }
+      }
+    };
+    std::vector<std::array<int, 3>> surface;
+    forEachOccupied([&](const std::array<int, 3>& b) {
+      bool inside = true;
+      for (int dz = -1; dz <= 1 && inside; ++dz) {
+        for (int dy = -1; dy <= 1 && inside; ++dy) {
+          for (int dx = -1; dx <= 1 && inside; ++dx) inside = occ.get(b[0] + dx, b[1] + dy, b[2] + dz);
+        }
+      }
+      if (!inside) surface.push_back(b);
+    });
+    const std::size_t side = static_cast<std::size_t>(2 * smax + 1);
+    const std::size_t work = surface.size() * side * side * side;
+
+    DistanceField f;
+    f.cellsPerBlock_ = k;
+    f.log2_ = log2;
+    f.unit_ = smax * blockMetres / 255.0;
+    for (int a = 0; a < 3; ++a) {
+      f.origin_[a] = -smax;
+      f.extent_[a] = static_cast<unsigned>(occ.dims[a] + 2 * smax);
+      f.tileDims_[a] = (f.extent_[a] + kTile - 1) / kTile;
+    }
+    const std::size_t tileTable = f.tileDims_[0] * f.tileDims_[1] * f.tileDims_[2];
+    // Tiles touched by the stamps.
+    std::vector<std::uint32_t> ids(tileTable, 0);
+    std::size_t touched = 0;
+    auto touch = [&](const std::array<int, 3>& b, int reach) {
+      std::size_t lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = static_cast<std::size_t>(b[a] - reach - f.origin_[a]) / kTile;
+        hi[a] = static_cast<std::size_t>(b[a] + reach - f.origin_[a]) / kTile;
+      }
+      for (std::size_t z = lo[2]; z <= hi[2]; ++z) {
+        for (std::size_t y = lo[1]; y <= hi[1]; ++y) {
+          for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
+            std::uint32_t& id = ids[x + f.tileDims_[0] * (y + f.tileDims_[1] * z)];
+            if (id == 0) id = static_cast<std::uint32_t>(++touched);
+          }
+        }
+      }
+    };
+    for (const auto& b : surface) touch(b, smax);
+    forEachOccupied([&](const std::array<int, 3>& b) { touch(b, 0); });
+    const std::size_t bytes = tileTable * sizeof(std::uint32_t) + touched * sizeof(Tile);
+    const bool lastTry = log2 >= 10;
+    if (!lastTry && (bytes > maxBytes || work > maxWork)) continue;
+
+    f.tileIds_ = std::move(ids);
+    f.tiles_.assign(touched + 1, Tile{});
+    for (Tile& t : f.tiles_) t.fill(255);
+
+    // Quantised bound for a squared gap s (blocks^2): floor(sqrt(s) * 255 / smax), kept below the
+    // true value by a relative 1e-9 against rounding; 255 from s >= smax^2 on.
+    const int s2max = smax * smax;
+    std::vector<std::uint8_t> q(static_cast<std::size_t>(s2max) + 1);
+    for (int s = 0; s <= s2max; ++s) {
+      const double v = std::sqrt(static_cast<double>(s)) * 255.0 / smax * (1.0 - 1e-9);
+      q[static_cast<std::size_t>(s)] = s >= s2max ? 255 : static_cast<std::uint8_t>(std::min(254.0, std::floor(v)));
+    }
+    auto gap2 = [](int d) {
+      const int g = std::max(std::abs(d) - 1, 0);
+      return g * g;
+    };
+    std::vector<std::uint8_t> rowVals(side);
+    for (const auto& b : surface) {
+      for (int dz = -smax; dz <= smax; ++dz) {
+        const int gz = gap2(dz);
+        if (gz >= s2max) continue;
+        const unsigned z = static_cast<unsigned>(b[2] + dz - f.origin_[2]);
+        for (int dy = -smax; dy <= smax; ++dy) {
+          const int gyz = gz + gap2(dy);
+          if (gyz >= s2max) continue;
+          const unsigned y = static_cast<unsigned>(b[1] + dy - f.origin_[1]);
+          for (int dx = -smax; dx <= smax; ++dx) {
+            rowVals[static_cast<std::size_t>(dx + smax)] = q[static_cast<std::size_t>(std::min(gyz + gap2(dx), s2max))];
+          }
+          const std::size_t rowBase = f.tileDims_[0] * (y / kTile + f.tileDims_[1] * (z / kTile));
+          const std::size_t inTile = kTile * ((y % kTile) + kTile * (z % kTile));
+          unsigned x = static_cast<unsigned>(b[0] - smax - f.origin_[0]);
+          const unsigned xEnd = x + static_cast<unsigned>(side);
+          const std::uint8_t* src = rowVals.data();
+          while (x < xEnd) {
+            const unsigned segEnd = std::min(xEnd, (x / kTile + 1) * kTile);
+            std::uint8_t* dst = f.tiles_[f.tileIds_[rowBase + x / kTile]].data() + inTile + (x % kTile);
+            for (unsigned n = 0; n < segEnd - x; ++n) dst[n] = std::min(dst[n], src[n]);
+            src += segEnd - x;
+            x = segEnd;
+          }
+        }
+      }
+    }
+    // Occupied blocks far inside a solid: no stamp reaches them, but their clearance is 0.
+    forEachOccupied([&](const std::array<int, 3>& b) {
+      const std::size_t x = static_cast<std::size_t>(b[0] - f.origin_[0]), y = static_cast<std::size_t>(b[1] - f.origin_[1]),
+                        z = static_cast<std::size_t>(b[2] - f.origin_[2]);
+      f.tiles_[f.tileIds_[x / kTile + f.tileDims_[0] * (y / kTile + f.tileDims_[1] * (z / kTile))]]
+              [x % kTile + kTile * ((y % kTile) + kTile * (z % kTile))] = 0;
+    });
+    return f;
+  }
+}
+
+std::size_t DistanceField::memoryBytes() const noexcept {
+  return sizeof(*this) + tileIds_.capacity() * sizeof(std::uint32_t) + tiles_.capacity() * sizeof(Tile);
+}
+
+}  // namespace voxbench::collision
