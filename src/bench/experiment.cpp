@@ -129,19 +129,10 @@ RunRecord executeTrial(const TrialSpec& spec) {
     out.kind = ChildOutcome::Kind::Error;
     out.message = rec.error().message;
   }
-  RunRecord rec;
-  rec.planner = spec.planner;
-  rec.space = std::string(config::spaceName(spec.space));
-  rec.problemIndex = spec.problemIndex;
-  rec.runIndex = spec.runIndex;
-  rec.seed = spec.seed;
+  RunRecord rec = emptyRecord(spec);
   rec.time = std::min(out.wallSeconds, spec.timeLimit + config.killGrace);
   rec.wallTime = out.wallSeconds;
   rec.memoryMb = out.peakRssMb;
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  rec.length = rec.smoothness = rec.metricLength = rec.interpolatedLength = rec.interpolatedSmoothness =
-      rec.interpolatedMetricLength = rec.normalizedLength = rec.goalDistance = rec.timeToFirstSolution =
-          rec.bestCost = kNaN;
   switch (out.kind) {
     case ChildOutcome::Kind::Crash: rec.status = RunStatus::Crash; break;
     case ChildOutcome::Kind::Timeout: rec.status = RunStatus::Abort; break;

@@ -78,8 +78,7 @@ long long propertyValue(const ob::Planner& planner, const std::string& name) {
 
 }  // namespace
 
-RunRecord runTrial(const TrialSpec& spec) {
-  const auto wall0 = std::chrono::steady_clock::now();
+RunRecord emptyRecord(const TrialSpec& spec) {
   RunRecord rec;
   rec.planner = spec.planner;
   rec.space = std::string(config::spaceName(spec.space));
@@ -89,6 +88,12 @@ RunRecord runTrial(const TrialSpec& spec) {
   rec.length = rec.smoothness = rec.metricLength = kNaN;
   rec.interpolatedLength = rec.interpolatedSmoothness = rec.interpolatedMetricLength = kNaN;
   rec.normalizedLength = rec.goalDistance = rec.timeToFirstSolution = rec.bestCost = kNaN;
+  return rec;
+}
+
+RunRecord runTrial(const TrialSpec& spec) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunRecord rec = emptyRecord(spec);
 
   auto ctx = planning::makeContext(spec.space, *spec.config, *spec.checker, spec.mapResolution);
   auto pdef = std::make_shared<ob::ProblemDefinition>(ctx->si);

@@ -31,6 +31,10 @@ struct TrialSpec {
 /// Throws only on programmer errors or allocation failure.
 [[nodiscard]] RunRecord runTrial(const TrialSpec& spec);
 
+/// A record for `spec` with its identity (planner, space, problem, run, seed) filled in, status
+/// Unknown and every measured value NaN (not applicable) until a run sets it.
+[[nodiscard]] RunRecord emptyRecord(const TrialSpec& spec);
+
 /// Seeds OMPL's global RNG. OMPL ignores this once any RNG exists, so it must run before the
 /// first planner or sampler of the process (a fresh child). Returns false if OMPL ignored it.
 bool seedOmpl(std::uint64_t seed);
