@@ -9,6 +9,7 @@ uniform vec2 uHeightRange;   // z mapped to the ends of the colour map
 uniform vec3 uLightDir;      // unit vector towards the key light
 uniform float uResolution;   // cell size, m
 uniform float uEdgeStrength; // 0 = no cell edges
+uniform float uPixelScale;   // rendered pixels per output pixel (2 when supersampling 2x2)
 
 out vec4 fragColor;
 
@@ -30,8 +31,9 @@ void main() {
   float sky = 0.5 + 0.5 * n.z;
   float light = 0.38 + 0.22 * sky + 0.5 * key;
 
+  // Cell edges, measured in output pixels.
   vec3 g = vPosition / uResolution;
-  vec3 w = max(fwidth(g), vec3(1e-6));
+  vec3 w = max(fwidth(g) * uPixelScale, vec3(1e-6));
   vec3 f = abs(fract(g + 0.5) - 0.5);
   vec3 line = (1.0 - smoothstep(0.5 * w, 1.5 * w, f)) * (1.0 - abs(n));
   float edge = max(line.x, max(line.y, line.z));

@@ -1,5 +1,6 @@
 // `voxbench bench render --map MAP`: mesh build, draw, readback and PNG encode times, triangle
 // count and memory for one map at 1920x1080 (or --width/--height).
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,10 +22,19 @@ namespace {
 struct BenchRenderArgs {
   std::string map;
   int width = 1920, height = 1080, frames = 5, samples = 4, lod = -1;
+  std::string aa = "supersample";
 };
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU time of the whole process (all llvmpipe threads), ms: less sensitive to other load than
+// wall time on a shared machine.
+double processCpuMs() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
 }
 
 double median(std::vector<double> v) {
@@ -35,6 +45,9 @@ double median(std::vector<double> v) {
 core::Status runBenchRender(const BenchRenderArgs& a) {
   using Clock = std::chrono::steady_clock;
   if (a.frames < 1) return core::Error{"--frames must be at least 1"};
+  if (a.aa != "supersample" && a.aa != "multisample") {
+    return core::Error{"--aa must be supersample or multisample (got '" + a.aa + "')"};
+  }
   auto map = env::loadMap(a.map);
   if (!map) return map.error();
   auto t0 = Clock::now();
@@ -70,24 +83,32 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
 
   render::Scene scene;
   render::FrameOptions frame{a.width, a.height, a.samples, false, {1, 1, 1, 1}};
+  frame.antiAliasing = a.aa == "supersample" ? render::AntiAliasing::kSupersample : render::AntiAliasing::kMultisample;
 
   const std::filesystem::path tmp =
       std::filesystem::temp_directory_path() / ("voxbench-bench-render-" + std::to_string(::getpid()) + ".png");
-  std::vector<double> draw, readback, encode;
+  std::vector<double> draw, readback, encode, drawCpu, readbackCpu;
   for (int i = 0; i < a.frames + 1; ++i) {  // the first frame warms up (shader JIT, allocation)
+    double c0 = processCpuMs();
     t0 = Clock::now();
     if (auto st = r.beginFrame(frame); !st) return st;
     r.drawScene(scene, camera);
     r.finish();
     const double d = msSince(t0);
+    const double dc = processCpuMs() - c0;
+    c0 = processCpuMs();
     t0 = Clock::now();
     auto image = r.endFrame();
     if (!image) return image.error();
     const double rb = msSince(t0);
+    const double rbc = processCpuMs() - c0;
     t0 = Clock::now();
     if (auto st = render::writePng(*image, tmp); !st) return st;
     const double enc = msSince(t0);
-    if (i > 0) draw.push_back(d), readback.push_back(rb), encode.push_back(enc);
+    if (i > 0) {
+      draw.push_back(d), readback.push_back(rb), encode.push_back(enc);
+      drawCpu.push_back(dc), readbackCpu.push_back(rbc);
+    }
   }
   std::error_code ec;
   std::filesystem::remove(tmp, ec);
@@ -95,7 +116,9 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   const auto& info = r.contextInfo();
   std::printf("map:              %s\n", a.map.c_str());
   std::printf("renderer:         %s (%s)\n", info.renderer.c_str(), info.version.c_str());
-  std::printf("image:            %dx%d, %d samples, %d frames (median)\n", a.width, a.height, r.stats().samples,
+  std::printf("image:            %dx%d, %d samples per pixel (%s), %d frames (median)\n", a.width, a.height,
+              r.stats().samples,
+              r.stats().supersample > 1 ? "2x2 supersampled" : (r.stats().samples > 1 ? "multisampled" : "no AA"),
               a.frames);
   std::printf("full detail:      %zu triangles, mesh built in %.1f ms\n", fullTriangles, fullMeshMs);
   std::printf("level of detail:  %d (cells %.3f m, automatic: cells up to 2.5 px at the fitted distance)\n", mesh->lodLevel,
@@ -105,8 +128,8 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   std::printf("triangles:        %zu\n", mesh->triangleCount());
   std::printf("mesh build:       %.1f ms\n", meshMs);
   std::printf("mesh upload:      %.1f ms\n", uploadMs);
-  std::printf("draw:             %.1f ms\n", median(draw));
-  std::printf("readback:         %.1f ms\n", median(readback));
+  std::printf("draw:             %.1f ms (cpu %.1f ms, all threads)\n", median(draw), median(drawCpu));
+  std::printf("readback:         %.1f ms (cpu %.1f ms)\n", median(readback), median(readbackCpu));
   std::printf("png encode:       %.1f ms\n", median(encode));
   std::printf("frame (draw+rb):  %.1f ms\n", median(draw) + median(readback));
   std::printf("mesh memory:      %.1f MiB\n", static_cast<double>(mesh->memoryBytes()) / (1 << 20));
@@ -123,7 +146,9 @@ void addBenchRenderCommand(CLI::App& bench, int& exitCode) {
   cmd->add_option("--width", args->width, "image width")->capture_default_str();
   cmd->add_option("--height", args->height, "image height")->capture_default_str();
   cmd->add_option("--frames", args->frames, "timed frames (after one warm-up)")->capture_default_str();
-  cmd->add_option("--samples", args->samples, "MSAA samples")->capture_default_str();
+  cmd->add_option("--samples", args->samples, "samples per pixel (1 = no anti-aliasing)")->capture_default_str();
+  cmd->add_option("--aa", args->aa, "how samples are taken: supersample (2x2, with --samples 4) | multisample")
+      ->capture_default_str();
   cmd->add_option("--lod", args->lod, "level of detail (default: automatic)");
   cmd->callback([args, &exitCode] {
     if (auto st = runBenchRender(*args); !st) {

@@ -114,6 +114,7 @@ struct RenderArgs {
   int lod = -1;
   std::vector<std::string> paths, labels;
   bool noUi = false, transparent = false;
+  std::string aa = "supersample";
 };
 
 double pathLength(const std::vector<core::Vec3>& p) {
@@ -132,6 +133,9 @@ core::Status runRender(const RenderArgs& a) {
   }
   if (auto st = checkOutputPath(a.out); !st) return st;
   if (a.labels.size() > a.paths.size()) return core::Error{"more --label options than --path options"};
+  if (a.aa != "supersample" && a.aa != "multisample") {
+    return core::Error{"--aa must be supersample or multisample (got '" + a.aa + "')"};
+  }
 
   auto map = env::loadMap(a.map);
   if (!map) return map.error();
@@ -256,6 +260,7 @@ core::Status runRender(const RenderArgs& a) {
   frame.height = a.height;
   frame.samples = a.samples;
   frame.transparent = a.transparent;
+  frame.antiAliasing = a.aa == "supersample" ? render::AntiAliasing::kSupersample : render::AntiAliasing::kMultisample;
   if (auto st = r.beginFrame(frame); !st) return st;
   r.drawScene(scene, camera);
   if (overlay) {
@@ -290,7 +295,9 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--out", args->out, "output PNG file")->required();
   cmd->add_option("--width", args->width, "image width in pixels (1..16384)")->capture_default_str();
   cmd->add_option("--height", args->height, "image height in pixels (1..16384)")->capture_default_str();
-  cmd->add_option("--samples", args->samples, "MSAA samples (1 = off)")->capture_default_str();
+  cmd->add_option("--samples", args->samples, "samples per pixel (1 = no anti-aliasing)")->capture_default_str();
+  cmd->add_option("--aa", args->aa, "how samples are taken: supersample (2x2, with --samples 4) | multisample")
+      ->capture_default_str();
   cmd->add_option("--camera", args->camera, "orbit | top | fit")->capture_default_str();
   cmd->add_option("--fit-to", args->fitTo, "what fit/top frame: map | problem | paths | auto")->capture_default_str();
   cmd->add_option("--yaw", args->yaw, "orbit azimuth of the eye, degrees from +x")->capture_default_str();

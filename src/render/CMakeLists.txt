@@ -45,4 +45,4 @@ target_include_directories(voxbench_render SYSTEM PUBLIC ${IMGUI_INCLUDE_DIRS} $
 target_compile_features(voxbench_render PUBLIC cxx_std_20)
 target_link_libraries(voxbench_render
   PUBLIC voxbench_core voxbench_octomap glm::glm PkgConfig::IMGUI
-  PRIVATE PkgConfig::OSMESA PkgConfig::STB voxbench_warnings)
+  PRIVATE PkgConfig::OSMESA PkgConfig::STB Threads::Threads voxbench_warnings)

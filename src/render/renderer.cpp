@@ -1,4 +1,5 @@
-// The offscreen renderer: MSAA framebuffer, voxel/box/line/ImGui programs, readback.
+// The offscreen renderer: MSAA or 2x2-supersampled framebuffer, voxel/box/line/ImGui programs,
+// resolve and readback.
 #include "voxbench/render/renderer.hpp"
 
 #include <imgui.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include "gl_api.hpp"
 #include "gl_objects.hpp"
@@ -85,16 +87,21 @@ struct Renderer::Impl {
   Buffer imguiVbo, imguiIbo;
   Texture fontTexture;
 
-  Framebuffer msFbo, resolveFbo;
-  Renderbuffer msColor, msDepth, resolveColor;
-  int fbWidth = 0, fbHeight = 0, fbSamples = 0;
+  // The scene is drawn into sceneFbo: multisampled at the output size, or single-sampled at
+  // `scale` times the output size; resolve() averages it into resolveFbo (output size).
+  Framebuffer sceneFbo, resolveFbo;
+  Renderbuffer sceneColor, sceneDepth, resolveColor;
+  int fbWidth = 0, fbHeight = 0, fbSamples = 0, fbScale = 0;
 
   FrameOptions frame;
+  int scale = 1;           // rendered pixels per output pixel along each side
   bool inFrame = false;
+  bool resolved = false;   // sceneFbo has been averaged into resolveFbo this frame
   FrameStats stats;
 
   core::Status init();
-  core::Status allocateTargets(int width, int height, int samples);
+  core::Status allocateTargets(int width, int height, int samples, int scale);
+  void resolve();
   void drawPaths(const Scene& scene, const glm::mat4& viewProj);
 };
 
@@ -152,29 +159,31 @@ core::Status Renderer::Impl::init() {
   return gl::checkError("creating the renderer's buffers");
 }
 
-core::Status Renderer::Impl::allocateTargets(int width, int height, int samples) {
-  if (width == fbWidth && height == fbHeight && samples == fbSamples && msFbo) return {};
-  msFbo.reset(), resolveFbo.reset(), msColor.reset(), msDepth.reset(), resolveColor.reset();
-  fbWidth = fbHeight = fbSamples = 0;
-  msColor = Renderbuffer::create();
-  gl::BindRenderbuffer(GL_RENDERBUFFER, msColor.id());
-  gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_RGBA8, width, height);
-  msDepth = Renderbuffer::create();
-  gl::BindRenderbuffer(GL_RENDERBUFFER, msDepth.id());
-  gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH24_STENCIL8, width, height);
+core::Status Renderer::Impl::allocateTargets(int width, int height, int samples, int superscale) {
+  if (width == fbWidth && height == fbHeight && samples == fbSamples && superscale == fbScale && sceneFbo) return {};
+  sceneFbo.reset(), resolveFbo.reset(), sceneColor.reset(), sceneDepth.reset(), resolveColor.reset();
+  fbWidth = fbHeight = fbSamples = fbScale = 0;
+  const int sw = width * superscale, sh = height * superscale;
+  const int storageSamples = samples > 1 && superscale == 1 ? samples : 0;
+  sceneColor = Renderbuffer::create();
+  gl::BindRenderbuffer(GL_RENDERBUFFER, sceneColor.id());
+  gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, storageSamples, GL_RGBA8, sw, sh);
+  sceneDepth = Renderbuffer::create();
+  gl::BindRenderbuffer(GL_RENDERBUFFER, sceneDepth.id());
+  gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, storageSamples, GL_DEPTH24_STENCIL8, sw, sh);
   resolveColor = Renderbuffer::create();
   gl::BindRenderbuffer(GL_RENDERBUFFER, resolveColor.id());
   gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, width, height);
-  if (auto st = gl::checkError("allocating a " + std::to_string(width) + "x" + std::to_string(height) + " framebuffer");
+  if (auto st = gl::checkError("allocating a " + std::to_string(sw) + "x" + std::to_string(sh) + " framebuffer");
       !st) {
     return st;
   }
-  msFbo = Framebuffer::create();
-  gl::BindFramebuffer(GL_FRAMEBUFFER, msFbo.id());
-  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msColor.id());
-  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, msDepth.id());
+  sceneFbo = Framebuffer::create();
+  gl::BindFramebuffer(GL_FRAMEBUFFER, sceneFbo.id());
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, sceneColor.id());
+  gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, sceneDepth.id());
   if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    return core::Error{"the multisampled framebuffer is incomplete"};
+    return core::Error{"the scene framebuffer is incomplete"};
   }
   resolveFbo = Framebuffer::create();
   gl::BindFramebuffer(GL_FRAMEBUFFER, resolveFbo.id());
@@ -182,8 +191,19 @@ core::Status Renderer::Impl::allocateTargets(int width, int height, int samples)
   if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     return core::Error{"the resolve framebuffer is incomplete"};
   }
-  fbWidth = width, fbHeight = height, fbSamples = samples;
+  fbWidth = width, fbHeight = height, fbSamples = samples, fbScale = superscale;
   return {};
+}
+
+// MSAA resolve, or the 2x2 box filter of a supersampled frame: a linear-filtered 2:1 blit
+// samples each output pixel centre exactly between four rendered pixels.
+void Renderer::Impl::resolve() {
+  const int w = frame.width, h = frame.height;
+  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, sceneFbo.id());
+  gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo.id());
+  gl::Disable(GL_SCISSOR_TEST);
+  gl::BlitFramebuffer(0, 0, w * scale, h * scale, 0, 0, w, h, GL_COLOR_BUFFER_BIT, scale > 1 ? GL_LINEAR : GL_NEAREST);
+  resolved = true;
 }
 
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -248,16 +268,26 @@ core::Status Renderer::beginFrame(const FrameOptions& options) {
     return core::Error{"image size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
                        " exceeds the GL driver's limit of " + std::to_string(limit) + " pixels per side"};
   }
-  int samples = std::clamp(options.samples, 1, std::max(1, info.maxSamples));
   const auto pixels = static_cast<std::size_t>(options.width) * static_cast<std::size_t>(options.height);
+  int samples = std::max(1, options.samples);
   while (samples > 1 && pixels * static_cast<std::size_t>(samples) * 8 > kFramebufferBudget) samples /= 2;
-  if (auto st = m.allocateTargets(options.width, options.height, samples); !st) return st;
+  int superscale = 1;
+  if (options.antiAliasing == AntiAliasing::kSupersample && samples == 4 && 2 * options.width <= limit &&
+      2 * options.height <= limit) {
+    superscale = 2;
+  } else {
+    samples = std::clamp(samples, 1, std::max(1, info.maxSamples));
+  }
+  if (auto st = m.allocateTargets(options.width, options.height, samples, superscale); !st) return st;
   m.frame = options;
   m.frame.samples = samples;
+  m.scale = superscale;
+  m.resolved = false;
   m.stats.samples = samples;
+  m.stats.supersample = superscale;
   m.stats.gpuBytes = m.mapBytes + pixels * (static_cast<std::size_t>(samples) * 8 + 4);
-  gl::BindFramebuffer(GL_FRAMEBUFFER, m.msFbo.id());
-  gl::Viewport(0, 0, options.width, options.height);
+  gl::BindFramebuffer(GL_FRAMEBUFFER, m.sceneFbo.id());
+  gl::Viewport(0, 0, options.width * superscale, options.height * superscale);
   gl::Disable(GL_SCISSOR_TEST);
   gl::DepthMask(GL_TRUE);
   if (options.transparent) {
@@ -274,6 +304,8 @@ core::Status Renderer::beginFrame(const FrameOptions& options) {
 void Renderer::drawScene(const Scene& scene, const Camera& camera) {
   Impl& m = *impl_;
   assert(m.inFrame && "drawScene() outside beginFrame()/endFrame()");
+  assert(!m.resolved && "drawScene() after drawImGui() in a supersampled frame");
+  const float pxScale = static_cast<float>(m.scale);
   const double aspect = static_cast<double>(m.frame.width) / m.frame.height;
   const glm::mat4 viewProj = camera.projectionMatrix(aspect) * camera.viewMatrix();
   const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
@@ -303,6 +335,7 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
     p.set("uLightDir", lightDir);
     p.set("uResolution", static_cast<float>(m.mapResolution));
     p.set("uEdgeStrength", scene.style.edgeStrength);
+    p.set("uPixelScale", pxScale);
     gl::BindVertexArray(m.mapVao.id());
     gl::DrawElements(GL_TRIANGLES, m.mapIndexCount, GL_UNSIGNED_INT, nullptr);
   }
@@ -312,7 +345,7 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
     p.use();
     p.set("uViewProj", viewProj);
     p.set("uLightDir", lightDir);
-    p.set("uOutlinePx", std::max(1.0f, static_cast<float>(m.frame.height) / 600.0f));
+    p.set("uOutlinePx", std::max(1.0f, static_cast<float>(m.frame.height) / 600.0f) * pxScale);
     gl::BindVertexArray(m.cubeVao.id());
     for (const BoxInstance& box : scene.boxes) {
       if ((box.color.a < 0.999f) != translucent) continue;
@@ -355,13 +388,15 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
 }
 
 void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {
-  const float width = scene.style.lineWidthPx > 0 ? scene.style.lineWidthPx
-                                                  : std::max(2.0f, static_cast<float>(frame.height) / 220.0f);
-  const float halo = std::max(1.0f, width * 0.35f);
+  // Widths in rendered pixels (output pixels times the supersampling scale).
+  const float pxScale = static_cast<float>(scale);
+  const float width = pxScale * (scene.style.lineWidthPx > 0 ? scene.style.lineWidthPx
+                                                             : std::max(2.0f, static_cast<float>(frame.height) / 220.0f));
+  const float halo = std::max(pxScale, width * 0.35f);
   ShaderProgram& p = lineProgram;
   p.use();
   p.set("uViewProj", viewProj);
-  p.set("uViewport", glm::vec2(static_cast<float>(frame.width), static_cast<float>(frame.height)));
+  p.set("uViewport", glm::vec2(static_cast<float>(frame.width * scale), static_cast<float>(frame.height * scale)));
   gl::BindVertexArray(lineVao.id());
   gl::Disable(GL_CULL_FACE);
   std::vector<float> xyz;
@@ -399,6 +434,12 @@ void Renderer::drawImGui(const ImDrawData& data) {
   Impl& m = *impl_;
   assert(m.inFrame && "drawImGui() outside beginFrame()/endFrame()");
   if (data.CmdListsCount == 0) return;
+  if (m.scale > 1) {
+    // Supersampled: average the scene down, then draw the overlay at output size.
+    if (!m.resolved) m.resolve();
+    gl::BindFramebuffer(GL_FRAMEBUFFER, m.resolveFbo.id());
+    gl::Viewport(0, 0, m.frame.width, m.frame.height);
+  }
   gl::Enable(GL_BLEND);
   gl::BlendEquation(GL_FUNC_ADD);
   gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -455,21 +496,23 @@ core::Result<Image> Renderer::endFrame() {
   assert(m.inFrame && "endFrame() without beginFrame()");
   m.inFrame = false;
   const int w = m.frame.width, h = m.frame.height;
-  gl::BindFramebuffer(GL_READ_FRAMEBUFFER, m.msFbo.id());
-  gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolveFbo.id());
-  gl::BlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (!m.resolved) m.resolve();
   gl::BindFramebuffer(GL_READ_FRAMEBUFFER, m.resolveFbo.id());
   gl::ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
-  Image raw(w, h);
-  gl::ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, raw.pixels.data());
+  Image out(w, h);
+  gl::ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
   gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
   if (auto st = gl::checkError("reading the frame back"); !st) return st.error();
-  Image out(w, h);
+  // GL's rows run bottom-up: flip in place.
   const std::size_t rowBytes = static_cast<std::size_t>(w) * 4;
-  for (int y = 0; y < h; ++y) {
-    std::memcpy(out.pixels.data() + static_cast<std::size_t>(y) * rowBytes,
-                raw.pixels.data() + static_cast<std::size_t>(h - 1 - y) * rowBytes, rowBytes);
+  std::vector<std::uint8_t> tmp(rowBytes);
+  for (int y = 0; y < h / 2; ++y) {
+    std::uint8_t* top = out.pixels.data() + static_cast<std::size_t>(y) * rowBytes;
+    std::uint8_t* bottom = out.pixels.data() + static_cast<std::size_t>(h - 1 - y) * rowBytes;
+    std::memcpy(tmp.data(), top, rowBytes);
+    std::memcpy(top, bottom, rowBytes);
+    std::memcpy(bottom, tmp.data(), rowBytes);
   }
   if (m.frame.transparent) {
     // The framebuffer holds premultiplied colour; PNG wants straight alpha.

@@ -1,12 +1,16 @@
 // Voxel surface meshing: occupied leaves -> a sparse bit grid of finest cells in 16^3 blocks
-// -> exposed faces by bit arithmetic -> greedy rectangles per 16x16 slice.
+// -> exposed faces by bit arithmetic -> greedy rectangles per 16x16 slice, blocks meshed in
+// parallel (count pass, then write pass into arrays allocated once).
 #include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
+#include <thread>
 #include <unordered_map>
+#include <vector>
 
 #include "voxbench/render/voxel_mesh.hpp"
 
@@ -29,15 +33,20 @@ BlockKey packKey(int bx, int by, int bz) {
   return (static_cast<BlockKey>(bx) << 32) | (static_cast<BlockKey>(by) << 16) | static_cast<BlockKey>(bz);
 }
 
+// Blocks in a vector (in order of first touch, so meshing order is deterministic) with a
+// key -> index map for neighbour lookups.
 class BlockGrid {
  public:
-  Block& at(int bx, int by, int bz) { return blocks_[packKey(bx, by, bz)]; }
-  const Block* find(int bx, int by, int bz) const {
-    if (bx < 0 || by < 0 || bz < 0) return nullptr;
-    auto it = blocks_.find(packKey(bx, by, bz));
-    return it == blocks_.end() ? nullptr : &it->second;
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+
+  std::uint32_t find(int bx, int by, int bz) const {
+    if (bx < 0 || by < 0 || bz < 0) return kNone;
+    auto it = index_.find(packKey(bx, by, bz));
+    return it == index_.end() ? kNone : it->second;
   }
-  const std::unordered_map<BlockKey, Block>& blocks() const { return blocks_; }
+  std::size_t size() const { return blocks_.size(); }
+  const Block& block(std::size_t i) const { return blocks_[i]; }
+  BlockKey key(std::size_t i) const { return keys_[i]; }
 
   // Marks cells [x0, x0+n) x {y} x {z} occupied.
   void setRun(int x0, int n, int y, int z) {
@@ -50,30 +59,39 @@ class BlockGrid {
       const int lo = x & (kBlock - 1);
       const int hi = std::min(kBlock, lo + (xEnd - x));
       const std::uint32_t bits = ((hi - lo) >= 32 ? ~0u : ((1u << (hi - lo)) - 1u)) << lo;
-      Block* blk = cached(bx, by, bz);
-      blk->rows[row] = static_cast<std::uint16_t>(blk->rows[row] | (bits & kRowMask));
+      Block& blk = cached(bx, by, bz);
+      blk.rows[row] = static_cast<std::uint16_t>(blk.rows[row] | (bits & kRowMask));
       x += hi - lo;
     }
   }
 
  private:
-  Block* cached(int bx, int by, int bz) {
+  Block& cached(int bx, int by, int bz) {
     const BlockKey k = packKey(bx, by, bz);
-    if (last_ == nullptr || lastKey_ != k) {
-      last_ = &blocks_[k];
+    if (last_ == kNone || lastKey_ != k) {
+      auto [it, inserted] = index_.try_emplace(k, static_cast<std::uint32_t>(blocks_.size()));
+      if (inserted) {
+        blocks_.emplace_back();
+        keys_.push_back(k);
+      }
+      last_ = it->second;
       lastKey_ = k;
     }
-    return last_;
+    return blocks_[last_];
   }
 
-  std::unordered_map<BlockKey, Block> blocks_;
-  Block* last_ = nullptr;
+  std::vector<Block> blocks_;
+  std::vector<BlockKey> keys_;
+  std::unordered_map<BlockKey, std::uint32_t> index_;
+  std::uint32_t last_ = kNone;
   BlockKey lastKey_ = ~BlockKey{0};
 };
 
-class Mesher {
+// Writes quads into preallocated vertex and index arrays (4 vertices and 6 indices each).
+class QuadWriter {
  public:
-  Mesher(VoxelMesh& mesh, double res, int origin) : mesh_(mesh), res_(res), origin_(origin) {}
+  QuadWriter(VoxelVertex* vertices, std::uint32_t* indices, std::uint32_t firstVertex, double res, int origin)
+      : v_(vertices), i_(indices), base_(firstVertex), res_(res), origin_(origin) {}
 
   // Emits the rectangle of a face perpendicular to `axis` (0 x, 1 y, 2 z) at plane coordinate
   // `plane` (cells), spanning [u0, u0+w) on axis uAxis and [v0, v0+h) on vAxis.
@@ -89,29 +107,30 @@ class Mesher {
     const int crossAxis = 3 - uAxis - vAxis;
     const bool uvRightHanded = ((uAxis + 1) % 3) == vAxis;
     const bool flip = (crossAxis == axis) && ((uvRightHanded ? 1 : -1) != sign);
-    const auto base = static_cast<std::uint32_t>(mesh_.vertices.size());
-    VoxelVertex v;
-    v.nx = static_cast<std::int8_t>(axis == 0 ? sign * 127 : 0);
-    v.ny = static_cast<std::int8_t>(axis == 1 ? sign * 127 : 0);
-    v.nz = static_cast<std::int8_t>(axis == 2 ? sign * 127 : 0);
-    const std::array<std::array<int, 2>, 4> corners = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
-    for (const auto& c : corners) {
-      v.x = coord(p[0] + c[0] * du[0] + c[1] * dv[0]);
-      v.y = coord(p[1] + c[0] * du[1] + c[1] * dv[1]);
-      v.z = coord(p[2] + c[0] * du[2] + c[1] * dv[2]);
-      mesh_.vertices.push_back(v);
+    VoxelVertex vert;
+    vert.nx = static_cast<std::int8_t>(axis == 0 ? sign * 127 : 0);
+    vert.ny = static_cast<std::int8_t>(axis == 1 ? sign * 127 : 0);
+    vert.nz = static_cast<std::int8_t>(axis == 2 ? sign * 127 : 0);
+    constexpr std::array<std::array<int, 2>, 4> kCorners = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+    for (const auto& c : kCorners) {
+      vert.x = coord(p[0] + c[0] * du[0] + c[1] * dv[0]);
+      vert.y = coord(p[1] + c[0] * du[1] + c[1] * dv[1]);
+      vert.z = coord(p[2] + c[0] * du[2] + c[1] * dv[2]);
+      *v_++ = vert;
     }
-    if (!flip) {
-      mesh_.indices.insert(mesh_.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-    } else {
-      mesh_.indices.insert(mesh_.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
-    }
-    ++mesh_.quads;
+    const std::uint32_t b = base_;
+    const std::array<std::uint32_t, 6> idx = flip ? std::array<std::uint32_t, 6>{b, b + 2, b + 1, b, b + 3, b + 2}
+                                                  : std::array<std::uint32_t, 6>{b, b + 1, b + 2, b, b + 2, b + 3};
+    std::copy(idx.begin(), idx.end(), i_);
+    i_ += 6;
+    base_ += 4;
   }
 
  private:
   float coord(int cell) const { return static_cast<float>((cell - origin_) * res_); }
-  VoxelMesh& mesh_;
+  VoxelVertex* v_;
+  std::uint32_t* i_;
+  std::uint32_t base_;
   double res_;
   int origin_;
 };
@@ -138,6 +157,113 @@ void greedy(std::array<std::uint32_t, kBlock>& plane, bool merge, Emit&& emit) {
       emit(u0, w, v, h);
     }
   }
+}
+
+// Meshes block `index` of `grid`: exposed faces by bit arithmetic against the six neighbour
+// blocks, greedy rectangles per 16x16 slice, each passed to
+// quad(axis, sign, plane, uAxis, u0, w, vAxis, v0, h). Returns the number of exposed faces.
+template <typename Quad>
+std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad&& quad) {
+  static const Block kEmpty{};
+  const Block& blk = grid.block(index);
+  const BlockKey key = grid.key(index);
+  const int bx = static_cast<int>(key >> 32), by = static_cast<int>((key >> 16) & 0xFFFF),
+            bz = static_cast<int>(key & 0xFFFF);
+  const int ox = bx * kBlock, oy = by * kBlock, oz = bz * kBlock;
+  auto nb = [&](int dx, int dy, int dz) -> const Block& {
+    const std::uint32_t i = grid.find(bx + dx, by + dy, bz + dz);
+    return i == BlockGrid::kNone ? kEmpty : grid.block(i);
+  };
+  const Block& px = nb(1, 0, 0);
+  const Block& mx = nb(-1, 0, 0);
+  const Block& py = nb(0, 1, 0);
+  const Block& my = nb(0, -1, 0);
+  const Block& pz = nb(0, 0, 1);
+  const Block& mz = nb(0, 0, -1);
+  auto row = [&](const Block& b, int y, int z) -> std::uint32_t { return b.rows[z * kBlock + y]; };
+
+  std::size_t exposed = 0;
+  std::array<std::array<std::uint32_t, kBlock>, kBlock> planes{};  // [slice][row]
+  for (int sign : {1, -1}) {
+    // Faces perpendicular to x: bits over x; transpose into planes[x][z] with bits over y.
+    for (auto& p : planes) p.fill(0);
+    for (int z = 0; z < kBlock; ++z) {
+      for (int y = 0; y < kBlock; ++y) {
+        const std::uint32_t b = row(blk, y, z);
+        if (b == 0) continue;
+        const std::uint32_t other = sign > 0 ? ((b >> 1) | ((row(px, y, z) & 1u) << 15))
+                                             : (((b << 1) | (row(mx, y, z) >> 15)) & kRowMask);
+        std::uint32_t face = b & ~other;
+        exposed += static_cast<std::size_t>(std::popcount(face));
+        while (face) {
+          const int x = std::countr_zero(face);
+          face &= face - 1;
+          planes[x][z] |= 1u << y;
+        }
+      }
+    }
+    for (int x = 0; x < kBlock; ++x) {
+      greedy(planes[x], merge, [&](int u0, int w, int v0, int h) {
+        quad(0, sign, ox + x + (sign > 0 ? 1 : 0), 1, oy + u0, w, 2, oz + v0, h);
+      });
+    }
+    // Faces perpendicular to y: planes[y][z] with bits over x.
+    for (auto& p : planes) p.fill(0);
+    for (int z = 0; z < kBlock; ++z) {
+      for (int y = 0; y < kBlock; ++y) {
+        const std::uint32_t b = row(blk, y, z);
+        if (b == 0) continue;
+        std::uint32_t other = 0;
+        if (sign > 0) other = y + 1 < kBlock ? row(blk, y + 1, z) : row(py, 0, z);
+        else other = y > 0 ? row(blk, y - 1, z) : row(my, kBlock - 1, z);
+        const std::uint32_t face = b & ~other;
+        exposed += static_cast<std::size_t>(std::popcount(face));
+        planes[y][z] = face;
+      }
+    }
+    for (int y = 0; y < kBlock; ++y) {
+      greedy(planes[y], merge, [&](int u0, int w, int v0, int h) {
+        quad(1, sign, oy + y + (sign > 0 ? 1 : 0), 0, ox + u0, w, 2, oz + v0, h);
+      });
+    }
+    // Faces perpendicular to z: planes[z][y] with bits over x.
+    for (auto& p : planes) p.fill(0);
+    for (int z = 0; z < kBlock; ++z) {
+      for (int y = 0; y < kBlock; ++y) {
+        const std::uint32_t b = row(blk, y, z);
+        if (b == 0) continue;
+        std::uint32_t other = 0;
+        if (sign > 0) other = z + 1 < kBlock ? row(blk, y, z + 1) : row(pz, y, 0);
+        else other = z > 0 ? row(blk, y, z - 1) : row(mz, y, kBlock - 1);
+        const std::uint32_t face = b & ~other;
+        exposed += static_cast<std::size_t>(std::popcount(face));
+        planes[z][y] = face;
+      }
+    }
+    for (int z = 0; z < kBlock; ++z) {
+      greedy(planes[z], merge, [&](int u0, int w, int v0, int h) {
+        quad(2, sign, oz + z + (sign > 0 ? 1 : 0), 0, ox + u0, w, 1, oy + v0, h);
+      });
+    }
+  }
+  return exposed;
+}
+
+// Runs work(i) for i in [0, n) on up to `threads` threads, in chunks handed out in order.
+template <typename Work>
+void parallelFor(std::size_t n, unsigned threads, Work&& work) {
+  constexpr std::size_t kChunk = 256;
+  std::atomic<std::size_t> next{0};
+  auto run = [&] {
+    for (std::size_t start = next.fetch_add(kChunk); start < n; start = next.fetch_add(kChunk)) {
+      const std::size_t end = std::min(n, start + kChunk);
+      for (std::size_t i = start; i < end; ++i) work(i);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads && t * kChunk < n; ++t) pool.emplace_back(run);
+  run();
+  for (auto& t : pool) t.join();
 }
 
 }  // namespace
@@ -180,91 +306,38 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
   mesh.bounds = {{(lo[0] - origin) * res, (lo[1] - origin) * res, (lo[2] - origin) * res},
                  {(hi[0] + 1 - origin) * res, (hi[1] + 1 - origin) * res, (hi[2] + 1 - origin) * res}};
 
-  Mesher mesher(mesh, res, origin);
-  static const Block kEmpty{};
-  std::array<std::array<std::uint32_t, kBlock>, kBlock> planes{};  // [slice][row]
-  for (const auto& [key, blk] : grid.blocks()) {
-    const int bx = static_cast<int>(key >> 32), by = static_cast<int>((key >> 16) & 0xFFFF),
-              bz = static_cast<int>(key & 0xFFFF);
-    const int ox = bx * kBlock, oy = by * kBlock, oz = bz * kBlock;
-    auto nb = [&](int dx, int dy, int dz) -> const Block& {
-      const Block* b = grid.find(bx + dx, by + dy, bz + dz);
-      return b ? *b : kEmpty;
-    };
-    const Block& px = nb(1, 0, 0);
-    const Block& mx = nb(-1, 0, 0);
-    const Block& py = nb(0, 1, 0);
-    const Block& my = nb(0, -1, 0);
-    const Block& pz = nb(0, 0, 1);
-    const Block& mz = nb(0, 0, -1);
-    auto row = [&](const Block& b, int y, int z) -> std::uint32_t { return b.rows[z * kBlock + y]; };
-
-    for (int sign : {1, -1}) {
-      // Faces perpendicular to x: bits over x; transpose into planes[x][z] with bits over y.
-      for (auto& p : planes) p.fill(0);
-      for (int z = 0; z < kBlock; ++z) {
-        for (int y = 0; y < kBlock; ++y) {
-          const std::uint32_t b = row(blk, y, z);
-          if (b == 0) continue;
-          const std::uint32_t other = sign > 0 ? ((b >> 1) | ((row(px, y, z) & 1u) << 15))
-                                               : (((b << 1) | (row(mx, y, z) >> 15)) & kRowMask);
-          std::uint32_t face = b & ~other;
-          mesh.exposedFaces += static_cast<std::size_t>(std::popcount(face));
-          while (face) {
-            const int x = std::countr_zero(face);
-            face &= face - 1;
-            planes[x][z] |= 1u << y;
-          }
-        }
-      }
-      for (int x = 0; x < kBlock; ++x) {
-        greedy(planes[x], options.mergeFaces, [&](int u0, int w, int v0, int h) {
-          mesher.quad(0, sign, ox + x + (sign > 0 ? 1 : 0), 1, oy + u0, w, 2, oz + v0, h);
-        });
-      }
-      // Faces perpendicular to y: planes[y][z] with bits over x.
-      for (auto& p : planes) p.fill(0);
-      for (int z = 0; z < kBlock; ++z) {
-        for (int y = 0; y < kBlock; ++y) {
-          const std::uint32_t b = row(blk, y, z);
-          if (b == 0) continue;
-          std::uint32_t other = 0;
-          if (sign > 0) other = y + 1 < kBlock ? row(blk, y + 1, z) : row(py, 0, z);
-          else other = y > 0 ? row(blk, y - 1, z) : row(my, kBlock - 1, z);
-          const std::uint32_t face = b & ~other;
-          mesh.exposedFaces += static_cast<std::size_t>(std::popcount(face));
-          planes[y][z] = face;
-        }
-      }
-      for (int y = 0; y < kBlock; ++y) {
-        greedy(planes[y], options.mergeFaces, [&](int u0, int w, int v0, int h) {
-          mesher.quad(1, sign, oy + y + (sign > 0 ? 1 : 0), 0, ox + u0, w, 2, oz + v0, h);
-        });
-      }
-      // Faces perpendicular to z: planes[z][y] with bits over x.
-      for (auto& p : planes) p.fill(0);
-      for (int z = 0; z < kBlock; ++z) {
-        for (int y = 0; y < kBlock; ++y) {
-          const std::uint32_t b = row(blk, y, z);
-          if (b == 0) continue;
-          std::uint32_t other = 0;
-          if (sign > 0) other = z + 1 < kBlock ? row(blk, y, z + 1) : row(pz, y, 0);
-          else other = z > 0 ? row(blk, y, z - 1) : row(mz, y, kBlock - 1);
-          const std::uint32_t face = b & ~other;
-          mesh.exposedFaces += static_cast<std::size_t>(std::popcount(face));
-          planes[z][y] = face;
-        }
-      }
-      for (int z = 0; z < kBlock; ++z) {
-        greedy(planes[z], options.mergeFaces, [&](int u0, int w, int v0, int h) {
-          mesher.quad(2, sign, oz + z + (sign > 0 ? 1 : 0), 0, ox + u0, w, 1, oy + v0, h);
-        });
-      }
-    }
-    if (mesh.vertices.size() > 0xFFFFFF00u) {
-      return core::Error{"voxel mesh exceeds 2^32 vertices; use --cut-z or a coarser map"};
-    }
+  // Pass 1 counts each block's quads, pass 2 writes them at the prefix-sum offsets: blocks are
+  // meshed in parallel, the output is allocated once, and the mesh is the same for any thread
+  // count.
+  const std::size_t blocks = grid.size();
+  const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  std::vector<std::uint64_t> quadStart(blocks + 1, 0);
+  std::vector<std::size_t> exposed(blocks, 0);
+  parallelFor(blocks, threads, [&](std::size_t i) {
+    std::uint64_t count = 0;
+    exposed[i] = meshBlock(grid, i, options.mergeFaces, [&](int, int, int, int, int, int, int, int, int) { ++count; });
+    quadStart[i + 1] = count;
+  });
+  for (std::size_t i = 0; i < blocks; ++i) {
+    quadStart[i + 1] += quadStart[i];
+    mesh.exposedFaces += exposed[i];
   }
+  const std::uint64_t quads = quadStart[blocks];
+  if (quads * 4 > 0xFFFFFF00u) {
+    return core::Error{"voxel mesh exceeds 2^32 vertices; use --cut-z or a coarser map"};
+  }
+  mesh.quads = static_cast<std::size_t>(quads);
+  mesh.vertices.resize(mesh.quads * 4);
+  mesh.indices.resize(mesh.quads * 6);
+  parallelFor(blocks, threads, [&](std::size_t i) {
+    const std::uint64_t q = quadStart[i];
+    QuadWriter writer(mesh.vertices.data() + q * 4, mesh.indices.data() + q * 6, static_cast<std::uint32_t>(q * 4),
+                      res, origin);
+    (void)meshBlock(grid, i, options.mergeFaces,
+                    [&](int axis, int sign, int plane, int uAxis, int u0, int w, int vAxis, int v0, int h) {
+                      writer.quad(axis, sign, plane, uAxis, u0, w, vAxis, v0, h);
+                    });
+  });
   return mesh;
 }
 

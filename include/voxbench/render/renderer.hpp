@@ -2,8 +2,9 @@
 // voxbench::render::Renderer: draws scenes and ImGui draw data into an offscreen image.
 //
 // Index:
-//   FrameOptions - image size, MSAA samples, transparent background.
-//   FrameStats   - what the last frame cost (triangles, GPU memory).
+//   AntiAliasing - how a pixel's samples are taken: GL multisampling or 2x2 supersampling.
+//   FrameOptions - image size, samples per pixel, transparent background.
+//   FrameStats   - what the last frame cost (triangles, GPU memory, samples).
 //   Renderer     - the frame API: beginFrame -> drawScene / drawImGui -> endFrame -> Image.
 //
 // Usage:
@@ -32,23 +33,37 @@ struct ImFontAtlas;
 
 namespace voxbench::render {
 
+/// How FrameOptions::samples are taken.
+enum class AntiAliasing {
+  /// GL multisampling: coverage per sample, shading per pixel.
+  kMultisample,
+  /// Render at twice the width and height with one sample and average 2x2 blocks (box filter)
+  /// when samples == 4; shading and cell edges are anti-aliased too. On llvmpipe this costs
+  /// about 0.6x of 4x MSAA for large voxel meshes. Other sample counts fall back to MSAA. The
+  /// ImGui overlay is then drawn on the averaged image, at output resolution.
+  kSupersample,
+};
+
 /// One frame's target. Images up to the driver's renderbuffer limit (16384 on llvmpipe).
 struct FrameOptions {
   int width = 1280;
   int height = 720;
-  /// MSAA samples (1 = off); lowered automatically for very large images to bound memory.
+  /// Samples per pixel (1 = off); lowered automatically for very large images to bound memory.
   int samples = 4;
   /// Clear to transparent instead of the scene background; the PNG gets straight alpha.
   bool transparent = false;
   /// Clear colour when not transparent and no scene sets one.
   Color background{1.0f, 1.0f, 1.0f, 1.0f};
+  /// How the samples are taken (see AntiAliasing).
+  AntiAliasing antiAliasing = AntiAliasing::kMultisample;
 };
 
 /// Statistics of the map upload and the last frame.
 struct FrameStats {
   std::size_t mapTriangles = 0;
   std::size_t gpuBytes = 0;    // buffers + framebuffers held by the renderer
-  int samples = 0;             // MSAA samples actually used
+  int samples = 0;             // samples per pixel actually used
+  int supersample = 1;         // rendered pixels per output pixel along each side (2 = 2x2 SSAA)
 };
 
 /// The offscreen renderer. Owns its GL objects (move-only through unique_ptr).
@@ -73,7 +88,9 @@ class Renderer {
   [[nodiscard]] core::Status beginFrame(const FrameOptions& options);
   /// Draws the map, boxes and paths of `scene` seen by `camera` (3D, depth-tested).
   void drawScene(const Scene& scene, const Camera& camera);
-  /// Draws ImGui draw lists on top (2D, in pixels, top-left origin).
+  /// Draws ImGui draw lists on top (2D, in pixels, top-left origin). When supersampling, the
+  /// scene is averaged down first and the overlay drawn at output size, so call drawScene()
+  /// before drawImGui() in such a frame (asserted).
   void drawImGui(const ImDrawData& data);
   /// Blocks until the GPU has finished all drawing (for timing).
   void finish();

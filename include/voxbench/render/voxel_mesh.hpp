@@ -60,7 +60,8 @@ struct VoxelMesh {
   }
 };
 
-/// Meshes the occupied leaves of `tree` (occupancy by the tree's own threshold).
+/// Meshes the occupied leaves of `tree` (occupancy by the tree's own threshold), using up to
+/// std::thread::hardware_concurrency() threads; the result does not depend on their number.
 /// Errors when the mesh would exceed 2^32 vertices. Thread-safe for distinct trees; the tree
 /// is only read.
 [[nodiscard]] core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree,
