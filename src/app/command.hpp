@@ -55,6 +55,8 @@ struct TrialSource {
                                                       const std::filesystem::path& mapOverride);
 #endif
 void addRunCommand(CLI::App& app, int& exitCode);
+/// `rerun DB ...`: one stored trial again from its seed (cmd_rerun.cpp).
+void addRerunCommand(CLI::App& app, int& exitCode);
 /// `bench planning`: the same problems with the FCL and the voxel checker (cmd_bench_planning.cpp).
 void addBenchPlanningCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);

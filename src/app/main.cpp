@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   int exitCode = voxbench::app::kExitOk;
   voxbench::app::addRunCommand(app, exitCode);
   voxbench::app::addExportCommand(app, exitCode);
+  voxbench::app::addRerunCommand(app, exitCode);
   voxbench::app::addInfoCommand(app, exitCode);
   voxbench::app::addCollideCommand(app, exitCode);
   voxbench::app::addBenchCollisionCommand(app, exitCode);

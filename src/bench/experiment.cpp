@@ -108,6 +108,30 @@ ChildOutcome isolated(const config::BenchmarkConfig& config, double budget, cons
   return runInChild(work, limits);
 }
 
+std::string failureKey(const RunRecord& r) {
+  if (r.status == RunStatus::Abort) return "hung (killed at the time limit)";
+  if (r.status == RunStatus::OutOfMemory) return "out of memory";
+  return r.failure.empty() ? "crash" : r.failure;
+}
+
+void tally(PlannerSummary& s, const RunRecord& r) {
+  ++s.runs;
+  switch (r.status) {
+    case RunStatus::ExactSolution: ++s.exact; break;
+    case RunStatus::ApproximateSolution: ++s.approximate; break;
+    case RunStatus::Crash: ++s.crash; ++s.failures[failureKey(r)]; break;
+    case RunStatus::Abort: ++s.abort; ++s.failures[failureKey(r)]; break;
+    case RunStatus::OutOfMemory: ++s.outOfMemory; ++s.failures[failureKey(r)]; break;
+    default: ++s.none; break;
+  }
+}
+
+std::string runLabel(const RunRecord& r) {
+  return r.space + " problem " + std::to_string(r.problemIndex) + " run " + std::to_string(r.runIndex) + " " + r.planner;
+}
+
+}  // namespace
+
 // One planner run, isolated; a failed child becomes a record with the matching status.
 RunRecord executeTrial(const TrialSpec& spec) {
   const config::BenchmarkConfig& config = *spec.config;
@@ -142,30 +166,6 @@ RunRecord executeTrial(const TrialSpec& spec) {
   rec.failure = out.message;
   return rec;
 }
-
-std::string failureKey(const RunRecord& r) {
-  if (r.status == RunStatus::Abort) return "hung (killed at the time limit)";
-  if (r.status == RunStatus::OutOfMemory) return "out of memory";
-  return r.failure.empty() ? "crash" : r.failure;
-}
-
-void tally(PlannerSummary& s, const RunRecord& r) {
-  ++s.runs;
-  switch (r.status) {
-    case RunStatus::ExactSolution: ++s.exact; break;
-    case RunStatus::ApproximateSolution: ++s.approximate; break;
-    case RunStatus::Crash: ++s.crash; ++s.failures[failureKey(r)]; break;
-    case RunStatus::Abort: ++s.abort; ++s.failures[failureKey(r)]; break;
-    case RunStatus::OutOfMemory: ++s.outOfMemory; ++s.failures[failureKey(r)]; break;
-    default: ++s.none; break;
-  }
-}
-
-std::string runLabel(const RunRecord& r) {
-  return r.space + " problem " + std::to_string(r.problemIndex) + " run " + std::to_string(r.runIndex) + " " + r.planner;
-}
-
-}  // namespace
 
 std::uint64_t problemSeed(const config::BenchmarkConfig& config, SpaceType space, int index) {
   return core::deriveSeed(config.seed, {core::hashName(std::string(config::spaceName(space)).c_str()),

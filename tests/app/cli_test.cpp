@@ -128,6 +128,23 @@ TEST_F(Cli, ExportOfAMissingOrForeignDatabaseIsAClearError) {
   EXPECT_FALSE(fs::exists(dir_ / "x.csv"));
 }
 
+TEST_F(Cli, AStoredTrialReRunsFromItsSeedAndSaysWhetherItReproduced) {
+  // FMT* draws a fixed number of samples and stops on its own: from the same seed it must
+  // reproduce its run exactly.
+  const std::string text = config("").replace(config("").find("[RRTstar]"), 9, "[FMT]");
+  const fs::path cfg = write("fmt.yaml", text.substr(0, text.find("planner_timeout: 0.2")) + "planner_timeout: 2.0" +
+                                             text.substr(text.find("planner_timeout: 0.2") + 20));
+  const fs::path db = dir_ / "fmt.db";
+  const Outcome made = run("run " + cfg.string() + " --out " + db.string() + " --quiet");
+  ASSERT_EQ(made.code, 0) << made.output;
+  const Outcome again = run("rerun " + db.string() + " --space SE2 --problem 0 --run 0 --planner FMT*");
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("reproduced exactly"), std::string::npos) << again.output;
+  const Outcome missing = run("rerun " + db.string() + " --space SE2 --problem 0 --run 5 --planner FMT");
+  expectCleanFailure(missing);
+  EXPECT_NE(missing.output.find("no run 5 of FMT"), std::string::npos) << missing.output;
+}
+
 TEST_F(Cli, UsageErrorsExitWithCodeTwo) {
   EXPECT_EQ(run("run").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

@@ -18,6 +18,7 @@
 
 #include "voxbench/bench/records.hpp"
 #include "voxbench/bench/store.hpp"
+#include "voxbench/bench/trial.hpp"
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/config/config.hpp"
 #include "voxbench/env/map.hpp"
@@ -31,6 +32,11 @@ namespace voxbench::bench {
 [[nodiscard]] core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(
     const config::BenchmarkConfig& config, const collision::CollisionChecker& checker, config::SpaceType space,
     std::mt19937_64& rng);
+
+/// Runs one trial the way the config says (`isolation: process`: in a child seeded with
+/// spec.seed, under the time and memory limits) and returns its record; a crashed, hung or
+/// out-of-memory child becomes a record with that status. The process must be single-threaded.
+[[nodiscard]] RunRecord executeTrial(const TrialSpec& spec);
 
 /// The seed of problem `index` of `space`.
 [[nodiscard]] std::uint64_t problemSeed(const config::BenchmarkConfig& config, config::SpaceType space, int index);
