@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <mutex>
 
 #include "voxbench/render/image.hpp"
 
@@ -40,7 +41,21 @@ void writeChunk(void* context, void* data, int size) {
 
 }  // namespace
 
+// stb's defaults (zlib level 8, every row filter tried) cost ~310 ms for a 1920x1080 render;
+// no filter at level 5 takes ~140 ms and gives smaller files for flat-shaded renders on a
+// plain background. stb keeps these as globals: set them once.
+namespace {
+void configurePngEncoder() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    stbi_write_png_compression_level = 5;
+    stbi_write_force_png_filter = 0;
+  });
+}
+}  // namespace
+
 core::Status writePng(const Image& image, const std::filesystem::path& path) {
+  configurePngEncoder();
   if (image.empty() || image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * 4) {
     return core::Error{"cannot write " + path.string() + ": the image is empty or malformed"};
   }

@@ -75,13 +75,15 @@ ForestScene forestScene() {
 }
 
 Image render(const VoxelMesh& mesh, const Scene& scene, const Camera& camera, bool transparent = false,
-             const std::function<void(ui::Overlay&)>& overlay = {}) {
+             const std::function<void(ui::Overlay&)>& overlay = {},
+             AntiAliasing antiAliasing = AntiAliasing::kMultisample) {
   auto& r = *test::GlFixture::get().renderer;
   EXPECT_TRUE(r.setMap(mesh));
   FrameOptions o;
   o.width = kWidth;
   o.height = kHeight;
   o.transparent = transparent;
+  o.antiAliasing = antiAliasing;
   EXPECT_TRUE(r.beginFrame(o));
   r.drawScene(scene, camera);
   if (overlay) {
@@ -152,6 +154,59 @@ TEST(Golden, SyntheticCoarseLeavesAndRotatedBoxOnTransparent) {
   const Image img = render(syntheticMesh(), scene, orbitCamera(view, 4.0), true);
   EXPECT_EQ(img.at(0, 0)[3], 0) << "background must be transparent";
   expectMatchesGolden(img, "synthetic_transparent");
+}
+
+// 2x2 supersampling takes its samples differently from 4x MSAA, so edge pixels differ a little;
+// line widths, box outlines and the overlay must still match the MSAA golden closely.
+TEST(Supersampling, LooksLikeTheMultisampledGolden) {
+  auto s = forestScene();
+  const Image img = render(forestMesh(2.5), s.scene, s.camera, false, {}, AntiAliasing::kSupersample);
+  EXPECT_EQ(test::GlFixture::get().renderer->stats().supersample, 2);
+  auto golden = readPng(std::filesystem::path(VOXBENCH_GOLDEN_DIR) / "forest_orbit.png");
+  ASSERT_TRUE(golden);
+  const CompareOptions loose{40, 0.015, 1.5};
+  const CompareResult r = compareImages(img, *golden, loose);
+  std::printf("  supersampled vs multisampled golden: %s\n", r.summary(loose).c_str());
+  if (!r.passed || std::getenv("VOXBENCH_KEEP_SSAA")) {
+    std::filesystem::create_directories(VOXBENCH_GOLDEN_OUT_DIR);
+    (void)writePng(img, std::filesystem::path(VOXBENCH_GOLDEN_OUT_DIR) / "forest_orbit.supersampled.png");
+    (void)writePng(r.diff, std::filesystem::path(VOXBENCH_GOLDEN_OUT_DIR) / "forest_orbit.supersampled.diff.png");
+  }
+  EXPECT_TRUE(r.passed) << r.summary(loose);
+  // Supersampled frames are deterministic and a moved box fails the golden thresholds.
+  const Image again = render(forestMesh(2.5), s.scene, s.camera, false, {}, AntiAliasing::kSupersample);
+  EXPECT_EQ(compareImages(again, img, goldenThresholds()).differingPixels, 0u);
+  s.scene.boxes[1].pose.x -= 0.5;
+  const Image moved = render(forestMesh(2.5), s.scene, s.camera, false, {}, AntiAliasing::kSupersample);
+  EXPECT_FALSE(compareImages(moved, img, goldenThresholds()).passed);
+}
+
+TEST(Supersampling, KeepsATransparentBackgroundAndDrawsTheOverlayOnTop) {
+  Scene scene;
+  scene.boxes.push_back({{0.6, -1.2, 0.6, 0.4, 0.3, 0.5}, {1.2, 0.6, 0.4}, kStartColor});
+  const OrbitView view = fitOrbit(syntheticMesh().bounds, double(kWidth) / kHeight, -50.0, 35.0, 40.0);
+  const Image img = render(syntheticMesh(), scene, orbitCamera(view, 4.0), true,
+                           [](ui::Overlay& o) { o.title("supersampled"); }, AntiAliasing::kSupersample);
+  EXPECT_EQ(img.at(kWidth - 1, kHeight - 1)[3], 0) << "background must stay transparent";
+  auto golden = readPng(std::filesystem::path(VOXBENCH_GOLDEN_DIR) / "synthetic_transparent.png");
+  ASSERT_TRUE(golden);
+  // The title covers the top rows; below them the picture must match the MSAA golden loosely.
+  auto below = [](const Image& full, int top) {
+    Image out(full.width, full.height - top);
+    std::copy(full.pixels.begin() + static_cast<std::ptrdiff_t>(top) * full.width * 4, full.pixels.end(),
+              out.pixels.begin());
+    return out;
+  };
+  const CompareOptions loose{40, 0.01, 1.5};
+  const CompareResult r = compareImages(below(img, 40), below(*golden, 40), loose);
+  std::printf("  supersampled vs multisampled golden below the title: %s\n", r.summary(loose).c_str());
+  EXPECT_TRUE(r.passed);
+  const CompareResult top = compareImages(img, *golden, loose);
+  if (!r.passed || std::getenv("VOXBENCH_KEEP_SSAA")) {
+    std::filesystem::create_directories(VOXBENCH_GOLDEN_OUT_DIR);
+    (void)writePng(img, std::filesystem::path(VOXBENCH_GOLDEN_OUT_DIR) / "synthetic.supersampled.png");
+  }
+  EXPECT_GT(top.differingPixels, r.differingPixels + 200) << "the overlay title must be visible";
 }
 
 TEST(GoldenSensitivity, AMovedBoxFails) {
