@@ -85,6 +85,9 @@ DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, dou
     const int k = 1 << log2;
     const double blockMetres = k * grid.resolution();
     const int smax = std::max(1, static_cast<int>(std::ceil(saturation / blockMetres)) + 1);
+    double blocks = 1.0;
+    for (int a = 0; a < 3; ++a) blocks *= (grid.dims()[a] + k - 1) / k + 2.0 * smax;
+    if (log2 < 10 && blocks / 8.0 > static_cast<double>(maxBytes)) continue;  // even the occupancy bits are too big
     const BlockBits occ = occupiedBlocks(grid, log2);
     // Surface blocks: an occupied block all of whose 26 neighbours are occupied is never the
     // nearest one (a neighbour towards any outside point is at least as near in the gap metric).

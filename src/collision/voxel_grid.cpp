@@ -236,6 +236,24 @@ void VoxelGrid::finish() {
     }
   }
   chunks_.shrink_to_fit();
+
+  // The dense row table, when it fits.
+  dense_.clear();
+  denseWords_ = (dims_[0] + kBrickX - 1) / kBrickX;
+  const std::size_t words = static_cast<std::size_t>(denseWords_) * static_cast<std::size_t>(dims_[1]) *
+                            static_cast<std::size_t>(dims_[2]);
+  if (occupiedCells_ == 0 || words * sizeof(std::uint64_t) > kDenseRowBytes) return;
+  std::vector<std::uint64_t> dense(words, 0);
+  for (int k = 0; k < dims_[2]; ++k) {
+    for (int j = 0; j < dims_[1]; ++j) {
+      for (int b = 0; b < denseWords_; ++b) {
+        dense[static_cast<std::size_t>(b) +
+              static_cast<std::size_t>(denseWords_) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k))] =
+            rowWord(b, j, k);
+      }
+    }
+  }
+  dense_ = std::move(dense);
 }
 
 bool VoxelGrid::occupied(int i, int j, int k) const noexcept {
@@ -299,7 +317,7 @@ std::size_t VoxelGrid::memoryBytes() const noexcept {
   std::size_t bytes = sizeof(*this) + chunkIds_.capacity() * sizeof(std::uint32_t) +
                       chunks_.capacity() * sizeof(Chunk) + bricks_.capacity() * sizeof(Brick);
   for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
-  bytes += rowSummaries_.capacity() * sizeof(std::uint16_t);
+  bytes += rowSummaries_.capacity() * sizeof(std::uint16_t) + dense_.capacity() * sizeof(std::uint64_t);
   // unordered_map: a bucket pointer each, and a node (next pointer + key + value, rounded) per leaf.
   bytes += coarseLeaves_.bucket_count() * sizeof(void*) + coarseLeaves_.size() * 32;
   return bytes;

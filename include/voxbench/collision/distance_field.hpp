@@ -31,7 +31,7 @@ class DistanceField {
   /// visits) or the tile memory would exceed the budgets.
   [[nodiscard]] static DistanceField build(const VoxelGrid& grid, double saturation, double minBlock,
                                            std::size_t maxBytes = std::size_t{96} << 20,
-                                           std::size_t maxWork = std::size_t{600} << 20);
+                                           std::size_t maxWork = std::size_t{200} << 20);
 
   [[nodiscard]] bool empty() const noexcept { return cellsPerBlock_ == 0; }
   /// Cells per block side (a power of two) and its log2.

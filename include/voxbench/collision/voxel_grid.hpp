@@ -97,6 +97,15 @@ class VoxelGrid {
   [[nodiscard]] std::uint16_t rowSummary(std::uint32_t id) const noexcept { return rowSummaries_[id]; }
   /// Occupancy bits of cells [64 bx, 64 bx + 63] of x-row (j, k) (bit = x - 64 bx); 0 outside.
   [[nodiscard]] std::uint64_t rowWord(int bx, int j, int k) const noexcept {
+    if (!dense_.empty()) {
+      if (static_cast<unsigned>(bx) >= static_cast<unsigned>(denseWords_) || static_cast<unsigned>(j) >= static_cast<unsigned>(dims_[1]) ||
+          static_cast<unsigned>(k) >= static_cast<unsigned>(dims_[2])) {
+        return 0;
+      }
+      return dense_[static_cast<std::size_t>(bx) +
+                    static_cast<std::size_t>(denseWords_) *
+                        (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k))];
+    }
     const int by = j / kBrickY, bz = k / kBrickZ;
     const Chunk* c = chunk(bx / kChunkX, by / kChunkY, bz / kChunkZ);
     if (c == nullptr || j < 0 || k < 0 || bx < 0) return 0;
@@ -105,6 +114,9 @@ class VoxelGrid {
     return bricks_[id].rows[static_cast<std::size_t>(j % kBrickY + kBrickY * (k % kBrickZ))];
   }
   [[nodiscard]] const std::array<int, 3>& chunkDims() const noexcept { return chunkDims_; }
+  /// True when rowWord() reads a dense row table (built when it takes at most kDenseRowBytes).
+  [[nodiscard]] bool denseRows() const noexcept { return !dense_.empty(); }
+  static constexpr std::size_t kDenseRowBytes = std::size_t{48} << 20;
 
   [[nodiscard]] std::size_t occupiedCells() const noexcept { return occupiedCells_; }
   [[nodiscard]] std::size_t dataBricks() const noexcept { return bricks_.size() - 2; }
@@ -133,6 +145,8 @@ class VoxelGrid {
   std::vector<Brick> bricks_;            // bricks_[0] empty, bricks_[1] full
   std::vector<std::uint16_t> rowSummaries_;  // per brick: non-empty rows
   std::size_t occupiedCells_ = 0;
+  std::vector<std::uint64_t> dense_;  // every x-row word, when small enough (x-word fastest, then y, z)
+  int denseWords_ = 0;                // words per x-row of dense_
   std::unordered_map<std::uint64_t, std::uint8_t> coarseLeaves_;  // lowest cell -> log2(side)
   std::uint32_t coarseSizes_ = 0;                                 // bit s: some leaf has side 2^s
 };
