@@ -86,7 +86,8 @@ config::BenchmarkConfig configForMap(const env::Map& map) {
   for (double z = b.min.z + 0.5 * c.robotBody.z; z < b.max.z; z += map.resolution()) {
     int freePoses = 0;
     constexpr int kSamples = 200;
-    for (int i = 0; i < kSamples; ++i) freePoses += checker.value()->collides({ux(rng), uy(rng), z, 0, 0, 0}) ? 0 : 1;
+    for (int i = 0; i < kSamples; ++i)
+      freePoses += checker.value()->collides({ux(rng), uy(rng), z, 0, 0, 0}) ? 0 : 1;
     if (freePoses * 4 >= kSamples) {
       c.robotZ = z;
       break;
@@ -116,9 +117,9 @@ int run(const IsolationArgs& args) {
   }
   auto map = env::loadMap(mapPath);
   if (!map) {
-    printError(map.error().describe() +
-               (args.config.empty() && args.map.empty() ? " (run from the repository root, or pass --map or --config)"
-                                                        : ""));
+    printError(map.error().describe() + (args.config.empty() && args.map.empty()
+                                             ? " (run from the repository root, or pass --map or --config)"
+                                             : ""));
     return kExitFailure;
   }
   if (args.config.empty()) config = configForMap(map.value());
@@ -147,10 +148,11 @@ int run(const IsolationArgs& args) {
   spec.start = problem->first;
   spec.goal = problem->second;
 
-  std::printf("voxbench bench isolation: %s for %.2f s on %s (%s checker), %d runs each way\n", planner->c_str(),
-              args.time, mapPath.c_str(), std::string(checker.value()->name()).c_str(), args.runs);
-  std::printf("problem: start (%.2f, %.2f, %.2f) goal (%.2f, %.2f, %.2f)\n", spec.start.x, spec.start.y, spec.start.z,
-              spec.goal.x, spec.goal.y, spec.goal.z);
+  std::printf("voxbench bench isolation: %s for %.2f s on %s (%s checker), %d runs each way\n",
+              planner->c_str(), args.time, mapPath.c_str(), std::string(checker.value()->name()).c_str(),
+              args.runs);
+  std::printf("problem: start (%.2f, %.2f, %.2f) goal (%.2f, %.2f, %.2f)\n", spec.start.x, spec.start.y,
+              spec.start.z, spec.goal.x, spec.goal.y, spec.goal.z);
   std::fflush(stdout);
 
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
@@ -180,16 +182,18 @@ int run(const IsolationArgs& args) {
       const bench::ChildOutcome out = child ? bench::runInChild(work, limits) : bench::runInProcess(work);
       double begin = t0, end = t0;
       std::size_t eol = std::string::npos;
-      if (out.kind == bench::ChildOutcome::Kind::Ok && std::sscanf(out.payload.c_str(), "%lf %lf", &begin, &end) == 2) {
+      if (out.kind == bench::ChildOutcome::Kind::Ok &&
+          std::sscanf(out.payload.c_str(), "%lf %lf", &begin, &end) == 2) {
         eol = out.payload.find('\n');
       }
-      auto rec = eol != std::string::npos
-                     ? bench::runFromJson(std::string_view(out.payload).substr(eol + 1))
-                     : core::Result<bench::RunRecord>(core::Error{out.message.empty() ? "no result" : out.message});
+      auto rec =
+          eol != std::string::npos
+              ? bench::runFromJson(std::string_view(out.payload).substr(eol + 1))
+              : core::Result<bench::RunRecord>(core::Error{out.message.empty() ? "no result" : out.message});
       const double wall = nowSeconds() - t0;
       if (!rec) {
-        printError(std::string(child ? "child" : "in-process") + " run " + std::to_string(i) + " failed: " +
-                   rec.error().message);
+        printError(std::string(child ? "child" : "in-process") + " run " + std::to_string(i) +
+                   " failed: " + rec.error().message);
         return kExitFailure;
       }
       (child ? inChild : inProcess).push_back(wall);
@@ -216,17 +220,20 @@ int run(const IsolationArgs& args) {
   row("run in a child process", c);
   row("run in this process", p);
   row("empty child (fork+pipe+wait)", e);
-  std::printf("  median split, child vs in-process: start %.2f vs %.2f ms, work %.2f vs %.2f ms, finish %.2f vs "
-              "%.2f ms\n",
-              statsOf(startChild).median * 1e3, statsOf(startProcess).median * 1e3, statsOf(workChild).median * 1e3,
-              statsOf(workProcess).median * 1e3, statsOf(finishChild).median * 1e3,
-              statsOf(finishProcess).median * 1e3);
-  std::printf("  solved: %d/%d in children, %d/%d in process\n", solvedChild, args.runs, solvedProcess, args.runs);
+  std::printf(
+      "  median split, child vs in-process: start %.2f vs %.2f ms, work %.2f vs %.2f ms, finish %.2f vs "
+      "%.2f ms\n",
+      statsOf(startChild).median * 1e3, statsOf(startProcess).median * 1e3, statsOf(workChild).median * 1e3,
+      statsOf(workProcess).median * 1e3, statsOf(finishChild).median * 1e3,
+      statsOf(finishProcess).median * 1e3);
+  std::printf("  solved: %d/%d in children, %d/%d in process\n", solvedChild, args.runs, solvedProcess,
+              args.runs);
   const double overhead = c.median - p.median;
   const double percent = 100.0 * overhead / args.time;
-  std::printf("overhead per run: %.2f ms (median child - median in-process; mean %.2f ms), %.2f %% of a %.2f s run "
-              "(limit %.0f %%)\n",
-              overhead * 1e3, (c.mean - p.mean) * 1e3, percent, args.time, kMaxOverheadPercent);
+  std::printf(
+      "overhead per run: %.2f ms (median child - median in-process; mean %.2f ms), %.2f %% of a %.2f s run "
+      "(limit %.0f %%)\n",
+      overhead * 1e3, (c.mean - p.mean) * 1e3, percent, args.time, kMaxOverheadPercent);
   std::printf("of which fork+pipe+wait alone: %.2f ms (median)\n", e.median * 1e3);
   if (percent > kMaxOverheadPercent) {
     printError("isolation overhead " + std::to_string(percent) + " % exceeds " +

@@ -54,7 +54,8 @@ core::Result<Table> collect(bench::ResultStore& store) {
 }
 
 core::Result<Table> runWith(const config::BenchmarkConfig& base, const std::string& checkerName,
-                            const env::Map& map, const fs::path& db, const std::vector<bench::Problem>* problems) {
+                            const env::Map& map, const fs::path& db,
+                            const std::vector<bench::Problem>* problems) {
   config::BenchmarkConfig cfg = base;
   cfg.collisionChecker = checkerName;
   cfg.resultsOutputFile = db;
@@ -97,7 +98,8 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
     printError(map.error().describe());
     return kExitFailure;
   }
-  fs::path dir = keep.empty() ? fs::temp_directory_path() / ("voxbench_bench_planning_" + std::to_string(std::random_device{}()))
+  fs::path dir = keep.empty() ? fs::temp_directory_path() /
+                                    ("voxbench_bench_planning_" + std::to_string(std::random_device{}()))
                               : fs::path(keep);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -138,8 +140,8 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
   for (const auto& [space, planners] : fcl.value()) {
     std::printf("\n%s\n", space.c_str());
     std::printf("  %-22s | %10s %10s | %9s %9s | %11s %11s | %6s %6s | %7s %7s\n", "planner", "iter fcl",
-                "iter voxel", "graph fcl", "graph vox", "checks fcl", "checks vox", "exact%", "exact%", "len fcl",
-                "len vox");
+                "iter voxel", "graph fcl", "graph vox", "checks fcl", "checks vox", "exact%", "exact%",
+                "len fcl", "len vox");
     for (const auto& [name, f] : planners) {
       const Figures& v = voxel.value()[space][name];
       const double ef = f.runs ? 100.0 * f.exact / f.runs : std::nan("");
@@ -147,8 +149,9 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
       std::printf("  %-22s | %10s %10s | %9s %9s | %11s %11s | %6s %6s | %7s %7s\n", name.c_str(),
                   fmt(median(f.iterations)).c_str(), fmt(median(v.iterations)).c_str(),
                   fmt(median(f.graphStates)).c_str(), fmt(median(v.graphStates)).c_str(),
-                  fmt(median(f.checks)).c_str(), fmt(median(v.checks)).c_str(), fmt(ef).c_str(), fmt(ev).c_str(),
-                  fmt(median(f.normalized), "%.1f").c_str(), fmt(median(v.normalized), "%.1f").c_str());
+                  fmt(median(f.checks)).c_str(), fmt(median(v.checks)).c_str(), fmt(ef).c_str(),
+                  fmt(ev).c_str(), fmt(median(f.normalized), "%.1f").c_str(),
+                  fmt(median(v.normalized), "%.1f").c_str());
     }
   }
   std::printf("\nlen = median normalized length (100 = ground truth, exact solutions); databases: %s\n",
@@ -161,7 +164,8 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
 
 void addBenchPlanningCommand(CLI::App& app, int& exitCode) {
   auto* cmd = benchCommand(app)->add_subcommand(
-      "planning", "Plan the same problems with the FCL and the voxel checker and compare what planners reach");
+      "planning",
+      "Plan the same problems with the FCL and the voxel checker and compare what planners reach");
   auto configPath = std::make_shared<std::string>();
   auto keep = std::make_shared<std::string>();
   cmd->add_option("--config", *configPath, "Benchmark config (its collision_checker is ignored)")->required();

@@ -61,8 +61,9 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   const auto s = box.size();
   const render::Camera camera = render::orbitCamera(view, 0.5 * std::sqrt(s.x * s.x + s.y * s.y + s.z * s.z));
   render::VoxelMeshOptions options;
-  options.lodLevel = a.lod >= 0 ? a.lod
-                                : render::chooseLodLevel(map->resolution(), view.distance, view.fovYDeg, 0.0, a.height);
+  options.lodLevel =
+      a.lod >= 0 ? a.lod
+                 : render::chooseLodLevel(map->resolution(), view.distance, view.fovYDeg, 0.0, a.height);
   double meshMs = fullMeshMs;
   core::Result<render::VoxelMesh> mesh = std::move(fullMesh);
   if (options.lodLevel > 0) {
@@ -83,10 +84,11 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
 
   render::Scene scene;
   render::FrameOptions frame{a.width, a.height, a.samples, false, {1, 1, 1, 1}};
-  frame.antiAliasing = a.aa == "supersample" ? render::AntiAliasing::kSupersample : render::AntiAliasing::kMultisample;
+  frame.antiAliasing =
+      a.aa == "supersample" ? render::AntiAliasing::kSupersample : render::AntiAliasing::kMultisample;
 
-  const std::filesystem::path tmp =
-      std::filesystem::temp_directory_path() / ("voxbench-bench-render-" + std::to_string(::getpid()) + ".png");
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() /
+                                    ("voxbench-bench-render-" + std::to_string(::getpid()) + ".png");
   std::vector<double> draw, readback, encode, drawCpu, readbackCpu;
   for (int i = 0; i < a.frames + 1; ++i) {  // the first frame warms up (shader JIT, allocation)
     double c0 = processCpuMs();
@@ -116,15 +118,16 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   const auto& info = r.contextInfo();
   std::printf("map:              %s\n", a.map.c_str());
   std::printf("renderer:         %s (%s)\n", info.renderer.c_str(), info.version.c_str());
-  std::printf("image:            %dx%d, %d samples per pixel (%s), %d frames (median)\n", a.width, a.height,
-              r.stats().samples,
-              r.stats().supersample > 1 ? "2x2 supersampled" : (r.stats().samples > 1 ? "multisampled" : "no AA"),
-              a.frames);
+  std::printf(
+      "image:            %dx%d, %d samples per pixel (%s), %d frames (median)\n", a.width, a.height,
+      r.stats().samples,
+      r.stats().supersample > 1 ? "2x2 supersampled" : (r.stats().samples > 1 ? "multisampled" : "no AA"),
+      a.frames);
   std::printf("full detail:      %zu triangles, mesh built in %.1f ms\n", fullTriangles, fullMeshMs);
-  std::printf("level of detail:  %d (cells %.3f m, automatic: cells up to 2.5 px at the fitted distance)\n", mesh->lodLevel,
-              mesh->resolution);
-  std::printf("cells meshed:     %zu (exposed faces %zu, merged quads %zu)\n", mesh->cells, mesh->exposedFaces,
-              mesh->quads);
+  std::printf("level of detail:  %d (cells %.3f m, automatic: cells up to 2.5 px at the fitted distance)\n",
+              mesh->lodLevel, mesh->resolution);
+  std::printf("cells meshed:     %zu (exposed faces %zu, merged quads %zu)\n", mesh->cells,
+              mesh->exposedFaces, mesh->quads);
   std::printf("triangles:        %zu\n", mesh->triangleCount());
   std::printf("mesh build:       %.1f ms\n", meshMs);
   std::printf("mesh upload:      %.1f ms\n", uploadMs);
@@ -133,7 +136,8 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   std::printf("png encode:       %.1f ms\n", median(encode));
   std::printf("frame (draw+rb):  %.1f ms\n", median(draw) + median(readback));
   std::printf("mesh memory:      %.1f MiB\n", static_cast<double>(mesh->memoryBytes()) / (1 << 20));
-  std::printf("gpu memory:       %.1f MiB (mesh + framebuffers)\n", static_cast<double>(r.stats().gpuBytes) / (1 << 20));
+  std::printf("gpu memory:       %.1f MiB (mesh + framebuffers)\n",
+              static_cast<double>(r.stats().gpuBytes) / (1 << 20));
   return {};
 }
 
@@ -141,13 +145,16 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
 
 void addBenchRenderCommand(CLI::App& bench, int& exitCode) {
   auto args = std::make_shared<BenchRenderArgs>();
-  auto* cmd = bench.add_subcommand("render", "Time mesh building, drawing, readback and PNG encoding of a map");
+  auto* cmd =
+      bench.add_subcommand("render", "Time mesh building, drawing, readback and PNG encoding of a map");
   cmd->add_option("--map", args->map, "OctoMap file (.bt or .ot)")->required();
   cmd->add_option("--width", args->width, "image width")->capture_default_str();
   cmd->add_option("--height", args->height, "image height")->capture_default_str();
   cmd->add_option("--frames", args->frames, "timed frames (after one warm-up)")->capture_default_str();
-  cmd->add_option("--samples", args->samples, "samples per pixel (1 = no anti-aliasing)")->capture_default_str();
-  cmd->add_option("--aa", args->aa, "how samples are taken: supersample (2x2, with --samples 4) | multisample")
+  cmd->add_option("--samples", args->samples, "samples per pixel (1 = no anti-aliasing)")
+      ->capture_default_str();
+  cmd->add_option("--aa", args->aa,
+                  "how samples are taken: supersample (2x2, with --samples 4) | multisample")
       ->capture_default_str();
   cmd->add_option("--lod", args->lod, "level of detail (default: automatic)");
   cmd->callback([args, &exitCode] {

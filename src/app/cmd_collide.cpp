@@ -18,7 +18,8 @@ void addCollideCommand(CLI::App& app, int& exitCode) {
   auto* cmd = app.add_subcommand("collide", "Print 1 (collides) or 0 (free) for each pose of a CSV file");
   cmd->add_option("map", opt->map, "OctoMap file (.bt or .ot)")->required();
   cmd->add_option("--box", opt->box, "Box full extents X,Y,Z in metres")->capture_default_str();
-  cmd->add_option("--poses", opt->poses, "CSV file, one pose a line: x,y,z,roll,pitch,yaw (m, rad; box centre)")
+  cmd->add_option("--poses", opt->poses,
+                  "CSV file, one pose a line: x,y,z,roll,pitch,yaw (m, rad; box centre)")
       ->required();
   cmd->add_option("--checker", opt->checker, "Collision checker: fcl or voxel")->capture_default_str();
   cmd->callback([opt, &exitCode] {
@@ -30,7 +31,8 @@ void addCollideCommand(CLI::App& app, int& exitCode) {
     auto map = env::loadMap(opt->map);
     if (!map) return (void)std::fprintf(stderr, "error: %s\n", map.error().describe().c_str());
     auto checker = collision::makeChecker(opt->checker, map.value(), box.value());
-    if (!checker) return (void)std::fprintf(stderr, "error: --checker: %s\n", checker.error().describe().c_str());
+    if (!checker)
+      return (void)std::fprintf(stderr, "error: --checker: %s\n", checker.error().describe().c_str());
     std::string out;
     out.reserve(poses->size() * 2);
     for (const core::Pose& p : poses.value()) out += checker.value()->collides(p) ? "1\n" : "0\n";

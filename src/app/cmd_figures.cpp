@@ -46,8 +46,9 @@ plot::SpaceRuns spaceRuns(const TrialSource& src, const std::string& space) {
   auto tl = src.timeLimits.find(space);
   d.timeLimit = tl != src.timeLimits.end() && tl->second > 0 ? tl->second : 1.0;
   for (const auto& p : src.data.planners) {
-    const bool has = std::any_of(src.runs.begin(), src.runs.end(),
-                                 [&](const bench::RunRecord& r) { return r.space == space && r.planner == p; });
+    const bool has = std::any_of(src.runs.begin(), src.runs.end(), [&](const bench::RunRecord& r) {
+      return r.space == space && r.planner == p;
+    });
     if (has) d.planners.push_back(p);
   }
   for (const auto& r : src.runs) {
@@ -127,14 +128,18 @@ core::Status runFigures(const FiguresArgs& a) {
     const auto status = plot::statusRows(runs);
     if (auto st = chart("status_" + space, plot::statusCsv(status),
                         [&](ui::Overlay& o, const plot::Rect& r) {
-                          plot::drawStatusChart(o, r, status, "Status of results in " + space + " (" + db + ")");
+                          plot::drawStatusChart(o, r, status,
+                                                "Status of results in " + space + " (" + db + ")");
                         });
         !st) {
       return st;
     }
-    plot::BoxChart length{"Normalized path length in " + space, "path length [% of the ground-truth length]",
-                          plot::boxSeries(runs, plot::Metric::kNormalizedLength), 100.0,
-                          "ground truth = 100 (exact solutions only)", std::nullopt};
+    plot::BoxChart length{"Normalized path length in " + space,
+                          "path length [% of the ground-truth length]",
+                          plot::boxSeries(runs, plot::Metric::kNormalizedLength),
+                          100.0,
+                          "ground truth = 100 (exact solutions only)",
+                          std::nullopt};
     if (auto st = chart("length_" + space, plot::boxCsv(length.series),
                         [&](ui::Overlay& o, const plot::Rect& r) { plot::drawBoxChart(o, r, length); });
         !st) {
@@ -142,15 +147,21 @@ core::Status runFigures(const FiguresArgs& a) {
     }
     plot::BoxChart smooth{"Path smoothness in " + space + " (lower is smoother; exact solutions)",
                           "smoothness [OMPL PathGeometric::smoothness, dimensionless]",
-                          plot::boxSeries(runs, plot::Metric::kSmoothness), std::nullopt, "", 0.0};
+                          plot::boxSeries(runs, plot::Metric::kSmoothness),
+                          std::nullopt,
+                          "",
+                          0.0};
     if (auto st = chart("smoothness_" + space, plot::boxCsv(smooth.series),
                         [&](ui::Overlay& o, const plot::Rect& r) { plot::drawBoxChart(o, r, smooth); });
         !st) {
       return st;
     }
-    plot::BoxChart first{"Time to first solution in " + space + " (solved runs)", "time to first solution [s]",
-                         plot::boxSeries(runs, plot::Metric::kTimeToFirstSolution), runs.timeLimit,
-                         "planner timeout", 0.0};
+    plot::BoxChart first{"Time to first solution in " + space + " (solved runs)",
+                         "time to first solution [s]",
+                         plot::boxSeries(runs, plot::Metric::kTimeToFirstSolution),
+                         runs.timeLimit,
+                         "planner timeout",
+                         0.0};
     if (auto st = chart("first_solution_" + space, plot::boxCsv(first.series),
                         [&](ui::Overlay& o, const plot::Rect& r) { plot::drawBoxChart(o, r, first); });
         !st) {
@@ -162,8 +173,9 @@ core::Status runFigures(const FiguresArgs& a) {
     progress.curves = plot::progressCurves(runs, 101);
     progress.timeLimit = runs.timeLimit;
     progress.referenceLine = 100.0;
-    if (auto st = chart("progress_" + space, plot::progressCsv(progress.curves),
-                        [&](ui::Overlay& o, const plot::Rect& r) { plot::drawProgressChart(o, r, progress); });
+    if (auto st =
+            chart("progress_" + space, plot::progressCsv(progress.curves),
+                  [&](ui::Overlay& o, const plot::Rect& r) { plot::drawProgressChart(o, r, progress); });
         !st) {
       return st;
     }
@@ -197,8 +209,8 @@ core::Status runFigures(const FiguresArgs& a) {
       if (auto st = w.set("View/CutZ", e.suggestedCutZ()); !st) return st;
       for (const ui::TrialRun* r : *shown) {
         char row[256];
-        std::snprintf(row, sizeof row, "%s,%d,%s,%d,%d,%.6g\n", space.c_str(), problem, r->planner.c_str(), r->run,
-                      r->status, r->length);
+        std::snprintf(row, sizeof row, "%s,%d,%s,%d,%d,%.6g\n", space.c_str(), problem, r->planner.c_str(),
+                      r->run, r->status, r->length);
         csv += row;
       }
       auto image = e.render(a.width, a.height);

@@ -26,8 +26,8 @@ namespace {
 constexpr int kMaxImageSide = 16384;
 
 // Splits "a,b,c" into numbers; errors name the option.
-core::Result<std::vector<double>> parseNumbers(const std::string& text, const std::string& option, std::size_t minCount,
-                                              std::size_t maxCount) {
+core::Result<std::vector<double>> parseNumbers(const std::string& text, const std::string& option,
+                                               std::size_t minCount, std::size_t maxCount) {
   std::vector<double> v;
   std::stringstream ss(text);
   std::string item;
@@ -92,8 +92,10 @@ core::Status checkOutputPath(const std::string& out) {
   if (p.filename().empty()) return core::Error{"--out " + out + " names a directory, not a file"};
   const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) return core::Error{"cannot write " + out + ": no directory " + dir.string()};
-  if (::access(dir.c_str(), W_OK) != 0) return core::Error{"cannot write " + out + ": " + std::strerror(errno)};
+  if (!std::filesystem::is_directory(dir, ec))
+    return core::Error{"cannot write " + out + ": no directory " + dir.string()};
+  if (::access(dir.c_str(), W_OK) != 0)
+    return core::Error{"cannot write " + out + ": " + std::strerror(errno)};
   if (std::filesystem::is_directory(p, ec)) return core::Error{"--out " + out + " is a directory"};
   return {};
 }
@@ -120,7 +122,8 @@ struct RenderArgs {
 double pathLength(const std::vector<core::Vec3>& p) {
   double len = 0;
   for (std::size_t i = 1; i < p.size(); ++i) {
-    len += std::sqrt((p[i].x - p[i - 1].x) * (p[i].x - p[i - 1].x) + (p[i].y - p[i - 1].y) * (p[i].y - p[i - 1].y) +
+    len += std::sqrt((p[i].x - p[i - 1].x) * (p[i].x - p[i - 1].x) +
+                     (p[i].y - p[i - 1].y) * (p[i].y - p[i - 1].y) +
                      (p[i].z - p[i - 1].z) * (p[i].z - p[i - 1].z));
   }
   return len;
@@ -146,11 +149,12 @@ core::Status runRender(const RenderArgs& a) {
     return b.error();
   } else {
     boxSize = {b->x, b->y, b->z};
-    if (!(boxSize.x > 0 && boxSize.y > 0 && boxSize.z > 0)) return core::Error{"--box: extents must be positive"};
+    if (!(boxSize.x > 0 && boxSize.y > 0 && boxSize.z > 0))
+      return core::Error{"--box: extents must be positive"};
   }
   std::vector<core::Vec3> problemPoints, pathPoints;
-  for (const auto& [text, color, name] :
-       {std::tuple{a.start, render::kStartColor, "--start"}, std::tuple{a.goal, render::kGoalColor, "--goal"}}) {
+  for (const auto& [text, color, name] : {std::tuple{a.start, render::kStartColor, "--start"},
+                                          std::tuple{a.goal, render::kGoalColor, "--goal"}}) {
     if (text.empty()) continue;
     auto pose = parsePose(text, name);
     if (!pose) return pose.error();
@@ -182,9 +186,11 @@ core::Status runRender(const RenderArgs& a) {
   }
 
   const double aspect = static_cast<double>(a.width) / a.height;
-  const double boxPad = 0.5 * std::sqrt(boxSize.x * boxSize.x + boxSize.y * boxSize.y + boxSize.z * boxSize.z);
+  const double boxPad =
+      0.5 * std::sqrt(boxSize.x * boxSize.x + boxSize.y * boxSize.y + boxSize.z * boxSize.z);
   core::Aabb sceneBox = mapEmpty ? render::boundsOfPoints(problemPoints, boxPad) : mapBox;
-  if (!problemPoints.empty()) sceneBox = render::merge(sceneBox, render::boundsOfPoints(problemPoints, boxPad));
+  if (!problemPoints.empty())
+    sceneBox = render::merge(sceneBox, render::boundsOfPoints(problemPoints, boxPad));
   if (!pathPoints.empty()) sceneBox = render::merge(sceneBox, render::boundsOfPoints(pathPoints, boxPad));
   core::Aabb fitBox = sceneBox;
   std::string fitTo = a.fitTo;
@@ -236,9 +242,10 @@ core::Status runRender(const RenderArgs& a) {
   if (!std::isnan(a.cutZ)) meshOptions.cutAboveZ = a.cutZ;
   meshOptions.lodLevel =
       a.lod >= 0 ? a.lod
-                 : render::chooseLodLevel(map->resolution(), glm::length(camera.target - camera.eye),
-                                          camera.projection == render::Projection::kPerspective ? camera.fovYDeg : 0.0,
-                                          camera.orthoHeight, a.height);
+                 : render::chooseLodLevel(
+                       map->resolution(), glm::length(camera.target - camera.eye),
+                       camera.projection == render::Projection::kPerspective ? camera.fovYDeg : 0.0,
+                       camera.orthoHeight, a.height);
   auto mesh = render::buildVoxelMesh(map->tree(), meshOptions);
   if (!mesh) return mesh.error();
 
@@ -260,7 +267,8 @@ core::Status runRender(const RenderArgs& a) {
   frame.height = a.height;
   frame.samples = a.samples;
   frame.transparent = a.transparent;
-  frame.antiAliasing = a.aa == "supersample" ? render::AntiAliasing::kSupersample : render::AntiAliasing::kMultisample;
+  frame.antiAliasing =
+      a.aa == "supersample" ? render::AntiAliasing::kSupersample : render::AntiAliasing::kMultisample;
   if (auto st = r.beginFrame(frame); !st) return st;
   r.drawScene(scene, camera);
   if (overlay) {
@@ -295,19 +303,24 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--out", args->out, "output PNG file")->required();
   cmd->add_option("--width", args->width, "image width in pixels (1..16384)")->capture_default_str();
   cmd->add_option("--height", args->height, "image height in pixels (1..16384)")->capture_default_str();
-  cmd->add_option("--samples", args->samples, "samples per pixel (1 = no anti-aliasing)")->capture_default_str();
-  cmd->add_option("--aa", args->aa, "how samples are taken: supersample (2x2, with --samples 4) | multisample")
+  cmd->add_option("--samples", args->samples, "samples per pixel (1 = no anti-aliasing)")
+      ->capture_default_str();
+  cmd->add_option("--aa", args->aa,
+                  "how samples are taken: supersample (2x2, with --samples 4) | multisample")
       ->capture_default_str();
   cmd->add_option("--camera", args->camera, "orbit | top | fit")->capture_default_str();
-  cmd->add_option("--fit-to", args->fitTo, "what fit/top frame: map | problem | paths | auto")->capture_default_str();
+  cmd->add_option("--fit-to", args->fitTo, "what fit/top frame: map | problem | paths | auto")
+      ->capture_default_str();
   cmd->add_option("--yaw", args->yaw, "orbit azimuth of the eye, degrees from +x")->capture_default_str();
-  cmd->add_option("--pitch", args->pitch, "orbit elevation, degrees (positive looks down)")->capture_default_str();
+  cmd->add_option("--pitch", args->pitch, "orbit elevation, degrees (positive looks down)")
+      ->capture_default_str();
   cmd->add_option("--distance", args->distance, "orbit distance in metres (default: fitted)");
   cmd->add_option("--target", args->target, "orbit target x,y,z (default: fitted centre)");
   cmd->add_option("--fov", args->fov, "vertical field of view, degrees")->capture_default_str();
   cmd->add_option("--cut-z", args->cutZ, "hide voxels above this height (m)");
   cmd->add_option("--lod", args->lod,
-                  "level of detail: 0 = finest cells, L = cells 2^L larger; default: automatic (cells up to 2.5 px at the target)");
+                  "level of detail: 0 = finest cells, L = cells 2^L larger; default: automatic (cells up to "
+                  "2.5 px at the target)");
   cmd->add_option("--path", args->paths, "path CSV (x,y,z[,yaw] per line); repeatable");
   cmd->add_option("--label", args->labels, "legend label of the matching --path; repeatable");
   cmd->add_option("--start", args->start, "start pose x,y,z,yaw (radians)");

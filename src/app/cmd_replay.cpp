@@ -20,7 +20,8 @@
 
 namespace voxbench::app {
 
-core::Result<TrialSource> loadTrialData(const std::filesystem::path& dbPath, const std::filesystem::path& mapOverride) {
+core::Result<TrialSource> loadTrialData(const std::filesystem::path& dbPath,
+                                        const std::filesystem::path& mapOverride) {
   auto store = bench::ResultStore::openReadOnly(dbPath);
   if (!store) return store.error();
   TrialSource src;
@@ -35,7 +36,8 @@ core::Result<TrialSource> loadTrialData(const std::filesystem::path& dbPath, con
   auto planners = store->planners();
   if (!planners) return planners.error();
   for (const auto& p : *planners) {
-    if (std::find(d.planners.begin(), d.planners.end(), p.name) == d.planners.end()) d.planners.push_back(p.name);
+    if (std::find(d.planners.begin(), d.planners.end(), p.name) == d.planners.end())
+      d.planners.push_back(p.name);
   }
   auto problems = store->problems();
   if (!problems) return problems.error();
@@ -58,7 +60,8 @@ core::Result<TrialSource> loadTrialData(const std::filesystem::path& dbPath, con
   if (map.empty()) {
     auto meta = store->meta("map");
     if (!meta) return meta.error();
-    if (!meta->has_value()) return core::Error{dbPath.string() + ": vb_meta has no 'map' entry; pass --map FILE"};
+    if (!meta->has_value())
+      return core::Error{dbPath.string() + ": vb_meta has no 'map' entry; pass --map FILE"};
     map = **meta;
     if (map.is_relative()) map = dbPath.parent_path() / map;
     if (!std::filesystem::exists(map)) {
@@ -136,9 +139,9 @@ core::Status runReplay(const ReplayArgs& a) {
     }
   }
   if (!runsHere.count(a.run)) {
-    return core::Error{a.db + ": no run " + std::to_string(a.run) + " of problem " + std::to_string(a.problem) +
-                       " in space " + space + (chosen.empty() ? "" : " for " + a.planners) +
-                       "; runs: " + join(runsHere)};
+    return core::Error{a.db + ": no run " + std::to_string(a.run) + " of problem " +
+                       std::to_string(a.problem) + " in space " + space +
+                       (chosen.empty() ? "" : " for " + a.planners) + "; runs: " + join(runsHere)};
   }
 
   auto map = env::loadMap(src->mapPath);
@@ -201,7 +204,8 @@ core::Status runReplay(const ReplayArgs& a) {
 
 void addReplayCommand(CLI::App& app, int& exitCode) {
   auto a = std::make_shared<ReplayArgs>();
-  auto* cmd = app.add_subcommand("replay", "Render a stored trial's paths and an animation of the robot (no re-planning)");
+  auto* cmd = app.add_subcommand(
+      "replay", "Render a stored trial's paths and an animation of the robot (no re-planning)");
   cmd->add_option("db", a->db, "results database")->required();
   cmd->add_option("--problem", a->problem, "problem index")->required();
   cmd->add_option("--run", a->run, "run index")->required();

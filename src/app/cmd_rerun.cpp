@@ -25,7 +25,8 @@ bool samePath(const std::vector<core::Pose>& a, const std::vector<core::Pose>& b
     const core::Pose& p = a[i];
     const core::Pose& q = b[i];
     if (std::abs(p.x - q.x) > 1e-9 || std::abs(p.y - q.y) > 1e-9 || std::abs(p.z - q.z) > 1e-9 ||
-        std::abs(p.yaw - q.yaw) > 1e-9 || std::abs(p.roll - q.roll) > 1e-9 || std::abs(p.pitch - q.pitch) > 1e-9) {
+        std::abs(p.yaw - q.yaw) > 1e-9 || std::abs(p.roll - q.roll) > 1e-9 ||
+        std::abs(p.pitch - q.pitch) > 1e-9) {
       return false;
     }
   }
@@ -80,8 +81,8 @@ int rerun(const RerunArgs& a) {
     }
   }
   if (!stored) {
-    printError(a.db + ": no run " + std::to_string(a.run) + " of " + *planner + " on " + a.space + " problem " +
-               std::to_string(a.problem));
+    printError(a.db + ": no run " + std::to_string(a.run) + " of " + *planner + " on " + a.space +
+               " problem " + std::to_string(a.problem));
     return kExitFailure;
   }
   auto map = env::loadMap(cfg->octomapFile);
@@ -118,20 +119,24 @@ int rerun(const RerunArgs& a) {
               static_cast<unsigned long long>(stored->seed));
   show("stored", *stored);
   show("re-run", again);
-  const bool sameWork = again.collisionChecks == stored->collisionChecks && again.iterations == stored->iterations;
+  const bool sameWork =
+      again.collisionChecks == stored->collisionChecks && again.iterations == stored->iterations;
   if (again.status == stored->status && samePath(again.path, stored->path) && sameWork) {
     std::printf("reproduced exactly: the same status, path, iterations and collision checks\n");
   } else if (again.status == stored->status && samePath(again.path, stored->path)) {
-    std::printf("reproduced the solution, not the run: the same status and path, but %s did a different amount "
-                "of work in %.2f s (it is not deterministic under a time limit)\n",
-                planner->c_str(), cfg->plannerTimeout);
+    std::printf(
+        "reproduced the solution, not the run: the same status and path, but %s did a different amount "
+        "of work in %.2f s (it is not deterministic under a time limit)\n",
+        planner->c_str(), cfg->plannerTimeout);
   } else if (cfg->isolation == config::Isolation::None) {
-    std::printf("not reproduced: the database was written with isolation: none, where OMPL is seeded once per "
-                "process and runs depend on their order\n");
+    std::printf(
+        "not reproduced: the database was written with isolation: none, where OMPL is seeded once per "
+        "process and runs depend on their order\n");
   } else {
-    std::printf("not reproduced: %s drew the same random samples but is not deterministic under a time limit: "
-                "how far it gets in %.2f s depends on the machine's speed and load\n",
-                planner->c_str(), cfg->plannerTimeout);
+    std::printf(
+        "not reproduced: %s drew the same random samples but is not deterministic under a time limit: "
+        "how far it gets in %.2f s depends on the machine's speed and load\n",
+        planner->c_str(), cfg->plannerTimeout);
   }
   return kExitOk;
 }
@@ -140,7 +145,8 @@ int rerun(const RerunArgs& a) {
 
 void addRerunCommand(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<RerunArgs>();
-  auto* cmd = app.add_subcommand("rerun", "Re-run one stored trial from its recorded seed and say if it reproduced");
+  auto* cmd =
+      app.add_subcommand("rerun", "Re-run one stored trial from its recorded seed and say if it reproduced");
   cmd->add_option("db", args->db, "Results database")->required();
   cmd->add_option("--space", args->space, "State space")->required();
   cmd->add_option("--problem", args->problem, "Problem index")->required();

@@ -13,7 +13,9 @@
 namespace voxbench::app {
 namespace fs = std::filesystem;
 
-void printError(const std::string& message) { std::fprintf(stderr, "error: %s\n", message.c_str()); }
+void printError(const std::string& message) {
+  std::fprintf(stderr, "error: %s\n", message.c_str());
+}
 
 namespace {
 
@@ -54,15 +56,18 @@ int run(const RunArgs& args) {
   }
   std::error_code ec;
   if (args.force) {
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(config.resultsOutputFile.string() + suffix, ec);
+    for (const char* suffix : {"", "-wal", "-shm"})
+      fs::remove(config.resultsOutputFile.string() + suffix, ec);
   }
-  if (config.resultsOutputFile.has_parent_path()) fs::create_directories(config.resultsOutputFile.parent_path(), ec);
+  if (config.resultsOutputFile.has_parent_path())
+    fs::create_directories(config.resultsOutputFile.parent_path(), ec);
   auto store = bench::ResultStore::open(config.resultsOutputFile);
   if (!store) {
     printError(store.error().describe());
     return kExitFailure;
   }
-  std::fprintf(stderr, "voxbench run: %s on %s (%zu planners x %zu spaces x %d problems x %d runs, %.2f s each)\n",
+  std::fprintf(stderr,
+               "voxbench run: %s on %s (%zu planners x %zu spaces x %d problems x %d runs, %.2f s each)\n",
                args.config.c_str(), config.octomapFile.c_str(), config.selectedPlanners.size(),
                config.stateSpaces.size(), config.epochs, config.batchSize, config.plannerTimeout);
   bench::ExperimentOptions options;
@@ -92,8 +97,10 @@ void addRunCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("config", args->config, "YAML configuration (see the README's configuration reference)")
       ->required();
   cmd->add_option("--out,-o", args->out, "Results database (overrides results_output_file)");
-  auto* resume = cmd->add_flag("--resume", args->resume, "Continue a database: skip every run already stored");
-  cmd->add_flag("--force", args->force, "Delete an existing results database first and start over")->excludes(resume);
+  auto* resume =
+      cmd->add_flag("--resume", args->resume, "Continue a database: skip every run already stored");
+  cmd->add_flag("--force", args->force, "Delete an existing results database first and start over")
+      ->excludes(resume);
   cmd->add_option("--checker", args->checker, "Collision checker (overrides collision_checker): fcl | voxel");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
   cmd->callback([args, &exitCode] { exitCode = run(*args); });

@@ -39,7 +39,8 @@ core::Status runScene(const SceneArgs& a) {
   auto explorer = ui::Explorer::create(**renderer, map->tree(), std::move(src.data));
   if (!explorer) return explorer.error();
   ui::Explorer& e = **explorer;
-  auto written = ui::runSceneScript(*script, e.widgets(), [&](int w, int h) { return e.render(w, h); }, a.out);
+  auto written = ui::runSceneScript(
+      *script, e.widgets(), [&](int w, int h) { return e.render(w, h); }, a.out);
   if (!written) return written.error();
   for (const auto& f : *written) std::printf("wrote %s\n", f.c_str());
   return {};
@@ -49,7 +50,8 @@ core::Status runScene(const SceneArgs& a) {
 
 void addSceneCommand(CLI::App& app, int& exitCode) {
   auto a = std::make_shared<SceneArgs>();
-  auto* cmd = app.add_subcommand("scene", "Run a scene script: set explorer widgets, write snapshots and animations");
+  auto* cmd =
+      app.add_subcommand("scene", "Run a scene script: set explorer widgets, write snapshots and animations");
   cmd->add_option("script", a->script, "scene script (YAML; see configs/scenes/)")->required();
   cmd->add_option("--out", a->out, "folder the script's output paths are relative to")->capture_default_str();
   cmd->callback([a, &exitCode] {

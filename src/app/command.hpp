@@ -44,10 +44,10 @@ void addFiguresCommand(CLI::App& app, int& exitCode);
 
 /// A results database read as plain data for the render side (cmd_replay.cpp).
 struct TrialSource {
-  ui::TrialData data;                                         // problems, runs, paths
-  std::filesystem::path mapPath;                              // --map or vb_meta.map
-  std::vector<bench::RunRecord> runs;                         // every run, as stored
-  std::map<std::string, double> timeLimits;                   // per space, s
+  ui::TrialData data;                                             // problems, runs, paths
+  std::filesystem::path mapPath;                                  // --map or vb_meta.map
+  std::vector<bench::RunRecord> runs;                             // every run, as stored
+  std::map<std::string, double> timeLimits;                       // per space, s
   std::map<std::pair<std::string, int>, double> groundTruthCost;  // (space, problem) -> OMPL length
 };
 /// Reads `db` (read-only); `mapOverride` replaces vb_meta.map when non-empty.

@@ -8,7 +8,8 @@
 
 int main(int argc, char** argv) {
   // Test-only planners that crash on purpose (see debug_planner.hpp), only when asked for.
-  if (const char* debug = std::getenv(voxbench::bench::kDebugPlannersEnv); debug && std::string_view(debug) == "1") {
+  if (const char* debug = std::getenv(voxbench::bench::kDebugPlannersEnv);
+      debug && std::string_view(debug) == "1") {
     voxbench::bench::registerDebugPlanners();
   }
   CLI::App app{"voxbench: benchmark OMPL's optimizing planners on OctoMaps, headless"};

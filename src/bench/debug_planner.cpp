@@ -67,11 +67,16 @@ class FaultParam final : public ob::GenericParam {
 
 std::string_view faultName(Fault fault) noexcept {
   switch (fault) {
-    case Fault::None: return "none";
-    case Fault::Segfault: return "segfault";
-    case Fault::Abort: return "abort";
-    case Fault::Hang: return "hang";
-    case Fault::Oom: return "oom";
+    case Fault::None:
+      return "none";
+    case Fault::Segfault:
+      return "segfault";
+    case Fault::Abort:
+      return "abort";
+    case Fault::Hang:
+      return "hang";
+    case Fault::Oom:
+      return "oom";
   }
   return "none";
 }
@@ -93,11 +98,16 @@ DebugFaultPlanner::DebugFaultPlanner(const ob::SpaceInformationPtr& si, const st
 ob::PlannerStatus DebugFaultPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   switch (fault_) {
-    case Fault::Segfault: segfault();
-    case Fault::Abort: std::abort();
-    case Fault::Hang: hang();
-    case Fault::Oom: exhaustMemory();
-    case Fault::None: break;
+    case Fault::Segfault:
+      segfault();
+    case Fault::Abort:
+      std::abort();
+    case Fault::Hang:
+      hang();
+    case Fault::Oom:
+      exhaustMemory();
+    case Fault::None:
+      break;
   }
   const ob::State* start = pis_.nextStart();
   const ob::State* goal = pis_.nextGoal(ptc);

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <ompl/config.h>
 #include <ompl/util/Console.h>
+#include <nlohmann/json.hpp>
 
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/trial.hpp"
@@ -32,9 +32,9 @@ bool inBounds(const config::Bounds& b, const core::Pose& p, bool planar) {
          (planar || (p.z >= b.minz && p.z <= b.maxz));
 }
 
-core::Result<core::Pose> samplePose(const config::BenchmarkConfig& config, const collision::CollisionChecker& checker,
-                                    SpaceType space, std::mt19937_64& rng, const char* which,
-                                    const core::Pose* awayFrom) {
+core::Result<core::Pose> samplePose(const config::BenchmarkConfig& config,
+                                    const collision::CollisionChecker& checker, SpaceType space,
+                                    std::mt19937_64& rng, const char* which, const core::Pose* awayFrom) {
   const config::Bounds& b = config.bounds;
   std::uniform_real_distribution<double> ux(b.minx, b.maxx), uy(b.miny, b.maxy), uz(b.minz, b.maxz),
       uyaw(b.minyaw, b.maxyaw);
@@ -49,8 +49,9 @@ core::Result<core::Pose> samplePose(const config::BenchmarkConfig& config, const
     if (!inBounds(b, p, planar) || checker.collides(p)) continue;
     ++valid;
     if (awayFrom) {
-      const double d = std::sqrt((p.x - awayFrom->x) * (p.x - awayFrom->x) + (p.y - awayFrom->y) * (p.y - awayFrom->y) +
-                                 (p.z - awayFrom->z) * (p.z - awayFrom->z));
+      const double d =
+          std::sqrt((p.x - awayFrom->x) * (p.x - awayFrom->x) + (p.y - awayFrom->y) * (p.y - awayFrom->y) +
+                    (p.z - awayFrom->z) * (p.z - awayFrom->z));
       if (d < config.minStartGoalDistance) continue;
     }
     return p;
@@ -100,7 +101,8 @@ std::string nowIso() {
 }
 
 // Runs `work` the way the config says: in a child process, or here.
-ChildOutcome isolated(const config::BenchmarkConfig& config, double budget, const std::function<std::string()>& work) {
+ChildOutcome isolated(const config::BenchmarkConfig& config, double budget,
+                      const std::function<std::string()>& work) {
   if (config.isolation == config::Isolation::None) return runInProcess(work);
   ChildLimits limits;
   limits.wallSeconds = budget + config.killGrace;
@@ -117,17 +119,33 @@ std::string failureKey(const RunRecord& r) {
 void tally(PlannerSummary& s, const RunRecord& r) {
   ++s.runs;
   switch (r.status) {
-    case RunStatus::ExactSolution: ++s.exact; break;
-    case RunStatus::ApproximateSolution: ++s.approximate; break;
-    case RunStatus::Crash: ++s.crash; ++s.failures[failureKey(r)]; break;
-    case RunStatus::Abort: ++s.abort; ++s.failures[failureKey(r)]; break;
-    case RunStatus::OutOfMemory: ++s.outOfMemory; ++s.failures[failureKey(r)]; break;
-    default: ++s.none; break;
+    case RunStatus::ExactSolution:
+      ++s.exact;
+      break;
+    case RunStatus::ApproximateSolution:
+      ++s.approximate;
+      break;
+    case RunStatus::Crash:
+      ++s.crash;
+      ++s.failures[failureKey(r)];
+      break;
+    case RunStatus::Abort:
+      ++s.abort;
+      ++s.failures[failureKey(r)];
+      break;
+    case RunStatus::OutOfMemory:
+      ++s.outOfMemory;
+      ++s.failures[failureKey(r)];
+      break;
+    default:
+      ++s.none;
+      break;
   }
 }
 
 std::string runLabel(const RunRecord& r) {
-  return r.space + " problem " + std::to_string(r.problemIndex) + " run " + std::to_string(r.runIndex) + " " + r.planner;
+  return r.space + " problem " + std::to_string(r.problemIndex) + " run " + std::to_string(r.runIndex) + " " +
+         r.planner;
 }
 
 }  // namespace
@@ -158,10 +176,18 @@ RunRecord executeTrial(const TrialSpec& spec) {
   rec.wallTime = out.wallSeconds;
   rec.memoryMb = out.peakRssMb;
   switch (out.kind) {
-    case ChildOutcome::Kind::Crash: rec.status = RunStatus::Crash; break;
-    case ChildOutcome::Kind::Timeout: rec.status = RunStatus::Abort; break;
-    case ChildOutcome::Kind::OutOfMemory: rec.status = RunStatus::OutOfMemory; break;
-    default: rec.status = RunStatus::Crash; break;  // an exception: OMPL's Benchmark calls this Crash
+    case ChildOutcome::Kind::Crash:
+      rec.status = RunStatus::Crash;
+      break;
+    case ChildOutcome::Kind::Timeout:
+      rec.status = RunStatus::Abort;
+      break;
+    case ChildOutcome::Kind::OutOfMemory:
+      rec.status = RunStatus::OutOfMemory;
+      break;
+    default:
+      rec.status = RunStatus::Crash;
+      break;  // an exception: OMPL's Benchmark calls this Crash
   }
   rec.failure = out.message;
   return rec;
@@ -169,13 +195,15 @@ RunRecord executeTrial(const TrialSpec& spec) {
 
 std::uint64_t problemSeed(const config::BenchmarkConfig& config, SpaceType space, int index) {
   return core::deriveSeed(config.seed, {core::hashName(std::string(config::spaceName(space)).c_str()),
-                                        static_cast<std::uint64_t>(index)}) & kSeedMask;
+                                        static_cast<std::uint64_t>(index)}) &
+         kSeedMask;
 }
 
-std::uint64_t runSeed(const config::BenchmarkConfig& config, SpaceType space, int index, const std::string& planner,
-                      int run) {
+std::uint64_t runSeed(const config::BenchmarkConfig& config, SpaceType space, int index,
+                      const std::string& planner, int run) {
   return core::deriveSeed(problemSeed(config, space, index),
-                          {core::hashName(planner.c_str()), static_cast<std::uint64_t>(run)}) & kSeedMask;
+                          {core::hashName(planner.c_str()), static_cast<std::uint64_t>(run)}) &
+         kSeedMask;
 }
 
 core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(const config::BenchmarkConfig& config,
@@ -188,8 +216,9 @@ core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(const config::Be
   return std::make_pair(start.value(), goal.value());
 }
 
-core::Result<PlannerSettings> resolvePlannerSettings(
-    const config::BenchmarkConfig& config, const env::Map& map, const collision::CollisionChecker& checker) {
+core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConfig& config,
+                                                     const env::Map& map,
+                                                     const collision::CollisionChecker& checker) {
   auto work = [&] {
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
     nlohmann::json out = nlohmann::json::object();
@@ -209,7 +238,8 @@ core::Result<PlannerSettings> resolvePlannerSettings(
     }
     return nlohmann::json{{"settings", out}, {"errors", errors}}.dump();
   };
-  ChildOutcome o = config.isolation == config::Isolation::None ? runInProcess(work) : runInChild(work, {60.0, 0.0});
+  ChildOutcome o =
+      config.isolation == config::Isolation::None ? runInProcess(work) : runInChild(work, {60.0, 0.0});
   if (o.kind != ChildOutcome::Kind::Ok) return Error{"cannot construct the planners: " + o.message};
   const auto j = nlohmann::json::parse(o.payload);
   if (!j.at("errors").empty()) {
@@ -220,7 +250,8 @@ core::Result<PlannerSettings> resolvePlannerSettings(
   }
   PlannerSettings out;
   for (const auto& [name, params] : j.at("settings").items()) {
-    for (const auto& kv : params) out[name].emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
+    for (const auto& kv : params)
+      out[name].emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
   }
   return out;
 }
@@ -266,9 +297,9 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
     seedOmpl(config.seed);  // once per process, before any RNG: in-process runs depend on their order
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   }
-  core::Result<PlannerSettings> settings =
-      options.plannerSettings ? core::Result<PlannerSettings>(*options.plannerSettings)
-                              : resolvePlannerSettings(config, map, checker);
+  core::Result<PlannerSettings> settings = options.plannerSettings
+                                               ? core::Result<PlannerSettings>(*options.plannerSettings)
+                                               : resolvePlannerSettings(config, map, checker);
   if (!settings) return settings.error();
   std::map<std::string, std::int64_t> plannerIds;
   for (const std::string& name : config.selectedPlanners) {
@@ -321,8 +352,9 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
         bool accepted = false;
         std::string lastReason;
         for (int attempt = 0; attempt < config.maxProblemAttempts && !accepted; ++attempt) {
-          progress.setLabel(spaceStr + " problem " + std::to_string(pi + 1) + "/" + std::to_string(config.epochs) +
-                            ": candidate " + std::to_string(attempt + 1) + " (solvability, ground truth)");
+          progress.setLabel(spaceStr + " problem " + std::to_string(pi + 1) + "/" +
+                            std::to_string(config.epochs) + ": candidate " + std::to_string(attempt + 1) +
+                            " (solvability, ground truth)");
           auto cand = sampleCandidate(config, checker, space, rng);
           if (!cand) return Error{spaceStr + " problem " + std::to_string(pi) + ": " + cand.error().message};
           TrialSpec spec;
@@ -351,10 +383,12 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
           spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2}) & kSeedMask;
           const RunRecord gt = executeTrial(spec);
           // The better of the two exact solutions is the ground truth.
-          const RunRecord& best = gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength ? gt : solv;
+          const RunRecord& best =
+              gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength ? gt : solv;
           if (gt.status != RunStatus::ExactSolution) {
-            lastReason = "ground truth (" + spec.planner + ") ended with " + std::string(statusName(gt.status)) +
-                         (gt.failure.empty() ? "" : " (" + gt.failure + ")") + "; the solvability path serves instead";
+            lastReason =
+                "ground truth (" + spec.planner + ") ended with " + std::string(statusName(gt.status)) +
+                (gt.failure.empty() ? "" : " (" + gt.failure + ")") + "; the solvability path serves instead";
             if (auto s = store.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
           }
           problem = Problem{};
@@ -375,15 +409,15 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
         }
         if (!accepted) {
           return Error{spaceStr + " problem " + std::to_string(pi) + ": no solvable start/goal pair in " +
-                       std::to_string(config.maxProblemAttempts) + " attempts (max_problem_attempts); last: " +
-                       lastReason};
+                       std::to_string(config.maxProblemAttempts) +
+                       " attempts (max_problem_attempts); last: " + lastReason};
         }
         if (auto id = store.insertProblem(expId.value(), problem); !id) return id.error();
         ++summary.problemsGenerated;
         progress.advance(perProblem);
         progress.message(spaceStr + " problem " + std::to_string(pi) + ": ground truth " +
-                         std::to_string(problem.gtMetricLength) + " m after " + std::to_string(problem.attempts) +
-                         " candidate(s)");
+                         std::to_string(problem.gtMetricLength) + " m after " +
+                         std::to_string(problem.attempts) + " candidate(s)");
       }
 
       for (int ri = 0; ri < config.batchSize; ++ri) {
@@ -410,13 +444,15 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
           spec.runIndex = ri;
           spec.seed = runSeed(config, space, pi, planner, ri);
           spec.groundTruthMetres = problem.gtMetricLength;
-          progress.setLabel("run " + std::to_string(runOrdinal) + "/" + std::to_string(totalRuns) + ": " + spaceStr +
-                            " problem " + std::to_string(pi + 1) + "/" + std::to_string(config.epochs) + " run " +
-                            std::to_string(ri + 1) + "/" + std::to_string(config.batchSize) + " " + planner);
+          progress.setLabel("run " + std::to_string(runOrdinal) + "/" + std::to_string(totalRuns) + ": " +
+                            spaceStr + " problem " + std::to_string(pi + 1) + "/" +
+                            std::to_string(config.epochs) + " run " + std::to_string(ri + 1) + "/" +
+                            std::to_string(config.batchSize) + " " + planner);
           const RunRecord rec = executeTrial(spec);
           if (auto id = store.insertRun(expId.value(), pid, problem.id, rec); !id) return id.error();
           ++summary.runsDone;
-          if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort || rec.status == RunStatus::OutOfMemory) {
+          if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort ||
+              rec.status == RunStatus::OutOfMemory) {
             progress.message("warning: " + runLabel(rec) + ": " + std::string(statusName(rec.status)) + " (" +
                              rec.failure + "); recorded, continuing");
           }
@@ -439,13 +475,14 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
 
 std::string formatSummary(const ExperimentSummary& summary) {
   std::ostringstream o;
-  o << "runs: " << summary.runsDone << " new, " << summary.runsSkipped << " already stored; problems generated: "
-    << summary.problemsGenerated << "; wall time " << core::formatDuration(summary.wallSeconds) << "\n";
+  o << "runs: " << summary.runsDone << " new, " << summary.runsSkipped
+    << " already stored; problems generated: " << summary.problemsGenerated << "; wall time "
+    << core::formatDuration(summary.wallSeconds) << "\n";
   for (const auto& [space, planners] : summary.bySpace) {
     o << space << ":\n";
     char line[256];
-    std::snprintf(line, sizeof line, "  %-24s %5s %6s %6s %5s %6s %6s %5s\n", "planner", "runs", "exact", "approx",
-                  "none", "crash", "abort", "oom");
+    std::snprintf(line, sizeof line, "  %-24s %5s %6s %6s %5s %6s %6s %5s\n", "planner", "runs", "exact",
+                  "approx", "none", "crash", "abort", "oom");
     o << line;
     for (const auto& [name, s] : planners) {
       std::snprintf(line, sizeof line, "  %-24s %5d %6d %6d %5d %6d %6d %5d\n", name.c_str(), s.runs, s.exact,

@@ -31,7 +31,8 @@ core::Status writeAtomically(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return core::Error{path.string() + ": cannot write (check that the folder exists and is writable)"};
+    if (!out)
+      return core::Error{path.string() + ": cannot write (check that the folder exists and is writable)"};
     out << text;
     out.flush();
     if (!out) {
@@ -71,7 +72,8 @@ std::string omplLog(const ExperimentRow& e, const std::vector<StoredRun>& runs,
   o << "1 enum type\n";
   o << "status";
   // OMPL's status enum; voxbench's out-of-memory is exported as Crash, the nearest OMPL value.
-  for (int v = 0; v <= static_cast<int>(RunStatus::Abort); ++v) o << "|" << statusName(static_cast<RunStatus>(v));
+  for (int v = 0; v <= static_cast<int>(RunStatus::Abort); ++v)
+    o << "|" << statusName(static_cast<RunStatus>(v));
   o << "\n";
 
   std::vector<const RunColumn*> cols;
@@ -119,7 +121,8 @@ std::string omplLog(const ExperimentRow& e, const std::vector<StoredRun>& runs,
     o << "best cost REAL\n";
     o << mine.size() << " runs\n";
     for (const StoredRun* r : mine) {
-      for (const ProgressPoint& p : r->record.progress) o << shortest(p.time) << "," << shortest(p.bestCost) << ",;";
+      for (const ProgressPoint& p : r->record.progress)
+        o << shortest(p.time) << "," << shortest(p.bestCost) << ",;";
       o << "\n";
     }
     o << ".\n";
@@ -154,7 +157,8 @@ core::Result<std::vector<fs::path>> exportOmplLog(ResultStore& store, const fs::
       if (r.experimentId == e.id) mine.push_back(r);
     }
     fs::path target = path;
-    if (exps->size() > 1) target = path.parent_path() / (path.stem().string() + "." + e.name + path.extension().string());
+    if (exps->size() > 1)
+      target = path.parent_path() / (path.stem().string() + "." + e.name + path.extension().string());
     if (auto s = writeAtomically(target, omplLog(e, mine, planners.value())); !s) return s.error();
     written.push_back(target);
   }

@@ -171,7 +171,8 @@ ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLim
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (code == kExitOutOfMemory) {
     outcome.kind = ChildOutcome::Kind::OutOfMemory;
-    outcome.message = "out of memory (max_memory " + std::to_string(static_cast<long>(limits.memoryMb)) + " MB)";
+    outcome.message =
+        "out of memory (max_memory " + std::to_string(static_cast<long>(limits.memoryMb)) + " MB)";
     return outcome;
   }
   if (code == kExitOk && !data.empty() && data[0] == 'R') {
@@ -180,8 +181,8 @@ ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLim
     return outcome;
   }
   outcome.kind = ChildOutcome::Kind::Error;
-  outcome.message = !data.empty() && data[0] == 'E' ? data.substr(1)
-                                                    : "child exited with code " + std::to_string(code);
+  outcome.message =
+      !data.empty() && data[0] == 'E' ? data.substr(1) : "child exited with code " + std::to_string(code);
   return outcome;
 }
 

@@ -10,29 +10,43 @@ using nlohmann::json;
 
 std::string_view statusName(RunStatus s) noexcept {
   switch (s) {
-    case RunStatus::Unknown: return "Unknown status";
-    case RunStatus::InvalidStart: return "Invalid start";
-    case RunStatus::InvalidGoal: return "Invalid goal";
-    case RunStatus::UnrecognizedGoalType: return "Unrecognized goal type";
-    case RunStatus::Timeout: return "Timeout";
-    case RunStatus::ApproximateSolution: return "Approximate solution";
-    case RunStatus::ExactSolution: return "Exact solution";
-    case RunStatus::Crash: return "Crash";
-    case RunStatus::Abort: return "Abort";
-    case RunStatus::OutOfMemory: return "Out of memory";
+    case RunStatus::Unknown:
+      return "Unknown status";
+    case RunStatus::InvalidStart:
+      return "Invalid start";
+    case RunStatus::InvalidGoal:
+      return "Invalid goal";
+    case RunStatus::UnrecognizedGoalType:
+      return "Unrecognized goal type";
+    case RunStatus::Timeout:
+      return "Timeout";
+    case RunStatus::ApproximateSolution:
+      return "Approximate solution";
+    case RunStatus::ExactSolution:
+      return "Exact solution";
+    case RunStatus::Crash:
+      return "Crash";
+    case RunStatus::Abort:
+      return "Abort";
+    case RunStatus::OutOfMemory:
+      return "Out of memory";
   }
   return "Unknown status";
 }
 
 namespace {
 // JSON has no NaN/inf: store them as null.
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json num(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 double getNum(const json& j, const char* key) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return std::numeric_limits<double>::quiet_NaN();
   return it->get<double>();
 }
-json poseJson(const core::Pose& p) { return json::array({p.x, p.y, p.z, p.roll, p.pitch, p.yaw}); }
+json poseJson(const core::Pose& p) {
+  return json::array({p.x, p.y, p.z, p.roll, p.pitch, p.yaw});
+}
 core::Pose poseFrom(const json& a) {
   return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>(),
           a.at(3).get<double>(), a.at(4).get<double>(), a.at(5).get<double>()};
@@ -132,8 +146,9 @@ core::Result<RunRecord> runFromJson(std::string_view text) {
     r.collisionChecks = j.at("checks").get<std::uint64_t>();
     r.failure = j.at("failure").get<std::string>();
     for (const auto& p : j.at("progress")) {
-      r.progress.push_back({p.at(0).is_null() ? 0.0 : p.at(0).get<double>(),
-                            p.at(1).is_null() ? std::numeric_limits<double>::quiet_NaN() : p.at(1).get<double>()});
+      r.progress.push_back(
+          {p.at(0).is_null() ? 0.0 : p.at(0).get<double>(),
+           p.at(1).is_null() ? std::numeric_limits<double>::quiet_NaN() : p.at(1).get<double>()});
     }
     for (const auto& p : j.at("path")) r.path.push_back(poseFrom(p));
     if (j.contains("interp_path")) {

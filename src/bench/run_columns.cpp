@@ -15,8 +15,12 @@ std::string RunColumn::column() const {
 
 namespace {
 using Opt = std::optional<double>;
-Opt finite(double v) { return std::isfinite(v) ? Opt(v) : std::nullopt; }
-Opt count(long long v) { return v < 0 ? std::nullopt : Opt(static_cast<double>(v)); }
+Opt finite(double v) {
+  return std::isfinite(v) ? Opt(v) : std::nullopt;
+}
+Opt count(long long v) {
+  return v < 0 ? std::nullopt : Opt(static_cast<double>(v));
+}
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 long long asInt(std::optional<double> v, long long missing = -1) {
@@ -45,13 +49,15 @@ const std::vector<RunColumn>& runColumns() {
          r.status = static_cast<RunStatus>(asInt(v, 0));
          r.exact = r.status == RunStatus::ExactSolution;
        }},
-      {"approximate solution", "BOOLEAN", [](const RunRecord& r) { return Opt(r.solved && !r.exact ? 1.0 : 0.0); },
-       ignore},
+      {"approximate solution", "BOOLEAN",
+       [](const RunRecord& r) { return Opt(r.solved && !r.exact ? 1.0 : 0.0); }, ignore},
       real("solution difference", &RunRecord::goalDistance),
       real("solution length", &RunRecord::length),
       real("solution smoothness", &RunRecord::smoothness),
       {"solution segments", "INTEGER",
-       [](const RunRecord& r) { return r.pathStates > 0 ? Opt(static_cast<double>(r.pathStates - 1)) : std::nullopt; },
+       [](const RunRecord& r) {
+         return r.pathStates > 0 ? Opt(static_cast<double>(r.pathStates - 1)) : std::nullopt;
+       },
        [](RunRecord& r, Opt v) { r.pathStates = v ? asInt(v) + 1 : 0; }},
       real("solution metres", &RunRecord::metricLength),
       real("normalized length", &RunRecord::normalizedLength),
@@ -66,7 +72,8 @@ const std::vector<RunColumn>& runColumns() {
       integer("graph states", &RunRecord::graphStates),
       integer("graph motions", &RunRecord::graphMotions),
       integer("iterations", &RunRecord::iterations),
-      {"collision checks", "INTEGER", [](const RunRecord& r) { return Opt(static_cast<double>(r.collisionChecks)); },
+      {"collision checks", "INTEGER",
+       [](const RunRecord& r) { return Opt(static_cast<double>(r.collisionChecks)); },
        [](RunRecord& r, Opt v) { r.collisionChecks = static_cast<std::uint64_t>(asInt(v, 0)); }},
       real("wall time", &RunRecord::wallTime),
       {"problem", "INTEGER", [](const RunRecord& r) { return Opt(r.problemIndex); },

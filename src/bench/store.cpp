@@ -94,25 +94,28 @@ std::string runsTableSql() {
       "CREATE TABLE IF NOT EXISTS runs (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER, "
       "plannerid INTEGER";
   for (const RunColumn& c : runColumns()) sql += ", " + c.column() + " " + c.type;
-  sql += ", seed INTEGER, vb_problem_id INTEGER, failure TEXT"
-         ", FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE"
-         ", FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
-         "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);"
-         // The views ompl_benchmark_statistics adds and Planner Arena reads. voxbench stores one
-         // configuration per planner name, so each planner's configuration is its best one.
-         "CREATE VIEW IF NOT EXISTS bestPlannerConfigsPerExperiment AS "
-         "SELECT plannerid, experimentid, AVG(solved) AS avg_solved, AVG(time) AS avg_total_time "
-         "FROM runs GROUP BY plannerid, experimentid ORDER BY avg_solved DESC, avg_total_time ASC;"
-         "CREATE VIEW IF NOT EXISTS bestPlannerConfigs AS "
-         "SELECT plannerid, AVG(solved) AS avg_solved, AVG(time) AS avg_total_time "
-         "FROM runs GROUP BY plannerid ORDER BY avg_solved DESC, avg_total_time ASC;";
+  sql +=
+      ", seed INTEGER, vb_problem_id INTEGER, failure TEXT"
+      ", FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE"
+      ", FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
+      "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);"
+      // The views ompl_benchmark_statistics adds and Planner Arena reads. voxbench stores one
+      // configuration per planner name, so each planner's configuration is its best one.
+      "CREATE VIEW IF NOT EXISTS bestPlannerConfigsPerExperiment AS "
+      "SELECT plannerid, experimentid, AVG(solved) AS avg_solved, AVG(time) AS avg_total_time "
+      "FROM runs GROUP BY plannerid, experimentid ORDER BY avg_solved DESC, avg_total_time ASC;"
+      "CREATE VIEW IF NOT EXISTS bestPlannerConfigs AS "
+      "SELECT plannerid, AVG(solved) AS avg_solved, AVG(time) AS avg_total_time "
+      "FROM runs GROUP BY plannerid ORDER BY avg_solved DESC, avg_total_time ASC;";
   return sql;
 }
 
 }  // namespace
 
 ResultStore::ResultStore(sqlite3* db, std::filesystem::path path) : db_(db), path_(std::move(path)) {}
-ResultStore::ResultStore(ResultStore&& o) noexcept : db_(o.db_), path_(std::move(o.path_)) { o.db_ = nullptr; }
+ResultStore::ResultStore(ResultStore&& o) noexcept : db_(o.db_), path_(std::move(o.path_)) {
+  o.db_ = nullptr;
+}
 ResultStore& ResultStore::operator=(ResultStore&& o) noexcept {
   if (this != &o) {
     sqlite3_close(db_);
@@ -122,7 +125,9 @@ ResultStore& ResultStore::operator=(ResultStore&& o) noexcept {
   }
   return *this;
 }
-ResultStore::~ResultStore() { sqlite3_close(db_); }
+ResultStore::~ResultStore() {
+  sqlite3_close(db_);
+}
 
 core::Error ResultStore::sqlError(const std::string& what) const {
   return core::Error{path_.string() + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_) : "no database")};
@@ -169,7 +174,8 @@ core::Result<ResultStore> ResultStore::openReadOnly(const std::filesystem::path&
   if (!check.ok() || check.step() != SQLITE_ROW) {
     return core::Error{path.string() + ": not a voxbench results database (" + sqlite3_errmsg(db) + ")"};
   }
-  if (check.integer(0) < 3) return core::Error{path.string() + ": not a voxbench results database (tables missing)"};
+  if (check.integer(0) < 3)
+    return core::Error{path.string() + ": not a voxbench results database (tables missing)"};
   return store;
 }
 
@@ -295,7 +301,8 @@ core::Result<std::int64_t> ResultStore::insertProblem(std::int64_t experimentId,
   return p.id;
 }
 
-core::Status ResultStore::insertRejected(const std::string& space, int index, int attempt, const std::string& reason) {
+core::Status ResultStore::insertRejected(const std::string& space, int index, int attempt,
+                                         const std::string& reason) {
   Stmt q(db_, "INSERT INTO vb_rejected (space, idx, attempt, reason) VALUES (?,?,?,?)");
   q.bind(1, space);
   q.bindInt(2, index);
@@ -466,9 +473,11 @@ core::Result<std::size_t> ResultStore::runCount() {
 
 core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_t> experimentId) {
   const auto& cols = runColumns();
-  std::string sql = "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name";
+  std::string sql =
+      "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name";
   for (const RunColumn& c : cols) sql += ", r." + c.column();
-  sql += " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
+  sql +=
+      " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
   if (experimentId) sql += " WHERE r.experimentid = ?";
   sql += " ORDER BY r.id";
   Stmt q(db_, sql);
@@ -502,17 +511,22 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
   {
     // Databases written before vb_paths.interpolated existed have only the states.
     const bool hasDense = hasColumn("vb_paths", "interpolated");
-    Stmt p(db_, hasDense ? "SELECT runid, states, interpolated FROM vb_paths" : "SELECT runid, states FROM vb_paths");
+    Stmt p(db_, hasDense ? "SELECT runid, states, interpolated FROM vb_paths"
+                         : "SELECT runid, states FROM vb_paths");
     if (!p.ok()) return sqlError("cannot read vb_paths");
     while (p.step() == SQLITE_ROW) {
       auto it = byId.find(p.integer(0));
       if (it == byId.end()) continue;
       auto path = posesFromJson(p.text(1));
-      if (!path) return core::Error{path_.string() + ": run " + std::to_string(it->first) + ": " + path.error().message};
+      if (!path)
+        return core::Error{path_.string() + ": run " + std::to_string(it->first) + ": " +
+                           path.error().message};
       out[it->second].record.path = std::move(path.value());
       if (hasDense && !p.text(2).empty()) {
         auto dense = posesFromJson(p.text(2));
-        if (!dense) return core::Error{path_.string() + ": run " + std::to_string(it->first) + ": " + dense.error().message};
+        if (!dense)
+          return core::Error{path_.string() + ": run " + std::to_string(it->first) + ": " +
+                             dense.error().message};
         out[it->second].record.interpolatedPath = std::move(dense.value());
       }
     }

@@ -54,10 +54,12 @@ struct ProgressLog {
 };
 
 // Both sources in time order, keeping only points that improve the best cost.
-std::vector<ProgressPoint> mergeProgress(const std::vector<ProgressPoint>& a, const std::vector<ProgressPoint>& b) {
+std::vector<ProgressPoint> mergeProgress(const std::vector<ProgressPoint>& a,
+                                         const std::vector<ProgressPoint>& b) {
   std::vector<ProgressPoint> all(a);
   all.insert(all.end(), b.begin(), b.end());
-  std::stable_sort(all.begin(), all.end(), [](const ProgressPoint& x, const ProgressPoint& y) { return x.time < y.time; });
+  std::stable_sort(all.begin(), all.end(),
+                   [](const ProgressPoint& x, const ProgressPoint& y) { return x.time < y.time; });
   std::vector<ProgressPoint> out;
   for (const ProgressPoint& p : all) {
     if (out.empty() || p.bestCost < out.back().bestCost - 1e-12) out.push_back(p);
@@ -115,12 +117,12 @@ RunRecord runTrial(const TrialSpec& spec) {
 
   ProgressLog progress;
   progress.points.reserve(1024);
-  pdef->setIntermediateSolutionCallback(
-      [&progress](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
-        std::lock_guard lock(progress.mutex);
-        progress.points.push_back({t, cost.value()});
-      });
+  pdef->setIntermediateSolutionCallback([&progress](const ob::Planner*, const std::vector<const ob::State*>&,
+                                                    const ob::Cost cost) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
+    std::lock_guard lock(progress.mutex);
+    progress.points.push_back({t, cost.value()});
+  });
 
   // A watcher thread samples only what is safe to read while the planner runs: the problem
   // definition's solution set, which OMPL guards with a mutex. It catches planners that report
@@ -143,7 +145,8 @@ RunRecord runTrial(const TrialSpec& spec) {
         if (!s.approximate_) best = std::min(best, s.opt_ ? s.cost_.value() : s.length_);
       }
       if (std::isfinite(best)) {
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
         watched.push_back({t, best});
       }
     }
@@ -196,7 +199,8 @@ RunRecord runTrial(const TrialSpec& spec) {
       rec.normalizedLength = planning::normalizedLength(m.metricLength, spec.groundTruthMetres);
     }
     rec.path.reserve(path->getStateCount());
-    for (std::size_t i = 0; i < path->getStateCount(); ++i) rec.path.push_back(planning::poseOf(*ctx, path->getState(i)));
+    for (std::size_t i = 0; i < path->getStateCount(); ++i)
+      rec.path.push_back(planning::poseOf(*ctx, path->getState(i)));
     rec.interpolatedPath.reserve(dense.getStateCount());
     for (std::size_t i = 0; i < dense.getStateCount(); ++i) {
       rec.interpolatedPath.push_back(planning::poseOf(*ctx, dense.getState(i)));

@@ -6,7 +6,9 @@
 
 namespace voxbench::collision {
 
-const char* checkerNames() noexcept { return "fcl, voxel"; }
+const char* checkerNames() noexcept {
+  return "fcl, voxel";
+}
 
 core::Result<std::unique_ptr<CollisionChecker>> makeChecker(std::string_view kind, const env::Map& map,
                                                             const core::BoxSize& box) {

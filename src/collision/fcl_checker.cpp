@@ -14,7 +14,8 @@ struct FclChecker::Impl {
   std::shared_ptr<fcl::Boxd> boxGeometry;
 };
 
-FclChecker::FclChecker(const env::Map& map, const core::BoxSize& box) : impl_(std::make_unique<Impl>()), box_(box) {
+FclChecker::FclChecker(const env::Map& map, const core::BoxSize& box)
+    : impl_(std::make_unique<Impl>()), box_(box) {
   impl_->tree = std::make_shared<fcl::OcTreed>(map.sharedTree());
   impl_->boxGeometry = std::make_shared<fcl::Boxd>(box.x, box.y, box.z);
   impl_->boxGeometry->computeLocalAABB();
@@ -35,7 +36,8 @@ bool FclChecker::collides(const core::Pose& pose) const {
   fcl::CollisionResultd result;
   // The geometry-level overload: no per-call CollisionObject, whose constructor would write the
   // shared box's local AABB from several threads at once (CForest, APS).
-  fcl::collide(impl_->boxGeometry.get(), tf, impl_->tree.get(), fcl::Transform3d::Identity(), request, result);
+  fcl::collide(impl_->boxGeometry.get(), tf, impl_->tree.get(), fcl::Transform3d::Identity(), request,
+               result);
   return result.isCollision();
 }
 

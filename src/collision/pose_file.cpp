@@ -21,11 +21,13 @@ core::Result<std::vector<double>> parseNumbers(std::string_view text) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view field = trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
+    const std::string_view field =
+        trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
     double v = 0.0;
     const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
     if (field.empty() || ec != std::errc() || end != field.data() + field.size() || !std::isfinite(v)) {
-      return core::Error{"field " + std::to_string(out.size() + 1) + " '" + std::string(field) + "' is not a number"};
+      return core::Error{"field " + std::to_string(out.size() + 1) + " '" + std::string(field) +
+                         "' is not a number"};
     }
     out.push_back(v);
     if (comma == std::string_view::npos) break;

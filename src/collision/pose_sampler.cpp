@@ -29,10 +29,14 @@ core::Pose randomRotation(std::mt19937_64& rng) {
 
 const char* poseKindName(PoseKind kind) noexcept {
   switch (kind) {
-    case PoseKind::kUniformYaw: return "uniform-yaw";
-    case PoseKind::kUniformSe3: return "uniform-se3";
-    case PoseKind::kNearYaw: return "near-yaw";
-    case PoseKind::kNearSe3: return "near-se3";
+    case PoseKind::kUniformYaw:
+      return "uniform-yaw";
+    case PoseKind::kUniformSe3:
+      return "uniform-se3";
+    case PoseKind::kNearYaw:
+      return "near-yaw";
+    case PoseKind::kNearSe3:
+      return "near-se3";
   }
   return "?";
 }

@@ -20,7 +20,8 @@ void fillAndPrune(octomap::OcTree& tree, octomap::OcTreeNode* node, unsigned lev
     return;
   }
   for (unsigned i = 0; i < 8; ++i) {
-    octomap::OcTreeNode* child = tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : tree.createNodeChild(node, i);
+    octomap::OcTreeNode* child =
+        tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : tree.createNodeChild(node, i);
     fillAndPrune(tree, child, levels - 1, logOdds);
   }
   tree.pruneNode(node);
@@ -41,7 +42,8 @@ std::size_t encode(std::ostream& out, const std::array<int, 3>& key, int size, c
   std::array<std::vector<int>, 8> inner;
   std::size_t nodes = 0;
   for (unsigned i = 0; i < 8; ++i) {
-    const int c[3] = {key[0] + ((i & 1) ? half : 0), key[1] + ((i & 2) ? half : 0), key[2] + ((i & 4) ? half : 0)};
+    const int c[3] = {key[0] + ((i & 1) ? half : 0), key[1] + ((i & 2) ? half : 0),
+                      key[2] + ((i & 4) ? half : 0)};
     bool full = false;
     std::vector<int> touching;
     for (int b : boxes) {
@@ -70,7 +72,8 @@ std::size_t encode(std::ostream& out, const std::array<int, 3>& key, int size, c
   out.write(reinterpret_cast<const char*>(bytes), 2);
   for (unsigned i = 0; i < 8; ++i) {
     if (inner[i].empty()) continue;
-    const std::array<int, 3> c{key[0] + ((i & 1) ? half : 0), key[1] + ((i & 2) ? half : 0), key[2] + ((i & 4) ? half : 0)};
+    const std::array<int, 3> c{key[0] + ((i & 1) ? half : 0), key[1] + ((i & 2) ? half : 0),
+                               key[2] + ((i & 4) ? half : 0)};
     nodes += encode(out, c, half, all, inner[i]);
   }
   return nodes;
@@ -108,7 +111,8 @@ std::shared_ptr<octomap::OcTree> makeSyntheticTree(double sizeX, double sizeY, d
     add(i, j, 0, i + 2, j + 2, static_cast<int>(height(rng) / resolution));
   }
   const int wallLength = static_cast<int>(20.0 / resolution), wallHeight = static_cast<int>(3.0 / resolution);
-  std::uniform_int_distribution<int> wx(0, std::max(nx - wallLength - 1, 0)), wy(0, std::max(ny - wallLength - 1, 0));
+  std::uniform_int_distribution<int> wx(0, std::max(nx - wallLength - 1, 0)),
+      wy(0, std::max(ny - wallLength - 1, 0));
   for (std::size_t w = 0; w < pillars / 25; ++w) {  // one-cell-thick 20 m walls along x or y
     const int i = wx(rng), j = wy(rng);
     if (w % 2 == 0) {
@@ -122,7 +126,8 @@ std::shared_ptr<octomap::OcTree> makeSyntheticTree(double sizeX, double sizeY, d
   std::ostringstream data;
   const std::size_t nodes = 1 + encode(data, {0, 0, 0}, 1 << depth, boxes, all);
   std::stringstream file;
-  file << "# Octomap OcTree binary file\nid OcTree\nsize " << nodes << "\nres " << resolution << "\ndata\n" << data.str();
+  file << "# Octomap OcTree binary file\nid OcTree\nsize " << nodes << "\nres " << resolution << "\ndata\n"
+       << data.str();
   tree->readBinary(file);
   return tree;
 }

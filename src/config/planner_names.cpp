@@ -52,10 +52,14 @@ std::mutex& extraMutex() {
 }  // namespace
 
 const std::vector<std::string>& plannerNames() {
-  static const std::vector<std::string> kNames = {
-      "PRMstar", "LazyPRMstar", "RRTstar", "RRTsharp", "RRTXstatic", "InformedRRTstar",
-      "BITstar", "ABITstar",    "AITstar", "LBTRRT",   "SST",        "SPARS",
-      "SPARStwo", "FMT",        "CForest", "AnytimePathShortening"};
+  static const std::vector<std::string> kNames = {"PRMstar",    "LazyPRMstar",
+                                                  "RRTstar",    "RRTsharp",
+                                                  "RRTXstatic", "InformedRRTstar",
+                                                  "BITstar",    "ABITstar",
+                                                  "AITstar",    "LBTRRT",
+                                                  "SST",        "SPARS",
+                                                  "SPARStwo",   "FMT",
+                                                  "CForest",    "AnytimePathShortening"};
   return kNames;
 }
 

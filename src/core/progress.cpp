@@ -47,8 +47,7 @@ void Progress::advance(double n) {
 double Progress::etaSeconds() const {
   const double fresh = done_ - startDone_;
   if (fresh <= 0) return -1.0;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   return elapsed / fresh * (total_ - done_);
 }
 
@@ -77,8 +76,8 @@ void Progress::draw(bool force) {
     std::fprintf(out_, "\r\033[2K[%s] %3.0f%%  elapsed %s  ETA %s  %s", bar.c_str(), frac * 100.0,
                  formatDuration(elapsed).c_str(), eta.c_str(), label_.c_str());
   } else {
-    std::fprintf(out_, "progress %.0f%% elapsed %s ETA %s: %s\n", frac * 100.0, formatDuration(elapsed).c_str(),
-                 eta.c_str(), label_.c_str());
+    std::fprintf(out_, "progress %.0f%% elapsed %s ETA %s: %s\n", frac * 100.0,
+                 formatDuration(elapsed).c_str(), eta.c_str(), label_.c_str());
   }
   std::fflush(out_);
 }
@@ -87,8 +86,7 @@ void Progress::finish() {
   if (finished_) return;
   finished_ = true;
   if (!out_) return;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (tty_) std::fprintf(out_, "\r\033[2K");
   std::fprintf(out_, "finished in %s\n", formatDuration(elapsed).c_str());
   std::fflush(out_);

@@ -83,7 +83,10 @@ class CaptureStderr {
     saved_ = file_ ? ::dup(2) : -1;
     if (saved_ >= 0) ::dup2(::fileno(file_), 2);
   }
-  ~CaptureStderr() { restore(); if (file_) std::fclose(file_); }
+  ~CaptureStderr() {
+    restore();
+    if (file_) std::fclose(file_);
+  }
   CaptureStderr(const CaptureStderr&) = delete;
   CaptureStderr& operator=(const CaptureStderr&) = delete;
 
@@ -123,15 +126,13 @@ std::string reasonFrom(const std::string& text) {
   return last;
 }
 
-
 core::Result<std::shared_ptr<octomap::OcTree>> loadBinary(const fs::path& path, const std::string& name) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{name + ": cannot open for reading"};
   auto id = readBinaryHeader(in, name);
   if (!id) return id.error();
   if (id.value() != "OcTree" && id.value() != "ColorOcTree" && id.value() != "OcTreeStamped") {
-    return Error{name + ": unsupported tree type '" + id.value() +
-                 "' (expected OcTree or ColorOcTree)"};
+    return Error{name + ": unsupported tree type '" + id.value() + "' (expected OcTree or ColorOcTree)"};
   }
   in.clear();
   in.seekg(0);
@@ -151,7 +152,7 @@ core::Result<std::shared_ptr<octomap::OcTree>> loadBinary(const fs::path& path, 
 // Converts any occupancy tree (e.g. a ColorOcTree from a .ot file) to a plain OcTree through
 // the binary format, which keeps occupancy only: the same result as loading its .bt file.
 core::Result<std::shared_ptr<octomap::OcTree>> toOcTree(const octomap::AbstractOccupancyOcTree& src,
-                                                       const std::string& name) {
+                                                        const std::string& name) {
   std::stringstream buffer;
   if (!src.writeBinaryConst(buffer)) return Error{name + ": cannot convert the tree to occupancy"};
   auto out = std::make_shared<octomap::OcTree>(src.getResolution());

@@ -9,7 +9,8 @@ namespace voxbench::planning {
 
 double metricLength(const PlanningContext& ctx, const ompl::geometric::PathGeometric& path) {
   double sum = 0.0;
-  for (std::size_t i = 1; i < path.getStateCount(); ++i) sum += metricDistance(ctx, path.getState(i - 1), path.getState(i));
+  for (std::size_t i = 1; i < path.getStateCount(); ++i)
+    sum += metricDistance(ctx, path.getState(i - 1), path.getState(i));
   return sum;
 }
 
@@ -21,7 +22,8 @@ PathMetrics computeMetrics(const PlanningContext& ctx, const ompl::geometric::Pa
   m.smoothness = path.smoothness();
   m.metricLength = metricLength(ctx, path);
   ompl::geometric::PathGeometric dense(path);
-  if (dense.getStateCount() >= 2 && interpolationStates > dense.getStateCount()) dense.interpolate(interpolationStates);
+  if (dense.getStateCount() >= 2 && interpolationStates > dense.getStateCount())
+    dense.interpolate(interpolationStates);
   m.interpolatedStates = dense.getStateCount();
   m.interpolatedLength = dense.length();
   m.interpolatedSmoothness = dense.smoothness();

@@ -91,7 +91,8 @@ void applyParams(const config::BenchmarkConfig& config, const std::string& name,
   for (const config::ParamOverride& p : it->second) {
     const std::string where = file + ":" + std::to_string(p.line) + ": planner_params." + name + "." + p.name;
     if (!planner.params().hasParam(p.name)) {
-      errors.push_back(where + ": " + name + " has no parameter '" + p.name + "' (valid: " + paramNames(planner) + ")");
+      errors.push_back(where + ": " + name + " has no parameter '" + p.name +
+                       "' (valid: " + paramNames(planner) + ")");
     } else if (!planner.params().setParam(p.name, p.value)) {
       errors.push_back(where + ": invalid value '" + p.value + "' for " + name + "'s parameter " + p.name);
     }

@@ -13,10 +13,13 @@ namespace voxbench::planning {
 namespace ob = ompl::base;
 using config::SpaceType;
 
-std::uint64_t PlanningContext::checks() const noexcept { return validity ? validity->checks() : 0; }
+std::uint64_t PlanningContext::checks() const noexcept {
+  return validity ? validity->checks() : 0;
+}
 
 std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::BenchmarkConfig& config,
-                                             const collision::CollisionChecker& checker, double mapResolution) {
+                                             const collision::CollisionChecker& checker,
+                                             double mapResolution) {
   auto ctx = std::make_unique<PlanningContext>();
   ctx->type = type;
   ctx->robotZ = config.robotZ;
@@ -56,8 +59,9 @@ std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::Bench
   ctx->validity = std::make_shared<BoxValidityChecker>(ctx->si, *ctx, checker);
   ctx->si->setStateValidityChecker(ctx->validity);
   const core::BoxSize box = checker.box();
-  const double radius = type == SpaceType::SE3 ? 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z)
-                                               : 0.5 * std::hypot(box.x, box.y);
+  const double radius = type == SpaceType::SE3
+                            ? 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z)
+                            : 0.5 * std::hypot(box.x, box.y);
   ctx->si->setMotionValidator(
       std::make_shared<ResolutionMotionValidator>(ctx->si, *ctx, ctx->motionResolution, radius));
   // Planners that count segments themselves (validSegmentCount) see the same resolution.

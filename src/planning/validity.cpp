@@ -22,8 +22,9 @@ bool BoxValidityChecker::isValid(const ob::State* state) const {
   return !checker_.collides(poseOf(ctx_, state));
 }
 
-ResolutionMotionValidator::ResolutionMotionValidator(const ob::SpaceInformationPtr& si, const PlanningContext& ctx,
-                                                     double resolution, double boxRadius)
+ResolutionMotionValidator::ResolutionMotionValidator(const ob::SpaceInformationPtr& si,
+                                                     const PlanningContext& ctx, double resolution,
+                                                     double boxRadius)
     : ob::MotionValidator(si), ctx_(ctx), resolution_(resolution), boxRadius_(boxRadius) {}
 
 namespace {

@@ -25,11 +25,16 @@ ImU32 col(const render::Color& c, float alpha = -1.0f) {
 
 render::Color outcomeColor(Outcome o) {
   switch (o) {
-    case Outcome::kExact: return render::rgb(0, 158, 115);
-    case Outcome::kApproximate: return render::rgb(230, 159, 0);
-    case Outcome::kNone: return render::rgb(200, 200, 200);
-    case Outcome::kCrash: return render::rgb(213, 94, 0);
-    case Outcome::kAbort: return render::rgb(204, 121, 167);
+    case Outcome::kExact:
+      return render::rgb(0, 158, 115);
+    case Outcome::kApproximate:
+      return render::rgb(230, 159, 0);
+    case Outcome::kNone:
+      return render::rgb(200, 200, 200);
+    case Outcome::kCrash:
+      return render::rgb(213, 94, 0);
+    case Outcome::kAbort:
+      return render::rgb(204, 121, 167);
   }
   return {};
 }
@@ -37,7 +42,8 @@ render::Color outcomeColor(Outcome o) {
 enum class Align { kLeft, kCenter, kRight };
 
 // Draws `text` at size `size` anchored at `pos`: horizontally by `align`, vertically centred.
-ImVec2 text(ImDrawList& dl, float size, ImVec2 pos, ImU32 color, const std::string& s, Align align = Align::kLeft) {
+ImVec2 text(ImDrawList& dl, float size, ImVec2 pos, ImU32 color, const std::string& s,
+            Align align = Align::kLeft) {
   ImFont* font = ImGui::GetFont();
   const ImVec2 sz = font->CalcTextSizeA(size, FLT_MAX, 0.0f, s.c_str());
   float x = pos.x;
@@ -120,8 +126,8 @@ float maxWidth(float f, const std::vector<std::string>& names) {
 }
 
 // A horizontal legend row centred at y: swatch + label per item.
-void legendRow(ImDrawList& dl, float f, float cx, float y, const std::vector<std::pair<std::string, ImU32>>& items,
-               bool lines = false) {
+void legendRow(ImDrawList& dl, float f, float cx, float y,
+               const std::vector<std::pair<std::string, ImU32>>& items, bool lines = false) {
   float total = 0;
   for (const auto& [label, c] : items) total += f * 1.6f + textWidth(f, label) + f * 1.2f;
   float x = cx - total / 2;
@@ -158,7 +164,8 @@ Axis niceAxis(double lo, double hi, int targetTicks) {
   a.step = step;
   a.min = std::floor(lo / step + 1e-9) * step;
   a.max = std::ceil(hi / step - 1e-9) * step;
-  for (double t = a.min; t <= a.max + step * 1e-6; t += step) a.ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  for (double t = a.min; t <= a.max + step * 1e-6; t += step)
+    a.ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
   return a;
 }
 
@@ -177,11 +184,13 @@ void drawStatusChart(ui::Overlay& overlay, const Rect& area, const std::vector<S
   title(dl, f, area, chartTitle);
   std::vector<std::pair<std::string, ImU32>> items;
   for (std::size_t k = 0; k < kOutcomeCount; ++k) {
-    if (present[k]) items.emplace_back(outcomeName(static_cast<Outcome>(k)), col(outcomeColor(static_cast<Outcome>(k))));
+    if (present[k])
+      items.emplace_back(outcomeName(static_cast<Outcome>(k)), col(outcomeColor(static_cast<Outcome>(k))));
   }
   legendRow(dl, f, (area.x0 + area.x1) / 2, area.y0 + f * 2.8f, items);
 
-  const Rect plot{area.x0 + maxWidth(f, names) + f * 1.5f, area.y0 + f * 4.2f, area.x1 - f * 1.5f, area.y1 - f * 3.3f};
+  const Rect plot{area.x0 + maxWidth(f, names) + f * 1.5f, area.y0 + f * 4.2f, area.x1 - f * 1.5f,
+                  area.y1 - f * 3.3f};
   const float band = plannerRows(dl, f, plot, names);
   Axis axis = niceAxis(0.0, maxTotal, std::min(maxTotal, 8));
   if (axis.step < 1.0) axis = niceAxis(0.0, maxTotal, 1);
@@ -199,9 +208,10 @@ void drawStatusChart(ui::Overlay& overlay, const Rect& area, const std::vector<S
       dl.AddRect(ImVec2(xa, cy - h), ImVec2(xb, cy + h), IM_COL32(255, 255, 255, 255), 0.0f, 0, 1.0f);
       const std::string label = std::to_string(c);
       if (textWidth(f * 0.85f, label) + f * 0.4f < xb - xa) {
-        const ImU32 tc = static_cast<Outcome>(k) == Outcome::kNone || static_cast<Outcome>(k) == Outcome::kApproximate
-                             ? kInk
-                             : IM_COL32(255, 255, 255, 255);
+        const ImU32 tc =
+            static_cast<Outcome>(k) == Outcome::kNone || static_cast<Outcome>(k) == Outcome::kApproximate
+                ? kInk
+                : IM_COL32(255, 255, 255, 255);
         text(dl, f * 0.85f, ImVec2((xa + xb) / 2, cy), tc, label, Align::kCenter);
       }
       acc += c;
@@ -227,7 +237,8 @@ void drawBoxChart(ui::Overlay& overlay, const Rect& area, const BoxChart& chart)
   title(dl, f, area, chart.title);
   const bool legend = chart.referenceLine.has_value() && !chart.referenceLabel.empty();
   const float top = area.y0 + (legend ? f * 4.2f : f * 2.8f);
-  if (legend) legendRow(dl, f, (area.x0 + area.x1) / 2, area.y0 + f * 2.8f, {{chart.referenceLabel, kRefColor}}, true);
+  if (legend)
+    legendRow(dl, f, (area.x0 + area.x1) / 2, area.y0 + f * 2.8f, {{chart.referenceLabel, kRefColor}}, true);
   const float nWidth = textWidth(f * 0.85f, "n = 000") + f;
   const Rect plot{area.x0 + maxWidth(f, names) + f * 1.5f, top, area.x1 - nWidth - f, area.y1 - f * 3.3f};
   const float band = plannerRows(dl, f, plot, names);
@@ -251,7 +262,8 @@ void drawBoxChart(ui::Overlay& overlay, const Rect& area, const BoxChart& chart)
     const BoxStats& b = s.stats;
     dl.AddLine(ImVec2(x(b.whiskerLow), cy), ImVec2(x(b.q1), cy), kInk, lw);
     dl.AddLine(ImVec2(x(b.q3), cy), ImVec2(x(b.whiskerHigh), cy), kInk, lw);
-    for (double w : {b.whiskerLow, b.whiskerHigh}) dl.AddLine(ImVec2(x(w), cy - h * 0.5f), ImVec2(x(w), cy + h * 0.5f), kInk, lw);
+    for (double w : {b.whiskerLow, b.whiskerHigh})
+      dl.AddLine(ImVec2(x(w), cy - h * 0.5f), ImVec2(x(w), cy + h * 0.5f), kInk, lw);
     const float xa = x(b.q1), xb = std::max(x(b.q3), x(b.q1) + 1.0f);
     dl.AddRectFilled(ImVec2(xa, cy - h), ImVec2(xb, cy + h), col(c, 0.55f));
     dl.AddRect(ImVec2(xa, cy - h), ImVec2(xb, cy + h), kInk, 0.0f, 0, lw);
@@ -309,8 +321,9 @@ void drawProgressChart(ui::Overlay& overlay, const Rect& area, const ProgressCha
     const auto& c = chart.curves[i];
     std::vector<ImVec2> pts;
     auto flush = [&] {
-      if (pts.size() >= 2) dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), col(ui::plannerColor(i)), 0,
-                                          std::max(2.0f, f * 0.14f));
+      if (pts.size() >= 2)
+        dl.AddPolyline(pts.data(), static_cast<int>(pts.size()), col(ui::plannerColor(i)), 0,
+                       std::max(2.0f, f * 0.14f));
       pts.clear();
     };
     for (std::size_t k = 0; k < c.time.size(); ++k) {
@@ -328,13 +341,15 @@ void drawProgressChart(ui::Overlay& overlay, const Rect& area, const ProgressCha
   float ly = plot.y0 + f * 0.6f;
   for (std::size_t i = 0; i < chart.curves.size(); ++i) {
     const float lx = plot.x1 + f;
-    dl.AddLine(ImVec2(lx, ly), ImVec2(lx + f * 1.4f, ly), col(ui::plannerColor(i)), std::max(2.0f, f * 0.18f));
+    dl.AddLine(ImVec2(lx, ly), ImVec2(lx + f * 1.4f, ly), col(ui::plannerColor(i)),
+               std::max(2.0f, f * 0.18f));
     text(dl, f, ImVec2(lx + f * 1.9f, ly), kInk, labels[i]);
     ly += f * 1.45f;
   }
 }
 
-core::Result<render::Image> renderChart(render::Renderer& renderer, ui::Overlay& overlay, int width, int height,
+core::Result<render::Image> renderChart(render::Renderer& renderer, ui::Overlay& overlay, int width,
+                                        int height,
                                         const std::function<void(ui::Overlay&, const Rect&)>& draw) {
   render::FrameOptions frameOptions;
   frameOptions.width = width;

@@ -39,22 +39,32 @@ double bestCostAt(const RunSample& run, double t) {
 
 const char* outcomeName(Outcome o) noexcept {
   switch (o) {
-    case Outcome::kExact: return "exact";
-    case Outcome::kApproximate: return "approximate";
-    case Outcome::kNone: return "no solution";
-    case Outcome::kCrash: return "crash";
-    case Outcome::kAbort: return "abort";
+    case Outcome::kExact:
+      return "exact";
+    case Outcome::kApproximate:
+      return "approximate";
+    case Outcome::kNone:
+      return "no solution";
+    case Outcome::kCrash:
+      return "crash";
+    case Outcome::kAbort:
+      return "abort";
   }
   return "?";
 }
 
 Outcome outcomeOf(int status) noexcept {
   switch (status) {
-    case 6: return Outcome::kExact;
-    case 5: return Outcome::kApproximate;
-    case 4: return Outcome::kNone;  // timeout: no solution
-    case 7: return Outcome::kCrash;
-    default: return Outcome::kAbort;  // unknown, invalid start/goal, abort, out of memory
+    case 6:
+      return Outcome::kExact;
+    case 5:
+      return Outcome::kApproximate;
+    case 4:
+      return Outcome::kNone;  // timeout: no solution
+    case 7:
+      return Outcome::kCrash;
+    default:
+      return Outcome::kAbort;  // unknown, invalid start/goal, abort, out of memory
   }
 }
 
@@ -179,8 +189,8 @@ std::string progressCsv(const std::vector<ProgressCurve>& curves) {
   std::string out = "planner,time,median,q1,q3,solved_fraction\n";
   for (const auto& c : curves) {
     for (std::size_t i = 0; i < c.time.size(); ++i) {
-      out += c.planner + "," + num(c.time[i]) + "," + num(c.median[i]) + "," + num(c.q1[i]) + "," + num(c.q3[i]) +
-             "," + num(c.solvedFraction[i]) + "\n";
+      out += c.planner + "," + num(c.time[i]) + "," + num(c.median[i]) + "," + num(c.q1[i]) + "," +
+             num(c.q3[i]) + "," + num(c.solvedFraction[i]) + "\n";
     }
   }
   return out;

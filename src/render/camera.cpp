@@ -11,7 +11,9 @@
 namespace voxbench::render {
 namespace {
 
-glm::dvec3 toGlm(const core::Vec3& v) { return {v.x, v.y, v.z}; }
+glm::dvec3 toGlm(const core::Vec3& v) {
+  return {v.x, v.y, v.z};
+}
 
 std::array<glm::dvec3, 8> corners(const core::Aabb& b) {
   std::array<glm::dvec3, 8> c{};
@@ -38,7 +40,9 @@ glm::dvec3 orbitDirection(double yawDeg, double pitchDeg) {
 
 }  // namespace
 
-glm::mat4 Camera::viewMatrix() const { return glm::mat4(glm::lookAt(eye, target, up)); }
+glm::mat4 Camera::viewMatrix() const {
+  return glm::mat4(glm::lookAt(eye, target, up));
+}
 
 glm::mat4 Camera::projectionMatrix(double aspect) const {
   if (projection == Projection::kOrthographic) {
@@ -77,7 +81,8 @@ OrbitView fitOrbit(const core::Aabb& box, double aspect, double yawDeg, double p
   const glm::dvec3 back = orbitDirection(yawDeg, pitchDeg);  // target -> eye
   const glm::dvec3 forward = -back;
   glm::dvec3 upHint{0, 0, 1};
-  if (std::abs(forward.z) > 0.999) upHint = {-std::cos(glm::radians(yawDeg)), -std::sin(glm::radians(yawDeg)), 0};
+  if (std::abs(forward.z) > 0.999)
+    upHint = {-std::cos(glm::radians(yawDeg)), -std::sin(glm::radians(yawDeg)), 0};
   const glm::dvec3 right = glm::normalize(glm::cross(forward, upHint));
   const glm::dvec3 up = glm::cross(right, forward);
   const double tanY = std::tan(glm::radians(fovYDeg) / 2) / margin;

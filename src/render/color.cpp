@@ -18,9 +18,8 @@ Color viridis(double t) noexcept {
 }
 
 Color okabeIto(std::size_t index) noexcept {
-  static constexpr std::array<Color, 8> kPalette = {rgb(0, 114, 178),  rgb(230, 159, 0),
-                                                    rgb(204, 121, 167), rgb(86, 180, 233),
-                                                    rgb(213, 94, 0),   rgb(240, 228, 66),
+  static constexpr std::array<Color, 8> kPalette = {rgb(0, 114, 178),  rgb(230, 159, 0), rgb(204, 121, 167),
+                                                    rgb(86, 180, 233), rgb(213, 94, 0),  rgb(240, 228, 66),
                                                     rgb(0, 158, 115),  rgb(0, 0, 0)};
   return kPalette[index % kPalette.size()];
 }

@@ -9,8 +9,8 @@ VOXBENCH_GL_FUNCTIONS(VOXBENCH_GL_DEFINE)
 
 core::Status loadGl(GetProcAddress getProc) {
   std::string missing;
-#define VOXBENCH_GL_LOAD(type, name)                                   \
-  name = reinterpret_cast<type>(getProc("gl" #name));                 \
+#define VOXBENCH_GL_LOAD(type, name)                  \
+  name = reinterpret_cast<type>(getProc("gl" #name)); \
   if (name == nullptr) missing += (missing.empty() ? "gl" : ", gl") + std::string(#name);
   VOXBENCH_GL_FUNCTIONS(VOXBENCH_GL_LOAD)
 #undef VOXBENCH_GL_LOAD
@@ -20,13 +20,20 @@ core::Status loadGl(GetProcAddress getProc) {
 
 std::string errorName(GLenum code) {
   switch (code) {
-    case GL_NO_ERROR: return "GL_NO_ERROR";
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    default: return "GL error 0x" + std::to_string(code);
+    case GL_NO_ERROR:
+      return "GL_NO_ERROR";
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "GL error 0x" + std::to_string(code);
   }
 }
 

@@ -43,23 +43,43 @@ class GlName {
 };
 
 struct BufferDeleter {
-  static GLuint make() { GLuint id = 0; gl::GenBuffers(1, &id); return id; }
+  static GLuint make() {
+    GLuint id = 0;
+    gl::GenBuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl::DeleteBuffers(1, &id); }
 };
 struct VertexArrayDeleter {
-  static GLuint make() { GLuint id = 0; gl::GenVertexArrays(1, &id); return id; }
+  static GLuint make() {
+    GLuint id = 0;
+    gl::GenVertexArrays(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl::DeleteVertexArrays(1, &id); }
 };
 struct TextureDeleter {
-  static GLuint make() { GLuint id = 0; gl::GenTextures(1, &id); return id; }
+  static GLuint make() {
+    GLuint id = 0;
+    gl::GenTextures(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl::DeleteTextures(1, &id); }
 };
 struct RenderbufferDeleter {
-  static GLuint make() { GLuint id = 0; gl::GenRenderbuffers(1, &id); return id; }
+  static GLuint make() {
+    GLuint id = 0;
+    gl::GenRenderbuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl::DeleteRenderbuffers(1, &id); }
 };
 struct FramebufferDeleter {
-  static GLuint make() { GLuint id = 0; gl::GenFramebuffers(1, &id); return id; }
+  static GLuint make() {
+    GLuint id = 0;
+    gl::GenFramebuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl::DeleteFramebuffers(1, &id); }
 };
 struct ProgramDeleter {

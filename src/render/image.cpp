@@ -100,10 +100,10 @@ core::Result<Image> readPng(const std::filesystem::path& path) {
 std::string CompareResult::summary(const CompareOptions& options) const {
   if (!sizeMatches) return "image sizes differ: FAILED";
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%zu pixels (%.3f%%) differ by > %d, max %d, mean %.3f (limits %.3f%%, %.3f): %s",
-                differingPixels, differingFraction * 100.0, options.channelTolerance, maxDifference,
-                meanDifference, options.maxDifferingFraction * 100.0, options.maxMeanDifference,
-                passed ? "passed" : "FAILED");
+  std::snprintf(
+      buf, sizeof buf, "%zu pixels (%.3f%%) differ by > %d, max %d, mean %.3f (limits %.3f%%, %.3f): %s",
+      differingPixels, differingFraction * 100.0, options.channelTolerance, maxDifference, meanDifference,
+      options.maxDifferingFraction * 100.0, options.maxMeanDifference, passed ? "passed" : "FAILED");
   return buf;
 }
 
@@ -139,7 +139,8 @@ CompareResult compareImages(const Image& actual, const Image& expected, const Co
   }
   r.differingFraction = static_cast<double>(r.differingPixels) / static_cast<double>(count);
   r.meanDifference = sum / static_cast<double>(count * 4);
-  r.passed = r.differingFraction <= options.maxDifferingFraction && r.meanDifference <= options.maxMeanDifference;
+  r.passed =
+      r.differingFraction <= options.maxDifferingFraction && r.meanDifference <= options.maxMeanDifference;
   return r;
 }
 

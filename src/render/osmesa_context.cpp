@@ -15,7 +15,9 @@
 namespace voxbench::render {
 namespace {
 
-void* osmesaProc(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
+void* osmesaProc(const char* name) {
+  return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+}
 
 class OsMesaContext final : public GlContext {
  public:

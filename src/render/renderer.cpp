@@ -43,7 +43,8 @@ void cubeGeometry(std::vector<VoxelVertex>& vertices, std::vector<std::uint32_t>
     for (int sign : {1, -1}) {
       const int u = (axis + 1) % 3, v = (axis + 2) % 3;  // right-handed: cross(u, v) = +axis
       const auto base = static_cast<std::uint32_t>(vertices.size());
-      const std::array<std::array<float, 2>, 4> c = {{{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}}};
+      const std::array<std::array<float, 2>, 4> c = {
+          {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}}};
       for (const auto& uv : c) {
         std::array<float, 3> p{};
         p[axis] = 0.5f * static_cast<float>(sign);
@@ -62,7 +63,9 @@ void cubeGeometry(std::vector<VoxelVertex>& vertices, std::vector<std::uint32_t>
   }
 }
 
-glm::vec4 toVec4(const Color& c) { return {c.r, c.g, c.b, c.a}; }
+glm::vec4 toVec4(const Color& c) {
+  return {c.r, c.g, c.b, c.a};
+}
 
 }  // namespace
 
@@ -94,9 +97,9 @@ struct Renderer::Impl {
   int fbWidth = 0, fbHeight = 0, fbSamples = 0, fbScale = 0;
 
   FrameOptions frame;
-  int scale = 1;           // rendered pixels per output pixel along each side
+  int scale = 1;  // rendered pixels per output pixel along each side
   bool inFrame = false;
-  bool resolved = false;   // sceneFbo has been averaged into resolveFbo this frame
+  bool resolved = false;  // sceneFbo has been averaged into resolveFbo this frame
   FrameStats stats;
 
   core::Status init();
@@ -127,10 +130,11 @@ core::Status Renderer::Impl::init() {
   cubeIbo = Buffer::create();
   gl::BindVertexArray(cubeVao.id());
   gl::BindBuffer(GL_ARRAY_BUFFER, cubeVbo.id());
-  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeVerts.size() * sizeof(VoxelVertex)), cubeVerts.data(),
-                 GL_STATIC_DRAW);
+  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeVerts.size() * sizeof(VoxelVertex)),
+                 cubeVerts.data(), GL_STATIC_DRAW);
   gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, cubeIbo.id());
-  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeIdx.size() * 4), cubeIdx.data(), GL_STATIC_DRAW);
+  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeIdx.size() * 4), cubeIdx.data(),
+                 GL_STATIC_DRAW);
   voxelVertexLayout();
 
   lineVao = VertexArray::create();
@@ -160,7 +164,8 @@ core::Status Renderer::Impl::init() {
 }
 
 core::Status Renderer::Impl::allocateTargets(int width, int height, int samples, int superscale) {
-  if (width == fbWidth && height == fbHeight && samples == fbSamples && superscale == fbScale && sceneFbo) return {};
+  if (width == fbWidth && height == fbHeight && samples == fbSamples && superscale == fbScale && sceneFbo)
+    return {};
   sceneFbo.reset(), resolveFbo.reset(), sceneColor.reset(), sceneDepth.reset(), resolveColor.reset();
   fbWidth = fbHeight = fbSamples = fbScale = 0;
   const int sw = width * superscale, sh = height * superscale;
@@ -174,7 +179,8 @@ core::Status Renderer::Impl::allocateTargets(int width, int height, int samples,
   resolveColor = Renderbuffer::create();
   gl::BindRenderbuffer(GL_RENDERBUFFER, resolveColor.id());
   gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, width, height);
-  if (auto st = gl::checkError("allocating a " + std::to_string(sw) + "x" + std::to_string(sh) + " framebuffer");
+  if (auto st =
+          gl::checkError("allocating a " + std::to_string(sw) + "x" + std::to_string(sh) + " framebuffer");
       !st) {
     return st;
   }
@@ -202,7 +208,8 @@ void Renderer::Impl::resolve() {
   gl::BindFramebuffer(GL_READ_FRAMEBUFFER, sceneFbo.id());
   gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo.id());
   gl::Disable(GL_SCISSOR_TEST);
-  gl::BlitFramebuffer(0, 0, w * scale, h * scale, 0, 0, w, h, GL_COLOR_BUFFER_BIT, scale > 1 ? GL_LINEAR : GL_NEAREST);
+  gl::BlitFramebuffer(0, 0, w * scale, h * scale, 0, 0, w, h, GL_COLOR_BUFFER_BIT,
+                      scale > 1 ? GL_LINEAR : GL_NEAREST);
   resolved = true;
 }
 
@@ -226,8 +233,9 @@ core::Status Renderer::setMap(const VoxelMesh& mesh) {
   gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(VoxelVertex)),
                  mesh.vertices.data(), GL_STATIC_DRAW);
   gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.mapIbo.id());
-  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
-                 mesh.indices.data(), GL_STATIC_DRAW);
+  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(),
+                 GL_STATIC_DRAW);
   voxelVertexLayout();
   gl::BindVertexArray(0);
   m.mapIndexCount = static_cast<GLsizei>(mesh.indices.size());
@@ -238,9 +246,15 @@ core::Status Renderer::setMap(const VoxelMesh& mesh) {
   return gl::checkError("uploading the map mesh");
 }
 
-const core::Aabb& Renderer::mapBounds() const noexcept { return impl_->mapBounds; }
-const FrameStats& Renderer::stats() const noexcept { return impl_->stats; }
-const ContextInfo& Renderer::contextInfo() const noexcept { return impl_->context->info(); }
+const core::Aabb& Renderer::mapBounds() const noexcept {
+  return impl_->mapBounds;
+}
+const FrameStats& Renderer::stats() const noexcept {
+  return impl_->stats;
+}
+const ContextInfo& Renderer::contextInfo() const noexcept {
+  return impl_->context->info();
+}
 
 core::Status Renderer::setFontAtlas(ImFontAtlas& atlas) {
   unsigned char* pixels = nullptr;
@@ -326,7 +340,8 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
     p.set("uViewProj", viewProj);
     std::array<float, 27> cmap{};
     for (std::size_t i = 0; i < kViridisPoints.size(); ++i) {
-      cmap[i * 3] = kViridisPoints[i].r, cmap[i * 3 + 1] = kViridisPoints[i].g, cmap[i * 3 + 2] = kViridisPoints[i].b;
+      cmap[i * 3] = kViridisPoints[i].r, cmap[i * 3 + 1] = kViridisPoints[i].g,
+               cmap[i * 3 + 2] = kViridisPoints[i].b;
     }
     gl::Uniform3fv(p.uniform("uColormap"), 9, cmap.data());
     const double zMin = std::isnan(scene.style.colorMinZ) ? m.mapBounds.min.z : scene.style.colorMinZ;
@@ -363,8 +378,9 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
                            static_cast<float>(box.pose.z), 1.0f);
       const glm::vec3 size(static_cast<float>(box.size.x), static_cast<float>(box.size.y),
                            static_cast<float>(box.size.z));
-      model = model * rot * glm::mat4(glm::vec4(size.x, 0, 0, 0), glm::vec4(0, size.y, 0, 0),
-                                      glm::vec4(0, 0, size.z, 0), glm::vec4(0, 0, 0, 1));
+      model = model * rot *
+              glm::mat4(glm::vec4(size.x, 0, 0, 0), glm::vec4(0, size.y, 0, 0), glm::vec4(0, 0, size.z, 0),
+                        glm::vec4(0, 0, 0, 1));
       p.set("uModel", model);
       gl::UniformMatrix3fv(p.uniform("uNormalMatrix"), 1, GL_FALSE, &normal[0][0]);
       p.set("uSize", size);
@@ -390,13 +406,15 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
 void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {
   // Widths in rendered pixels (output pixels times the supersampling scale).
   const float pxScale = static_cast<float>(scale);
-  const float width = pxScale * (scene.style.lineWidthPx > 0 ? scene.style.lineWidthPx
-                                                             : std::max(2.0f, static_cast<float>(frame.height) / 220.0f));
+  const float width =
+      pxScale * (scene.style.lineWidthPx > 0 ? scene.style.lineWidthPx
+                                             : std::max(2.0f, static_cast<float>(frame.height) / 220.0f));
   const float halo = std::max(pxScale, width * 0.35f);
   ShaderProgram& p = lineProgram;
   p.use();
   p.set("uViewProj", viewProj);
-  p.set("uViewport", glm::vec2(static_cast<float>(frame.width * scale), static_cast<float>(frame.height * scale)));
+  p.set("uViewport",
+        glm::vec2(static_cast<float>(frame.width * scale), static_cast<float>(frame.height * scale)));
   gl::BindVertexArray(lineVao.id());
   gl::Disable(GL_CULL_FACE);
   std::vector<float> xyz;
@@ -407,7 +425,8 @@ void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {
       xyz.insert(xyz.end(), {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z)});
     }
     gl::BindBuffer(GL_ARRAY_BUFFER, lineVbo.id());
-    gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_STREAM_DRAW);
+    gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(),
+                   GL_STREAM_DRAW);
     const auto count = static_cast<GLsizei>(path.points.size());
     auto pass = [&](float halfWidth, Color c, GLenum depthFunc, bool depthWrite, float bias) {
       p.set("uHalfWidth", halfWidth);
@@ -489,7 +508,9 @@ void Renderer::drawImGui(const ImDrawData& data) {
   gl::BindVertexArray(0);
 }
 
-void Renderer::finish() { gl::Finish(); }
+void Renderer::finish() {
+  gl::Finish();
+}
 
 core::Result<Image> Renderer::endFrame() {
   Impl& m = *impl_;

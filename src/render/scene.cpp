@@ -26,7 +26,8 @@ std::vector<BoxInstance> boxesAlongPath(const std::vector<core::Vec3>& points, c
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
     const core::Vec3& a = points[i];
     const core::Vec3& b = points[i + 1];
-    const double len = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
+    const double len =
+        std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
     double s = step - carried;
     while (s < len) {
       const double t = s / len;

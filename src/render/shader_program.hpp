@@ -44,7 +44,9 @@ class ShaderProgram {
   void set(const char* name, glm::vec2 v) { gl::Uniform2f(uniform(name), v.x, v.y); }
   void set(const char* name, glm::vec3 v) { gl::Uniform3f(uniform(name), v.x, v.y, v.z); }
   void set(const char* name, glm::vec4 v) { gl::Uniform4f(uniform(name), v.x, v.y, v.z, v.w); }
-  void set(const char* name, const glm::mat4& m) { gl::UniformMatrix4fv(uniform(name), 1, GL_FALSE, &m[0][0]); }
+  void set(const char* name, const glm::mat4& m) {
+    gl::UniformMatrix4fv(uniform(name), 1, GL_FALSE, &m[0][0]);
+  }
 
  private:
   ProgramName program_;

@@ -17,10 +17,10 @@
 namespace voxbench::render {
 namespace {
 
-constexpr int kBlock = 16;                  // cells per block side
+constexpr int kBlock = 16;  // cells per block side
 constexpr int kBlockShift = 4;
 constexpr std::uint32_t kRowMask = 0xFFFFu;
-constexpr int kKeyOrigin = 32768;           // octomap's tree_max_val
+constexpr int kKeyOrigin = 32768;  // octomap's tree_max_val
 
 // One 16^3 block: rows[z * 16 + y] holds the occupancy of x = 0..15 as bits.
 struct Block {
@@ -119,8 +119,9 @@ class QuadWriter {
       *v_++ = vert;
     }
     const std::uint32_t b = base_;
-    const std::array<std::uint32_t, 6> idx = flip ? std::array<std::uint32_t, 6>{b, b + 2, b + 1, b, b + 3, b + 2}
-                                                  : std::array<std::uint32_t, 6>{b, b + 1, b + 2, b, b + 2, b + 3};
+    const std::array<std::uint32_t, 6> idx =
+        flip ? std::array<std::uint32_t, 6>{b, b + 2, b + 1, b, b + 3, b + 2}
+             : std::array<std::uint32_t, 6>{b, b + 1, b + 2, b, b + 2, b + 3};
     std::copy(idx.begin(), idx.end(), i_);
     i_ += 6;
     base_ += 4;
@@ -214,8 +215,10 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
         const std::uint32_t b = row(blk, y, z);
         if (b == 0) continue;
         std::uint32_t other = 0;
-        if (sign > 0) other = y + 1 < kBlock ? row(blk, y + 1, z) : row(py, 0, z);
-        else other = y > 0 ? row(blk, y - 1, z) : row(my, kBlock - 1, z);
+        if (sign > 0)
+          other = y + 1 < kBlock ? row(blk, y + 1, z) : row(py, 0, z);
+        else
+          other = y > 0 ? row(blk, y - 1, z) : row(my, kBlock - 1, z);
         const std::uint32_t face = b & ~other;
         exposed += static_cast<std::size_t>(std::popcount(face));
         planes[y][z] = face;
@@ -233,8 +236,10 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
         const std::uint32_t b = row(blk, y, z);
         if (b == 0) continue;
         std::uint32_t other = 0;
-        if (sign > 0) other = z + 1 < kBlock ? row(blk, y, z + 1) : row(pz, y, 0);
-        else other = z > 0 ? row(blk, y, z - 1) : row(mz, y, kBlock - 1);
+        if (sign > 0)
+          other = z + 1 < kBlock ? row(blk, y, z + 1) : row(pz, y, 0);
+        else
+          other = z > 0 ? row(blk, y, z - 1) : row(mz, y, kBlock - 1);
         const std::uint32_t face = b & ~other;
         exposed += static_cast<std::size_t>(std::popcount(face));
         planes[z][y] = face;
@@ -295,7 +300,8 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
     for (int z = k[2]; z <= zEnd; ++z) {
       for (int y = k[1]; y < k[1] + n; ++y) grid.setRun(k[0], n, y, z);
     }
-    mesh.cells += static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * static_cast<std::size_t>(zEnd - k[2] + 1);
+    mesh.cells +=
+        static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * static_cast<std::size_t>(zEnd - k[2] + 1);
     const std::array<long, 3> top{k[0] + n - 1, k[1] + n - 1, zEnd};
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min<long>(lo[a], k[a]);
@@ -315,7 +321,8 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
   std::vector<std::size_t> exposed(blocks, 0);
   parallelFor(blocks, threads, [&](std::size_t i) {
     std::uint64_t count = 0;
-    exposed[i] = meshBlock(grid, i, options.mergeFaces, [&](int, int, int, int, int, int, int, int, int) { ++count; });
+    exposed[i] =
+        meshBlock(grid, i, options.mergeFaces, [&](int, int, int, int, int, int, int, int, int) { ++count; });
     quadStart[i + 1] = count;
   });
   for (std::size_t i = 0; i < blocks; ++i) {
@@ -331,8 +338,8 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
   mesh.indices.resize(mesh.quads * 6);
   parallelFor(blocks, threads, [&](std::size_t i) {
     const std::uint64_t q = quadStart[i];
-    QuadWriter writer(mesh.vertices.data() + q * 4, mesh.indices.data() + q * 6, static_cast<std::uint32_t>(q * 4),
-                      res, origin);
+    QuadWriter writer(mesh.vertices.data() + q * 4, mesh.indices.data() + q * 6,
+                      static_cast<std::uint32_t>(q * 4), res, origin);
     (void)meshBlock(grid, i, options.mergeFaces,
                     [&](int axis, int sign, int plane, int uAxis, int u0, int w, int vAxis, int v0, int h) {
                       writer.quad(axis, sign, plane, uAxis, u0, w, vAxis, v0, h);
@@ -361,10 +368,11 @@ core::Aabb occupiedBounds(const octomap::OcTree& tree, double cutAboveZ) {
 int chooseLodLevel(double resolution, double distance, double fovYDeg, double orthoHeight, int imageHeight,
                    double maxCellPixels) {
   if (!(resolution > 0) || imageHeight <= 0) return 0;
-  const double metresPerPixel =
-      fovYDeg > 0 ? 2.0 * distance * std::tan(fovYDeg * M_PI / 360.0) / imageHeight : orthoHeight / imageHeight;
+  const double metresPerPixel = fovYDeg > 0 ? 2.0 * distance * std::tan(fovYDeg * M_PI / 360.0) / imageHeight
+                                            : orthoHeight / imageHeight;
   int level = 0;
-  while (level < 12 && resolution * static_cast<double>(2 << level) <= maxCellPixels * metresPerPixel) ++level;
+  while (level < 12 && resolution * static_cast<double>(2 << level) <= maxCellPixels * metresPerPixel)
+    ++level;
   return level;
 }
 

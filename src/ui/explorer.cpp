@@ -75,11 +75,13 @@ Explorer::Explorer(render::Renderer& renderer, const octomap::OcTree& tree, Tria
 
 Explorer::~Explorer() = default;
 
-core::Result<std::unique_ptr<Explorer>> Explorer::create(render::Renderer& renderer, const octomap::OcTree& tree,
-                                                         TrialData data, const ExplorerOptions& options) {
+core::Result<std::unique_ptr<Explorer>> Explorer::create(render::Renderer& renderer,
+                                                         const octomap::OcTree& tree, TrialData data,
+                                                         const ExplorerOptions& options) {
   auto overlay = Overlay::create(renderer, options.overlay);
   if (!overlay) return overlay.error();
-  auto e = std::unique_ptr<Explorer>(new Explorer(renderer, tree, std::move(data), std::move(overlay.value())));
+  auto e =
+      std::unique_ptr<Explorer>(new Explorer(renderer, tree, std::move(data), std::move(overlay.value())));
   e->mapBounds_ = render::occupiedBounds(tree);
   if (!(e->mapBounds_.min.x <= e->mapBounds_.max.x)) e->mapBounds_ = {{-1, -1, 0}, {1, 1, 1}};
   WidgetRegistry& w = e->widgets_;
@@ -137,15 +139,17 @@ core::Result<std::vector<const TrialRun*>> Explorer::selectedRuns() const {
     for (const auto& r : data_.runs) {
       if (r.planner != planner || r.space != (*problem)->space || r.problem != (*problem)->index) continue;
       existing.insert(r.run);
-      if (runIndex >= 0 ? r.run == runIndex : (r.status == 6 && (!chosen || r.run < chosen->run))) chosen = &r;
+      if (runIndex >= 0 ? r.run == runIndex : (r.status == 6 && (!chosen || r.run < chosen->run)))
+        chosen = &r;
     }
     if (chosen) out.push_back(chosen);
   }
   if (runIndex >= 0 && out.empty()) {
     std::string have;
     for (int r : existing) have += (have.empty() ? "" : ", ") + std::to_string(r);
-    return core::Error{"no run " + std::to_string(runIndex) + " of problem " + std::to_string((*problem)->index) +
-                       " in space " + (*problem)->space + " for the planners shown" +
+    return core::Error{"no run " + std::to_string(runIndex) + " of problem " +
+                       std::to_string((*problem)->index) + " in space " + (*problem)->space +
+                       " for the planners shown" +
                        (have.empty() ? std::string(" (no runs stored)") : "; runs: " + have)};
   }
   return out;
@@ -217,8 +221,8 @@ core::Result<render::Image> Explorer::render(int width, int height) {
       for (const TrialRun* r : runs) {
         char label[160];
         if (r->length > 0) {
-          std::snprintf(label, sizeof label, "%s%s  %.1f m", r->planner.c_str(), r->status == 6 ? "" : " (approx.)",
-                        r->length);
+          std::snprintf(label, sizeof label, "%s%s  %.1f m", r->planner.c_str(),
+                        r->status == 6 ? "" : " (approx.)", r->length);
         } else {
           std::snprintf(label, sizeof label, "%s%s", r->planner.c_str(), r->status == 6 ? "" : " (approx.)");
         }
@@ -239,12 +243,14 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   }
 
   const double aspect = static_cast<double>(width) / height;
-  const double boxPad = 0.5 * std::sqrt(data_.box.x * data_.box.x + data_.box.y * data_.box.y + data_.box.z * data_.box.z);
+  const double boxPad =
+      0.5 * std::sqrt(data_.box.x * data_.box.x + data_.box.y * data_.box.y + data_.box.z * data_.box.z);
   const double cutZ = w.getFloat("View/CutZ");
   core::Aabb mapBox = mapBounds_;
   mapBox.max.z = std::max(mapBox.min.z, std::min(mapBox.max.z, cutZ));
   core::Aabb sceneBox = focus.empty() ? mapBox : render::merge(mapBox, render::boundsOfPoints(focus, boxPad));
-  const core::Aabb problemBox = focus.empty() ? mapBox : render::boundsOfPoints(focus, std::max(2.0 * boxPad, 1.0));
+  const core::Aabb problemBox =
+      focus.empty() ? mapBox : render::boundsOfPoints(focus, std::max(2.0 * boxPad, 1.0));
   const std::string& mode = w.getEnum("View/Camera/Mode");
   const double sceneRadius = 0.5 * std::sqrt(std::pow(sceneBox.size().x, 2) + std::pow(sceneBox.size().y, 2) +
                                              std::pow(sceneBox.size().z, 2));
@@ -257,8 +263,9 @@ core::Result<render::Image> Explorer::render(int width, int height) {
     camera.eye.z = std::max(camera.eye.z, sceneBox.max.z + 1.0);
     camera.farPlane = camera.eye.z - sceneBox.min.z + 1.0;
   } else {
-    render::OrbitView view = render::fitOrbit(mode == "fit" ? problemBox : mapBox, fitAspect, w.getFloat("View/Camera/Yaw"),
-                                              w.getFloat("View/Camera/Pitch"), 40.0);
+    render::OrbitView view =
+        render::fitOrbit(mode == "fit" ? problemBox : mapBox, fitAspect, w.getFloat("View/Camera/Yaw"),
+                         w.getFloat("View/Camera/Pitch"), 40.0);
     if (w.getFloat("View/Camera/Distance") > 0) view.distance = w.getFloat("View/Camera/Distance");
     const glm::dvec3 target(view.target.x, view.target.y, view.target.z);
     const glm::dvec3 centre((sceneBox.min.x + sceneBox.max.x) / 2, (sceneBox.min.y + sceneBox.max.y) / 2,
@@ -268,18 +275,19 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   if (showLegend) {
     const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
     const glm::dvec3 right = glm::normalize(glm::cross(forward, camera.up));
-    const double visibleWidth =
-        camera.projection == render::Projection::kPerspective
-            ? 2.0 * glm::length(camera.target - camera.eye) * std::tan(glm::radians(camera.fovYDeg) / 2) * aspect
-            : camera.orthoHeight * aspect;
+    const double visibleWidth = camera.projection == render::Projection::kPerspective
+                                    ? 2.0 * glm::length(camera.target - camera.eye) *
+                                          std::tan(glm::radians(camera.fovYDeg) / 2) * aspect
+                                    : camera.orthoHeight * aspect;
     camera.eye += right * (0.15 * visibleWidth);
     camera.target += right * (0.15 * visibleWidth);
   }
   if (auto st = render::checkCamera(camera, sceneBox, aspect); !st) return st.error();
   if (scene.showMap) {
-    const int lod = render::chooseLodLevel(
-        tree_.getResolution(), glm::length(camera.target - camera.eye),
-        camera.projection == render::Projection::kPerspective ? camera.fovYDeg : 0.0, camera.orthoHeight, height);
+    const int lod =
+        render::chooseLodLevel(tree_.getResolution(), glm::length(camera.target - camera.eye),
+                               camera.projection == render::Projection::kPerspective ? camera.fovYDeg : 0.0,
+                               camera.orthoHeight, height);
     if (auto st = ensureMesh(cutZ, lod); !st) return st.error();
   }
 

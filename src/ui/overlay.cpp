@@ -10,7 +10,9 @@
 namespace voxbench::ui {
 namespace {
 
-ImU32 toImColor(const render::Color& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a)); }
+ImU32 toImColor(const render::Color& c) {
+  return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a));
+}
 
 // Window position and pivot for a corner, inset by `pad` pixels.
 void placeAt(Corner corner, float w, float h, float pad) {
@@ -20,9 +22,9 @@ void placeAt(Corner corner, float w, float h, float pad) {
                           ImVec2(right ? 1.0f : 0.0f, bottom ? 1.0f : 0.0f));
 }
 
-constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                                         ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
-                                         ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
+constexpr ImGuiWindowFlags kPanelFlags =
+    ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
+    ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
 
 }  // namespace
 
@@ -33,7 +35,8 @@ Overlay::~Overlay() {
   if (context_) ImGui::DestroyContext(context_);
 }
 
-core::Result<std::unique_ptr<Overlay>> Overlay::create(render::Renderer& renderer, const OverlayOptions& options) {
+core::Result<std::unique_ptr<Overlay>> Overlay::create(render::Renderer& renderer,
+                                                       const OverlayOptions& options) {
   if (!std::filesystem::exists(options.fontPath)) {
     return core::Error{"font " + options.fontPath + " not found (install fonts-dejavu-core)"};
   }
@@ -72,8 +75,9 @@ core::Status Overlay::buildFont(float size) {
 
 core::Status Overlay::draw(int width, int height, const std::function<void(Overlay&)>& build) {
   ImGui::SetCurrentContext(context_);
-  const float size = options_.fontSizePx > 0 ? options_.fontSizePx
-                                             : std::clamp(std::round(static_cast<float>(height) / 38.0f), 13.0f, 96.0f);
+  const float size = options_.fontSizePx > 0
+                         ? options_.fontSizePx
+                         : std::clamp(std::round(static_cast<float>(height) / 38.0f), 13.0f, 96.0f);
   if (size != fontSize_) {
     if (auto st = buildFont(size); !st) return st;
   }
@@ -122,7 +126,8 @@ void Overlay::title(std::string_view text) {
 void Overlay::legend(const std::vector<LegendEntry>& entries, Corner corner) {
   if (entries.empty()) return;
   const float pad = fontSize_ * 0.6f;
-  placeAt(corner, static_cast<float>(width_), static_cast<float>(height_), pad + (corner <= Corner::kTopRight ? fontSize_ * 1.8f : 0));
+  placeAt(corner, static_cast<float>(width_), static_cast<float>(height_),
+          pad + (corner <= Corner::kTopRight ? fontSize_ * 1.8f : 0));
   ImGui::Begin(("##legend" + std::to_string(panelCount_++)).c_str(), nullptr, kPanelFlags);
   const float swatch = fontSize_ * 1.8f;
   for (const auto& e : entries) {
@@ -134,8 +139,8 @@ void Overlay::legend(const std::vector<LegendEntry>& entries, Corner corner) {
       const float half = ImGui::GetTextLineHeight() * 0.32f;
       const ImVec2 c(p.x + swatch * 0.5f, mid);
       dl->AddRectFilled(ImVec2(c.x - half, c.y - half), ImVec2(c.x + half, c.y + half), toImColor(e.color));
-      dl->AddRect(ImVec2(c.x - half, c.y - half), ImVec2(c.x + half, c.y + half), IM_COL32(20, 20, 20, 255), 0.0f, 0,
-                  std::max(1.0f, fontSize_ / 16.0f));
+      dl->AddRect(ImVec2(c.x - half, c.y - half), ImVec2(c.x + half, c.y + half), IM_COL32(20, 20, 20, 255),
+                  0.0f, 0, std::max(1.0f, fontSize_ / 16.0f));
     } else {
       dl->AddLine(ImVec2(p.x, mid), ImVec2(p.x + swatch, mid), IM_COL32(255, 255, 255, 255), thick + 2.0f);
       dl->AddLine(ImVec2(p.x, mid), ImVec2(p.x + swatch, mid), toImColor(e.color), thick);
@@ -160,7 +165,8 @@ void Overlay::metrics(const MetricsTable& table, Corner corner) {
       ImGui::TableNextRow();
       for (int i = 0; i < cols; ++i) {
         ImGui::TableSetColumnIndex(i);
-        if (static_cast<std::size_t>(i) < row.size()) ImGui::TextUnformatted(row[static_cast<std::size_t>(i)].c_str());
+        if (static_cast<std::size_t>(i) < row.size())
+          ImGui::TextUnformatted(row[static_cast<std::size_t>(i)].c_str());
       }
     }
     ImGui::EndTable();
@@ -168,6 +174,8 @@ void Overlay::metrics(const MetricsTable& table, Corner corner) {
   ImGui::End();
 }
 
-ImDrawList& Overlay::drawList() { return *ImGui::GetForegroundDrawList(); }
+ImDrawList& Overlay::drawList() {
+  return *ImGui::GetForegroundDrawList();
+}
 
 }  // namespace voxbench::ui

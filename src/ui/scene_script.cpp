@@ -67,8 +67,8 @@ bool integer(Ctx& c, const YAML::Node& n, const std::string& key, int& out, int 
   const WidgetValue v = scalarValue(n);
   const auto* i = std::get_if<long long>(&v);
   if (!i || *i < lo || *i > hi) {
-    c.error(n, key + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
-                   n.Scalar() + "'");
+    c.error(n, key + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                   "], got '" + n.Scalar() + "'");
     return false;
   }
   out = static_cast<int>(*i);
@@ -141,7 +141,8 @@ void parseStep(Ctx& c, const YAML::Node& n, std::vector<ScriptStep>& steps) {
       } else if (key == "out") {
         ok = text(c, e.second, "animate.out", s.out) && ok;
         if (ok && !std::regex_match(s.out, kFramePattern)) {
-          c.error(e.second, "animate.out: '" + s.out + "' must contain exactly one %d (e.g. frames/%04d.png)");
+          c.error(e.second,
+                  "animate.out: '" + s.out + "' must contain exactly one %d (e.g. frames/%04d.png)");
           ok = false;
         }
       } else {
@@ -180,7 +181,8 @@ core::Result<SceneScript> parseSceneScriptText(const std::string& textIn, const 
   }
   SceneScript script;
   script.file = name;
-  if (!root.IsMap()) return core::Error{name + ": a scene script is a YAML map (results/map, width, height, steps)"};
+  if (!root.IsMap())
+    return core::Error{name + ": a scene script is a YAML map (results/map, width, height, steps)"};
   try {
     for (const auto& kv : root) {
       const std::string key = kv.first.Scalar();
@@ -250,11 +252,12 @@ core::Status checkAnimate(const SceneScript& script, const ScriptStep& step, Wid
     return e;
   }
   if (w->type != WidgetType::kFloat && w->type != WidgetType::kInt) {
-    return core::Error{where + step.widget + " is " + w->describeDomain() + "; only int and float widgets animate"};
+    return core::Error{where + step.widget + " is " + w->describeDomain() +
+                       "; only int and float widgets animate"};
   }
   for (double v : {step.from, step.to}) {
-    const WidgetValue value = w->type == WidgetType::kInt ? WidgetValue(static_cast<long long>(std::llround(v)))
-                                                          : WidgetValue(v);
+    const WidgetValue value =
+        w->type == WidgetType::kInt ? WidgetValue(static_cast<long long>(std::llround(v))) : WidgetValue(v);
     if (auto st = widgets.set(step.widget, value); !st) return core::Error{where + st.error().message};
   }
   return {};
@@ -286,8 +289,9 @@ core::Result<std::vector<std::filesystem::path>> runSceneScript(
     std::error_code ec;
     if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
     auto image = render(script.width, script.height);
-    if (!image) return core::Error{script.file + ":" + std::to_string(line) + ": " + image.error().message,
-                                   image.error().details};
+    if (!image)
+      return core::Error{script.file + ":" + std::to_string(line) + ": " + image.error().message,
+                         image.error().details};
     if (auto st = render::writePng(*image, file); !st) return st;
     written.push_back(file);
     return {};
@@ -304,8 +308,9 @@ core::Result<std::vector<std::filesystem::path>> runSceneScript(
         const Widget* w = widgets.find(step.widget);
         for (int k = 0; k < step.frames; ++k) {
           const double v = frameValue(step, k);
-          const WidgetValue value = w->type == WidgetType::kInt ? WidgetValue(static_cast<long long>(std::llround(v)))
-                                                                : WidgetValue(v);
+          const WidgetValue value = w->type == WidgetType::kInt
+                                        ? WidgetValue(static_cast<long long>(std::llround(v)))
+                                        : WidgetValue(v);
           if (auto st = widgets.set(step.widget, value); !st) return st.error();
           if (auto st = shoot(outDir / frameFileName(step.out, k), step.line); !st) return st.error();
         }

@@ -32,7 +32,9 @@ const char* valueTypeName(const WidgetValue& v) {
   return "a string";
 }
 
-std::string firstSegment(const std::string& path) { return path.substr(0, path.find('/')); }
+std::string firstSegment(const std::string& path) {
+  return path.substr(0, path.find('/'));
+}
 std::string restOfPath(const std::string& path) {
   const auto slash = path.find('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
@@ -42,19 +44,26 @@ std::string restOfPath(const std::string& path) {
 
 const char* widgetTypeName(WidgetType t) noexcept {
   switch (t) {
-    case WidgetType::kBool: return "bool";
-    case WidgetType::kInt: return "int";
-    case WidgetType::kFloat: return "float";
-    case WidgetType::kEnum: return "enum";
+    case WidgetType::kBool:
+      return "bool";
+    case WidgetType::kInt:
+      return "int";
+    case WidgetType::kFloat:
+      return "float";
+    case WidgetType::kEnum:
+      return "enum";
   }
   return "?";
 }
 
 std::string Widget::describeDomain() const {
   switch (type) {
-    case WidgetType::kBool: return "bool (true/false)";
-    case WidgetType::kInt: return "int in [" + fmt(min) + ", " + fmt(max) + "]";
-    case WidgetType::kFloat: return "float in [" + fmt(min) + ", " + fmt(max) + "]";
+    case WidgetType::kBool:
+      return "bool (true/false)";
+    case WidgetType::kInt:
+      return "int in [" + fmt(min) + ", " + fmt(max) + "]";
+    case WidgetType::kFloat:
+      return "float in [" + fmt(min) + ", " + fmt(max) + "]";
     case WidgetType::kEnum: {
       std::string s = "one of ";
       for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
@@ -80,7 +89,8 @@ Widget& WidgetRegistry::addBool(std::string path, bool value, std::string help) 
   return add(std::move(w));
 }
 
-Widget& WidgetRegistry::addInt(std::string path, long long value, long long min, long long max, std::string help) {
+Widget& WidgetRegistry::addInt(std::string path, long long value, long long min, long long max,
+                               std::string help) {
   Widget w;
   w.path = std::move(path);
   w.type = WidgetType::kInt;
@@ -223,7 +233,8 @@ void WidgetRegistry::drawPanels(float width, float x, float y, const std::vector
   for (const auto& panel : panels) {
     const bool right = std::find(rightColumn.begin(), rightColumn.end(), panel) != rightColumn.end();
     float& cy = right ? rightY : leftY;
-    ImGui::SetNextWindowPos(ImVec2(right ? width - x : x, cy), ImGuiCond_Always, ImVec2(right ? 1.0f : 0.0f, 0.0f));
+    ImGui::SetNextWindowPos(ImVec2(right ? width - x : x, cy), ImGuiCond_Always,
+                            ImVec2(right ? 1.0f : 0.0f, 0.0f));
     ImGui::Begin(panel.c_str(), nullptr, flags);
     // Panels read at 13 px or 0.7 of the overlay font, whichever is larger.
     ImGui::SetWindowFontScale(std::min(1.0f, std::max(0.7f, 13.0f / ImGui::GetFontSize())));
@@ -246,12 +257,14 @@ void WidgetRegistry::drawPanels(float width, float x, float y, const std::vector
           break;
         case WidgetType::kInt: {
           int v = static_cast<int>(w.intValue);
-          if (ImGui::SliderInt(label.c_str(), &v, static_cast<int>(w.min), static_cast<int>(w.max))) w.intValue = v;
+          if (ImGui::SliderInt(label.c_str(), &v, static_cast<int>(w.min), static_cast<int>(w.max)))
+            w.intValue = v;
           break;
         }
         case WidgetType::kFloat: {
           float v = static_cast<float>(w.floatValue);
-          if (ImGui::SliderFloat(label.c_str(), &v, static_cast<float>(w.min), static_cast<float>(w.max), "%.2f")) {
+          if (ImGui::SliderFloat(label.c_str(), &v, static_cast<float>(w.min), static_cast<float>(w.max),
+                                 "%.2f")) {
             w.floatValue = v;
           }
           break;

@@ -44,7 +44,8 @@ class Cli : public ::testing::Test {
   std::string config(const std::string& extra) const {
     return "octomap_file: " + map_.string() +
            "\nselected_planners: [RRTstar]\nplanner_timeout: 0.2\nepochs: 1\nbatch_size: 1\n"
-           "state_space_bounds: {minx: -9, maxx: 9, miny: -9, maxy: 9, minz: 0.5, maxz: 1.5, minyaw: -3, maxyaw: 3}\n"
+           "state_space_bounds: {minx: -9, maxx: 9, miny: -9, maxy: 9, minz: 0.5, maxz: 1.5, minyaw: -3, "
+           "maxyaw: 3}\n"
            "robot_body_dimens: {x: 1.0, y: 0.6, z: 0.4}\nrobot_z: 1.0\nmin_euclidean_dist_start_to_goal: 5\n"
            "solvability_check: {planner: RRTstar, time: 0.5}\nground_truth: {planner: RRTstar, time: 0.5}\n" +
            extra;
@@ -70,7 +71,8 @@ TEST_F(Cli, AMalformedConfigNamesTheFileAndLine) {
 }
 
 TEST_F(Cli, AnUnknownPlannerListsTheValidNames) {
-  const fs::path cfg = write("planner.yaml", config("").replace(config("").find("[RRTstar]"), 9, "[RRTstar, Dijkstra]"));
+  const fs::path cfg =
+      write("planner.yaml", config("").replace(config("").find("[RRTstar]"), 9, "[RRTstar, Dijkstra]"));
   const Outcome o = run("run " + cfg.string() + " --out " + (dir_ / "x.db").string());
   expectCleanFailure(o);
   EXPECT_NE(o.output.find("planner.yaml:2: selected_planners[1]"), std::string::npos) << o.output;
@@ -88,7 +90,8 @@ TEST_F(Cli, AnUnknownPlannerParameterFailsBeforeAnyRun) {
 }
 
 TEST_F(Cli, AMissingMapIsAClearError) {
-  const fs::path cfg = write("missing.yaml", config("").replace(0, 14 + map_.string().size(), "octomap_file: nowhere.bt"));
+  const fs::path cfg =
+      write("missing.yaml", config("").replace(0, 14 + map_.string().size(), "octomap_file: nowhere.bt"));
   const Outcome o = run("run " + cfg.string());
   expectCleanFailure(o);
   EXPECT_NE(o.output.find("nowhere.bt"), std::string::npos) << o.output;
@@ -98,20 +101,22 @@ TEST_F(Cli, AMissingMapIsAClearError) {
 }
 
 TEST_F(Cli, ACorruptMapIsAClearError) {
-  const fs::path bad = write("corrupt.bt", "# Octomap OcTree binary file\nid OcTree\nsize 99999\nres 0.1\ndata\n\x01\x02");
+  const fs::path bad =
+      write("corrupt.bt", "# Octomap OcTree binary file\nid OcTree\nsize 99999\nres 0.1\ndata\n\x01\x02");
   const Outcome o = run("info " + bad.string());
   expectCleanFailure(o);
   EXPECT_NE(o.output.find("corrupt.bt: truncated or corrupt OctoMap data"), std::string::npos) << o.output;
-  const fs::path cfg = write("corrupt.yaml", config("").replace(0, 14 + map_.string().size(), "octomap_file: " + bad.string()));
+  const fs::path cfg = write(
+      "corrupt.yaml", config("").replace(0, 14 + map_.string().size(), "octomap_file: " + bad.string()));
   expectCleanFailure(run("run " + cfg.string() + " --out " + (dir_ / "c.db").string()));
 }
 
 TEST_F(Cli, AStartThatCannotBeSampledSaysWhyAndKeepsTheDatabase) {
   // Bounds inside the wall: every start collides.
-  const fs::path cfg = write("walled.yaml",
-                             config("max_sample_attempts: 300\n")
-                                 .replace(config("").find("{minx: -9, maxx: 9, miny: -9, maxy: 9"), 37,
-                                          "{minx: -0.1, maxx: 0.1, miny: -5, maxy: 0"));
+  const fs::path cfg =
+      write("walled.yaml", config("max_sample_attempts: 300\n")
+                               .replace(config("").find("{minx: -9, maxx: 9, miny: -9, maxy: 9"), 37,
+                                        "{minx: -0.1, maxx: 0.1, miny: -5, maxy: 0"));
   const fs::path db = dir_ / "walled.db";
   const Outcome o = run("run " + cfg.string() + " --out " + db.string());
   expectCleanFailure(o);
@@ -132,8 +137,9 @@ TEST_F(Cli, AStoredTrialReRunsFromItsSeedAndSaysWhetherItReproduced) {
   // FMT* draws a fixed number of samples and stops on its own: from the same seed it must
   // reproduce its run exactly.
   const std::string text = config("").replace(config("").find("[RRTstar]"), 9, "[FMT]");
-  const fs::path cfg = write("fmt.yaml", text.substr(0, text.find("planner_timeout: 0.2")) + "planner_timeout: 2.0" +
-                                             text.substr(text.find("planner_timeout: 0.2") + 20));
+  const fs::path cfg =
+      write("fmt.yaml", text.substr(0, text.find("planner_timeout: 0.2")) + "planner_timeout: 2.0" +
+                            text.substr(text.find("planner_timeout: 0.2") + 20));
   const fs::path db = dir_ / "fmt.db";
   const Outcome made = run("run " + cfg.string() + " --out " + db.string() + " --quiet");
   ASSERT_EQ(made.code, 0) << made.output;

@@ -66,7 +66,8 @@ class BenchTest : public ::testing::Test {
     return "octomap_file: " + mapPath_->string() + "\n" + "selected_planners: [" + planners + "]\n" +
            "state_spaces: [SE2]\n"
            "planner_timeout: 0.2\n"
-           "state_space_bounds: {minx: -9, maxx: 9, miny: -9, maxy: 9, minz: 0.5, maxz: 1.5, minyaw: -3.14, maxyaw: 3.14}\n"
+           "state_space_bounds: {minx: -9, maxx: 9, miny: -9, maxy: 9, minz: 0.5, maxz: 1.5, minyaw: -3.14, "
+           "maxyaw: 3.14}\n"
            "robot_body_dimens: {x: 1.0, y: 0.6, z: 0.4}\n"
            "robot_z: 1.0\n"
            "min_euclidean_dist_start_to_goal: 8\n"
@@ -139,12 +140,18 @@ TEST_F(BenchTest, AStartThatCannotBeSampledIsAClearError) {
   std::mt19937_64 rng(1);
   auto c = bench::sampleCandidate(cfg, checker, config::SpaceType::SE2, rng);
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.error().message.find("no valid start found in 500 samples"), std::string::npos) << c.error().message;
+  EXPECT_NE(c.error().message.find("no valid start found in 500 samples"), std::string::npos)
+      << c.error().message;
   EXPECT_NE(c.error().message.find("inside obstacles"), std::string::npos);
 }
 
 TEST(Isolation, ASegfaultInTheChildIsACrashWithTheSignalName) {
-  const auto o = bench::runInChild([]() -> std::string { std::raise(SIGSEGV); return "never"; }, {5.0, 0.0});
+  const auto o = bench::runInChild(
+      []() -> std::string {
+        std::raise(SIGSEGV);
+        return "never";
+      },
+      {5.0, 0.0});
   EXPECT_EQ(o.kind, bench::ChildOutcome::Kind::Crash);
   EXPECT_EQ(o.message, "SIGSEGV");
 }
@@ -157,24 +164,28 @@ TEST(Isolation, AnAbortInTheChildIsACrash) {
 
 TEST(Isolation, AnEndlessLoopIsKilledAtTheWallClockLimit) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto o = bench::runInChild([]() -> std::string {
-    volatile bool forever = true;
-    while (forever) {
-    }
-    return "";
-  }, {0.3, 0.0});
+  const auto o = bench::runInChild(
+      []() -> std::string {
+        volatile bool forever = true;
+        while (forever) {
+        }
+        return "";
+      },
+      {0.3, 0.0});
   EXPECT_EQ(o.kind, bench::ChildOutcome::Kind::Timeout);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }
 
 TEST(Isolation, UnboundedAllocationIsOutOfMemoryUnderTheCap) {
-  const auto o = bench::runInChild([]() -> std::string {
-    std::vector<std::unique_ptr<char[]>> hog;
-    for (;;) {
-      hog.emplace_back(new char[1 << 20]);
-      hog.back()[0] = 1;
-    }
-  }, {20.0, 64.0});
+  const auto o = bench::runInChild(
+      []() -> std::string {
+        std::vector<std::unique_ptr<char[]>> hog;
+        for (;;) {
+          hog.emplace_back(new char[1 << 20]);
+          hog.back()[0] = 1;
+        }
+      },
+      {20.0, 64.0});
   EXPECT_EQ(o.kind, bench::ChildOutcome::Kind::OutOfMemory) << o.message;
 }
 
@@ -183,7 +194,8 @@ TEST(Isolation, TheChildsResultComesBackWhole) {
   const auto o = bench::runInChild([&] { return big; }, {10.0, 0.0});
   ASSERT_EQ(o.kind, bench::ChildOutcome::Kind::Ok);
   EXPECT_EQ(o.payload, big);
-  const auto e = bench::runInChild([]() -> std::string { throw std::runtime_error("bad thing"); }, {5.0, 0.0});
+  const auto e =
+      bench::runInChild([]() -> std::string { throw std::runtime_error("bad thing"); }, {5.0, 0.0});
   EXPECT_EQ(e.kind, bench::ChildOutcome::Kind::Error);
   EXPECT_EQ(e.message, "bad thing");
 }
@@ -270,7 +282,8 @@ TEST_F(BenchTest, TheExperimentFillsTheDatabaseAndResumeAddsNothingTwice) {
     ASSERT_EQ(runs->size(), 4u);
     for (const auto& r : runs.value()) {
       EXPECT_TRUE(r.record.solved) << r.record.planner;
-      EXPECT_EQ(r.record.interpolatedPath.size(), static_cast<std::size_t>(std::max<long long>(120, r.record.pathStates)))
+      EXPECT_EQ(r.record.interpolatedPath.size(),
+                static_cast<std::size_t>(std::max<long long>(120, r.record.pathStates)))
           << "the dense path is stored for renderers";
       EXPECT_EQ(r.record.interpolatedPath.front(), r.record.path.front());
       EXPECT_GT(r.record.normalizedLength, 50.0);
@@ -290,7 +303,8 @@ TEST_F(BenchTest, TheExperimentFillsTheDatabaseAndResumeAddsNothingTwice) {
     EXPECT_EQ(countRows(db, "SELECT count(*) FROM bestPlannerConfigs"), 2);
     EXPECT_EQ(countRows(db, "SELECT count(*) FROM bestPlannerConfigsPerExperiment"), 2);
     EXPECT_EQ(countRows(db, "SELECT count(*) FROM enums WHERE name = 'status'"), 10);
-    EXPECT_EQ(countRows(db, "SELECT count(*) FROM progress"), countRows(db, "SELECT count(*) FROM progress WHERE best_cost > 0"));
+    EXPECT_EQ(countRows(db, "SELECT count(*) FROM progress"),
+              countRows(db, "SELECT count(*) FROM progress WHERE best_cost > 0"));
     auto meta = store->meta("config_yaml");
     ASSERT_TRUE(meta.ok() && meta.value());
     EXPECT_EQ(*meta.value(), config::toYaml(cfg)) << "the resolved config is stored";
@@ -365,7 +379,8 @@ TEST_F(BenchTest, KillMinus9DuringARunThenResumeLosesNothingAndDuplicatesNothing
   if (pid == 0) {
     ::freopen("/dev/null", "w", stdout);
     ::freopen("/dev/null", "w", stderr);
-    ::execl(VOXBENCH_BINARY, VOXBENCH_BINARY, "run", cfgPath.c_str(), "--out", db.c_str(), "--quiet", nullptr);
+    ::execl(VOXBENCH_BINARY, VOXBENCH_BINARY, "run", cfgPath.c_str(), "--out", db.c_str(), "--quiet",
+            nullptr);
     ::_exit(127);
   }
   // Wait until a few runs are committed, then kill the parent benchmark process outright.
@@ -384,8 +399,8 @@ TEST_F(BenchTest, KillMinus9DuringARunThenResumeLosesNothingAndDuplicatesNothing
   ASSERT_LT(afterKill, 12) << "killed before the end";
   ASSERT_GE(afterKill, before) << "nothing committed was lost";
 
-  const std::string resume = std::string(VOXBENCH_BINARY) + " run " + cfgPath.string() + " --out " + db.string() +
-                             " --resume --quiet > /dev/null 2>&1";
+  const std::string resume = std::string(VOXBENCH_BINARY) + " run " + cfgPath.string() + " --out " +
+                             db.string() + " --resume --quiet > /dev/null 2>&1";
   ASSERT_EQ(std::system(resume.c_str()), 0);
   EXPECT_EQ(countRows(db, "SELECT count(*) FROM runs"), 12);
   EXPECT_EQ(countRows(db, "SELECT count(*) FROM (SELECT DISTINCT plannerid, problem, run FROM runs)"), 12);
@@ -405,8 +420,8 @@ TEST_F(BenchTest, TheOmplLogRoundTripsThroughOmplBenchmarkStatistics) {
   ASSERT_TRUE(files.ok()) << files.error().describe();
   ASSERT_EQ(files->size(), 1u);
   const fs::path parsed = *dir_ / "parsed.db";
-  const std::string cmd = "/usr/bin/ompl_benchmark_statistics " + files->front().string() + " -d " + parsed.string() +
-                          " > " + (*dir_ / "parse.out").string() + " 2>&1";
+  const std::string cmd = "/usr/bin/ompl_benchmark_statistics " + files->front().string() + " -d " +
+                          parsed.string() + " > " + (*dir_ / "parse.out").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "ompl_benchmark_statistics failed to parse the log";
   EXPECT_EQ(countRows(parsed, "SELECT count(*) FROM runs"), 4);
   EXPECT_EQ(countRows(parsed, "SELECT count(*) FROM plannerConfigs"), 2);
@@ -418,11 +433,12 @@ TEST_F(BenchTest, TheOmplLogRoundTripsThroughOmplBenchmarkStatistics) {
   sqlite3* h = nullptr;
   sqlite3_open_v2(parsed.c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
   sqlite3_stmt* s = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(h,
-                               "SELECT p.name, r.status, r.solution_length, r.normalized_length, r.problem, r.run "
-                               "FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid ORDER BY r.id",
-                               -1, &s, nullptr),
-            SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_prepare_v2(h,
+                         "SELECT p.name, r.status, r.solution_length, r.normalized_length, r.problem, r.run "
+                         "FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid ORDER BY r.id",
+                         -1, &s, nullptr),
+      SQLITE_OK);
   std::size_t i = 0;
   while (sqlite3_step(s) == SQLITE_ROW) {
     std::string name = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));

@@ -46,19 +46,20 @@ class IsolationTest : public ::testing::Test {
 
   // A small config on the wall map (see tests/support/synthetic_map.hpp), plus `extra` YAML.
   static config::BenchmarkConfig parse(const std::string& planners, const std::string& extra) {
-    const std::string text = "octomap_file: " + mapPath_->string() + "\n" + "selected_planners: [" + planners +
-                             "]\n"
-                             "state_spaces: [SE2]\n"
-                             "state_space_bounds: {minx: -9, maxx: 9, miny: -9, maxy: 9, minz: 0.5, maxz: 1.5, "
-                             "minyaw: -3.14, maxyaw: 3.14}\n"
-                             "robot_body_dimens: {x: 1.0, y: 0.6, z: 0.4}\n"
-                             "robot_z: 1.0\n"
-                             "min_euclidean_dist_start_to_goal: 8\n"
-                             "epochs: 1\n"
-                             "seed: 42\n"
-                             "solvability_check: {planner: RRTstar, time: 0.5}\n"
-                             "ground_truth: {planner: RRTstar, time: 0.5}\n" +
-                             extra;
+    const std::string text =
+        "octomap_file: " + mapPath_->string() + "\n" + "selected_planners: [" + planners +
+        "]\n"
+        "state_spaces: [SE2]\n"
+        "state_space_bounds: {minx: -9, maxx: 9, miny: -9, maxy: 9, minz: 0.5, maxz: 1.5, "
+        "minyaw: -3.14, maxyaw: 3.14}\n"
+        "robot_body_dimens: {x: 1.0, y: 0.6, z: 0.4}\n"
+        "robot_z: 1.0\n"
+        "min_euclidean_dist_start_to_goal: 8\n"
+        "epochs: 1\n"
+        "seed: 42\n"
+        "solvability_check: {planner: RRTstar, time: 0.5}\n"
+        "ground_truth: {planner: RRTstar, time: 0.5}\n" +
+        extra;
     auto c = config::parseConfig(text, "isolation.yaml", dir_->path());
     EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error().describe());
     return c.ok() ? c.value() : config::BenchmarkConfig{};
@@ -96,13 +97,14 @@ std::vector<std::string> queryRows(const fs::path& db, const std::string& sql) {
 
 TEST_F(IsolationTest, ABenchmarkWithCrashingHangingAndMemoryHungryPlannersRecordsEachAndKeepsEveryOtherRun) {
   // The faulty planners sit between two real ones; DebugFaultPlanner gets its fault by parameter.
-  const auto cfg = parse("RRTstar, DebugSegfault, DebugFaultPlanner, DebugAbort, DebugHang, DebugOom, PRMstar",
-                         "planner_params: {DebugFaultPlanner: {fault: segfault}}\n"
-                         "planner_timeout: 0.2\n"
-                         "batch_size: 2\n"
-                         "max_memory: 256\n"
-                         "isolation_grace: 0.5\n"
-                         "isolation: process\n");
+  const auto cfg =
+      parse("RRTstar, DebugSegfault, DebugFaultPlanner, DebugAbort, DebugHang, DebugOom, PRMstar",
+            "planner_params: {DebugFaultPlanner: {fault: segfault}}\n"
+            "planner_timeout: 0.2\n"
+            "batch_size: 2\n"
+            "max_memory: 256\n"
+            "isolation_grace: 0.5\n"
+            "isolation: process\n");
   auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);
   ASSERT_TRUE(checker.ok());
   const fs::path db = *dir_ / "faults.db";
@@ -121,8 +123,8 @@ TEST_F(IsolationTest, ABenchmarkWithCrashingHangingAndMemoryHungryPlannersRecord
   for (const auto& stored : runs.value()) {
     const bench::RunRecord& r = stored.record;
     ++count[r.planner];
-    SCOPED_TRACE(r.planner + " run " + std::to_string(r.runIndex) + ": " + std::string(bench::statusName(r.status)) +
-                 " (" + r.failure + ")");
+    SCOPED_TRACE(r.planner + " run " + std::to_string(r.runIndex) + ": " +
+                 std::string(bench::statusName(r.status)) + " (" + r.failure + ")");
     if (r.planner == "RRTstar" || r.planner == "PRMstar") {
       EXPECT_EQ(r.status, RunStatus::ExactSolution);
       EXPECT_TRUE(r.solved);
@@ -146,17 +148,17 @@ TEST_F(IsolationTest, ABenchmarkWithCrashingHangingAndMemoryHungryPlannersRecord
     }
     EXPECT_FALSE(r.solved && r.status != RunStatus::ExactSolution);
   }
-  for (const char* name : {"RRTstar", "DebugSegfault", "DebugFaultPlanner", "DebugAbort", "DebugHang", "DebugOom",
-                           "PRMstar"}) {
+  for (const char* name :
+       {"RRTstar", "DebugSegfault", "DebugFaultPlanner", "DebugAbort", "DebugHang", "DebugOom", "PRMstar"}) {
     EXPECT_EQ(count[name], 2) << name;
   }
 
   // The summary names each failing planner with its count, and no real planner.
   const std::string text = bench::formatSummary(summary.value());
   EXPECT_NE(text.find("planners that crashed or hung:"), std::string::npos) << text;
-  for (const char* line : {"SE2 DebugSegfault: SIGSEGV x2", "SE2 DebugFaultPlanner: SIGSEGV x2",
-                           "SE2 DebugAbort: SIGABRT x2", "SE2 DebugHang: hung (killed at the time limit) x2",
-                           "SE2 DebugOom: out of memory x2"}) {
+  for (const char* line :
+       {"SE2 DebugSegfault: SIGSEGV x2", "SE2 DebugFaultPlanner: SIGSEGV x2", "SE2 DebugAbort: SIGABRT x2",
+        "SE2 DebugHang: hung (killed at the time limit) x2", "SE2 DebugOom: out of memory x2"}) {
     EXPECT_NE(text.find(line), std::string::npos) << "missing \"" << line << "\" in\n" << text;
   }
   EXPECT_EQ(text.find("SE2 RRTstar:"), std::string::npos) << text;
@@ -173,8 +175,8 @@ TEST_F(IsolationTest, ABenchmarkWithCrashingHangingAndMemoryHungryPlannersRecord
   ASSERT_TRUE(logs.ok()) << logs.error().describe();
   ASSERT_EQ(logs->size(), 1u);
   const fs::path parsed = *dir_ / "faults_parsed.db";
-  const std::string cmd = "/usr/bin/ompl_benchmark_statistics " + logs->front().string() + " -d " + parsed.string() +
-                          " > " + (*dir_ / "parse.out").string() + " 2>&1";
+  const std::string cmd = "/usr/bin/ompl_benchmark_statistics " + logs->front().string() + " -d " +
+                          parsed.string() + " > " + (*dir_ / "parse.out").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "ompl_benchmark_statistics failed to parse the log";
   const auto statuses = queryRows(parsed,
                                   "SELECT p.name, r.status, count(*) FROM runs r JOIN plannerConfigs p ON "
@@ -190,14 +192,16 @@ TEST_F(IsolationTest, ABenchmarkWithCrashingHangingAndMemoryHungryPlannersRecord
   std::ifstream in(csv);
   std::stringstream all;
   all << in.rdbuf();
-  for (const char* failure : {"SIGSEGV", "SIGABRT", "wall-clock limit", "out of memory (max_memory 256 MB)"}) {
+  for (const char* failure :
+       {"SIGSEGV", "SIGABRT", "wall-clock limit", "out of memory (max_memory 256 MB)"}) {
     EXPECT_NE(all.str().find(failure), std::string::npos) << failure;
   }
 }
 
 TEST_F(IsolationTest, AnUnknownFaultIsAParameterError) {
-  const auto cfg = parse("DebugFaultPlanner", "planner_params: {DebugFaultPlanner: {fault: explode}}\n"
-                                              "planner_timeout: 0.2\nbatch_size: 1\n");
+  const auto cfg = parse("DebugFaultPlanner",
+                         "planner_params: {DebugFaultPlanner: {fault: explode}}\n"
+                         "planner_timeout: 0.2\nbatch_size: 1\n");
   auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);
   ASSERT_TRUE(checker.ok());
   auto settings = bench::resolvePlannerSettings(cfg, *map_, *checker.value());

@@ -9,8 +9,8 @@
 
 #include <cmath>
 
-#include "../support/synthetic_map.hpp"
 #include <ompl/util/Console.h>
+#include "../support/synthetic_map.hpp"
 
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/trial.hpp"
@@ -88,7 +88,8 @@ TEST_F(PlanningTest, PosesRoundTripThroughStatesInEverySpace) {
   for (SpaceType t : {SpaceType::SE2, SpaceType::SE3, SpaceType::Dubins, SpaceType::Reeds}) {
     auto ctx = planning::makeContext(t, cfg, checker, map_->resolution());
     ob::ScopedState<> s(ctx->space);
-    const core::Pose in{1.5, -2.0, 0.8, t == SpaceType::SE3 ? 0.1 : 0.0, t == SpaceType::SE3 ? -0.2 : 0.0, 0.7};
+    const core::Pose in{1.5, -2.0, 0.8, t == SpaceType::SE3 ? 0.1 : 0.0, t == SpaceType::SE3 ? -0.2 : 0.0,
+                        0.7};
     planning::setPose(*ctx, in, s.get());
     const core::Pose out = planning::poseOf(*ctx, s.get());
     EXPECT_NEAR(out.x, in.x, 1e-12);
@@ -168,7 +169,8 @@ TEST_F(PlanningTest, SmoothnessMatchesOmplsFormulaOnAHandComputedPath) {
   auto ctx = planning::makeContext(SpaceType::SE3, cfg, checker, map_->resolution());
   og::PathGeometric path(ctx->si);
   ob::ScopedState<> s(ctx->space);
-  for (const core::Pose& p : {core::Pose{0, 0, 1, 0, 0, 0}, core::Pose{1, 0, 1, 0, 0, 0}, core::Pose{1, 1, 1, 0, 0, 0}}) {
+  for (const core::Pose& p :
+       {core::Pose{0, 0, 1, 0, 0, 0}, core::Pose{1, 0, 1, 0, 0, 0}, core::Pose{1, 1, 1, 0, 0, 0}}) {
     planning::setPose(*ctx, p, s.get());
     path.append(s.get());
   }
@@ -262,7 +264,8 @@ TEST_P(EveryPlannerSolves, ATrivialProblem) {
   if (!r.solved) return;
   EXPECT_GE(r.pathStates, 2);
   EXPECT_GT(r.collisionChecks, 0u);
-  EXPECT_GE(r.metricLength, std::hypot(3.0, 5.0) - 0.5) << "no shorter than the straight line (minus goal tolerance)";
+  EXPECT_GE(r.metricLength, std::hypot(3.0, 5.0) - 0.5)
+      << "no shorter than the straight line (minus goal tolerance)";
   EXPECT_NEAR(r.normalizedLength, 100.0 * r.metricLength / spec.groundTruthMetres, 1e-9);
   EXPECT_EQ(static_cast<long long>(r.path.size()), r.pathStates);
   EXPECT_EQ(r.interpolatedStates, std::max<long long>(30, r.pathStates));
@@ -274,8 +277,8 @@ std::string paramName(const ::testing::TestParamInfo<EveryPlannerSolves::ParamTy
 
 INSTANTIATE_TEST_SUITE_P(Planners, EveryPlannerSolves,
                          ::testing::Combine(::testing::ValuesIn(config::plannerNames()),
-                                            ::testing::Values(SpaceType::SE2, SpaceType::SE3, SpaceType::Dubins,
-                                                              SpaceType::Reeds)),
+                                            ::testing::Values(SpaceType::SE2, SpaceType::SE3,
+                                                              SpaceType::Dubins, SpaceType::Reeds)),
                          paramName);
 
 }  // namespace

@@ -49,7 +49,8 @@ fs::path outDir(const std::string& name) {
 const fs::path& figures() {
   static const fs::path dir = [] {
     const fs::path d = outDir("figures");
-    const CliRun r = run("figures " + kDb + " " + kMap + " --out " + d.string() + " --width 480 --height 270");
+    const CliRun r =
+        run("figures " + kDb + " " + kMap + " --out " + d.string() + " --width 480 --height 270");
     EXPECT_EQ(r.exitCode, 0) << r.output;
     return d;
   }();
@@ -70,7 +71,8 @@ void expectGolden(const fs::path& actualPath, const std::string& goldenName) {
   const voxbench::render::CompareOptions options{40, 0.002, 1.0};
   const auto result = voxbench::render::compareImages(*actual, *expected, options);
   if (!result.passed) {
-    const fs::path failures = fs::path(VOXBENCH_BINARY).parent_path().parent_path().parent_path() / "tests/plot/golden-failures";
+    const fs::path failures =
+        fs::path(VOXBENCH_BINARY).parent_path().parent_path().parent_path() / "tests/plot/golden-failures";
     fs::create_directories(failures);
     const std::string stem = fs::path(goldenName).stem().string();
     (void)voxbench::render::writePng(*actual, failures / (stem + ".actual.png"));
@@ -116,16 +118,24 @@ std::vector<double> sqlColumn(const std::string& sql) {
 const std::string kRunsOf =
     " FROM runs r JOIN experiments e ON r.experimentid = e.id JOIN plannerConfigs p ON r.plannerid = p.id ";
 
-TEST(FiguresGl, StatusChartMatchesItsGolden) { expectGolden(figures() / "status_SE2.png", "fig_status_SE2.png"); }
-TEST(FiguresGl, LengthBoxPlotMatchesItsGolden) { expectGolden(figures() / "length_SE2.png", "fig_length_SE2.png"); }
+TEST(FiguresGl, StatusChartMatchesItsGolden) {
+  expectGolden(figures() / "status_SE2.png", "fig_status_SE2.png");
+}
+TEST(FiguresGl, LengthBoxPlotMatchesItsGolden) {
+  expectGolden(figures() / "length_SE2.png", "fig_length_SE2.png");
+}
 TEST(FiguresGl, SmoothnessBoxPlotMatchesItsGolden) {
   expectGolden(figures() / "smoothness_SE3.png", "fig_smoothness_SE3.png");
 }
-TEST(FiguresGl, ProgressChartMatchesItsGolden) { expectGolden(figures() / "progress_SE2.png", "fig_progress_SE2.png"); }
+TEST(FiguresGl, ProgressChartMatchesItsGolden) {
+  expectGolden(figures() / "progress_SE2.png", "fig_progress_SE2.png");
+}
 TEST(FiguresGl, TimeToFirstSolutionMatchesItsGolden) {
   expectGolden(figures() / "first_solution_SE2.png", "fig_first_solution_SE2.png");
 }
-TEST(FiguresGl, SampleResultRenderMatchesItsGolden) { expectGolden(figures() / "render_SE2.png", "fig_render_SE2.png"); }
+TEST(FiguresGl, SampleResultRenderMatchesItsGolden) {
+  expectGolden(figures() / "render_SE2.png", "fig_render_SE2.png");
+}
 
 TEST(FiguresGl, EveryFigureOfEverySpaceIsWrittenWithItsCsv) {
   for (const std::string space : {"SE2", "SE3"}) {
@@ -158,8 +168,8 @@ TEST(FiguresGl, LengthCsvQuartilesEqualThoseOfTheExactRunsInTheDatabase) {
     const auto rows = csv(figures() / ("length_" + space + ".csv"));
     ASSERT_EQ(rows.size(), 4u);
     for (std::size_t i = 1; i < rows.size(); ++i) {
-      auto v = sqlColumn("SELECT r.normalized_length" + kRunsOf + " WHERE e.name = '" + space + "' AND p.name = '" +
-                         rows[i][0] + "' AND r.status = 6 ORDER BY r.normalized_length");
+      auto v = sqlColumn("SELECT r.normalized_length" + kRunsOf + " WHERE e.name = '" + space +
+                         "' AND p.name = '" + rows[i][0] + "' AND r.status = 6 ORDER BY r.normalized_length");
       EXPECT_EQ(std::stoul(rows[i][1]), v.size());
       if (v.empty()) continue;
       EXPECT_NEAR(std::stod(rows[i][4]), voxbench::plot::quantile(v, 0.25), 1e-6);
@@ -172,8 +182,9 @@ TEST(FiguresGl, LengthCsvQuartilesEqualThoseOfTheExactRunsInTheDatabase) {
 
 TEST(ReplayGl, AReplayFrameMatchesItsGolden) {
   const fs::path d = outDir("replay");
-  const CliRun r = run("replay " + kDb + " " + kMap + " --space SE2 --problem 0 --run 1 --frames 3 --ground-truth --out " +
-                       d.string() + " --width 480 --height 270");
+  const CliRun r =
+      run("replay " + kDb + " " + kMap + " --space SE2 --problem 0 --run 1 --frames 3 --ground-truth --out " +
+          d.string() + " --width 480 --height 270");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_TRUE(fs::exists(d / "replay_SE2_p0_r1.png"));
   EXPECT_TRUE(fs::exists(d / "frames/0000.png"));
@@ -190,7 +201,8 @@ TEST(ReplayGl, AMissingProblemOrRunIsAnErrorListingWhatExists) {
   const CliRun r = run("replay " + kDb + " " + kMap + " --space SE2 --problem 0 --run 5 --out " + d.string());
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("no run 5 of problem 0 in space SE2; runs: 0, 1"), std::string::npos) << r.output;
-  const CliRun s = run("replay " + kDb + " " + kMap + " --space DUBINS --problem 0 --run 0 --out " + d.string());
+  const CliRun s =
+      run("replay " + kDb + " " + kMap + " --space DUBINS --problem 0 --run 0 --out " + d.string());
   EXPECT_EQ(s.exitCode, 1);
   EXPECT_NE(s.output.find("spaces: SE2, SE3"), std::string::npos) << s.output;
   EXPECT_FALSE(fs::exists(d / "frames"));
@@ -213,7 +225,8 @@ TEST(SceneGl, AScriptErrorNamesTheScriptLineAndTheValidPaths) {
                         << "/maps/forest_gen_forest0.bt\nsteps:\n  - set: {Trial/Planners/RRTstr: true}\n";
   const CliRun r = run("scene " + script.string() + " --out " + d.string());
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.output.find("bad.yaml:4: unknown widget 'Trial/Planners/RRTstr'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:4: unknown widget 'Trial/Planners/RRTstr'"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("Trial/Planners/RRTstar: bool"), std::string::npos) << r.output;
   fs::remove_all(d);
 }

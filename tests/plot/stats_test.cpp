@@ -41,9 +41,9 @@ TEST(BoxStats, QuartilesOfFourValuesMatchHandComputedNumpyLinear) {
 TEST(BoxStats, QuartilesOfSixValuesMatchHandComputedNumpyLinear) {
   const std::vector<double> v{7, 15, 36, 39, 40, 41};
   const BoxStats s = boxStats(v);
-  EXPECT_DOUBLE_EQ(s.q1, 20.25);   // h = 1.25: 15 + 0.25 * 21
+  EXPECT_DOUBLE_EQ(s.q1, 20.25);  // h = 1.25: 15 + 0.25 * 21
   EXPECT_DOUBLE_EQ(s.median, 37.5);
-  EXPECT_DOUBLE_EQ(s.q3, 39.75);   // h = 3.75: 39 + 0.75 * 1
+  EXPECT_DOUBLE_EQ(s.q3, 39.75);  // h = 3.75: 39 + 0.75 * 1
 }
 
 TEST(BoxStats, APointBeyondOnePointFiveIqrIsAnOutlierAndTheWhiskerStopsAtTheLastInlier) {
@@ -114,8 +114,12 @@ SpaceRuns sample() {
     r.progress = std::move(prog);
     return r;
   };
-  d.runs = {run("A", 6, 110, {{0.1, 12.0}, {0.5, 11.0}}), run("A", 6, 130, {{0.3, 14.0}}),
-            run("A", 5, 500, {{0.2, 50.0}}), run("B", 4, NAN, {}), run("B", 7, NAN, {}), run("B", 8, NAN, {})};
+  d.runs = {run("A", 6, 110, {{0.1, 12.0}, {0.5, 11.0}}),
+            run("A", 6, 130, {{0.3, 14.0}}),
+            run("A", 5, 500, {{0.2, 50.0}}),
+            run("B", 4, NAN, {}),
+            run("B", 7, NAN, {}),
+            run("B", 8, NAN, {})};
   return d;
 }
 
@@ -127,7 +131,8 @@ TEST(FigureData, StatusRowsCountEachOutcomePerPlanner) {
   EXPECT_EQ(rows[1].counts[2], 1);  // timeout = no solution
   EXPECT_EQ(rows[1].counts[3], 1);  // crash
   EXPECT_EQ(rows[1].counts[4], 1);  // abort
-  EXPECT_EQ(statusCsv(rows), "planner,exact,approximate,no_solution,crash,abort,total\nA,2,1,0,0,0,3\nB,0,0,1,1,1,3\n");
+  EXPECT_EQ(statusCsv(rows),
+            "planner,exact,approximate,no_solution,crash,abort,total\nA,2,1,0,0,0,3\nB,0,0,1,1,1,3\n");
 }
 
 TEST(FigureData, LengthBoxesUseExactSolutionsOnly) {
@@ -143,9 +148,9 @@ TEST(FigureData, ProgressIsTheMedianOfTheRunsSolvedByEachTime) {
   const auto c = progressCurves(sample(), 11);  // t = 0, 0.1, ..., 1
   ASSERT_EQ(c.size(), 2u);
   EXPECT_TRUE(std::isnan(c[0].median[0]));
-  EXPECT_DOUBLE_EQ(c[0].median[1], 120.0);          // only run 1: 12 / 10
+  EXPECT_DOUBLE_EQ(c[0].median[1], 120.0);              // only run 1: 12 / 10
   EXPECT_DOUBLE_EQ(c[0].median[2], 0.5 * (120 + 500));  // runs 1 and 3
-  EXPECT_DOUBLE_EQ(c[0].median[5], 140.0);          // 110, 140, 500
+  EXPECT_DOUBLE_EQ(c[0].median[5], 140.0);              // 110, 140, 500
   EXPECT_NEAR(c[0].solvedFraction[5], 1.0, 1e-12);
   EXPECT_TRUE(std::isnan(c[1].median[10]));
 }

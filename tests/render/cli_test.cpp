@@ -24,7 +24,8 @@ CliRun run(const std::string& args) {
 }
 
 std::filesystem::path tmpPng(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("voxbench-cli-" + std::to_string(::getpid()) + "-" + name + ".png");
+  return std::filesystem::temp_directory_path() /
+         ("voxbench-cli-" + std::to_string(::getpid()) + "-" + name + ".png");
 }
 
 const std::string kMap = std::string("--map ") + VOXBENCH_ASSETS_DIR + "/maps/forest_gen_forest0.bt";
@@ -56,7 +57,7 @@ TEST(RenderCli, ZeroAndHugeSizesFail) {
 TEST(RenderCli, ACameraLookingAwayFails) {
   const auto out = tmpPng("away");
   const CliRun r = run("render " + kMap + " --out " + out.string() +
-                    " --camera orbit --target 500,500,0 --distance 5 --width 64 --height 48");
+                       " --camera orbit --target 500,500,0 --distance 5 --width 64 --height 48");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("looks at nothing"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
@@ -66,14 +67,15 @@ TEST(RenderCli, ACameraInsideAnObstacleFails) {
   const auto out = tmpPng("inside");
   // The forest floor is occupied at z = 0.05 everywhere.
   const CliRun r = run("render " + kMap + " --out " + out.string() +
-                    " --camera orbit --target 0,0,0.05 --distance 0.01 --pitch 0 --width 64 --height 48");
+                       " --camera orbit --target 0,0,0.05 --distance 0.01 --pitch 0 --width 64 --height 48");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.output.find("inside an occupied voxel"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(RenderCli, ABadPathFileNamesTheLine) {
-  const auto csv = std::filesystem::temp_directory_path() / ("voxbench-cli-" + std::to_string(::getpid()) + ".csv");
+  const auto csv =
+      std::filesystem::temp_directory_path() / ("voxbench-cli-" + std::to_string(::getpid()) + ".csv");
   {
     FILE* f = fopen(csv.c_str(), "w");
     fputs("0,0,1\n1,oops,1\n", f);
@@ -87,7 +89,8 @@ TEST(RenderCli, ABadPathFileNamesTheLine) {
 
 TEST(RenderCli, ASmallPictureIsWritten) {
   const auto out = tmpPng("ok");
-  const CliRun r = run("render " + kMap + " --out " + out.string() + " --width 96 --height 64 --start=-3,-3,1,0.5");
+  const CliRun r =
+      run("render " + kMap + " --out " + out.string() + " --width 96 --height 64 --start=-3,-3,1,0.5");
   EXPECT_EQ(r.exitCode, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out));
   std::filesystem::remove(out);

@@ -17,7 +17,8 @@ TEST(GlContext, IsACoreProfileOfAtLeast33WithUsableLimits) {
 TEST(ShaderProgram, ACompileErrorNamesTheFileAndLine) {
   test::GlFixture::get();
   auto program = detail::ShaderProgram::build(
-      {{GL_VERTEX_SHADER, "broken.vert", "#version 330 core\nvoid main() {\n  gl_Position = undefinedThing;\n}\n"}});
+      {{GL_VERTEX_SHADER, "broken.vert",
+        "#version 330 core\nvoid main() {\n  gl_Position = undefinedThing;\n}\n"}});
   ASSERT_FALSE(program);
   const std::string text = program.error().describe();
   EXPECT_NE(text.find("shaders/broken.vert:3:"), std::string::npos) << text;
@@ -26,7 +27,8 @@ TEST(ShaderProgram, ACompileErrorNamesTheFileAndLine) {
 TEST(ShaderProgram, ALinkErrorIsReported) {
   test::GlFixture::get();
   auto program = detail::ShaderProgram::build(
-      {{GL_VERTEX_SHADER, "a.vert", "#version 330 core\nvoid f();\nvoid main() { f(); gl_Position = vec4(0); }\n"},
+      {{GL_VERTEX_SHADER, "a.vert",
+        "#version 330 core\nvoid f();\nvoid main() { f(); gl_Position = vec4(0); }\n"},
        {GL_FRAGMENT_SHADER, "a.frag", "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1); }\n"}});
   ASSERT_FALSE(program);
   EXPECT_NE(program.error().message.find("link error"), std::string::npos) << program.error().describe();

@@ -21,7 +21,9 @@ constexpr int kHeight = 240;
 
 // Golden thresholds: absorb llvmpipe differences between CPUs (a few anti-aliased edge pixels),
 // catch a moved box, a missing path, a wrong colour or a wrong camera.
-CompareOptions goldenThresholds() { return {40, 0.0005, 0.5}; }
+CompareOptions goldenThresholds() {
+  return {40, 0.0005, 0.5};
+}
 
 const VoxelMesh& forestMesh(double cutZ) {
   static std::map<double, VoxelMesh> meshes;
@@ -44,10 +46,12 @@ const VoxelMesh& syntheticMesh() {
       for (int y = -20; y < 20; ++y) tree.updateNode(x * 0.1 + 0.05, y * 0.1 + 0.05, 0.05, true);
     for (int s = 0; s < 8; ++s)
       for (int y = -15; y < -5; ++y)
-        for (int z = 1; z <= s + 1; ++z) tree.updateNode(-1.45 + s * 0.1, y * 0.1 + 0.05, z * 0.1 + 0.05, true);
+        for (int z = 1; z <= s + 1; ++z)
+          tree.updateNode(-1.45 + s * 0.1, y * 0.1 + 0.05, z * 0.1 + 0.05, true);
     for (int x = 0; x < 16; ++x)
       for (int y = 0; y < 16; ++y)
-        for (int z = 0; z < 16; ++z) tree.setNodeValue(x * 0.1 + 0.05, y * 0.1 + 0.05, 0.1 + z * 0.1 + 0.05, 2.0f);
+        for (int z = 0; z < 16; ++z)
+          tree.setNodeValue(x * 0.1 + 0.05, y * 0.1 + 0.05, 0.1 + z * 0.1 + 0.05, 2.0f);
     tree.prune();
     auto m = buildVoxelMesh(tree);
     return std::move(m.value());
@@ -105,8 +109,9 @@ void expectMatchesGolden(const Image& actual, const std::string& name) {
     return;
   }
   auto expected = readPng(golden);
-  ASSERT_TRUE(expected) << expected.error().describe()
-                        << "\n(create it with VOXBENCH_UPDATE_GOLDEN=1 ctest -L gl; see tests/golden/README.md)";
+  ASSERT_TRUE(expected)
+      << expected.error().describe()
+      << "\n(create it with VOXBENCH_UPDATE_GOLDEN=1 ctest -L gl; see tests/golden/README.md)";
   const CompareOptions options = goldenThresholds();
   const CompareResult r = compareImages(actual, *expected, options);
   if (!r.passed) {
@@ -140,7 +145,8 @@ TEST(Golden, ForestTopDownWithOverlay) {
   const Camera cam = topDownCamera(forestMesh(1.5).bounds, double(kWidth) / kHeight);
   const Image img = render(forestMesh(1.5), scene, cam, false, [](ui::Overlay& o) {
     o.title("forest0, cut at 1.5 m");
-    o.legend({{"RRT*", okabeIto(0)}, {"start", kStartColor, true}, {"goal", kGoalColor, true}}, ui::Corner::kTopLeft);
+    o.legend({{"RRT*", okabeIto(0)}, {"start", kStartColor, true}, {"goal", kGoalColor, true}},
+             ui::Corner::kTopLeft);
     o.metrics({{"planner", "length"}, {{"RRT*", "9.1 m"}}}, ui::Corner::kBottomRight);
   });
   expectMatchesGolden(img, "forest_top_ui");
@@ -170,7 +176,8 @@ TEST(Supersampling, LooksLikeTheMultisampledGolden) {
   if (!r.passed || std::getenv("VOXBENCH_KEEP_SSAA")) {
     std::filesystem::create_directories(VOXBENCH_GOLDEN_OUT_DIR);
     (void)writePng(img, std::filesystem::path(VOXBENCH_GOLDEN_OUT_DIR) / "forest_orbit.supersampled.png");
-    (void)writePng(r.diff, std::filesystem::path(VOXBENCH_GOLDEN_OUT_DIR) / "forest_orbit.supersampled.diff.png");
+    (void)writePng(r.diff,
+                   std::filesystem::path(VOXBENCH_GOLDEN_OUT_DIR) / "forest_orbit.supersampled.diff.png");
   }
   EXPECT_TRUE(r.passed) << r.summary(loose);
   // Supersampled frames are deterministic and a moved box fails the golden thresholds.
@@ -185,8 +192,9 @@ TEST(Supersampling, KeepsATransparentBackgroundAndDrawsTheOverlayOnTop) {
   Scene scene;
   scene.boxes.push_back({{0.6, -1.2, 0.6, 0.4, 0.3, 0.5}, {1.2, 0.6, 0.4}, kStartColor});
   const OrbitView view = fitOrbit(syntheticMesh().bounds, double(kWidth) / kHeight, -50.0, 35.0, 40.0);
-  const Image img = render(syntheticMesh(), scene, orbitCamera(view, 4.0), true,
-                           [](ui::Overlay& o) { o.title("supersampled"); }, AntiAliasing::kSupersample);
+  const Image img = render(
+      syntheticMesh(), scene, orbitCamera(view, 4.0), true, [](ui::Overlay& o) { o.title("supersampled"); },
+      AntiAliasing::kSupersample);
   EXPECT_EQ(img.at(kWidth - 1, kHeight - 1)[3], 0) << "background must stay transparent";
   auto golden = readPng(std::filesystem::path(VOXBENCH_GOLDEN_DIR) / "synthetic_transparent.png");
   ASSERT_TRUE(golden);

@@ -13,7 +13,8 @@ Image gradient(int w, int h) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       auto* p = img.at(x, y);
-      p[0] = static_cast<std::uint8_t>(x * 255 / w), p[1] = static_cast<std::uint8_t>(y * 255 / h), p[2] = 128, p[3] = 255;
+      p[0] = static_cast<std::uint8_t>(x * 255 / w), p[1] = static_cast<std::uint8_t>(y * 255 / h),
+      p[2] = 128, p[3] = 255;
     }
   return img;
 }
@@ -29,7 +30,8 @@ TEST(CompareImages, IdenticalImagesPass) {
 TEST(CompareImages, SmallDifferencesWithinToleranceStillPass) {
   const Image a = gradient(64, 48);
   Image b = a;
-  for (std::size_t i = 0; i < b.pixels.size(); i += 4) b.pixels[i] = static_cast<std::uint8_t>(std::min(255, b.pixels[i] + 3));
+  for (std::size_t i = 0; i < b.pixels.size(); i += 4)
+    b.pixels[i] = static_cast<std::uint8_t>(std::min(255, b.pixels[i] + 3));
   const CompareResult r = compareImages(b, a);
   EXPECT_TRUE(r.passed) << r.summary({});
   EXPECT_EQ(r.maxDifference, 3);
@@ -55,7 +57,8 @@ TEST(CompareImages, DifferentSizesNeverPass) {
 }
 
 TEST(Png, RoundTripsExactly) {
-  const auto path = std::filesystem::temp_directory_path() / ("voxbench-png-" + std::to_string(::getpid()) + ".png");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("voxbench-png-" + std::to_string(::getpid()) + ".png");
   const Image a = gradient(33, 17);
   ASSERT_TRUE(writePng(a, path));
   auto b = readPng(path);

@@ -25,8 +25,8 @@ TEST(ShaderLog, LinesWithoutLocationsKeepTheirText) {
 }
 
 TEST(EmbeddedShaders, EveryShaderFileIsEmbeddedWithItsVersionLine) {
-  for (const char* name : {"voxel.vert", "voxel.frag", "box.vert", "box.frag", "line.vert", "line.geom", "line.frag",
-                           "imgui.vert", "imgui.frag"}) {
+  for (const char* name : {"voxel.vert", "voxel.frag", "box.vert", "box.frag", "line.vert", "line.geom",
+                           "line.frag", "imgui.vert", "imgui.frag"}) {
     const std::string_view src = shaderSource(name);
     EXPECT_EQ(src.substr(0, 17), "#version 330 core") << name;
   }

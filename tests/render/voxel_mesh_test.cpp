@@ -8,14 +8,17 @@ namespace voxbench::render {
 namespace {
 
 // Marks the finest cell containing (x, y, z) occupied.
-void occupy(octomap::OcTree& tree, double x, double y, double z) { tree.updateNode(x, y, z, true); }
+void occupy(octomap::OcTree& tree, double x, double y, double z) {
+  tree.updateNode(x, y, z, true);
+}
 
 // Fills an n^3 block of cells starting at cell-aligned corner c (cells of size res).
 void occupyBlock(octomap::OcTree& tree, octomap::point3d c, int n) {
   const double r = tree.getResolution();
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) occupy(tree, c.x() + (i + 0.5) * r, c.y() + (j + 0.5) * r, c.z() + (k + 0.5) * r);
+      for (int k = 0; k < n; ++k)
+        occupy(tree, c.x() + (i + 0.5) * r, c.y() + (j + 0.5) * r, c.z() + (k + 0.5) * r);
 }
 
 TEST(VoxelMesh, AnEmptyTreeGivesAnEmptyMesh) {

@@ -13,7 +13,8 @@ class TempDir {
  public:
   TempDir() {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("voxbench_test_" + std::to_string(rd()) + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("voxbench_test_" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -34,7 +35,8 @@ inline void fillBox(octomap::OcTree& tree, double x0, double y0, double z0, doub
   const double r = tree.getResolution();
   for (double x = x0 + r / 2; x < x1; x += r)
     for (double y = y0 + r / 2; y < y1; y += r)
-      for (double z = z0 + r / 2; z < z1; z += r) tree.updateNode(octomap::point3d(float(x), float(y), float(z)), true);
+      for (double z = z0 + r / 2; z < z1; z += r)
+        tree.updateNode(octomap::point3d(float(x), float(y), float(z)), true);
 }
 
 /// A 20 x 20 m world at 0.2 m: free space from z 0 to 2 m everywhere (so the map's extent
@@ -44,7 +46,8 @@ inline octomap::OcTree wallWithGap() {
   const double r = tree.getResolution();
   for (double x = -10 + r / 2; x < 10; x += r)
     for (double y = -10 + r / 2; y < 10; y += r)
-      for (double z = r / 2; z < 2; z += r) tree.updateNode(octomap::point3d(float(x), float(y), float(z)), false);
+      for (double z = r / 2; z < 2; z += r)
+        tree.updateNode(octomap::point3d(float(x), float(y), float(z)), false);
   fillBox(tree, -0.2, -10, 0, 0.2, 6, 2);
   tree.updateInnerOccupancy();
   return tree;

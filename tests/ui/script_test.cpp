@@ -28,8 +28,10 @@ core::Status check(const std::string& text) {
 
 TEST(SceneScript, AValidScriptParsesItsStepsAndResolvesPathsAgainstItsFolder) {
   auto s = parseSceneScriptText(
-      "results: ../data/small.db\nwidth: 480\nheight: 270\nsteps:\n  - set: {View/Camera/Yaw: 30, Layers/UI: true}\n"
-      "  - snapshot: a.png\n  - animate: {widget: Replay/Time, from: 0, to: 1, frames: 3, out: \"f/%04d.png\"}\n",
+      "results: ../data/small.db\nwidth: 480\nheight: 270\nsteps:\n  - set: {View/Camera/Yaw: 30, Layers/UI: "
+      "true}\n"
+      "  - snapshot: a.png\n  - animate: {widget: Replay/Time, from: 0, to: 1, frames: 3, out: "
+      "\"f/%04d.png\"}\n",
       "s.yaml", "/work/x/scenes");
   ASSERT_TRUE(s) << s.error().describe();
   EXPECT_EQ(s->results, "/work/x/data/small.db");
@@ -54,7 +56,8 @@ TEST(SceneScript, AnUnknownWidgetPathIsAnErrorWithItsLineThatListsTheValidPaths)
 TEST(SceneScript, AWrongValueTypeIsAnErrorNamingTheExpectedType) {
   const auto st = check("map: m.bt\nsteps:\n  - set: {Layers/UI: 3}\n");
   ASSERT_FALSE(st);
-  EXPECT_NE(st.error().message.find("s.yaml:3: Layers/UI: expected bool"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("s.yaml:3: Layers/UI: expected bool"), std::string::npos)
+      << st.error().message;
   const auto st2 = check("map: m.bt\nsteps:\n  - set: {View/Camera/Mode: sideways}\n");
   ASSERT_FALSE(st2);
   EXPECT_NE(st2.error().message.find("one of fit, orbit, top"), std::string::npos) << st2.error().message;
@@ -63,10 +66,12 @@ TEST(SceneScript, AWrongValueTypeIsAnErrorNamingTheExpectedType) {
 TEST(SceneScript, AnOutOfRangeValueIsAnErrorWithTheRangeAndLine) {
   const auto st = check("map: m.bt\nsteps:\n  - snapshot: a.png\n  - set: {View/Camera/Yaw: 400}\n");
   ASSERT_FALSE(st);
-  EXPECT_NE(st.error().message.find("s.yaml:4: View/Camera/Yaw: 400 is out of range: expected float in [-180, 180]"),
+  EXPECT_NE(st.error().message.find(
+                "s.yaml:4: View/Camera/Yaw: 400 is out of range: expected float in [-180, 180]"),
             std::string::npos)
       << st.error().message;
-  const auto st2 = check("map: m.bt\nsteps:\n  - animate: {widget: Replay/Time, from: 0, to: 2, frames: 3, out: a%d.png}\n");
+  const auto st2 = check(
+      "map: m.bt\nsteps:\n  - animate: {widget: Replay/Time, from: 0, to: 2, frames: 3, out: a%d.png}\n");
   ASSERT_FALSE(st2);
   EXPECT_NE(st2.error().message.find("s.yaml:3: animate: Replay/Time: 2 is out of range"), std::string::npos)
       << st2.error().message;
@@ -79,14 +84,15 @@ TEST(SceneScript, UnknownKeysStepsAndBadFramePatternsAreErrorsWithLines) {
   auto b = parseSceneScriptText("map: m.bt\nsteps:\n  - shoot: a.png\n", "s.yaml", "/tmp");
   ASSERT_FALSE(b);
   EXPECT_NE(b.error().message.find("s.yaml:3: unknown step 'shoot'"), std::string::npos) << b.error().message;
-  auto c = parseSceneScriptText("map: m.bt\nsteps:\n  - animate: {widget: Replay/Time, out: frames.png}\n", "s.yaml",
-                                "/tmp");
+  auto c = parseSceneScriptText("map: m.bt\nsteps:\n  - animate: {widget: Replay/Time, out: frames.png}\n",
+                                "s.yaml", "/tmp");
   ASSERT_FALSE(c);
   EXPECT_NE(c.error().message.find("must contain exactly one %d"), std::string::npos) << c.error().message;
   auto d = parseSceneScriptText("steps: []\n", "s.yaml", "/tmp");
   ASSERT_FALSE(d);
   EXPECT_NE(d.error().message.find("results: DB"), std::string::npos);
-  const auto e = check("map: m.bt\nsteps:\n  - animate: {widget: Layers/UI, from: 0, to: 1, frames: 2, out: a%d.png}\n");
+  const auto e =
+      check("map: m.bt\nsteps:\n  - animate: {widget: Layers/UI, from: 0, to: 1, frames: 2, out: a%d.png}\n");
   ASSERT_FALSE(e);
   EXPECT_NE(e.error().message.find("only int and float widgets animate"), std::string::npos);
 }
@@ -100,10 +106,13 @@ TEST(SceneScript, RunningAScriptSetsWidgetsAndShootsEveryFrameInOrder) {
   WidgetRegistry w = registry();
   std::vector<double> times;
   const auto dir = std::filesystem::temp_directory_path() / "voxbench-script-test";
-  auto written = runSceneScript(*s, w, [&](int width, int height) -> core::Result<render::Image> {
-    times.push_back(w.getFloat("Replay/Time"));
-    return render::Image(width, height);
-  }, dir);
+  auto written = runSceneScript(
+      *s, w,
+      [&](int width, int height) -> core::Result<render::Image> {
+        times.push_back(w.getFloat("Replay/Time"));
+        return render::Image(width, height);
+      },
+      dir);
   ASSERT_TRUE(written) << written.error().describe();
   ASSERT_EQ(written->size(), 4u);
   EXPECT_EQ((*written)[3], dir / "f/02.png");

@@ -11,10 +11,10 @@
 #include <functional>
 #include <map>
 #include <optional>
-#include <vector>
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "voxbench/bench/records.hpp"
 #include "voxbench/bench/store.hpp"
@@ -30,8 +30,8 @@ namespace voxbench::bench {
 /// samples z within the bounds; orientations are yaw-only. Deterministic for a given `rng`.
 /// Fails with a message that says which pose could not be sampled and why it may be.
 [[nodiscard]] core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(
-    const config::BenchmarkConfig& config, const collision::CollisionChecker& checker, config::SpaceType space,
-    std::mt19937_64& rng);
+    const config::BenchmarkConfig& config, const collision::CollisionChecker& checker,
+    config::SpaceType space, std::mt19937_64& rng);
 
 /// Runs one trial the way the config says (`isolation: process`: in a child seeded with
 /// spec.seed, under the time and memory limits) and returns its record; a crashed, hung or
@@ -39,7 +39,8 @@ namespace voxbench::bench {
 [[nodiscard]] RunRecord executeTrial(const TrialSpec& spec);
 
 /// The seed of problem `index` of `space`.
-[[nodiscard]] std::uint64_t problemSeed(const config::BenchmarkConfig& config, config::SpaceType space, int index);
+[[nodiscard]] std::uint64_t problemSeed(const config::BenchmarkConfig& config, config::SpaceType space,
+                                        int index);
 /// The seed of run `run` of `planner` on problem `index` of `space`.
 [[nodiscard]] std::uint64_t runSeed(const config::BenchmarkConfig& config, config::SpaceType space, int index,
                                     const std::string& planner, int run);
@@ -48,8 +49,8 @@ namespace voxbench::bench {
 using PlannerSettings = std::map<std::string, std::vector<std::pair<std::string, std::string>>>;
 
 struct ExperimentOptions {
-  bool resume = false;             // skip runs already in the database
-  std::FILE* progress = stderr;    // nullptr: silent
+  bool resume = false;           // skip runs already in the database
+  std::FILE* progress = stderr;  // nullptr: silent
   /// Settings from resolvePlannerSettings(), if the caller already has them (it validates the
   /// config's planner_params before creating a database); computed here otherwise.
   std::optional<PlannerSettings> plannerSettings;
@@ -62,8 +63,8 @@ struct PlannerSummary {
 };
 
 struct ExperimentSummary {
-  int runsDone = 0;      // run in this invocation
-  int runsSkipped = 0;   // already stored (resume)
+  int runsDone = 0;     // run in this invocation
+  int runsSkipped = 0;  // already stored (resume)
   int problemsGenerated = 0;
   double wallSeconds = 0.0;
   std::map<std::string, std::map<std::string, PlannerSummary>> bySpace;  // space -> planner -> counts
@@ -74,13 +75,14 @@ struct ExperimentSummary {
 [[nodiscard]] core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& config,
                                                             const env::Map& map,
                                                             const collision::CollisionChecker& checker,
-                                                            ResultStore& store, const ExperimentOptions& options);
+                                                            ResultStore& store,
+                                                            const ExperimentOptions& options);
 
 /// The planners' resolved OMPL parameters (after planner_params), per planner, as
 /// "name = value" lines; computed in a child process so that this process creates no OMPL
 /// RNG. Errors list every unknown parameter or bad value.
-[[nodiscard]] core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConfig& config, const env::Map& map,
-                       const collision::CollisionChecker& checker);
+[[nodiscard]] core::Result<PlannerSettings> resolvePlannerSettings(
+    const config::BenchmarkConfig& config, const env::Map& map, const collision::CollisionChecker& checker);
 
 /// A multi-line summary table of `summary` (for the terminal).
 [[nodiscard]] std::string formatSummary(const ExperimentSummary& summary);

@@ -11,8 +11,8 @@ namespace voxbench::bench {
 /// Writes one OMPL .log file per experiment (state space). With one experiment the file is
 /// `path`; with several, the space name goes before the extension (results.SE2.log, ...).
 /// Returns the files written. Files are written to a temporary name and renamed.
-[[nodiscard]] core::Result<std::vector<std::filesystem::path>> exportOmplLog(ResultStore& store,
-                                                                             const std::filesystem::path& path);
+[[nodiscard]] core::Result<std::vector<std::filesystem::path>> exportOmplLog(
+    ResultStore& store, const std::filesystem::path& path);
 
 /// Writes every run as one CSV row (header first): space, planner, problem, run, seed, every
 /// run column, failure, and the problem's ground-truth metres.

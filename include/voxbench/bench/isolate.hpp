@@ -19,8 +19,8 @@ struct ChildLimits {
 struct ChildOutcome {
   enum class Kind { Ok, Crash, Timeout, OutOfMemory, Error };
   Kind kind = Kind::Error;
-  std::string payload;     // what the work returned (Ok only)
-  std::string message;     // signal name ("SIGSEGV"), or the error text
+  std::string payload;  // what the work returned (Ok only)
+  std::string message;  // signal name ("SIGSEGV"), or the error text
   int signal = 0;
   double wallSeconds = 0.0;
   double peakRssMb = 0.0;  // the child's peak resident set growth over the parent's, MB

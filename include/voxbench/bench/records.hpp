@@ -48,7 +48,7 @@ struct Problem {
   int index = 0;           // 0-based within its space
   std::uint64_t seed = 0;  // the seed its sampling used
   core::Pose start{}, goal{};
-  int attempts = 0;                  // candidate pairs tried before this one was accepted
+  int attempts = 0;  // candidate pairs tried before this one was accepted
   // Ground truth (set after its run)
   std::string gtPlanner;
   double gtTime = 0.0;
@@ -69,26 +69,26 @@ struct RunRecord {
   RunStatus status = RunStatus::Unknown;
   bool solved = false;
   bool exact = false;
-  double time = 0.0;             // s spent in solve()
-  double wallTime = 0.0;         // s including setup (and the child process, if isolated)
-  double memoryMb = 0.0;         // peak resident memory growth of the run, MB
-  double length = 0.0;           // OMPL PathGeometric::length()
-  double smoothness = 0.0;       // OMPL PathGeometric::smoothness()
-  double metricLength = 0.0;     // metres travelled
+  double time = 0.0;          // s spent in solve()
+  double wallTime = 0.0;      // s including setup (and the child process, if isolated)
+  double memoryMb = 0.0;      // peak resident memory growth of the run, MB
+  double length = 0.0;        // OMPL PathGeometric::length()
+  double smoothness = 0.0;    // OMPL PathGeometric::smoothness()
+  double metricLength = 0.0;  // metres travelled
   double interpolatedLength = 0.0;
   double interpolatedSmoothness = 0.0;
   double interpolatedMetricLength = 0.0;
-  double normalizedLength = 0.0; // 100 x metricLength / ground truth metricLength (exact solutions only)
-  double goalDistance = 0.0;     // OMPL's solution difference (0 for exact)
+  double normalizedLength = 0.0;  // 100 x metricLength / ground truth metricLength (exact solutions only)
+  double goalDistance = 0.0;      // OMPL's solution difference (0 for exact)
   double timeToFirstSolution = 0.0;
   double bestCost = 0.0;
   long long pathStates = 0;
   long long interpolatedStates = 0;
-  long long graphStates = -1;    // planner data vertices (-1: not reported)
+  long long graphStates = -1;  // planner data vertices (-1: not reported)
   long long graphMotions = -1;
-  long long iterations = -1;     // from the planner's "iterations" progress property
+  long long iterations = -1;  // from the planner's "iterations" progress property
   std::uint64_t collisionChecks = 0;
-  std::string failure;           // crash signal name, abort reason, error text
+  std::string failure;  // crash signal name, abort reason, error text
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
   /// The solution interpolated to interpolation_parameter states along the space's own motions

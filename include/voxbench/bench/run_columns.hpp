@@ -12,8 +12,8 @@
 namespace voxbench::bench {
 
 struct RunColumn {
-  std::string omplName;   // "solution length"
-  std::string type;       // "REAL", "INTEGER", "BOOLEAN", "ENUM"
+  std::string omplName;  // "solution length"
+  std::string type;      // "REAL", "INTEGER", "BOOLEAN", "ENUM"
   /// The value for a run; nullopt where it does not apply (NaN, not reported).
   std::function<std::optional<double>(const RunRecord&)> value;
   /// Writes a stored value back into a run (nullopt: NaN or "not reported").

@@ -68,10 +68,12 @@ class ResultStore {
   [[nodiscard]] core::Result<std::int64_t> ensureExperiment(const ExperimentRow& row);
   [[nodiscard]] core::Status setExperimentTotalTime(std::int64_t experimentId, double seconds);
   /// The plannerConfigs id of (name, settings), created if absent.
-  [[nodiscard]] core::Result<std::int64_t> ensurePlanner(const std::string& name, const std::string& settings);
+  [[nodiscard]] core::Result<std::int64_t> ensurePlanner(const std::string& name,
+                                                         const std::string& settings);
   /// Stores a problem with its ground truth; sets and returns problem.id.
   [[nodiscard]] core::Result<std::int64_t> insertProblem(std::int64_t experimentId, Problem& problem);
-  [[nodiscard]] core::Status insertRejected(const std::string& space, int index, int attempt, const std::string& reason);
+  [[nodiscard]] core::Status insertRejected(const std::string& space, int index, int attempt,
+                                            const std::string& reason);
   /// Stores one run (its row, progress and path) in one transaction.
   [[nodiscard]] core::Result<std::int64_t> insertRun(std::int64_t experimentId, std::int64_t plannerId,
                                                      std::int64_t problemId, const RunRecord& run);
@@ -85,7 +87,8 @@ class ResultStore {
   [[nodiscard]] core::Result<bool> hasRun(std::int64_t experimentId, std::int64_t plannerId, int problemIndex,
                                           int runIndex);
   /// Every run (optionally of one experiment), with planner names, progress and paths.
-  [[nodiscard]] core::Result<std::vector<StoredRun>> runs(std::optional<std::int64_t> experimentId = std::nullopt);
+  [[nodiscard]] core::Result<std::vector<StoredRun>> runs(
+      std::optional<std::int64_t> experimentId = std::nullopt);
   [[nodiscard]] core::Result<std::size_t> runCount();
 
   /// Executes SQL (no results). For tests and maintenance.

@@ -16,12 +16,12 @@ struct TrialSpec {
   const collision::CollisionChecker* checker = nullptr;
   double mapResolution = 0.1;
   config::SpaceType space = config::SpaceType::SE2;
-  std::string planner;       // canonical name
-  double timeLimit = 1.0;    // s
+  std::string planner;     // canonical name
+  double timeLimit = 1.0;  // s
   core::Pose start{}, goal{};
   int problemIndex = 0;
   int runIndex = 0;
-  std::uint64_t seed = 0;    // recorded; the caller seeds OMPL's RNG (see seedOmpl())
+  std::uint64_t seed = 0;          // recorded; the caller seeds OMPL's RNG (see seedOmpl())
   double groundTruthMetres = 0.0;  // > 0: fill normalizedLength
 };
 

@@ -30,8 +30,8 @@ struct PoseSample {
 
 /// `count` poses, a quarter of each kind (in turn), deterministic in `seed`. Near-surface poses
 /// fall back to uniform ones on a map without occupied leaves. Not timed; allocates.
-[[nodiscard]] std::vector<PoseSample> samplePoses(const env::Map& map, const core::BoxSize& box, std::size_t count,
-                                                  std::uint64_t seed);
+[[nodiscard]] std::vector<PoseSample> samplePoses(const env::Map& map, const core::BoxSize& box,
+                                                  std::size_t count, std::uint64_t seed);
 
 /// "uniform-yaw", "uniform-se3", "near-yaw", "near-se3".
 [[nodiscard]] const char* poseKindName(PoseKind kind) noexcept;

@@ -23,7 +23,8 @@ void setLeaf(octomap::OcTree& tree, const octomap::OcTreeKey& key, unsigned dept
 /// an 8-cell-thick ground slab stored as pruned coarse leaves, `pillars` 2x2-cell pillars and
 /// `pillars / 25` walls, deterministic in `seed`. Encoded directly in octomap's binary format, so
 /// building it takes seconds and the tree stays pruned. Inner nodes hold their children's maximum.
-[[nodiscard]] std::shared_ptr<octomap::OcTree> makeSyntheticTree(double sizeX, double sizeY, double resolution,
-                                                                 std::size_t pillars, std::uint64_t seed);
+[[nodiscard]] std::shared_ptr<octomap::OcTree> makeSyntheticTree(double sizeX, double sizeY,
+                                                                 double resolution, std::size_t pillars,
+                                                                 std::uint64_t seed);
 
 }  // namespace voxbench::collision

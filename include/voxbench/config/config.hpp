@@ -29,7 +29,9 @@ enum class SpaceType { SE2, SE3, Dubins, Reeds };
 /// Accepts the names above (case-insensitive); nullopt otherwise.
 [[nodiscard]] std::optional<SpaceType> parseSpaceName(std::string_view name);
 /// True for SE2, DUBINS and REEDS (planar spaces, box centre at robot_z).
-[[nodiscard]] constexpr bool isPlanar(SpaceType s) noexcept { return s != SpaceType::SE3; }
+[[nodiscard]] constexpr bool isPlanar(SpaceType s) noexcept {
+  return s != SpaceType::SE3;
+}
 
 /// Sampling bounds (metres, radians). The paper's key is `state_space_boundries`.
 struct Bounds {
@@ -61,35 +63,35 @@ struct BenchmarkConfig {
   std::filesystem::path sourceFile;  // the YAML file it came from (empty if from text)
 
   // --- the paper's keys ---
-  double plannerTimeout = 1.0;             // planner_timeout, s
-  int interpolationParameter = 120;        // interpolation_parameter, states
-  double octomapVoxelSize = 0.0;           // octomap_voxel_size, m; 0 = take the map's
-  std::vector<SpaceType> stateSpaces{SpaceType::SE2};  // selected_state_space / state_spaces
-  std::vector<std::string> selectedPlanners;           // canonical OMPL names, config order
-  double minTurningRadius = 1.5;           // min_turning_radius, m (DUBINS, REEDS)
-  Bounds bounds{};                         // state_space_boundries / state_space_bounds
-  core::BoxSize robotBody{};               // robot_body_dimens {x,y,z}, m
-  double goalTolerance = 0.2;              // goal_tolerance, m
-  double minStartGoalDistance = 10.0;      // min_euclidean_dist_start_to_goal, m
-  int epochs = 5;                          // epochs: problems per state space
-  int batchSize = 2;                       // batch_size: runs per planner per problem
-  double maxMemoryMb = 4096.0;             // max_memory, MB
+  double plannerTimeout = 1.0;                            // planner_timeout, s
+  int interpolationParameter = 120;                       // interpolation_parameter, states
+  double octomapVoxelSize = 0.0;                          // octomap_voxel_size, m; 0 = take the map's
+  std::vector<SpaceType> stateSpaces{SpaceType::SE2};     // selected_state_space / state_spaces
+  std::vector<std::string> selectedPlanners;              // canonical OMPL names, config order
+  double minTurningRadius = 1.5;                          // min_turning_radius, m (DUBINS, REEDS)
+  Bounds bounds{};                                        // state_space_boundries / state_space_bounds
+  core::BoxSize robotBody{};                              // robot_body_dimens {x,y,z}, m
+  double goalTolerance = 0.2;                             // goal_tolerance, m
+  double minStartGoalDistance = 10.0;                     // min_euclidean_dist_start_to_goal, m
+  int epochs = 5;                                         // epochs: problems per state space
+  int batchSize = 2;                                      // batch_size: runs per planner per problem
+  double maxMemoryMb = 4096.0;                            // max_memory, MB
   std::filesystem::path resultsOutputFile{"results.db"};  // results_output_file (resolved)
 
   // --- voxbench's keys ---
-  std::filesystem::path octomapFile;       // octomap_file (resolved against the config's folder)
-  std::uint64_t seed = 1;                  // seed
-  double robotZ = 0.5;                     // robot_z, m: box-centre height in planar spaces
-  PlannerTime solvability{"RRTstar", 10.0};  // solvability_check {planner, time}
-  PlannerTime groundTruth{"RRTstar", 500.0}; // ground_truth {planner, time}
-  double motionCheckResolution = 0.0;      // motion_check_resolution, m; 0 = map resolution
+  std::filesystem::path octomapFile;          // octomap_file (resolved against the config's folder)
+  std::uint64_t seed = 1;                     // seed
+  double robotZ = 0.5;                        // robot_z, m: box-centre height in planar spaces
+  PlannerTime solvability{"RRTstar", 10.0};   // solvability_check {planner, time}
+  PlannerTime groundTruth{"RRTstar", 500.0};  // ground_truth {planner, time}
+  double motionCheckResolution = 0.0;         // motion_check_resolution, m; 0 = map resolution
   std::map<std::string, std::vector<ParamOverride>> plannerParams;  // planner_params
-  int parallelInstances = 8;               // parallel_instances (CForest, APS)
-  std::string collisionChecker = "voxel";  // collision_checker: voxel (default, exact) | fcl (reference)
+  int parallelInstances = 8;                                        // parallel_instances (CForest, APS)
+  std::string collisionChecker = "voxel";    // collision_checker: voxel (default, exact) | fcl (reference)
   Isolation isolation = Isolation::Process;  // isolation: process | none
-  double killGrace = 5.0;                  // isolation_grace, s beyond the time budget
-  int maxProblemAttempts = 200;            // max_problem_attempts: candidate pairs per problem
-  int maxSampleAttempts = 10000;           // max_sample_attempts: samples per valid pose
+  double killGrace = 5.0;                    // isolation_grace, s beyond the time budget
+  int maxProblemAttempts = 200;              // max_problem_attempts: candidate pairs per problem
+  int maxSampleAttempts = 10000;             // max_sample_attempts: samples per valid pose
 
   /// Every field, provenance included; see sameSettings() for the comparison without it.
   friend bool operator==(const BenchmarkConfig&, const BenchmarkConfig&) = default;

@@ -49,9 +49,15 @@ struct QuaternionWxyz {
   const double cr = std::cos(p.roll), sr = std::sin(p.roll);
   const double cp = std::cos(p.pitch), sp = std::sin(p.pitch);
   const double cy = std::cos(p.yaw), sy = std::sin(p.yaw);
-  return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-          -sp,     cp * sr,                cp * cr};
+  return {cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,
+          -sp,
+          cp * sr,
+          cp * cr};
 }
 
 /// The rotation of `p` as a (w, x, y, z) quaternion.

@@ -19,15 +19,15 @@ class OcTree;
 namespace voxbench::env {
 
 struct MapStats {
-  double resolution = 0.0;        // m
-  core::Aabb bounds{};            // metric bounding box of all known leaves, m
-  std::size_t nodes = 0;          // tree.size()
-  std::size_t leaves = 0;         // leaf iterations (pruned leaves count once)
-  std::size_t occupiedLeaves = 0; // leaves with isNodeOccupied()
+  double resolution = 0.0;         // m
+  core::Aabb bounds{};             // metric bounding box of all known leaves, m
+  std::size_t nodes = 0;           // tree.size()
+  std::size_t leaves = 0;          // leaf iterations (pruned leaves count once)
+  std::size_t occupiedLeaves = 0;  // leaves with isNodeOccupied()
   std::size_t freeLeaves = 0;
-  double occupiedVolume = 0.0;    // m^3
-  std::size_t memoryBytes = 0;    // tree.memoryUsage()
-  std::string headerId;           // the file's `id` line (OcTree, ColorOcTree, ...)
+  double occupiedVolume = 0.0;  // m^3
+  std::size_t memoryBytes = 0;  // tree.memoryUsage()
+  std::string headerId;         // the file's `id` line (OcTree, ColorOcTree, ...)
 };
 
 /// An occupancy map. Immutable after loading; every const member is thread-safe.

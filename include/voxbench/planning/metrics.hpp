@@ -29,7 +29,8 @@ struct PathMetrics {
 /// All metrics of `path`; the interpolated ones on a copy interpolated to `interpolationStates`
 /// states (OMPL's PathGeometric::interpolate(count); a path with more states is left as is).
 /// When `interpolated` is given, it receives the interpolated copy.
-[[nodiscard]] PathMetrics computeMetrics(const PlanningContext& ctx, const ompl::geometric::PathGeometric& path,
+[[nodiscard]] PathMetrics computeMetrics(const PlanningContext& ctx,
+                                         const ompl::geometric::PathGeometric& path,
                                          unsigned int interpolationStates,
                                          ompl::geometric::PathGeometric* interpolated = nullptr);
 

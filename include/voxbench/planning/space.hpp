@@ -22,8 +22,8 @@ class BoxValidityChecker;
 /// Not copyable; the checker it uses is borrowed and must outlive it.
 struct PlanningContext {
   config::SpaceType type = config::SpaceType::SE2;
-  double robotZ = 0.0;           // box-centre height for planar spaces, m
-  double motionResolution = 0.1; // metres between motion checks
+  double robotZ = 0.0;            // box-centre height for planar spaces, m
+  double motionResolution = 0.1;  // metres between motion checks
   ompl::base::StateSpacePtr space;
   ompl::base::SpaceInformationPtr si;
   std::shared_ptr<BoxValidityChecker> validity;

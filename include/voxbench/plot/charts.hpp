@@ -50,11 +50,11 @@ void drawStatusChart(ui::Overlay& overlay, const Rect& area, const std::vector<S
 /// A horizontal box-plot chart.
 struct BoxChart {
   std::string title;
-  std::string valueLabel;                // axis label with unit, e.g. "normalized length [%]"
-  std::vector<BoxSeries> series;         // top to bottom
-  std::optional<double> referenceLine;   // e.g. 100 = ground truth
-  std::string referenceLabel;            // legend text of the reference line
-  std::optional<double> minValue;        // lower end of the axis when given (e.g. 0)
+  std::string valueLabel;               // axis label with unit, e.g. "normalized length [%]"
+  std::vector<BoxSeries> series;        // top to bottom
+  std::optional<double> referenceLine;  // e.g. 100 = ground truth
+  std::string referenceLabel;           // legend text of the reference line
+  std::optional<double> minValue;       // lower end of the axis when given (e.g. 0)
 };
 /// Boxes (Q1-Q3), median bar, whiskers, outlier dots and "n = k" per planner.
 void drawBoxChart(ui::Overlay& overlay, const Rect& area, const BoxChart& chart);
@@ -63,7 +63,7 @@ void drawBoxChart(ui::Overlay& overlay, const Rect& area, const BoxChart& chart)
 struct ProgressChart {
   std::string title;
   std::string timeLabel = "time [s]";
-  std::string valueLabel;                 // e.g. "best cost [% of ground truth]"
+  std::string valueLabel;  // e.g. "best cost [% of ground truth]"
   std::vector<ProgressCurve> curves;
   double timeLimit = 1.0;
   std::optional<double> referenceLine;
@@ -73,8 +73,8 @@ void drawProgressChart(ui::Overlay& overlay, const Rect& area, const ProgressCha
 
 /// Renders a white `width` x `height` frame whose content is drawn by `draw(overlay, area)`
 /// (area = the whole frame). `renderer`'s context must be current.
-[[nodiscard]] core::Result<render::Image> renderChart(render::Renderer& renderer, ui::Overlay& overlay, int width,
-                                                      int height,
-                                                      const std::function<void(ui::Overlay&, const Rect&)>& draw);
+[[nodiscard]] core::Result<render::Image> renderChart(
+    render::Renderer& renderer, ui::Overlay& overlay, int width, int height,
+    const std::function<void(ui::Overlay&, const Rect&)>& draw);
 
 }  // namespace voxbench::plot

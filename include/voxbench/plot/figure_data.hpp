@@ -36,19 +36,19 @@ struct RunSample {
   std::string planner;
   int problem = 0;
   int run = 0;
-  int status = 0;                     // runs.status
-  double normalizedLength = 0.0;      // 100 = ground truth
-  double smoothness = 0.0;            // OMPL smoothness of the solution path
-  double timeToFirstSolution = 0.0;   // s
-  double costReference = 0.0;         // the problem's ground-truth cost (normalizes progress)
+  int status = 0;                                   // runs.status
+  double normalizedLength = 0.0;                    // 100 = ground truth
+  double smoothness = 0.0;                          // OMPL smoothness of the solution path
+  double timeToFirstSolution = 0.0;                 // s
+  double costReference = 0.0;                       // the problem's ground-truth cost (normalizes progress)
   std::vector<std::pair<double, double>> progress;  // (time s, best cost)
 };
 
 /// The runs of one state space.
 struct SpaceRuns {
   std::string space;
-  double timeLimit = 1.0;              // s, the planner timeout
-  std::vector<std::string> planners;   // display order (top to bottom)
+  double timeLimit = 1.0;             // s, the planner timeout
+  std::vector<std::string> planners;  // display order (top to bottom)
   std::vector<RunSample> runs;
 };
 

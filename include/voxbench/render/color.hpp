@@ -27,7 +27,7 @@ struct Color {
 
 /// Nine evenly spaced samples of matplotlib's viridis (t = 0, 1/8, ..., 1).
 inline constexpr std::array<Color, 9> kViridisPoints = {
-    rgb(68, 1, 84),   rgb(72, 40, 120),  rgb(62, 73, 137),  rgb(49, 104, 142), rgb(38, 130, 142),
+    rgb(68, 1, 84),    rgb(72, 40, 120),  rgb(62, 73, 137),  rgb(49, 104, 142), rgb(38, 130, 142),
     rgb(31, 158, 137), rgb(53, 183, 121), rgb(110, 206, 88), rgb(253, 231, 37)};
 
 /// Viridis at `t` (clamped to [0, 1]), piecewise-linear between kViridisPoints. Thread-safe.

@@ -58,7 +58,7 @@ struct CompareResult {
   int maxDifference = 0;           // largest channel difference, 0-255
   double meanDifference = 0.0;     // mean absolute channel difference over all channels
   bool passed = false;
-  Image diff;                      // differing pixels in red over a faded copy of `expected`
+  Image diff;  // differing pixels in red over a faded copy of `expected`
 
   /// One line: "12 of 76800 pixels (0.016%) differ by > 40, max 255, mean 0.03: FAILED".
   [[nodiscard]] std::string summary(const CompareOptions& options) const;

@@ -61,9 +61,9 @@ struct FrameOptions {
 /// Statistics of the map upload and the last frame.
 struct FrameStats {
   std::size_t mapTriangles = 0;
-  std::size_t gpuBytes = 0;    // buffers + framebuffers held by the renderer
-  int samples = 0;             // samples per pixel actually used
-  int supersample = 1;         // rendered pixels per output pixel along each side (2 = 2x2 SSAA)
+  std::size_t gpuBytes = 0;  // buffers + framebuffers held by the renderer
+  int samples = 0;           // samples per pixel actually used
+  int supersample = 1;       // rendered pixels per output pixel along each side (2 = 2x2 SSAA)
 };
 
 /// The offscreen renderer. Owns its GL objects (move-only through unique_ptr).

@@ -48,9 +48,9 @@ struct VoxelMesh {
   core::Aabb bounds{};                 // of the meshed (occupied, not cut) cells; empty() if none
   double resolution = 0.0;             // m, the meshed cell size (tree resolution * 2^lodLevel)
   int lodLevel = 0;
-  std::size_t cells = 0;               // finest-resolution occupied cells meshed
-  std::size_t exposedFaces = 0;        // cell faces that border non-occupied space
-  std::size_t quads = 0;               // rectangles emitted after merging
+  std::size_t cells = 0;         // finest-resolution occupied cells meshed
+  std::size_t exposedFaces = 0;  // cell faces that border non-occupied space
+  std::size_t quads = 0;         // rectangles emitted after merging
 
   [[nodiscard]] bool empty() const noexcept { return indices.empty(); }
   [[nodiscard]] std::size_t triangleCount() const noexcept { return indices.size() / 3; }

@@ -84,7 +84,8 @@ class Explorer {
   /// Registers the widgets for `data` (one checkbox per planner) over the map `tree`.
   /// `renderer`'s context must stay current; `tree` must outlive the explorer.
   [[nodiscard]] static core::Result<std::unique_ptr<Explorer>> create(render::Renderer& renderer,
-                                                                      const octomap::OcTree& tree, TrialData data,
+                                                                      const octomap::OcTree& tree,
+                                                                      TrialData data,
                                                                       const ExplorerOptions& options = {});
   ~Explorer();
   Explorer(const Explorer&) = delete;
@@ -110,7 +111,8 @@ class Explorer {
   [[nodiscard]] core::Result<render::Image> render(int width, int height);
 
  private:
-  Explorer(render::Renderer& renderer, const octomap::OcTree& tree, TrialData data, std::unique_ptr<Overlay> overlay);
+  Explorer(render::Renderer& renderer, const octomap::OcTree& tree, TrialData data,
+           std::unique_ptr<Overlay> overlay);
   [[nodiscard]] core::Status ensureMesh(double cutZ, int lod);
 
   render::Renderer& renderer_;

@@ -75,6 +75,7 @@ class Overlay {
   [[nodiscard]] ImDrawList& drawList();
   /// The font size in pixels used by this frame.
   [[nodiscard]] float fontSize() const noexcept { return fontSize_; }
+
  private:
   void newFrame(int width, int height);
   Overlay(render::Renderer& renderer, OverlayOptions options);

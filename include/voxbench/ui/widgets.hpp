@@ -39,8 +39,8 @@ struct Widget {
   std::size_t enumIndex = 0;
   double min = 0.0, max = 1.0;
   std::vector<std::string> choices;
-  std::string help;                 // tooltip / error hint
-  render::Color swatch{0, 0, 0, 0}; // drawn before the label when alpha > 0 (planner colours)
+  std::string help;                  // tooltip / error hint
+  render::Color swatch{0, 0, 0, 0};  // drawn before the label when alpha > 0 (planner colours)
 
   /// "bool", "int in [0, 3]", "float in [-180, 180]", "one of orbit, top, fit".
   [[nodiscard]] std::string describeDomain() const;
@@ -53,7 +53,8 @@ class WidgetRegistry {
   Widget& addBool(std::string path, bool value, std::string help = {});
   Widget& addInt(std::string path, long long value, long long min, long long max, std::string help = {});
   Widget& addFloat(std::string path, double value, double min, double max, std::string help = {});
-  Widget& addEnum(std::string path, std::vector<std::string> choices, std::size_t index, std::string help = {});
+  Widget& addEnum(std::string path, std::vector<std::string> choices, std::size_t index,
+                  std::string help = {});
 
   /// The widget at `path`, or null.
   [[nodiscard]] const Widget* find(std::string_view path) const;
