@@ -143,6 +143,7 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
 
   const double invRes = 1.0 / grid_.resolution();
   const auto& dims = grid_.dims();
+  double centreClearance = 0.0;  // the distance field's bound at the centre's block
   {
     // Rotation-free filters (the three sincos of the rotation cost more than most queries):
     // the cube around the box's bounding sphere must reach a non-empty brick, and an occupied
@@ -160,9 +161,8 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
     // The clearance of the centre's block exceeds the bounding sphere.
     if (!field_.empty()) {
       const double invK = 1.0 / field_.cellsPerBlock();
-      if (field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK)) > radius_ + slack_) {
-        return false;
-      }
+      centreClearance = field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK));
+      if (centreClearance > radius_ + slack_) return false;
     }
     if (std::min(box_.x, std::min(box_.y, box_.z)) * invRes > 1e-3 &&
         grid_.occupied(floorInt(std::clamp(u[0], -4.0, dims[0] + 4.0)), floorInt(std::clamp(u[1], -4.0, dims[1] + 4.0)),
@@ -189,7 +189,10 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
 
   // Sphere cover: every sub-box of the sub_ grid lies in a ball of subRadius_ around its centre; when
   // each ball's block has more clearance than that, nothing touches the box.
-  if (!field_.empty()) {
+  // With an odd sub-box count per axis the middle ball is centred on the pose: when the centre's
+  // clearance is below its radius the cover cannot succeed, so skip it.
+  const bool middleFails = (sub_[0] & sub_[1] & sub_[2] & 1) != 0 && !(centreClearance > subRadius_ + slack_);
+  if (!field_.empty() && !middleFails) {
     const double invKRes = invRes / field_.cellsPerBlock();
     const double o0 = grid_.boundary(0, 0), o1 = grid_.boundary(1, 0), o2 = grid_.boundary(2, 0);
     bool allFree = true;

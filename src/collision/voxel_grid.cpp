@@ -242,7 +242,14 @@ void VoxelGrid::finish() {
   denseWords_ = (dims_[0] + kBrickX - 1) / kBrickX;
   const std::size_t words = static_cast<std::size_t>(denseWords_) * static_cast<std::size_t>(dims_[1]) *
                             static_cast<std::size_t>(dims_[2]);
-  if (occupiedCells_ == 0 || words * sizeof(std::uint64_t) > kDenseRowBytes) return;
+  // Only where it is not much bigger than the sparse bricks: a table far larger than them costs
+  // more in cache misses than it saves in lookups.
+  const std::size_t sparseBytes = chunkIds_.size() * sizeof(std::uint32_t) + chunks_.size() * sizeof(Chunk) +
+                                  bricks_.size() * sizeof(Brick);
+  const std::size_t denseBytes = words * sizeof(std::uint64_t);
+  if (occupiedCells_ == 0 || denseBytes > kDenseRowBytes || denseBytes > std::max<std::size_t>(2 * sparseBytes, 1u << 20)) {
+    return;
+  }
   std::vector<std::uint64_t> dense(words, 0);
   for (int k = 0; k < dims_[2]; ++k) {
     for (int j = 0; j < dims_[1]; ++j) {

@@ -114,7 +114,8 @@ class VoxelGrid {
     return bricks_[id].rows[static_cast<std::size_t>(j % kBrickY + kBrickY * (k % kBrickZ))];
   }
   [[nodiscard]] const std::array<int, 3>& chunkDims() const noexcept { return chunkDims_; }
-  /// True when rowWord() reads a dense row table (built when it takes at most kDenseRowBytes).
+  /// True when rowWord() reads a dense row table (built when it takes at most kDenseRowBytes and at
+  /// most twice the sparse bricks, or 1 MiB).
   [[nodiscard]] bool denseRows() const noexcept { return !dense_.empty(); }
   static constexpr std::size_t kDenseRowBytes = std::size_t{48} << 20;
 
