@@ -72,7 +72,8 @@ core::Result<TrialSource> loadTrialData(const std::filesystem::path& dbPath,
   // The robot box from the stored configuration (default box when it cannot be read).
   auto yaml = store->meta("config_yaml");
   if (yaml && yaml->has_value()) {
-    auto cfg = config::parseConfig(**yaml, dbPath.string() + ":vb_meta.config_yaml", dbPath.parent_path());
+    auto cfg = config::parseConfig(**yaml, dbPath.string() + ":vb_meta.config_yaml", dbPath.parent_path(),
+                                   {.requireFiles = false});
     if (cfg) d.box = cfg->robotBody;
   }
   return src;

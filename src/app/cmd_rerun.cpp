@@ -15,7 +15,7 @@ namespace voxbench::app {
 namespace {
 
 struct RerunArgs {
-  std::string db, space, planner;
+  std::string db, space, planner, map;
   int problem = 0, run = 0;
 };
 
@@ -48,7 +48,7 @@ int rerun(const RerunArgs& a) {
     printError(a.db + ": no resolved configuration stored (vb_meta.config_yaml)");
     return kExitFailure;
   }
-  auto cfg = config::parseConfig(**yaml, a.db + ":vb_meta.config_yaml", {});
+  auto cfg = config::parseConfig(**yaml, a.db + ":vb_meta.config_yaml", {}, {.requireFiles = false});
   if (!cfg) {
     printError(cfg.error().describe());
     return kExitFailure;
@@ -85,6 +85,7 @@ int rerun(const RerunArgs& a) {
                " problem " + std::to_string(a.problem));
     return kExitFailure;
   }
+  if (!a.map.empty()) cfg->octomapFile = a.map;
   auto map = env::loadMap(cfg->octomapFile);
   if (!map) {
     printError(map.error().describe());
@@ -152,6 +153,7 @@ void addRerunCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--problem", args->problem, "Problem index")->required();
   cmd->add_option("--run", args->run, "Run index")->required();
   cmd->add_option("--planner", args->planner, "Planner")->required();
+  cmd->add_option("--map", args->map, "Map file (default: the stored config's octomap_file)");
   cmd->callback([args, &exitCode] { exitCode = rerun(*args); });
 }
 

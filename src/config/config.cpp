@@ -124,7 +124,8 @@ fs::path resolvePath(const fs::path& base, const std::string& text) {
 
 class ConfigReader {
  public:
-  ConfigReader(Diagnostics& diag, fs::path baseDir) : diag_(diag), base_(std::move(baseDir)) {}
+  ConfigReader(Diagnostics& diag, fs::path baseDir, bool requireFiles)
+      : diag_(diag), base_(std::move(baseDir)), requireFiles_(requireFiles) {}
 
   void read(const YAML::Node& root, BenchmarkConfig& c) {
     MapReader top(root, "", 1, diag_);
@@ -458,7 +459,9 @@ class ConfigReader {
     if (!s) return;
     const fs::path p = resolvePath(base_, *s);
     std::error_code ec;
-    if (!fs::exists(p, ec)) {
+    if (!requireFiles_) {
+      // read back from a database: the file may have moved; whoever loads it reports that
+    } else if (!fs::exists(p, ec)) {
       diag_.add(e->line, e->path, "map file not found: " + p.string());
     } else if (fs::is_directory(p, ec)) {
       diag_.add(e->line, e->path, "expected " + std::string(kExpected) + ", got the folder " + p.string());
@@ -468,6 +471,7 @@ class ConfigReader {
 
   Diagnostics& diag_;
   fs::path base_;
+  bool requireFiles_ = true;
 };
 
 // ---- writing ----
@@ -518,7 +522,7 @@ std::optional<SpaceType> parseSpaceName(std::string_view name) {
 }
 
 core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::string& sourceName,
-                                          const std::filesystem::path& baseDir) {
+                                          const std::filesystem::path& baseDir, ParseOptions options) {
   Diagnostics diag(sourceName);
   BenchmarkConfig config;
   try {
@@ -529,7 +533,7 @@ core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::
                "expected a single YAML document, got " + std::to_string(docs.size()));
     }
     if (root.IsMap() || root.IsNull()) {
-      ConfigReader(diag, absoluteBase(baseDir)).read(root, config);
+      ConfigReader(diag, absoluteBase(baseDir), options.requireFiles).read(root, config);
     } else {
       detail::reportExpected(diag, detail::lineOf(root), "", root,
                              "a map of configuration keys at the top level");

@@ -506,6 +506,18 @@ TEST(LoadConfig, ErrorsNameTheFileAsGiven) {
   EXPECT_EQ(r.error().details[0], file.string() + ":3: epochs: expected an integer >= 1, got \"0\"");
 }
 
+TEST(ParseConfig, AStoredConfigReadsBackWhenItsMapHasMoved) {
+  // A results database copied to another machine: its config names a map that is not there.
+  const std::string text =
+      "octomap_file: /nowhere/map.bt\nselected_planners: [RRTstar]\nrobot_body_dimens: {x: 1, y: 0.5, z: "
+      "0.3}\n";
+  EXPECT_FALSE(parseConfig(text, "db:vb_meta.config_yaml", "/").ok()) << "checked by default";
+  const auto r = parseConfig(text, "db:vb_meta.config_yaml", "/", {.requireFiles = false});
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  EXPECT_EQ(r->octomapFile, "/nowhere/map.bt");
+  EXPECT_DOUBLE_EQ(r->robotBody.y, 0.5);
+}
+
 TEST(LoadConfig, AMissingConfigFileIsAClearError) {
   TempDir dir;
   const auto r = loadConfig(dir.path() / "nope.yaml");

@@ -101,10 +101,18 @@ struct BenchmarkConfig {
 /// On failure the Error lists every problem found, each naming file, line and key.
 [[nodiscard]] core::Result<BenchmarkConfig> loadConfig(const std::filesystem::path& path);
 
+/// How parseConfig() treats files the config names.
+struct ParseOptions {
+  /// Check that octomap_file exists. Off for a configuration read back from a results
+  /// database, which may have been moved to another machine since.
+  bool requireFiles = true;
+};
+
 /// Parses YAML text. `sourceName` is used in messages; `baseDir` resolves relative paths.
 [[nodiscard]] core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText,
                                                         const std::string& sourceName,
-                                                        const std::filesystem::path& baseDir);
+                                                        const std::filesystem::path& baseDir,
+                                                        ParseOptions options = {});
 
 /// The resolved config as YAML (every key, defaults filled in, paths absolute, canonical
 /// planner names, `state_spaces:` list form). parseConfig() of it gives back the same settings.
