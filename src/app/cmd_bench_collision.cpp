@@ -47,7 +47,8 @@ Timing measure(const collision::CollisionChecker& checker, const std::vector<col
     } else {
       const auto a = Clock::now();
       answers[i] = checker.collides(poses[i].pose) ? 1 : 0;
-      latency.push_back(static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+      latency.push_back(static_cast<double>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
       t.kindNs[static_cast<std::size_t>(poses[i].kind)] += latency.back();
     }
   }
@@ -57,7 +58,8 @@ Timing measure(const collision::CollisionChecker& checker, const std::vector<col
     for (const auto& p : poses) {
       const auto a = Clock::now();
       const bool hit = checker.collides(p.pose);
-      latency.push_back(static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+      latency.push_back(static_cast<double>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
       t.kindNs[static_cast<std::size_t>(p.kind)] += latency.back();
       asm volatile("" : : "r"(hit));
     }
@@ -75,7 +77,9 @@ Timing measure(const collision::CollisionChecker& checker, const std::vector<col
   return t;
 }
 
-double mib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
+double mib(std::size_t bytes) {
+  return static_cast<double>(bytes) / (1024.0 * 1024.0);
+}
 
 }  // namespace
 
@@ -89,11 +93,14 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = benchCommand(app)->add_subcommand(
-      "collision", "FCL vs the voxel checker on the same random poses: speed, latency, disagreements, memory");
+      "collision",
+      "FCL vs the voxel checker on the same random poses: speed, latency, disagreements, memory");
   auto* mapOpt = cmd->add_option("--map", opt->map, "OctoMap file (.bt or .ot)");
-  cmd->add_option("--synthetic", opt->synthetic, "Build a sparse synthetic WxH-metre map instead (e.g. 1000x1000)")
+  cmd->add_option("--synthetic", opt->synthetic,
+                  "Build a sparse synthetic WxH-metre map instead (e.g. 1000x1000)")
       ->excludes(mapOpt);
-  cmd->add_option("--resolution", opt->resolution, "Resolution of the synthetic map (m)")->capture_default_str();
+  cmd->add_option("--resolution", opt->resolution, "Resolution of the synthetic map (m)")
+      ->capture_default_str();
   cmd->add_option("--pillars", opt->pillars, "Pillars in the synthetic map")->capture_default_str();
   cmd->add_option("--poses", opt->poses, "Number of poses (a quarter each: uniform/near-surface x yaw/SE3)")
       ->capture_default_str();
@@ -127,20 +134,22 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     }
     const env::MapStats& s = map->stats();
     const core::Vec3 size = s.bounds.size();
-    std::printf("map size:         %.1f x %.1f x %.1f m at %.3f m, %zu occupied leaves, octree %.1f MiB\n", size.x,
-                size.y, size.z, s.resolution, s.occupiedLeaves, mib(s.memoryBytes));
+    std::printf("map size:         %.1f x %.1f x %.1f m at %.3f m, %zu occupied leaves, octree %.1f MiB\n",
+                size.x, size.y, size.z, s.resolution, s.occupiedLeaves, mib(s.memoryBytes));
     std::printf("box:              %.3f x %.3f x %.3f m\n", box->x, box->y, box->z);
 
     const collision::VoxelChecker voxel(*map, box.value());
     const auto& g = voxel.grid();
-    std::printf("voxel build:      %.1f ms\n", std::chrono::duration<double, std::milli>(voxel.buildTime()).count());
-    std::printf("voxel memory:     %.2f MiB (%zu occupied cells, grid %d x %d x %d, %zu chunks, %zu data bricks)\n",
-                mib(voxel.memoryBytes()), g.occupiedCells(), g.dims()[0], g.dims()[1], g.dims()[2], g.chunkCount(),
-                g.dataBricks());
+    std::printf("voxel build:      %.1f ms\n",
+                std::chrono::duration<double, std::milli>(voxel.buildTime()).count());
+    std::printf(
+        "voxel memory:     %.2f MiB (%zu occupied cells, grid %d x %d x %d, %zu chunks, %zu data bricks)\n",
+        mib(voxel.memoryBytes()), g.occupiedCells(), g.dims()[0], g.dims()[1], g.dims()[2], g.chunkCount(),
+        g.dataBricks());
     const auto& df = voxel.field();
     std::printf("distance field:   %d^3-cell blocks (%.3f m), %zu tiles, %.2f MiB, saturates at %.2f m\n",
-                df.cellsPerBlock(), df.cellsPerBlock() * g.resolution(), df.tileCount(), mib(df.memoryBytes()),
-                df.saturation());
+                df.cellsPerBlock(), df.cellsPerBlock() * g.resolution(), df.tileCount(),
+                mib(df.memoryBytes()), df.saturation());
     std::fflush(stdout);
     if (opt->poses == 0) {
       exitCode = kExitOk;
@@ -157,17 +166,19 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
       if (++disagreements <= 10) {
         const core::Pose& p = poses[i].pose;
         std::printf("DISAGREE %s pose %.17g,%.17g,%.17g,%.17g,%.17g,%.17g fcl=%d voxel=%d\n",
-                    collision::poseKindName(poses[i].kind), p.x, p.y, p.z, p.roll, p.pitch, p.yaw, fclAnswers[i],
-                    voxelAnswers[i]);
+                    collision::poseKindName(poses[i].kind), p.x, p.y, p.z, p.roll, p.pitch, p.yaw,
+                    fclAnswers[i], voxelAnswers[i]);
       }
     }
     std::printf("poses:            %zu (seed %llu; uniform/near-surface x yaw-only/SE3), %.1f%% collide\n",
                 poses.size(), static_cast<unsigned long long>(opt->seed),
                 100.0 * static_cast<double>(tf.collisions) / static_cast<double>(poses.size()));
-    std::printf("fcl:              %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns\n", tf.checksPerSecond, tf.p50ns,
-                tf.p95ns);
-    std::printf("voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns   (latency includes ~28 ns of timer)\n",
-                tv.checksPerSecond, tv.p50ns, tv.p95ns);
+    std::printf("fcl:              %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns\n", tf.checksPerSecond,
+                tf.p50ns, tf.p95ns);
+    std::printf(
+        "voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns   (latency includes ~28 ns of "
+        "timer)\n",
+        tv.checksPerSecond, tv.p50ns, tv.p95ns);
     for (std::size_t k = 0; k < 4; ++k) {
       std::size_t n = 0, hits = 0;
       for (std::size_t i = 0; i < poses.size(); ++i) {
@@ -178,8 +189,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
       if (n == 0) continue;
       const double dn = static_cast<double>(n);
       std::printf("  %-12s    %5.1f%% collide   fcl %8.0f ns/check   voxel %6.0f ns/check   ratio %6.1f\n",
-                  collision::poseKindName(static_cast<collision::PoseKind>(k)), 100.0 * static_cast<double>(hits) / dn,
-                  tf.kindNs[k] / dn, tv.kindNs[k] / dn, tf.kindNs[k] / std::max(tv.kindNs[k], 1.0));
+                  collision::poseKindName(static_cast<collision::PoseKind>(k)),
+                  100.0 * static_cast<double>(hits) / dn, tf.kindNs[k] / dn, tv.kindNs[k] / dn,
+                  tf.kindNs[k] / std::max(tv.kindNs[k], 1.0));
     }
     std::printf("ratio:            %.1f x\n", tv.checksPerSecond / tf.checksPerSecond);
     std::printf("disagreements:    %zu\n", disagreements);

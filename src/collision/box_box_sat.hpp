@@ -22,7 +22,8 @@ struct RobotBox {
 };
 
 /// True when FCL's box-box test reports an intersection between the voxel [lo, hi] and `box`.
-[[nodiscard]] inline bool fclBoxBoxIntersect(const double lo[3], const double hi[3], const RobotBox& box) noexcept {
+[[nodiscard]] inline bool fclBoxBoxIntersect(const double lo[3], const double hi[3],
+                                             const RobotBox& box) noexcept {
   const double* B = box.B;
   const auto& R = box.R;
   const auto& Q0 = box.Q;
@@ -51,17 +52,35 @@ struct RobotBox {
   const double* pp = p;
   auto sep = [](double tmp, double r) { return std::abs(tmp) - r > 0; };
   // u1 x v1..v3
-  if (sep(pp[2] * R[1][0] - pp[1] * R[2][0], A[1] * Q[2][0] + A[2] * Q[1][0] + B[1] * Q[0][2] + B[2] * Q[0][1])) return false;
-  if (sep(pp[2] * R[1][1] - pp[1] * R[2][1], A[1] * Q[2][1] + A[2] * Q[1][1] + B[0] * Q[0][2] + B[2] * Q[0][0])) return false;
-  if (sep(pp[2] * R[1][2] - pp[1] * R[2][2], A[1] * Q[2][2] + A[2] * Q[1][2] + B[0] * Q[0][1] + B[1] * Q[0][0])) return false;
+  if (sep(pp[2] * R[1][0] - pp[1] * R[2][0],
+          A[1] * Q[2][0] + A[2] * Q[1][0] + B[1] * Q[0][2] + B[2] * Q[0][1]))
+    return false;
+  if (sep(pp[2] * R[1][1] - pp[1] * R[2][1],
+          A[1] * Q[2][1] + A[2] * Q[1][1] + B[0] * Q[0][2] + B[2] * Q[0][0]))
+    return false;
+  if (sep(pp[2] * R[1][2] - pp[1] * R[2][2],
+          A[1] * Q[2][2] + A[2] * Q[1][2] + B[0] * Q[0][1] + B[1] * Q[0][0]))
+    return false;
   // u2 x v1..v3
-  if (sep(pp[0] * R[2][0] - pp[2] * R[0][0], A[0] * Q[2][0] + A[2] * Q[0][0] + B[1] * Q[1][2] + B[2] * Q[1][1])) return false;
-  if (sep(pp[0] * R[2][1] - pp[2] * R[0][1], A[0] * Q[2][1] + A[2] * Q[0][1] + B[0] * Q[1][2] + B[2] * Q[1][0])) return false;
-  if (sep(pp[0] * R[2][2] - pp[2] * R[0][2], A[0] * Q[2][2] + A[2] * Q[0][2] + B[0] * Q[1][1] + B[1] * Q[1][0])) return false;
+  if (sep(pp[0] * R[2][0] - pp[2] * R[0][0],
+          A[0] * Q[2][0] + A[2] * Q[0][0] + B[1] * Q[1][2] + B[2] * Q[1][1]))
+    return false;
+  if (sep(pp[0] * R[2][1] - pp[2] * R[0][1],
+          A[0] * Q[2][1] + A[2] * Q[0][1] + B[0] * Q[1][2] + B[2] * Q[1][0]))
+    return false;
+  if (sep(pp[0] * R[2][2] - pp[2] * R[0][2],
+          A[0] * Q[2][2] + A[2] * Q[0][2] + B[0] * Q[1][1] + B[1] * Q[1][0]))
+    return false;
   // u3 x v1..v3
-  if (sep(pp[1] * R[0][0] - pp[0] * R[1][0], A[0] * Q[1][0] + A[1] * Q[0][0] + B[1] * Q[2][2] + B[2] * Q[2][1])) return false;
-  if (sep(pp[1] * R[0][1] - pp[0] * R[1][1], A[0] * Q[1][1] + A[1] * Q[0][1] + B[0] * Q[2][2] + B[2] * Q[2][0])) return false;
-  if (sep(pp[1] * R[0][2] - pp[0] * R[1][2], A[0] * Q[1][2] + A[1] * Q[0][2] + B[0] * Q[2][1] + B[1] * Q[2][0])) return false;
+  if (sep(pp[1] * R[0][0] - pp[0] * R[1][0],
+          A[0] * Q[1][0] + A[1] * Q[0][0] + B[1] * Q[2][2] + B[2] * Q[2][1]))
+    return false;
+  if (sep(pp[1] * R[0][1] - pp[0] * R[1][1],
+          A[0] * Q[1][1] + A[1] * Q[0][1] + B[0] * Q[2][2] + B[2] * Q[2][0]))
+    return false;
+  if (sep(pp[1] * R[0][2] - pp[0] * R[1][2],
+          A[0] * Q[1][2] + A[1] * Q[0][2] + B[0] * Q[2][1] + B[1] * Q[2][0]))
+    return false;
   return true;
 }
 

@@ -16,7 +16,9 @@ struct BlockBits {
   std::vector<std::uint64_t> words;
   [[nodiscard]] std::size_t index(int x, int y, int z) const noexcept {
     return static_cast<std::size_t>(x) +
-           static_cast<std::size_t>(dims[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims[1]) * static_cast<std::size_t>(z));
+           static_cast<std::size_t>(dims[0]) *
+               (static_cast<std::size_t>(y) +
+                static_cast<std::size_t>(dims[1]) * static_cast<std::size_t>(z));
   }
   void set(int x, int y, int z) noexcept {
     const std::size_t i = index(x, y, z);
@@ -36,7 +38,8 @@ BlockBits occupiedBlocks(const VoxelGrid& grid, int log2) {
   for (int a = 0; a < 3; ++a) bits.dims[a] = (grid.dims()[a] + k - 1) / k;
   bits.words.assign((static_cast<std::size_t>(bits.dims[0]) * static_cast<std::size_t>(bits.dims[1]) *
                          static_cast<std::size_t>(bits.dims[2]) +
-                     63) / 64,
+                     63) /
+                        64,
                     0);
   constexpr int kBX = VoxelGrid::kBrickX, kBY = VoxelGrid::kBrickY, kBZ = VoxelGrid::kBrickZ;
   const auto& cd = grid.chunkDims();
@@ -49,8 +52,10 @@ BlockBits occupiedBlocks(const VoxelGrid& grid, int log2) {
           const std::uint32_t id = c->bricks[s];
           if (id == VoxelGrid::kEmptyBrick) continue;
           const int bx = cx * VoxelGrid::kChunkX + static_cast<int>(s % VoxelGrid::kChunkX);
-          const int by = cy * VoxelGrid::kChunkY + static_cast<int>((s / VoxelGrid::kChunkX) % VoxelGrid::kChunkY);
-          const int bz = cz * VoxelGrid::kChunkZ + static_cast<int>(s / (VoxelGrid::kChunkX * VoxelGrid::kChunkY));
+          const int by =
+              cy * VoxelGrid::kChunkY + static_cast<int>((s / VoxelGrid::kChunkX) % VoxelGrid::kChunkY);
+          const int bz =
+              cz * VoxelGrid::kChunkZ + static_cast<int>(s / (VoxelGrid::kChunkX * VoxelGrid::kChunkY));
           const VoxelGrid::Brick& b = grid.brick(id);
           for (int r = 0; r < kBY * kBZ; ++r) {
             std::uint64_t w = b.rows[static_cast<std::size_t>(r)];
@@ -74,8 +79,8 @@ BlockBits occupiedBlocks(const VoxelGrid& grid, int log2) {
 
 }  // namespace
 
-DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, double minBlock, std::size_t maxBytes,
-                                   std::size_t maxWork) {
+DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, double minBlock,
+                                   std::size_t maxBytes, std::size_t maxWork) {
   DistanceField df;
   if (grid.empty()) return df;
   int log2 = 0;
@@ -87,16 +92,19 @@ DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, dou
     const int smax = std::max(1, static_cast<int>(std::ceil(saturation / blockMetres)) + 1);
     double blocks = 1.0;
     for (int a = 0; a < 3; ++a) blocks *= (grid.dims()[a] + k - 1) / k + 2.0 * smax;
-    if (log2 < 10 && blocks / 8.0 > static_cast<double>(maxBytes)) continue;  // even the occupancy bits are too big
+    if (log2 < 10 && blocks / 8.0 > static_cast<double>(maxBytes))
+      continue;  // even the occupancy bits are too big
     const BlockBits occ = occupiedBlocks(grid, log2);
     // Surface blocks: an occupied block all of whose 26 neighbours are occupied is never the
     // nearest one (a neighbour towards any outside point is at least as near in the gap metric).
     auto forEachOccupied = [&occ](auto&& fn) {
-      const std::size_t nx = static_cast<std::size_t>(occ.dims[0]), ny = static_cast<std::size_t>(occ.dims[1]);
+      const std::size_t nx = static_cast<std::size_t>(occ.dims[0]),
+                        ny = static_cast<std::size_t>(occ.dims[1]);
       for (std::size_t w = 0; w < occ.words.size(); ++w) {
         for (std::uint64_t bits = occ.words[w]; bits != 0; bits &= bits - 1) {
           const std::size_t i = w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
-          fn(std::array<int, 3>{static_cast<int>(i % nx), static_cast<int>((i / nx) % ny), static_cast<int>(i / (nx * ny))});
+          fn(std::array<int, 3>{static_cast<int>(i % nx), static_cast<int>((i / nx) % ny),
+                                static_cast<int>(i / (nx * ny))});
         }
       }
     };
@@ -157,7 +165,8 @@ DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, dou
     std::vector<std::uint8_t> q(static_cast<std::size_t>(s2max) + 1);
     for (int s = 0; s <= s2max; ++s) {
       const double v = std::sqrt(static_cast<double>(s)) * 255.0 / smax * (1.0 - 1e-9);
-      q[static_cast<std::size_t>(s)] = s >= s2max ? 255 : static_cast<std::uint8_t>(std::min(254.0, std::floor(v)));
+      q[static_cast<std::size_t>(s)] =
+          s >= s2max ? 255 : static_cast<std::uint8_t>(std::min(254.0, std::floor(v)));
     }
     auto gap2 = [](int d) {
       const int g = std::max(std::abs(d) - 1, 0);
@@ -174,7 +183,8 @@ DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, dou
           if (gyz >= s2max) continue;
           const unsigned y = static_cast<unsigned>(b[1] + dy - f.origin_[1]);
           for (int dx = -smax; dx <= smax; ++dx) {
-            rowVals[static_cast<std::size_t>(dx + smax)] = q[static_cast<std::size_t>(std::min(gyz + gap2(dx), s2max))];
+            rowVals[static_cast<std::size_t>(dx + smax)] =
+                q[static_cast<std::size_t>(std::min(gyz + gap2(dx), s2max))];
           }
           const std::size_t rowBase = f.tileDims_[0] * (y / kTile + f.tileDims_[1] * (z / kTile));
           const std::size_t inTile = kTile * ((y % kTile) + kTile * (z % kTile));
@@ -193,7 +203,8 @@ DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, dou
     }
     // Occupied blocks far inside a solid: no stamp reaches them, but their clearance is 0.
     forEachOccupied([&](const std::array<int, 3>& b) {
-      const std::size_t x = static_cast<std::size_t>(b[0] - f.origin_[0]), y = static_cast<std::size_t>(b[1] - f.origin_[1]),
+      const std::size_t x = static_cast<std::size_t>(b[0] - f.origin_[0]),
+                        y = static_cast<std::size_t>(b[1] - f.origin_[1]),
                         z = static_cast<std::size_t>(b[2] - f.origin_[2]);
       f.tiles_[f.tileIds_[x / kTile + f.tileDims_[0] * (y / kTile + f.tileDims_[1] * (z / kTile))]]
               [x % kTile + kTile * ((y % kTile) + kTile * (z % kTile))] = 0;

@@ -23,9 +23,13 @@ constexpr std::uint64_t bitRange(int lo, int hi) noexcept {  // bits lo..hi, 0 <
 }
 
 // floor() and ceil() for x >= -8 without a libm call; the margins make the last-ulp rounding harmless.
-inline int floorInt(double x) noexcept { return static_cast<int>(x + 8.0) - 8; }
+inline int floorInt(double x) noexcept {
+  return static_cast<int>(x + 8.0) - 8;
+}
 // floor() for |x| < 2^30.
-inline int floorWide(double x) noexcept { return static_cast<int>(x + 1073741824.0) - 1073741824; }
+inline int floorWide(double x) noexcept {
+  return static_cast<int>(x + 1073741824.0) - 1073741824;
+}
 inline int ceilInt(double x) noexcept {
   const double y = x + 8.0;
   const int t = static_cast<int>(y);
@@ -57,7 +61,8 @@ struct RowClassifier {
   double xLo = 0.0, xHi = 0.0, maxX = 0.0;
   bool never = false;  // some width is negative: no centre qualifies
 
-  RowClassifier(const Slab slabs[3], const double c[3], const double w[3], double xLimit, double s, double maxIndex) {
+  RowClassifier(const Slab slabs[3], const double c[3], const double w[3], double xLimit, double s,
+                double maxIndex) {
     maxX = maxIndex;
     xLo = (-xLimit - 0.5 * s + c[0]) / s;
     xHi = (xLimit - 0.5 * s + c[0]) / s;
@@ -95,7 +100,8 @@ struct RowClassifier {
       b = std::min(b, hi[m] - t);
     }
     if (!(a <= b)) return Range{1, 0};
-    return Range{std::max(ceilInt(std::clamp(a, -4.0, maxX)), xa), std::min(floorInt(std::clamp(b, -4.0, maxX)), xb)};
+    return Range{std::max(ceilInt(std::clamp(a, -4.0, maxX)), xa),
+                 std::min(floorInt(std::clamp(b, -4.0, maxX)), xb)};
   }
 };
 
@@ -106,8 +112,8 @@ Eigen::Matrix3d fclRotation(const core::Pose& p) noexcept {
   const double cr = hr == 0 ? 1.0 : std::cos(hr), sr = hr == 0 ? hr : std::sin(hr);
   const double cp = hp == 0 ? 1.0 : std::cos(hp), sp = hp == 0 ? hp : std::sin(hp);
   const double cy = std::cos(hy), sy = std::sin(hy);
-  const core::QuaternionWxyz q{cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-                               cr * cp * sy - sr * sp * cy};
+  const core::QuaternionWxyz q{cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                               cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy};
   return Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
 }
 
@@ -115,7 +121,6 @@ struct ShellRow {
   int base, j, k;
   std::uint64_t bits;
 };
-
 
 }  // namespace
 
@@ -161,11 +166,13 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
     // The clearance of the centre's block exceeds the bounding sphere.
     if (!field_.empty()) {
       const double invK = 1.0 / field_.cellsPerBlock();
-      centreClearance = field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK));
+      centreClearance =
+          field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK));
       if (centreClearance > radius_ + slack_) return false;
     }
     if (std::min(box_.x, std::min(box_.y, box_.z)) * invRes > 1e-3 &&
-        grid_.occupied(floorInt(std::clamp(u[0], -4.0, dims[0] + 4.0)), floorInt(std::clamp(u[1], -4.0, dims[1] + 4.0)),
+        grid_.occupied(floorInt(std::clamp(u[0], -4.0, dims[0] + 4.0)),
+                       floorInt(std::clamp(u[1], -4.0, dims[1] + 4.0)),
                        floorInt(std::clamp(u[2], -4.0, dims[2] + 4.0)))) {
       return true;
     }

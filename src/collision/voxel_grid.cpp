@@ -18,8 +18,8 @@ struct Leaf {
 
 // FCL's OcTreeShapeIntersectRecurse without cost sources: descends occupied inner nodes only and
 // reports the occupied leaves it reaches.
-void collectLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, std::array<int, 3> key, int size,
-                   double occupiedLogOdds, std::vector<Leaf>& out) {
+void collectLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, std::array<int, 3> key,
+                   int size, double occupiedLogOdds, std::vector<Leaf>& out) {
   const double logOdds = node->getLogOdds();
   if (!tree.nodeHasChildren(node)) {
     if (logOdds >= occupiedLogOdds) out.push_back({key, size});
@@ -50,12 +50,15 @@ constexpr std::uint64_t bitRange(int lo, int hi) noexcept {  // bits lo..hi incl
 }
 
 std::uint64_t packCell(int i, int j, int k) noexcept {
-  return static_cast<std::uint64_t>(i) | (static_cast<std::uint64_t>(j) << 21) | (static_cast<std::uint64_t>(k) << 42);
+  return static_cast<std::uint64_t>(i) | (static_cast<std::uint64_t>(j) << 21) |
+         (static_cast<std::uint64_t>(k) << 42);
 }
 
 }  // namespace
 
-VoxelGrid::VoxelGrid() : chunks_(1), bricks_(2), rowSummaries_{0, 0xFFFF} { bricks_[kFullBrick].rows.fill(~0ull); }
+VoxelGrid::VoxelGrid() : chunks_(1), bricks_(2), rowSummaries_{0, 0xFFFF} {
+  bricks_[kFullBrick].rows.fill(~0ull);
+}
 
 VoxelGrid VoxelGrid::build(const octomap::OcTree& tree) {
   VoxelGrid g;
@@ -64,7 +67,8 @@ VoxelGrid VoxelGrid::build(const octomap::OcTree& tree) {
   const int keys = 1 << depth;
   std::vector<Leaf> leaves;
   if (tree.getRoot() != nullptr) {
-    collectLeaves(tree, tree.getRoot(), {0, 0, 0}, keys, static_cast<double>(tree.getOccupancyThresLog()), leaves);
+    collectLeaves(tree, tree.getRoot(), {0, 0, 0}, keys, static_cast<double>(tree.getOccupancyThresLog()),
+                  leaves);
   }
   if (leaves.empty()) return g;
 
@@ -170,19 +174,24 @@ std::uint32_t& VoxelGrid::brickSlot(int bx, int by, int bz) {
     chunks_.emplace_back();
   }
   Chunk& chunk = chunks_[chunkIds_[c]];
-  return chunk.bricks[static_cast<std::size_t>(bx % kChunkX + kChunkX * (by % kChunkY + kChunkY * (bz % kChunkZ)))];
+  return chunk
+      .bricks[static_cast<std::size_t>(bx % kChunkX + kChunkX * (by % kChunkY + kChunkY * (bz % kChunkZ)))];
 }
 
 void VoxelGrid::fillBox(const std::array<int, 3>& lo, const std::array<int, 3>& hi) {
   for (int bz = lo[2] / kBrickZ; bz <= hi[2] / kBrickZ; ++bz) {
-    const int z0 = std::max(lo[2], bz * kBrickZ) - bz * kBrickZ, z1 = std::min(hi[2], bz * kBrickZ + kBrickZ - 1) - bz * kBrickZ;
+    const int z0 = std::max(lo[2], bz * kBrickZ) - bz * kBrickZ,
+              z1 = std::min(hi[2], bz * kBrickZ + kBrickZ - 1) - bz * kBrickZ;
     for (int by = lo[1] / kBrickY; by <= hi[1] / kBrickY; ++by) {
-      const int y0 = std::max(lo[1], by * kBrickY) - by * kBrickY, y1 = std::min(hi[1], by * kBrickY + kBrickY - 1) - by * kBrickY;
+      const int y0 = std::max(lo[1], by * kBrickY) - by * kBrickY,
+                y1 = std::min(hi[1], by * kBrickY + kBrickY - 1) - by * kBrickY;
       for (int bx = lo[0] / kBrickX; bx <= hi[0] / kBrickX; ++bx) {
-        const int x0 = std::max(lo[0], bx * kBrickX) - bx * kBrickX, x1 = std::min(hi[0], bx * kBrickX + kBrickX - 1) - bx * kBrickX;
+        const int x0 = std::max(lo[0], bx * kBrickX) - bx * kBrickX,
+                  x1 = std::min(hi[0], bx * kBrickX + kBrickX - 1) - bx * kBrickX;
         std::uint32_t& slot = brickSlot(bx, by, bz);
         if (slot == kFullBrick) continue;
-        const bool whole = x0 == 0 && x1 == kBrickX - 1 && y0 == 0 && y1 == kBrickY - 1 && z0 == 0 && z1 == kBrickZ - 1;
+        const bool whole =
+            x0 == 0 && x1 == kBrickX - 1 && y0 == 0 && y1 == kBrickY - 1 && z0 == 0 && z1 == kBrickZ - 1;
         if (whole && slot == kEmptyBrick) {
           slot = kFullBrick;
           continue;
@@ -214,7 +223,8 @@ void VoxelGrid::finish() {
       if (id == kEmptyBrick) continue;
       if (id != kFullBrick) {
         const Brick& b = bricks_[id];
-        const bool full = std::all_of(b.rows.begin(), b.rows.end(), [](std::uint64_t r) { return r == ~0ull; });
+        const bool full =
+            std::all_of(b.rows.begin(), b.rows.end(), [](std::uint64_t r) { return r == ~0ull; });
         if (full) {
           id = kFullBrick;
         } else {
@@ -232,7 +242,8 @@ void VoxelGrid::finish() {
   rowSummaries_.assign(bricks_.size(), 0);
   for (std::size_t id = 0; id < bricks_.size(); ++id) {
     for (std::size_t r = 0; r < bricks_[id].rows.size(); ++r) {
-      if (bricks_[id].rows[r] != 0) rowSummaries_[id] = static_cast<std::uint16_t>(rowSummaries_[id] | (1u << r));
+      if (bricks_[id].rows[r] != 0)
+        rowSummaries_[id] = static_cast<std::uint16_t>(rowSummaries_[id] | (1u << r));
     }
   }
   chunks_.shrink_to_fit();
@@ -247,7 +258,8 @@ void VoxelGrid::finish() {
   const std::size_t sparseBytes = chunkIds_.size() * sizeof(std::uint32_t) + chunks_.size() * sizeof(Chunk) +
                                   bricks_.size() * sizeof(Brick);
   const std::size_t denseBytes = words * sizeof(std::uint64_t);
-  if (occupiedCells_ == 0 || denseBytes > kDenseRowBytes || denseBytes > std::max<std::size_t>(2 * sparseBytes, 1u << 20)) {
+  if (occupiedCells_ == 0 || denseBytes > kDenseRowBytes ||
+      denseBytes > std::max<std::size_t>(2 * sparseBytes, 1u << 20)) {
     return;
   }
   std::vector<std::uint64_t> dense(words, 0);
@@ -255,8 +267,9 @@ void VoxelGrid::finish() {
     for (int j = 0; j < dims_[1]; ++j) {
       for (int b = 0; b < denseWords_; ++b) {
         dense[static_cast<std::size_t>(b) +
-              static_cast<std::size_t>(denseWords_) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k))] =
-            rowWord(b, j, k);
+              static_cast<std::size_t>(denseWords_) *
+                  (static_cast<std::size_t>(j) +
+                   static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k))] = rowWord(b, j, k);
       }
     }
   }
@@ -306,9 +319,12 @@ bool VoxelGrid::anyBrickIn(const int lo[3], const int hi[3]) const noexcept {
       for (int cx = a[0] / kCells[0]; cx <= b[0] / kCells[0]; ++cx) {
         const Chunk* c = chunk(cx, cy, cz);
         if (c == nullptr) continue;
-        const int bx0 = std::max(a[0] / kBrickX - cx * kChunkX, 0), bx1 = std::min(b[0] / kBrickX - cx * kChunkX, kChunkX - 1);
-        const int by0 = std::max(a[1] / kBrickY - cy * kChunkY, 0), by1 = std::min(b[1] / kBrickY - cy * kChunkY, kChunkY - 1);
-        const int bz0 = std::max(a[2] / kBrickZ - cz * kChunkZ, 0), bz1 = std::min(b[2] / kBrickZ - cz * kChunkZ, kChunkZ - 1);
+        const int bx0 = std::max(a[0] / kBrickX - cx * kChunkX, 0),
+                  bx1 = std::min(b[0] / kBrickX - cx * kChunkX, kChunkX - 1);
+        const int by0 = std::max(a[1] / kBrickY - cy * kChunkY, 0),
+                  by1 = std::min(b[1] / kBrickY - cy * kChunkY, kChunkY - 1);
+        const int bz0 = std::max(a[2] / kBrickZ - cz * kChunkZ, 0),
+                  bz1 = std::min(b[2] / kBrickZ - cz * kChunkZ, kChunkZ - 1);
         const std::uint64_t mask = (bitRange(bx0, bx1) * 0x1111111111111111ull) &
                                    bitRange(by0 * kChunkX, by1 * kChunkX + kChunkX - 1);
         for (int z = bz0; z <= bz1; ++z) {

@@ -11,7 +11,8 @@
 namespace voxbench::collision {
 namespace {
 
-void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses, std::uint64_t seed) {
+void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses,
+                     std::uint64_t seed) {
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
   ASSERT_TRUE(map.ok()) << map.error().describe();
   const FclChecker fcl(map.value(), box);
@@ -21,8 +22,9 @@ void expectAgreement(const std::string& file, const core::BoxSize& box, std::siz
     const bool expected = fcl.collides(s.pose);
     collisions += expected ? 1 : 0;
     if (voxel.collides(s.pose) != expected && ++disagreements <= 5) {
-      ADD_FAILURE() << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y << "," << s.pose.z << ","
-                    << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw << ": fcl says " << expected;
+      ADD_FAILURE() << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y << "," << s.pose.z
+                    << "," << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw << ": fcl says "
+                    << expected;
     }
   }
   EXPECT_EQ(disagreements, 0u);

@@ -18,7 +18,9 @@ namespace {
 constexpr double kRes = 0.5;
 
 // Tree with 0.5 m cells; cell (i, j, k) spans [i, i + 1] * 0.5 m on each axis.
-std::shared_ptr<octomap::OcTree> emptyTree() { return std::make_shared<octomap::OcTree>(kRes); }
+std::shared_ptr<octomap::OcTree> emptyTree() {
+  return std::make_shared<octomap::OcTree>(kRes);
+}
 
 octomap::OcTreeKey cellKey(const octomap::OcTree& tree, int i, int j, int k) {
   return tree.coordToKey((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes);
@@ -56,10 +58,10 @@ env::Map singleCell() {
 TEST_P(BothCheckers, BoxWhoseFaceExactlyTouchesAVoxelFaceCollides) {
   const env::Map map = singleCell();
   auto checker = make(map, {1.0, 1.0, 1.0});
-  EXPECT_TRUE(checker->collides(at(1.0, 0.25, 0.25)));    // box x in [0.5, 1.5]
-  EXPECT_TRUE(checker->collides(at(0.25, -0.5, 0.25)));   // box y in [-1, 0]
-  EXPECT_TRUE(checker->collides(at(0.25, 0.25, 1.0)));    // box z in [0.5, 1.5]
-  EXPECT_TRUE(checker->collides(at(1.0, 1.0, 1.0)));      // touching at the corner (0.5, 0.5, 0.5)
+  EXPECT_TRUE(checker->collides(at(1.0, 0.25, 0.25)));   // box x in [0.5, 1.5]
+  EXPECT_TRUE(checker->collides(at(0.25, -0.5, 0.25)));  // box y in [-1, 0]
+  EXPECT_TRUE(checker->collides(at(0.25, 0.25, 1.0)));   // box z in [0.5, 1.5]
+  EXPECT_TRUE(checker->collides(at(1.0, 1.0, 1.0)));     // touching at the corner (0.5, 0.5, 0.5)
 }
 
 TEST_P(BothCheckers, BoxJustApartFromAVoxelIsFree) {
@@ -101,7 +103,8 @@ TEST_P(BothCheckers, FreeUnknownAndUncertainSpaceDoesNotCollide) {
   auto tree = emptyTree();
   tree->setOccupancyThres(0.7);  // so that log-odds 0.1 is uncertain, neither free nor occupied
   occupy(*tree, 10, 0, 0);       // far away, occupied
-  for (int i = 0; i < 4; ++i) tree->setNodeValue(cellKey(*tree, i, 0, 0), tree->getClampingThresMinLog());  // free
+  for (int i = 0; i < 4; ++i)
+    tree->setNodeValue(cellKey(*tree, i, 0, 0), tree->getClampingThresMinLog());  // free
   tree->setNodeValue(cellKey(*tree, 0, 2, 0), 0.1f);  // uncertain: 0 < log-odds < threshold
   const env::Map map = toMap(tree);
   auto checker = make(map, {1.0, 1.0, 1.0});
@@ -135,11 +138,11 @@ TEST_P(BothCheckers, LongThinBoxNextToAWallCollidesAtOneHeadingAndNotTheOther) {
   }
   const env::Map map = toMap(tree);
   auto checker = make(map, {4.0, 0.4, 0.4});
-  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, 0.0)));        // along x: reaches x = 2.2
-  EXPECT_FALSE(checker->collides(at(0.2, 0.0, 1.0, M_PI / 2)));  // along y: x in [0, 0.4]
-  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, M_PI)));       // backwards is still along x
-  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, 0.0, M_PI / 2)));         // rolled about x: still along x
-  EXPECT_FALSE(checker->collides(at(0.2, 0.0, 1.0, 0.0, 0.0, M_PI / 2)));   // pitched upright: x in [0, 0.4]
+  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, 0.0)));                  // along x: reaches x = 2.2
+  EXPECT_FALSE(checker->collides(at(0.2, 0.0, 1.0, M_PI / 2)));            // along y: x in [0, 0.4]
+  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, M_PI)));                 // backwards is still along x
+  EXPECT_TRUE(checker->collides(at(0.2, 0.0, 1.0, 0.0, M_PI / 2)));        // rolled about x: still along x
+  EXPECT_FALSE(checker->collides(at(0.2, 0.0, 1.0, 0.0, 0.0, M_PI / 2)));  // pitched upright: x in [0, 0.4]
 }
 
 TEST_P(BothCheckers, OccupiedLeafUnderAnUncertainInnerNodeIsIgnoredAsFclDoes) {
@@ -152,7 +155,8 @@ TEST_P(BothCheckers, OccupiedLeafUnderAnUncertainInnerNodeIsIgnoredAsFclDoes) {
   const octomap::OcTreeKey key = cellKey(*tree, 0, 0, 0);
   for (unsigned d = 0; d + 1 < tree->getTreeDepth(); ++d) {
     node->setLogOdds(0.1f);
-    node = tree->getNodeChild(node, octomap::computeChildIdx(key, static_cast<int>(tree->getTreeDepth() - 1 - d)));
+    node = tree->getNodeChild(node,
+                              octomap::computeChildIdx(key, static_cast<int>(tree->getTreeDepth() - 1 - d)));
   }
   const env::Map map(tree, "test", "OcTree");
   auto checker = make(map, {1.0, 1.0, 1.0});
@@ -160,7 +164,9 @@ TEST_P(BothCheckers, OccupiedLeafUnderAnUncertainInnerNodeIsIgnoredAsFclDoes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Checkers, BothCheckers, ::testing::Values("fcl", "voxel"),
-                         [](const ::testing::TestParamInfo<const char*>& param) { return std::string(param.param); });
+                         [](const ::testing::TestParamInfo<const char*>& param) {
+                           return std::string(param.param);
+                         });
 
 TEST(MakeChecker, KnowsTheVoxelCheckerAndListsValidNamesForUnknownOnes) {
   const env::Map map = singleCell();

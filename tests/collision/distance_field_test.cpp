@@ -9,10 +9,10 @@
 #include <random>
 #include <vector>
 
+#include "voxbench/collision/distance_field.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/collision/pose_sampler.hpp"
 #include "voxbench/collision/synthetic_map.hpp"
-#include "voxbench/collision/distance_field.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
 #include "voxbench/collision/voxel_grid.hpp"
 #include "voxbench/env/map.hpp"
@@ -23,7 +23,8 @@ namespace {
 constexpr double kRes = 0.1;
 
 void occupy(octomap::OcTree& tree, int i, int j, int k) {
-  tree.setNodeValue(tree.coordToKey((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes), tree.getClampingThresMaxLog());
+  tree.setNodeValue(tree.coordToKey((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes),
+                    tree.getClampingThresMaxLog());
 }
 
 // Random cells in a 4 x 4 x 2 m region, a solid 6^3-cell block (interior blocks) and a coarse leaf.
@@ -44,7 +45,8 @@ env::Map randomMap(std::uint64_t seed, std::vector<std::array<int, 3>>& cells) {
     }
   }
   // An 8^3-cell pruned leaf at cells [-8, -1]^3.
-  setLeaf(*tree, tree->coordToKey(-0.75, -0.75, -0.75), tree->getTreeDepth() - 3, tree->getClampingThresMaxLog());
+  setLeaf(*tree, tree->coordToKey(-0.75, -0.75, -0.75), tree->getTreeDepth() - 3,
+          tree->getClampingThresMaxLog());
   for (int i = -8; i < 0; ++i) {
     for (int j = -8; j < 0; ++j) {
       for (int k = -8; k < 0; ++k) cells.push_back({i, j, k});
@@ -85,7 +87,8 @@ TEST(DistanceField, NeverExceedsTheTrueClearanceOnRandomPoints) {
     for (int n = 0; n < 4000; ++n) {
       const double p[3] = {ux(rng), ux(rng), uz(rng)};
       int b[3];
-      for (int a = 0; a < 3; ++a) b[a] = static_cast<int>(std::floor((p[a] - grid.boundary(a, 0)) / kRes / k));
+      for (int a = 0; a < 3; ++a)
+        b[a] = static_cast<int>(std::floor((p[a] - grid.boundary(a, 0)) / kRes / k));
       const double bound = df.lowerBound(b[0], b[1], b[2]);
       const double truth = trueClearance(cells, p);
       ASSERT_LE(bound, truth + 1e-12) << "k " << k << " at " << p[0] << "," << p[1] << "," << p[2];
@@ -101,7 +104,8 @@ TEST(DistanceField, NeverExceedsTheTrueClearanceOnRandomPoints) {
   }
   // Inside the solid block and the coarse leaf the bound is 0.
   const DistanceField df = DistanceField::build(grid, 1.2, 0.1);
-  const int o[3] = {static_cast<int>(std::lround(-grid.boundary(0, 0) / kRes)), static_cast<int>(std::lround(-grid.boundary(1, 0) / kRes)),
+  const int o[3] = {static_cast<int>(std::lround(-grid.boundary(0, 0) / kRes)),
+                    static_cast<int>(std::lround(-grid.boundary(1, 0) / kRes)),
                     static_cast<int>(std::lround(-grid.boundary(2, 0) / kRes))};
   EXPECT_EQ(df.at(22 + o[0], 6 + o[1], 4 + o[2]), 0);
   EXPECT_EQ(df.at(-4 + o[0], -4 + o[1], -4 + o[2]), 0);
@@ -130,8 +134,8 @@ TEST(DistanceField, APoseJustBeyondTheBoundIsFreeForFcl) {
       break;
     }
   }
-  ASSERT_GT(firstFree, 0.1 + radius);                      // never closer than the sphere allows
-  EXPECT_LT(firstFree, 0.1 + radius + 2.5 * k * kRes);      // and not far beyond it
+  ASSERT_GT(firstFree, 0.1 + radius);                   // never closer than the sphere allows
+  EXPECT_LT(firstFree, 0.1 + radius + 2.5 * k * kRes);  // and not far beyond it
   for (double yaw : {0.0, 0.3, M_PI / 4, 1.2}) {
     for (double roll : {0.0, 0.7}) {
       const core::Pose p{firstFree, 0.05, 0.05, roll, 0.4 * roll, yaw};
@@ -159,7 +163,8 @@ TEST_P(BundledMap, FreeAnswersFromTheBoundAgreeWithFcl) {
   for (const PoseSample& s : samplePoses(map.value(), box, 20000, 21)) {
     int b[3];
     const double p[3] = {s.pose.x, s.pose.y, s.pose.z};
-    for (int a = 0; a < 3; ++a) b[a] = static_cast<int>(std::floor((p[a] - g.boundary(a, 0)) / g.resolution() / k));
+    for (int a = 0; a < 3; ++a)
+      b[a] = static_cast<int>(std::floor((p[a] - g.boundary(a, 0)) / g.resolution() / k));
     if (df.lowerBound(b[0], b[1], b[2]) <= radius) continue;
     ++cleared;
     ASSERT_FALSE(fcl.collides(s.pose)) << poseKindName(s.kind);
@@ -167,7 +172,8 @@ TEST_P(BundledMap, FreeAnswersFromTheBoundAgreeWithFcl) {
   EXPECT_GT(cleared, 20);
 }
 
-INSTANTIATE_TEST_SUITE_P(DistanceField, BundledMap, ::testing::Values("forest_gen_forest0.bt", "vox_nav_botanbot_f.bt"));
+INSTANTIATE_TEST_SUITE_P(DistanceField, BundledMap,
+                         ::testing::Values("forest_gen_forest0.bt", "vox_nav_botanbot_f.bt"));
 
 }  // namespace
 }  // namespace voxbench::collision

@@ -16,7 +16,8 @@ std::filesystem::path writeFile(const std::string& name, const std::string& text
 }
 
 TEST(PoseFile, ReadsOnePosePerLineSkippingBlanksAndComments) {
-  const auto path = writeFile("voxbench_poses_ok.csv", "# x,y,z,roll,pitch,yaw\n1,2,3,0.1,0.2,0.3\n\n -1 , 0 ,0.5,0,0,3.14\n");
+  const auto path = writeFile("voxbench_poses_ok.csv",
+                              "# x,y,z,roll,pitch,yaw\n1,2,3,0.1,0.2,0.3\n\n -1 , 0 ,0.5,0,0,3.14\n");
   auto poses = readPoseFile(path);
   ASSERT_TRUE(poses.ok()) << poses.error().describe();
   ASSERT_EQ(poses->size(), 2u);

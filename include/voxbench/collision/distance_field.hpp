@@ -47,7 +47,8 @@ class DistanceField {
                    z = static_cast<unsigned>(bz - origin_[2]);
     if (x >= extent_[0] || y >= extent_[1] || z >= extent_[2]) return 255;
     const std::uint32_t id =
-        tileIds_[(x / kTile) + tileDims_[0] * ((y / kTile) + tileDims_[1] * static_cast<std::size_t>(z / kTile))];
+        tileIds_[(x / kTile) +
+                 tileDims_[0] * ((y / kTile) + tileDims_[1] * static_cast<std::size_t>(z / kTile))];
     if (id == 0) return 255;
     return tiles_[id][(x % kTile) + kTile * ((y % kTile) + kTile * (z % kTile))];
   }

@@ -28,7 +28,9 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] bool collides(const core::Pose& pose) const override;
   [[nodiscard]] core::BoxSize box() const noexcept override { return box_; }
   [[nodiscard]] std::string_view name() const noexcept override { return "voxel"; }
-  [[nodiscard]] std::size_t memoryBytes() const noexcept override { return grid_.memoryBytes() + blocks_.memoryBytes() + field_.memoryBytes(); }
+  [[nodiscard]] std::size_t memoryBytes() const noexcept override {
+    return grid_.memoryBytes() + blocks_.memoryBytes() + field_.memoryBytes();
+  }
 
   [[nodiscard]] const VoxelGrid& grid() const noexcept { return grid_; }
   /// The clearance field used for quick free answers.
@@ -40,10 +42,10 @@ class VoxelChecker final : public CollisionChecker {
   VoxelGrid grid_;
   VoxelGrid blocks_;  // 4^3-block occupancy of grid_
   DistanceField field_;
-  double radius_ = 0.0;        // half the box diagonal, m
-  int sub_[3] = {1, 1, 1};     // sphere cover: sub-boxes per robot axis
-  double subRadius_ = 0.0;     // half a sub-box diagonal, m
-  double slack_ = 0.0;         // clearance margin against rounding, m
+  double radius_ = 0.0;     // half the box diagonal, m
+  int sub_[3] = {1, 1, 1};  // sphere cover: sub-boxes per robot axis
+  double subRadius_ = 0.0;  // half a sub-box diagonal, m
+  double slack_ = 0.0;      // clearance margin against rounding, m
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };

@@ -32,8 +32,8 @@ namespace voxbench::collision {
 
 class VoxelGrid {
  public:
-  static constexpr int kBrickX = 64, kBrickY = 4, kBrickZ = 4;    // cells per brick
-  static constexpr int kChunkX = 4, kChunkY = 16, kChunkZ = 16;   // bricks per chunk
+  static constexpr int kBrickX = 64, kBrickY = 4, kBrickZ = 4;     // cells per brick
+  static constexpr int kChunkX = 4, kChunkY = 16, kChunkZ = 16;    // bricks per chunk
   static constexpr std::uint32_t kEmptyBrick = 0, kFullBrick = 1;  // shared brick ids
 
   /// 16 x-rows of 64 cells; row index = y + 4 * z (cells within the brick), bit = x.
@@ -98,19 +98,21 @@ class VoxelGrid {
   /// Occupancy bits of cells [64 bx, 64 bx + 63] of x-row (j, k) (bit = x - 64 bx); 0 outside.
   [[nodiscard]] std::uint64_t rowWord(int bx, int j, int k) const noexcept {
     if (!dense_.empty()) {
-      if (static_cast<unsigned>(bx) >= static_cast<unsigned>(denseWords_) || static_cast<unsigned>(j) >= static_cast<unsigned>(dims_[1]) ||
+      if (static_cast<unsigned>(bx) >= static_cast<unsigned>(denseWords_) ||
+          static_cast<unsigned>(j) >= static_cast<unsigned>(dims_[1]) ||
           static_cast<unsigned>(k) >= static_cast<unsigned>(dims_[2])) {
         return 0;
       }
       return dense_[static_cast<std::size_t>(bx) +
                     static_cast<std::size_t>(denseWords_) *
-                        (static_cast<std::size_t>(j) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k))];
+                        (static_cast<std::size_t>(j) +
+                         static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(k))];
     }
     const int by = j / kBrickY, bz = k / kBrickZ;
     const Chunk* c = chunk(bx / kChunkX, by / kChunkY, bz / kChunkZ);
     if (c == nullptr || j < 0 || k < 0 || bx < 0) return 0;
-    const std::uint32_t id =
-        c->bricks[static_cast<std::size_t>(bx % kChunkX + kChunkX * (by % kChunkY + kChunkY * (bz % kChunkZ)))];
+    const std::uint32_t id = c->bricks[static_cast<std::size_t>(
+        bx % kChunkX + kChunkX * (by % kChunkY + kChunkY * (bz % kChunkZ)))];
     return bricks_[id].rows[static_cast<std::size_t>(j % kBrickY + kBrickY * (k % kBrickZ))];
   }
   [[nodiscard]] const std::array<int, 3>& chunkDims() const noexcept { return chunkDims_; }
@@ -129,10 +131,11 @@ class VoxelGrid {
   [[nodiscard]] std::size_t index(int cx, int cy, int cz) const noexcept {
     return static_cast<std::size_t>(cx) +
            static_cast<std::size_t>(chunkDims_[0]) *
-               (static_cast<std::size_t>(cy) + static_cast<std::size_t>(chunkDims_[1]) * static_cast<std::size_t>(cz));
+               (static_cast<std::size_t>(cy) +
+                static_cast<std::size_t>(chunkDims_[1]) * static_cast<std::size_t>(cz));
   }
   void fillBox(const std::array<int, 3>& lo, const std::array<int, 3>& hi);  // inclusive cell ranges
-  void orRow(int bx, int j, int k, std::uint64_t bits);                       // row (j, k) of brick column bx
+  void orRow(int bx, int j, int k, std::uint64_t bits);                      // row (j, k) of brick column bx
   std::uint32_t& brickSlot(int bx, int by, int bz);
   void finish();
 
@@ -141,9 +144,9 @@ class VoxelGrid {
   std::array<int, 3> keyOrigin_{};
   std::array<int, 3> chunkDims_{};
   std::array<std::vector<double>, 3> boundaries_{};
-  std::vector<std::uint32_t> chunkIds_;  // dense over chunk coordinates, 0 = no chunk
-  std::vector<Chunk> chunks_;            // chunks_[0] is unused
-  std::vector<Brick> bricks_;            // bricks_[0] empty, bricks_[1] full
+  std::vector<std::uint32_t> chunkIds_;      // dense over chunk coordinates, 0 = no chunk
+  std::vector<Chunk> chunks_;                // chunks_[0] is unused
+  std::vector<Brick> bricks_;                // bricks_[0] empty, bricks_[1] full
   std::vector<std::uint16_t> rowSummaries_;  // per brick: non-empty rows
   std::size_t occupiedCells_ = 0;
   std::vector<std::uint64_t> dense_;  // every x-row word, when small enough (x-word fastest, then y, z)
