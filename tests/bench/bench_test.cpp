@@ -15,7 +15,7 @@
 #include <sstream>
 #include <thread>
 
-#include "../support/synthetic_map.hpp"
+#include "../support/wall_world.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bench/export.hpp"
 #include "voxbench/bench/isolate.hpp"
@@ -30,22 +30,8 @@ namespace {
 namespace fs = std::filesystem;
 using bench::RunStatus;
 
-class BenchTest : public ::testing::Test {
+class BenchTest : public testing::WallWorld {
  protected:
-  static void SetUpTestSuite() {
-    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-    dir_ = new testing::TempDir();
-    mapPath_ = new fs::path(testing::writeBt(testing::wallWithGap(), *dir_ / "wall.bt"));
-    auto loaded = env::loadMap(*mapPath_);
-    ASSERT_TRUE(loaded.ok()) << loaded.error().describe();
-    map_ = new env::Map(std::move(loaded.value()));
-  }
-  static void TearDownTestSuite() {
-    delete map_;
-    delete mapPath_;
-    delete dir_;
-  }
-
   // A small config on the wall map; `extra` YAML lines ("key: value\n") override or add keys.
   static std::string yaml(const std::string& planners, const std::string& extra = "") {
     std::string base = baseYaml(planners);
@@ -82,14 +68,7 @@ class BenchTest : public ::testing::Test {
     EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error().describe());
     return c.ok() ? c.value() : config::BenchmarkConfig{};
   }
-
-  static testing::TempDir* dir_;
-  static fs::path* mapPath_;
-  static env::Map* map_;
 };
-testing::TempDir* BenchTest::dir_ = nullptr;
-fs::path* BenchTest::mapPath_ = nullptr;
-env::Map* BenchTest::map_ = nullptr;
 
 // Counts rows of `sql` in the database at `db`.
 long long countRows(const fs::path& db, const std::string& sql) {

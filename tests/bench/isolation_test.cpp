@@ -12,7 +12,7 @@
 
 #include <ompl/util/Console.h>
 
-#include "../support/synthetic_map.hpp"
+#include "../support/wall_world.hpp"
 #include "voxbench/bench/debug_planner.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bench/export.hpp"
@@ -27,21 +27,11 @@ namespace {
 namespace fs = std::filesystem;
 using bench::RunStatus;
 
-class IsolationTest : public ::testing::Test {
+class IsolationTest : public testing::WallWorld {
  protected:
   static void SetUpTestSuite() {
     bench::registerDebugPlanners();
-    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);  // the in-process tests' planners are quiet
-    dir_ = new testing::TempDir();
-    mapPath_ = new fs::path(testing::writeBt(testing::wallWithGap(), *dir_ / "wall.bt"));
-    auto loaded = env::loadMap(*mapPath_);
-    ASSERT_TRUE(loaded.ok()) << loaded.error().describe();
-    map_ = new env::Map(std::move(loaded.value()));
-  }
-  static void TearDownTestSuite() {
-    delete map_;
-    delete mapPath_;
-    delete dir_;
+    WallWorld::SetUpTestSuite();
   }
 
   // A small config on the wall map (see tests/support/synthetic_map.hpp), plus `extra` YAML.
@@ -64,14 +54,7 @@ class IsolationTest : public ::testing::Test {
     EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error().describe());
     return c.ok() ? c.value() : config::BenchmarkConfig{};
   }
-
-  static testing::TempDir* dir_;
-  static fs::path* mapPath_;
-  static env::Map* map_;
 };
-testing::TempDir* IsolationTest::dir_ = nullptr;
-fs::path* IsolationTest::mapPath_ = nullptr;
-env::Map* IsolationTest::map_ = nullptr;
 
 // Rows of a query against the database at `db`, each row its columns joined by '|'.
 std::vector<std::string> queryRows(const fs::path& db, const std::string& sql) {
