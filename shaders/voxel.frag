@@ -1,8 +1,10 @@
 #version 330 core
 // Voxel surface: per-cell height colour (viridis control points from C++), hemisphere plus
-// key light, and thin cell-edge lines that fade out when cells get small on screen.
+// key light, and thin cell-edge lines that fade out when cells get small on screen. One face
+// direction per draw, so the normal is a uniform.
 in vec3 vPosition;
-in vec3 vNormal;
+
+uniform vec3 uNormal;        // the faces' outward unit normal
 
 uniform vec3 uColormap[9];
 uniform vec2 uHeightRange;   // z mapped to the ends of the colour map
@@ -20,7 +22,7 @@ vec3 colormap(float t) {
 }
 
 void main() {
-  vec3 n = normalize(vNormal);
+  vec3 n = uNormal;
   // The height of the centre of the cell this fragment belongs to (step a half cell inwards).
   float z = vPosition.z - n.z * 0.5 * uResolution;
   float cellZ = (floor(z / uResolution) + 0.5) * uResolution;

@@ -127,8 +127,13 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
   std::printf("level of detail:  %d (cells %.3f m, automatic: cells up to 2.5 px at the fitted distance)\n",
               mesh->lodLevel, mesh->resolution);
   std::printf("cells meshed:     %zu (exposed faces %zu, merged quads %zu)\n", mesh->cells,
-              mesh->exposedFaces, mesh->quads);
-  std::printf("triangles:        %zu\n", mesh->triangleCount());
+              mesh->exposedFaces, mesh->quadCount());
+  std::printf("triangles:        %zu (%zu chunks)\n", mesh->triangleCount(), mesh->chunks.size());
+  std::printf("drawn per frame:  %zu triangles (%.0f%%; the rest face away or lie outside the view)\n",
+              r.stats().mapTrianglesDrawn,
+              mesh->empty() ? 0.0
+                            : 100.0 * static_cast<double>(r.stats().mapTrianglesDrawn) /
+                                  static_cast<double>(mesh->triangleCount()));
   std::printf("mesh build:       %.1f ms\n", meshMs);
   std::printf("mesh upload:      %.1f ms\n", uploadMs);
   std::printf("draw:             %.1f ms (cpu %.1f ms, all threads)\n", median(draw), median(drawCpu));

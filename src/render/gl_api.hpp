@@ -39,6 +39,8 @@
   X(PFNGLDRAWARRAYSPROC, DrawArrays)                                          \
   X(PFNGLDRAWELEMENTSPROC, DrawElements)                                      \
   X(PFNGLDRAWELEMENTSBASEVERTEXPROC, DrawElementsBaseVertex)                  \
+  X(PFNGLMULTIDRAWELEMENTSBASEVERTEXPROC, MultiDrawElementsBaseVertex)        \
+  X(PFNGLTEXBUFFERPROC, TexBuffer)                                            \
   X(PFNGLGENBUFFERSPROC, GenBuffers)                                          \
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                    \
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                          \

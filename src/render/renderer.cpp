@@ -28,17 +28,47 @@ namespace {
 
 constexpr std::size_t kFramebufferBudget = std::size_t{768} << 20;  // bytes of MSAA storage
 
-// Sets up attributes 0 (vec3 position) and 1 (normalized byte normal) of VoxelVertex.
-void voxelVertexLayout() {
+// Quads per draw of the shared index pattern (4 q + {0, 1, 2, 0, 2, 3}, 16-bit): a longer run of
+// quads is drawn in pieces of at most this many, each with its own base vertex.
+constexpr std::uint32_t kPatternQuads = 16384;
+
+// One vertex of the box cube: position and axis normal (normalized bytes).
+struct CubeVertex {
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+  std::int8_t nx = 0, ny = 0, nz = 0, pad = 0;
+};
+
+// Sets up attributes 0 (vec3 position) and 1 (normalized byte normal) of CubeVertex.
+void cubeVertexLayout() {
   gl::EnableVertexAttribArray(0);
-  gl::VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(VoxelVertex), reinterpret_cast<void*>(0));
+  gl::VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(CubeVertex), reinterpret_cast<void*>(0));
   gl::EnableVertexAttribArray(1);
-  gl::VertexAttribPointer(1, 3, GL_BYTE, GL_TRUE, sizeof(VoxelVertex),
-                          reinterpret_cast<void*>(offsetof(VoxelVertex, nx)));
+  gl::VertexAttribPointer(1, 3, GL_BYTE, GL_TRUE, sizeof(CubeVertex),
+                          reinterpret_cast<void*>(offsetof(CubeVertex, nx)));
+}
+
+// The six planes (a, b, c, d; inside when a x + b y + c z + d >= 0) of a view-projection's
+// frustum (Gribb-Hartmann).
+std::array<glm::dvec4, 6> frustumPlanes(const glm::mat4& viewProj) {
+  const glm::dmat4 m(viewProj);
+  auto row = [&](int r) { return glm::dvec4(m[0][r], m[1][r], m[2][r], m[3][r]); };
+  return {row(3) + row(0), row(3) - row(0), row(3) + row(1),
+          row(3) - row(1), row(3) + row(2), row(3) - row(2)};
+}
+
+// False when `box` lies entirely outside one of `planes` (conservative: true may still be out).
+bool intersectsFrustum(const std::array<glm::dvec4, 6>& planes, const core::Aabb& box) {
+  for (const glm::dvec4& p : planes) {
+    const double x = p.x >= 0 ? box.max.x : box.min.x;
+    const double y = p.y >= 0 ? box.max.y : box.min.y;
+    const double z = p.z >= 0 ? box.max.z : box.min.z;
+    if (p.x * x + p.y * y + p.z * z + p.w < 0) return false;
+  }
+  return true;
 }
 
 // A unit cube [-0.5, 0.5]^3 with one quad (4 vertices) per face.
-void cubeGeometry(std::vector<VoxelVertex>& vertices, std::vector<std::uint32_t>& indices) {
+void cubeGeometry(std::vector<CubeVertex>& vertices, std::vector<std::uint32_t>& indices) {
   for (int axis = 0; axis < 3; ++axis) {
     for (int sign : {1, -1}) {
       const int u = (axis + 1) % 3, v = (axis + 2) % 3;  // right-handed: cross(u, v) = +axis
@@ -50,7 +80,7 @@ void cubeGeometry(std::vector<VoxelVertex>& vertices, std::vector<std::uint32_t>
         p[axis] = 0.5f * static_cast<float>(sign);
         p[u] = uv[0];
         p[v] = uv[1];
-        VoxelVertex vert{p[0], p[1], p[2], 0, 0, 0, 0};
+        CubeVertex vert{p[0], p[1], p[2], 0, 0, 0, 0};
         (axis == 0 ? vert.nx : axis == 1 ? vert.ny : vert.nz) = static_cast<std::int8_t>(127 * sign);
         vertices.push_back(vert);
       }
@@ -73,12 +103,22 @@ struct Renderer::Impl {
   GlContext* context = nullptr;
   ShaderProgram voxelProgram, boxProgram, lineProgram, imguiProgram;
 
+  // The map: quads in a buffer texture (pulled by the vertex shader), an attribute-less VAO
+  // with the shared index pattern, and each chunk's bounds and per-direction quad ranges.
   VertexArray mapVao;
-  Buffer mapVbo, mapIbo;
-  GLsizei mapIndexCount = 0;
+  Buffer mapQuads, mapIbo;
+  Texture mapQuadTexture;
+  std::vector<VoxelChunk> mapChunks;
+  std::size_t mapQuadCount = 0;
   core::Aabb mapBounds{};
   double mapResolution = 0.1;
+  int mapOrigin = 0;
   std::size_t mapBytes = 0;
+  // Per-frame draw lists (kept to avoid reallocating).
+  std::vector<GLsizei> drawCounts;
+  std::vector<const void*> drawOffsets;
+  std::vector<GLint> drawBaseVertices;
+  std::vector<std::uint32_t> visibleChunks;
 
   VertexArray cubeVao;
   Buffer cubeVbo, cubeIbo;
@@ -106,6 +146,8 @@ struct Renderer::Impl {
   core::Status allocateTargets(int width, int height, int samples, int scale);
   void resolve();
   void drawPaths(const Scene& scene, const glm::mat4& viewProj);
+  void drawMap(const Scene& scene, const Camera& camera, const glm::mat4& viewProj,
+               const glm::vec3& lightDir);
 };
 
 core::Status Renderer::Impl::init() {
@@ -122,7 +164,7 @@ core::Status Renderer::Impl::init() {
     *program = std::move(built.value());
   }
 
-  std::vector<VoxelVertex> cubeVerts;
+  std::vector<CubeVertex> cubeVerts;
   std::vector<std::uint32_t> cubeIdx;
   cubeGeometry(cubeVerts, cubeIdx);
   cubeVao = VertexArray::create();
@@ -130,12 +172,25 @@ core::Status Renderer::Impl::init() {
   cubeIbo = Buffer::create();
   gl::BindVertexArray(cubeVao.id());
   gl::BindBuffer(GL_ARRAY_BUFFER, cubeVbo.id());
-  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeVerts.size() * sizeof(VoxelVertex)),
+  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeVerts.size() * sizeof(CubeVertex)),
                  cubeVerts.data(), GL_STATIC_DRAW);
   gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, cubeIbo.id());
   gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(cubeIdx.size() * 4), cubeIdx.data(),
                  GL_STATIC_DRAW);
-  voxelVertexLayout();
+  cubeVertexLayout();
+
+  // The map's index pattern, shared by every draw of map quads.
+  std::vector<std::uint16_t> pattern;
+  pattern.reserve(kPatternQuads * 6);
+  for (std::uint32_t q = 0; q < kPatternQuads; ++q) {
+    for (std::uint32_t c : {0u, 1u, 2u, 0u, 2u, 3u}) pattern.push_back(static_cast<std::uint16_t>(4 * q + c));
+  }
+  mapVao = VertexArray::create();
+  mapIbo = Buffer::create();
+  gl::BindVertexArray(mapVao.id());
+  gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mapIbo.id());
+  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(pattern.size() * sizeof(std::uint16_t)),
+                 pattern.data(), GL_STATIC_DRAW);
 
   lineVao = VertexArray::create();
   lineVbo = Buffer::create();
@@ -225,24 +280,33 @@ core::Result<std::unique_ptr<Renderer>> Renderer::create(GlContext& context) {
 
 core::Status Renderer::setMap(const VoxelMesh& mesh) {
   Impl& m = *impl_;
-  m.mapVao = VertexArray::create();
-  m.mapVbo = Buffer::create();
-  m.mapIbo = Buffer::create();
-  gl::BindVertexArray(m.mapVao.id());
-  gl::BindBuffer(GL_ARRAY_BUFFER, m.mapVbo.id());
-  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(VoxelVertex)),
-                 mesh.vertices.data(), GL_STATIC_DRAW);
-  gl::BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.mapIbo.id());
-  gl::BufferData(GL_ELEMENT_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(),
-                 GL_STATIC_DRAW);
-  voxelVertexLayout();
-  gl::BindVertexArray(0);
-  m.mapIndexCount = static_cast<GLsizei>(mesh.indices.size());
+  GLint maxTexels = 0;
+  gl::GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+  if (mesh.quadCount() > static_cast<std::size_t>(maxTexels)) {
+    return core::Error{"the map mesh has " + std::to_string(mesh.quadCount()) +
+                       " quads, more than the GL driver's texture buffer limit of " +
+                       std::to_string(maxTexels) + "; use --cut-z or a coarser level of detail"};
+  }
+  m.mapQuads = Buffer::create();
+  gl::BindBuffer(GL_TEXTURE_BUFFER, m.mapQuads.id());
+  // An empty buffer store is not a valid texture buffer on every driver: keep one quad.
+  const VoxelQuad none{0, 0, 0, 0};
+  gl::BufferData(GL_TEXTURE_BUFFER,
+                 static_cast<GLsizeiptr>(std::max<std::size_t>(1, mesh.quadCount()) * sizeof(VoxelQuad)),
+                 mesh.empty() ? &none : mesh.quads.data(), GL_STATIC_DRAW);
+  m.mapQuadTexture = Texture::create();
+  gl::BindTexture(GL_TEXTURE_BUFFER, m.mapQuadTexture.id());
+  gl::TexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, m.mapQuads.id());
+  gl::BindTexture(GL_TEXTURE_BUFFER, 0);
+  gl::BindBuffer(GL_TEXTURE_BUFFER, 0);
+  m.mapChunks = mesh.chunks;
+  m.mapQuadCount = mesh.quadCount();
   m.mapBounds = mesh.bounds;
   m.mapResolution = mesh.resolution > 0 ? mesh.resolution : 0.1;
+  m.mapOrigin = mesh.origin;
   m.mapBytes = mesh.memoryBytes();
   m.stats.mapTriangles = mesh.triangleCount();
+  m.stats.mapTrianglesDrawn = 0;
   return gl::checkError("uploading the map mesh");
 }
 
@@ -334,26 +398,8 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
   gl::CullFace(GL_BACK);
   gl::Disable(GL_BLEND);
 
-  if (scene.showMap && m.mapIndexCount > 0) {
-    ShaderProgram& p = m.voxelProgram;
-    p.use();
-    p.set("uViewProj", viewProj);
-    std::array<float, 27> cmap{};
-    for (std::size_t i = 0; i < kViridisPoints.size(); ++i) {
-      cmap[i * 3] = kViridisPoints[i].r, cmap[i * 3 + 1] = kViridisPoints[i].g,
-               cmap[i * 3 + 2] = kViridisPoints[i].b;
-    }
-    gl::Uniform3fv(p.uniform("uColormap"), 9, cmap.data());
-    const double zMin = std::isnan(scene.style.colorMinZ) ? m.mapBounds.min.z : scene.style.colorMinZ;
-    const double zMax = std::isnan(scene.style.colorMaxZ) ? m.mapBounds.max.z : scene.style.colorMaxZ;
-    p.set("uHeightRange", glm::vec2(static_cast<float>(zMin), static_cast<float>(zMax)));
-    p.set("uLightDir", lightDir);
-    p.set("uResolution", static_cast<float>(m.mapResolution));
-    p.set("uEdgeStrength", scene.style.edgeStrength);
-    p.set("uPixelScale", pxScale);
-    gl::BindVertexArray(m.mapVao.id());
-    gl::DrawElements(GL_TRIANGLES, m.mapIndexCount, GL_UNSIGNED_INT, nullptr);
-  }
+  m.stats.mapTrianglesDrawn = 0;
+  if (scene.showMap && m.mapQuadCount > 0) m.drawMap(scene, camera, viewProj, lightDir);
 
   auto drawBoxes = [&](bool translucent) {
     ShaderProgram& p = m.boxProgram;
@@ -401,6 +447,98 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
   drawBoxes(true);
   gl::DepthMask(GL_TRUE);
   gl::BindVertexArray(0);
+}
+
+// Draws the map direction by direction. Chunks outside the frustum are skipped, and so is
+// every direction bucket whose faces all face away from the camera: a +x face at x = X is
+// front-facing only when the eye's x > X (perspective) or the view looks along -x
+// (orthographic). Both tests are exact or conservative, so the image is that of drawing
+// everything with back-face culling. Visible chunks are drawn nearest first so that the depth
+// test rejects more hidden fragments before they are shaded.
+void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm::mat4& viewProj,
+                             const glm::vec3& lightDir) {
+  ShaderProgram& p = voxelProgram;
+  p.use();
+  p.set("uViewProj", viewProj);
+  std::array<float, 27> cmap{};
+  for (std::size_t i = 0; i < kViridisPoints.size(); ++i) {
+    cmap[i * 3] = kViridisPoints[i].r, cmap[i * 3 + 1] = kViridisPoints[i].g,
+             cmap[i * 3 + 2] = kViridisPoints[i].b;
+  }
+  gl::Uniform3fv(p.uniform("uColormap"), 9, cmap.data());
+  const double zMin = std::isnan(scene.style.colorMinZ) ? mapBounds.min.z : scene.style.colorMinZ;
+  const double zMax = std::isnan(scene.style.colorMaxZ) ? mapBounds.max.z : scene.style.colorMaxZ;
+  p.set("uHeightRange", glm::vec2(static_cast<float>(zMin), static_cast<float>(zMax)));
+  p.set("uLightDir", lightDir);
+  p.set("uResolution", static_cast<float>(mapResolution));
+  p.set("uOrigin", static_cast<float>(mapOrigin));
+  p.set("uEdgeStrength", scene.style.edgeStrength);
+  p.set("uPixelScale", static_cast<float>(scale));
+  p.set("uQuads", 0);
+  gl::ActiveTexture(GL_TEXTURE0);
+  gl::BindTexture(GL_TEXTURE_BUFFER, mapQuadTexture.id());
+  gl::BindVertexArray(mapVao.id());
+
+  const bool perspective = camera.projection == Projection::kPerspective;
+  const glm::dvec3 eye = camera.eye;
+  const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
+  const auto planes = frustumPlanes(viewProj);
+  visibleChunks.clear();
+  for (std::uint32_t c = 0; c < mapChunks.size(); ++c) {
+    if (intersectsFrustum(planes, mapChunks[c].bounds)) visibleChunks.push_back(c);
+  }
+  auto centreDistance2 = [&](std::uint32_t c) {
+    const core::Aabb& b = mapChunks[c].bounds;
+    const glm::dvec3 d =
+        glm::dvec3((b.min.x + b.max.x) / 2, (b.min.y + b.max.y) / 2, (b.min.z + b.max.z) / 2) - eye;
+    return perspective ? glm::dot(d, d) : glm::dot(d, forward);
+  };
+  std::vector<double> key(mapChunks.size());
+  for (std::uint32_t c : visibleChunks) key[c] = centreDistance2(c);
+  std::sort(visibleChunks.begin(), visibleChunks.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+
+  std::size_t drawn = 0;
+  for (int d = 0; d < kFaceDirections; ++d) {
+    const int axis = d >> 1;
+    const bool positive = (d & 1) == 0;
+    drawCounts.clear(), drawOffsets.clear(), drawBaseVertices.clear();
+    for (std::uint32_t c : visibleChunks) {
+      const VoxelChunk& chunk = mapChunks[c];
+      if (chunk.count[d] == 0) continue;
+      // The faces' planes lie within the chunk's bounds along the axis.
+      const double lo = axis == 0 ? chunk.bounds.min.x : axis == 1 ? chunk.bounds.min.y : chunk.bounds.min.z;
+      const double hi = axis == 0 ? chunk.bounds.max.x : axis == 1 ? chunk.bounds.max.y : chunk.bounds.max.z;
+      const bool facing = perspective ? (positive ? eye[axis] > lo : eye[axis] < hi)
+                                      : (positive ? forward[axis] < 0 : forward[axis] > 0);
+      if (!facing) continue;
+      for (std::uint32_t q = chunk.first[d], end = chunk.first[d] + chunk.count[d]; q < end;
+           q += kPatternQuads) {
+        const std::uint32_t n = std::min(kPatternQuads, end - q);
+        drawCounts.push_back(static_cast<GLsizei>(6 * n));
+        drawOffsets.push_back(nullptr);
+        drawBaseVertices.push_back(static_cast<GLint>(4 * q));
+        drawn += n;
+      }
+    }
+    if (drawCounts.empty()) continue;
+    const int uAxis = faceUAxis(axis), vAxis = faceVAxis(axis);
+    glm::vec3 normal(0.0f), plane(0.0f), axisU(0.0f), axisV(0.0f);
+    normal[axis] = positive ? 1.0f : -1.0f;
+    plane[axis] = positive ? 1.0f : 0.0f;
+    axisU[uAxis] = 1.0f;
+    axisV[vAxis] = 1.0f;
+    const bool rightHanded = ((uAxis + 1) % 3) == vAxis;
+    p.set("uNormal", normal);
+    p.set("uPlane", plane);
+    p.set("uAxisU", axisU);
+    p.set("uAxisV", axisV);
+    p.set("uSwapUV", rightHanded != positive ? 1 : 0);
+    gl::MultiDrawElementsBaseVertex(GL_TRIANGLES, drawCounts.data(), GL_UNSIGNED_SHORT, drawOffsets.data(),
+                                    static_cast<GLsizei>(drawCounts.size()), drawBaseVertices.data());
+  }
+  stats.mapTrianglesDrawn = 2 * drawn;
+  gl::BindTexture(GL_TEXTURE_BUFFER, 0);
 }
 
 void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {

@@ -1,6 +1,7 @@
 // Voxel surface meshing: occupied leaves -> a sparse bit grid of finest cells in 16^3 blocks
 // -> exposed faces by bit arithmetic -> greedy rectangles per 16x16 slice, blocks meshed in
-// parallel (count pass, then write pass into arrays allocated once).
+// parallel (count pass, then write pass into one array allocated once), grouped by face
+// direction and 32^3-cell chunk.
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <numeric>
 #include <thread>
 #include <unordered_map>
 #include <vector>
@@ -21,6 +23,7 @@ constexpr int kBlock = 16;  // cells per block side
 constexpr int kBlockShift = 4;
 constexpr std::uint32_t kRowMask = 0xFFFFu;
 constexpr int kKeyOrigin = 32768;  // octomap's tree_max_val
+constexpr int kChunkShift = 1;     // a chunk is 2^kChunkShift blocks per side (32 cells)
 
 // One 16^3 block: rows[z * 16 + y] holds the occupancy of x = 0..15 as bits.
 struct Block {
@@ -87,54 +90,17 @@ class BlockGrid {
   BlockKey lastKey_ = ~BlockKey{0};
 };
 
-// Writes quads into preallocated vertex and index arrays (4 vertices and 6 indices each).
-class QuadWriter {
- public:
-  QuadWriter(VoxelVertex* vertices, std::uint32_t* indices, std::uint32_t firstVertex, double res, int origin)
-      : v_(vertices), i_(indices), base_(firstVertex), res_(res), origin_(origin) {}
-
-  // Emits the rectangle of a face perpendicular to `axis` (0 x, 1 y, 2 z) at plane coordinate
-  // `plane` (cells), spanning [u0, u0+w) on axis uAxis and [v0, v0+h) on vAxis.
-  void quad(int axis, int sign, int plane, int uAxis, int u0, int w, int vAxis, int v0, int h) {
-    std::array<int, 3> p{};
-    p[axis] = plane;
-    p[uAxis] = u0;
-    p[vAxis] = v0;
-    std::array<int, 3> du{}, dv{};
-    du[uAxis] = w;
-    dv[vAxis] = h;
-    // Orient counter-clockwise seen from outside: cross(du, dv) must point along sign * axis.
-    const int crossAxis = 3 - uAxis - vAxis;
-    const bool uvRightHanded = ((uAxis + 1) % 3) == vAxis;
-    const bool flip = (crossAxis == axis) && ((uvRightHanded ? 1 : -1) != sign);
-    VoxelVertex vert;
-    vert.nx = static_cast<std::int8_t>(axis == 0 ? sign * 127 : 0);
-    vert.ny = static_cast<std::int8_t>(axis == 1 ? sign * 127 : 0);
-    vert.nz = static_cast<std::int8_t>(axis == 2 ? sign * 127 : 0);
-    constexpr std::array<std::array<int, 2>, 4> kCorners = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
-    for (const auto& c : kCorners) {
-      vert.x = coord(p[0] + c[0] * du[0] + c[1] * dv[0]);
-      vert.y = coord(p[1] + c[0] * du[1] + c[1] * dv[1]);
-      vert.z = coord(p[2] + c[0] * du[2] + c[1] * dv[2]);
-      *v_++ = vert;
-    }
-    const std::uint32_t b = base_;
-    const std::array<std::uint32_t, 6> idx =
-        flip ? std::array<std::uint32_t, 6>{b, b + 2, b + 1, b, b + 3, b + 2}
-             : std::array<std::uint32_t, 6>{b, b + 1, b + 2, b, b + 2, b + 3};
-    std::copy(idx.begin(), idx.end(), i_);
-    i_ += 6;
-    base_ += 4;
-  }
-
- private:
-  float coord(int cell) const { return static_cast<float>((cell - origin_) * res_); }
-  VoxelVertex* v_;
-  std::uint32_t* i_;
-  std::uint32_t base_;
-  double res_;
-  int origin_;
-};
+// Packs one rectangle; `cell` is the cell index along the face's axis.
+VoxelQuad packQuad(int dir, int cell, int u0, int w, int v0, int h) {
+  const int axis = dir >> 1;
+  std::array<int, 3> p{};
+  p[axis] = cell;
+  p[faceUAxis(axis)] = u0;
+  p[faceVAxis(axis)] = v0;
+  return {static_cast<std::uint16_t>(p[0]), static_cast<std::uint16_t>(p[1]),
+          static_cast<std::uint16_t>(p[2]),
+          static_cast<std::uint16_t>((w - 1) | ((h - 1) << 4) | (dir << 8))};
+}
 
 // Greedy rectangles over a 16x16 bit plane (rows v, bits u); calls emit(u0, w, v0, h).
 template <typename Emit>
@@ -161,8 +127,9 @@ void greedy(std::array<std::uint32_t, kBlock>& plane, bool merge, Emit&& emit) {
 }
 
 // Meshes block `index` of `grid`: exposed faces by bit arithmetic against the six neighbour
-// blocks, greedy rectangles per 16x16 slice, each passed to
-// quad(axis, sign, plane, uAxis, u0, w, vAxis, v0, h). Returns the number of exposed faces.
+// blocks, greedy rectangles per 16x16 slice, each passed to quad(dir, cell, u0, w, v0, h) (cell
+// along the face's axis, u and v as faceUAxis()/faceVAxis()). Returns the number of exposed
+// faces.
 template <typename Quad>
 std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad&& quad) {
   static const Block kEmpty{};
@@ -205,7 +172,7 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
     }
     for (int x = 0; x < kBlock; ++x) {
       greedy(planes[x], merge, [&](int u0, int w, int v0, int h) {
-        quad(0, sign, ox + x + (sign > 0 ? 1 : 0), 1, oy + u0, w, 2, oz + v0, h);
+        quad(sign > 0 ? kPosX : kNegX, ox + x, oy + u0, w, oz + v0, h);
       });
     }
     // Faces perpendicular to y: planes[y][z] with bits over x.
@@ -226,7 +193,7 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
     }
     for (int y = 0; y < kBlock; ++y) {
       greedy(planes[y], merge, [&](int u0, int w, int v0, int h) {
-        quad(1, sign, oy + y + (sign > 0 ? 1 : 0), 0, ox + u0, w, 2, oz + v0, h);
+        quad(sign > 0 ? kPosY : kNegY, oy + y, ox + u0, w, oz + v0, h);
       });
     }
     // Faces perpendicular to z: planes[z][y] with bits over x.
@@ -247,7 +214,7 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
     }
     for (int z = 0; z < kBlock; ++z) {
       greedy(planes[z], merge, [&](int u0, int w, int v0, int h) {
-        quad(2, sign, oz + z + (sign > 0 ? 1 : 0), 0, ox + u0, w, 1, oy + v0, h);
+        quad(sign > 0 ? kPosZ : kNegZ, oz + z, ox + u0, w, oy + v0, h);
       });
     }
   }
@@ -281,6 +248,7 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
   const int origin = kKeyOrigin >> lod;
   mesh.resolution = res;
   mesh.lodLevel = lod;
+  mesh.origin = origin;
 
   // Highest cell z index to keep: centre (kz - origin + 0.5) * res <= cutAboveZ.
   long maxKz = 65535;
@@ -312,40 +280,125 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
   mesh.bounds = {{(lo[0] - origin) * res, (lo[1] - origin) * res, (lo[2] - origin) * res},
                  {(hi[0] + 1 - origin) * res, (hi[1] + 1 - origin) * res, (hi[2] + 1 - origin) * res}};
 
-  // Pass 1 counts each block's quads, pass 2 writes them at the prefix-sum offsets: blocks are
-  // meshed in parallel, the output is allocated once, and the mesh is the same for any thread
-  // count.
+  // Blocks grouped by chunk (chunks in key order, blocks by key within one): chunk c owns
+  // order[chunkStart[c], chunkStart[c + 1]).
   const std::size_t blocks = grid.size();
-  const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
-  std::vector<std::uint64_t> quadStart(blocks + 1, 0);
-  std::vector<std::size_t> exposed(blocks, 0);
-  parallelFor(blocks, threads, [&](std::size_t i) {
-    std::uint64_t count = 0;
-    exposed[i] =
-        meshBlock(grid, i, options.mergeFaces, [&](int, int, int, int, int, int, int, int, int) { ++count; });
-    quadStart[i + 1] = count;
+  auto chunkKey = [&](std::size_t i) {
+    const BlockKey k = grid.key(i);
+    return packKey(static_cast<int>(k >> 32) >> kChunkShift,
+                   static_cast<int>((k >> 16) & 0xFFFF) >> kChunkShift,
+                   static_cast<int>(k & 0xFFFF) >> kChunkShift);
+  };
+  std::vector<std::uint32_t> order(blocks);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const BlockKey ca = chunkKey(a), cb = chunkKey(b);
+    return ca != cb ? ca < cb : grid.key(a) < grid.key(b);
   });
+  std::vector<std::size_t> chunkStart;
   for (std::size_t i = 0; i < blocks; ++i) {
-    quadStart[i + 1] += quadStart[i];
-    mesh.exposedFaces += exposed[i];
+    if (i == 0 || chunkKey(order[i]) != chunkKey(order[i - 1])) chunkStart.push_back(i);
   }
-  const std::uint64_t quads = quadStart[blocks];
-  if (quads * 4 > 0xFFFFFF00u) {
-    return core::Error{"voxel mesh exceeds 2^32 vertices; use --cut-z or a coarser map"};
-  }
-  mesh.quads = static_cast<std::size_t>(quads);
-  mesh.vertices.resize(mesh.quads * 4);
-  mesh.indices.resize(mesh.quads * 6);
+  chunkStart.push_back(blocks);
+  const std::size_t chunks = chunkStart.size() - 1;
+
+  // Pass 1 counts each block's quads per direction and finds its occupied cells' bounds; pass 2
+  // writes them at prefix-sum offsets (direction, then chunk, then block): blocks are meshed in
+  // parallel, the output is allocated once, and the mesh is the same for any thread count.
+  struct BlockCounts {
+    std::array<std::uint64_t, kFaceDirections> quads{};
+    std::size_t exposed = 0;
+    std::array<int, 3> lo{}, hi{};  // occupied cells, inclusive
+  };
+  const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  std::vector<BlockCounts> counts(blocks);
   parallelFor(blocks, threads, [&](std::size_t i) {
-    const std::uint64_t q = quadStart[i];
-    QuadWriter writer(mesh.vertices.data() + q * 4, mesh.indices.data() + q * 6,
-                      static_cast<std::uint32_t>(q * 4), res, origin);
-    (void)meshBlock(grid, i, options.mergeFaces,
-                    [&](int axis, int sign, int plane, int uAxis, int u0, int w, int vAxis, int v0, int h) {
-                      writer.quad(axis, sign, plane, uAxis, u0, w, vAxis, v0, h);
-                    });
+    BlockCounts& c = counts[i];
+    c.exposed =
+        meshBlock(grid, i, options.mergeFaces, [&](int dir, int, int, int, int, int) { ++c.quads[dir]; });
+    const BlockKey key = grid.key(i);
+    const std::array<int, 3> o{static_cast<int>(key >> 32) * kBlock,
+                               static_cast<int>((key >> 16) & 0xFFFF) * kBlock,
+                               static_cast<int>(key & 0xFFFF) * kBlock};
+    std::array<int, 3> blo{kBlock, kBlock, kBlock}, bhi{-1, -1, -1};
+    const Block& blk = grid.block(i);
+    for (int z = 0; z < kBlock; ++z) {
+      for (int y = 0; y < kBlock; ++y) {
+        const std::uint32_t r = blk.rows[z * kBlock + y];
+        if (r == 0) continue;
+        blo = {std::min(blo[0], std::countr_zero(r)), std::min(blo[1], y), std::min(blo[2], z)};
+        bhi = {std::max(bhi[0], 31 - std::countl_zero(r)), std::max(bhi[1], y), std::max(bhi[2], z)};
+      }
+    }
+    for (int a = 0; a < 3; ++a) c.lo[a] = o[a] + blo[a], c.hi[a] = o[a] + bhi[a];
+  });
+  std::vector<std::array<std::uint64_t, kFaceDirections>> start(blocks);
+  std::uint64_t quads = 0;
+  for (int d = 0; d < kFaceDirections; ++d) {
+    for (std::size_t i = 0; i < blocks; ++i) {
+      start[order[i]][d] = quads;
+      quads += counts[order[i]].quads[d];
+    }
+  }
+  for (const BlockCounts& c : counts) mesh.exposedFaces += c.exposed;
+  if (quads > 0xFFFFFFFFu / 4) {
+    return core::Error{"voxel mesh exceeds 2^30 quads; use --cut-z or a coarser map"};
+  }
+  mesh.chunks.resize(chunks);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    VoxelChunk& chunk = mesh.chunks[c];
+    std::array<int, 3> clo{1 << 30, 1 << 30, 1 << 30}, chi{-1, -1, -1};
+    for (std::size_t i = chunkStart[c]; i < chunkStart[c + 1]; ++i) {
+      const BlockCounts& b = counts[order[i]];
+      for (int a = 0; a < 3; ++a) clo[a] = std::min(clo[a], b.lo[a]), chi[a] = std::max(chi[a], b.hi[a]);
+      for (int d = 0; d < kFaceDirections; ++d) chunk.count[d] += static_cast<std::uint32_t>(b.quads[d]);
+    }
+    for (int d = 0; d < kFaceDirections; ++d) {
+      chunk.first[d] = static_cast<std::uint32_t>(start[order[chunkStart[c]]][d]);
+    }
+    chunk.bounds = {{(clo[0] - origin) * res, (clo[1] - origin) * res, (clo[2] - origin) * res},
+                    {(chi[0] + 1 - origin) * res, (chi[1] + 1 - origin) * res, (chi[2] + 1 - origin) * res}};
+  }
+  mesh.quads.resize(static_cast<std::size_t>(quads));
+  parallelFor(blocks, threads, [&](std::size_t i) {
+    std::array<VoxelQuad*, kFaceDirections> out{};
+    for (int d = 0; d < kFaceDirections; ++d) out[d] = mesh.quads.data() + start[i][d];
+    (void)meshBlock(grid, i, options.mergeFaces, [&](int dir, int cell, int u0, int w, int v0, int h) {
+      *out[dir]++ = packQuad(dir, cell, u0, w, v0, h);
+    });
   });
   return mesh;
+}
+
+std::array<core::Vec3, 4> quadCorners(const VoxelMesh& mesh, const VoxelQuad& quad) {
+  const int dir = quad.direction(), axis = dir >> 1;
+  const bool positive = (dir & 1) == 0;
+  const int uAxis = faceUAxis(axis), vAxis = faceVAxis(axis);
+  // (u, v) right-handed (cross(u, v) = +axis) for x and z faces, left-handed for y faces; the
+  // corners run counter-clockwise around the outward normal.
+  const bool rightHanded = ((uAxis + 1) % 3) == vAxis;
+  const bool swap = rightHanded != positive;
+  std::array<int, 3> base{quad.x, quad.y, quad.z};
+  if (positive) ++base[axis];
+  std::array<core::Vec3, 4> out;
+  constexpr std::array<std::array<int, 2>, 4> kCorners = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+  for (int c = 0; c < 4; ++c) {
+    const int cu = swap ? kCorners[c][1] : kCorners[c][0];
+    const int cv = swap ? kCorners[c][0] : kCorners[c][1];
+    std::array<int, 3> p = base;
+    p[uAxis] += cu * quad.width();
+    p[vAxis] += cv * quad.height();
+    out[c] = {(p[0] - mesh.origin) * mesh.resolution, (p[1] - mesh.origin) * mesh.resolution,
+              (p[2] - mesh.origin) * mesh.resolution};
+  }
+  return out;
+}
+
+core::Vec3 faceNormal(int direction) {
+  core::Vec3 n{};
+  const double s = (direction & 1) ? -1.0 : 1.0;
+  (direction >> 1 == 0 ? n.x : direction >> 1 == 1 ? n.y : n.z) = s;
+  return n;
 }
 
 core::Aabb occupiedBounds(const octomap::OcTree& tree, double cutAboveZ) {

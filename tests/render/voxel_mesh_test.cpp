@@ -48,9 +48,9 @@ TEST(VoxelMesh, TwoNeighboursShareNoInternalFace) {
   auto culled = buildVoxelMesh(tree, noMerge);
   ASSERT_TRUE(culled);
   EXPECT_EQ(culled->exposedFaces, 10u);
-  EXPECT_EQ(culled->quads, 10u);
+  EXPECT_EQ(culled->quadCount(), 10u);
   auto merged = buildVoxelMesh(tree);
-  EXPECT_EQ(merged->quads, 6u);  // the four long sides merge
+  EXPECT_EQ(merged->quadCount(), 6u);  // the four long sides merge
 }
 
 TEST(VoxelMesh, NeighboursAcrossBlockBordersAreCulled) {
@@ -67,18 +67,49 @@ TEST(VoxelMesh, NormalsPointOutwardsAndWindingIsCounterClockwise) {
   octomap::OcTree tree(0.1);
   occupy(tree, 0.05, 0.05, 0.05);
   auto mesh = buildVoxelMesh(tree);
-  for (std::size_t t = 0; t < mesh->indices.size(); t += 3) {
-    const VoxelVertex& a = mesh->vertices[mesh->indices[t]];
-    const VoxelVertex& b = mesh->vertices[mesh->indices[t + 1]];
-    const VoxelVertex& c = mesh->vertices[mesh->indices[t + 2]];
-    const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
-    const double vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
-    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    EXPECT_GT(nx * a.nx + ny * a.ny + nz * a.nz, 0.0) << "triangle " << t / 3;
-    // Outward: the normal points away from the voxel centre.
-    const double cx = a.x - 0.05, cy = a.y - 0.05, cz = a.z - 0.05;
-    EXPECT_GE(cx * a.nx + cy * a.ny + cz * a.nz, 0.0);
+  ASSERT_EQ(mesh->quadCount(), 6u);
+  std::array<int, kFaceDirections> seen{};
+  for (const VoxelQuad& q : mesh->quads) {
+    ++seen[q.direction()];
+    const auto c = quadCorners(*mesh, q);
+    const core::Vec3 n = faceNormal(q.direction());
+    for (const auto& tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+      const core::Vec3 &a = c[tri[0]], &b = c[tri[1]], &d = c[tri[2]];
+      const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
+      const double vx = d.x - a.x, vy = d.y - a.y, vz = d.z - a.z;
+      const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+      EXPECT_NEAR(nx * n.x + ny * n.y + nz * n.z, 0.01, 1e-9) << "direction " << q.direction();
+    }
+    // Outward: the face lies on the side of the voxel its normal points to.
+    for (const core::Vec3& p : c) {
+      EXPECT_NEAR((p.x - 0.05) * n.x + (p.y - 0.05) * n.y + (p.z - 0.05) * n.z, 0.05, 1e-9);
+    }
   }
+  EXPECT_EQ(seen, (std::array<int, kFaceDirections>{1, 1, 1, 1, 1, 1}));
+}
+
+TEST(VoxelMesh, QuadsAreGroupedByDirectionAndChunk) {
+  octomap::OcTree tree(0.1);
+  // Two cells 10 m apart fall into different 32^3-cell chunks.
+  occupy(tree, 0.05, 0.05, 0.05);
+  occupy(tree, 10.05, 0.05, 0.05);
+  auto mesh = buildVoxelMesh(tree);
+  ASSERT_EQ(mesh->chunks.size(), 2u);
+  std::size_t total = 0;
+  for (const VoxelChunk& chunk : mesh->chunks) {
+    EXPECT_NEAR(chunk.bounds.size().x, 0.1, 1e-9);
+    for (int d = 0; d < kFaceDirections; ++d) {
+      ASSERT_EQ(chunk.count[d], 1u);
+      const VoxelQuad& q = mesh->quads[chunk.first[d]];
+      EXPECT_EQ(q.direction(), d);
+      const auto c = quadCorners(*mesh, q);
+      EXPECT_TRUE(chunk.bounds.contains(c[0]) && chunk.bounds.contains(c[2]));
+      total += chunk.count[d];
+    }
+  }
+  EXPECT_EQ(total, mesh->quadCount());
+  // Direction-major: all +x quads come before all -x quads.
+  EXPECT_LT(mesh->chunks[1].first[kPosX], mesh->chunks[0].first[kNegX]);
 }
 
 TEST(VoxelMesh, APrunedCoarseLeafIsMeshedAsItsFullCube) {
@@ -92,7 +123,7 @@ TEST(VoxelMesh, APrunedCoarseLeafIsMeshedAsItsFullCube) {
   auto mesh = buildVoxelMesh(tree);
   EXPECT_EQ(mesh->cells, 64u);
   EXPECT_EQ(mesh->exposedFaces, 6u * 16u);
-  EXPECT_EQ(mesh->quads, 6u);
+  EXPECT_EQ(mesh->quadCount(), 6u);
   EXPECT_NEAR(mesh->bounds.max.x, 0.4, 1e-6);
   EXPECT_NEAR(mesh->bounds.max.z, 0.4, 1e-6);
 }
@@ -117,7 +148,7 @@ TEST(VoxelMesh, CutAwayHidesCellsAboveTheHeightAndExposesTheCut) {
   auto mesh = buildVoxelMesh(tree, cut);
   EXPECT_EQ(mesh->cells, 32u);
   EXPECT_NEAR(mesh->bounds.max.z, 0.2, 1e-6);
-  EXPECT_EQ(mesh->quads, 6u);
+  EXPECT_EQ(mesh->quadCount(), 6u);
 }
 
 TEST(VoxelMesh, FreeSpaceIsNotMeshed) {
@@ -134,7 +165,7 @@ TEST(VoxelMesh, CoarserLevelsOfDetailMergeCells) {
   lod.lodLevel = 2;  // 0.4 m cells: both fall into one
   auto mesh = buildVoxelMesh(tree, lod);
   EXPECT_NEAR(mesh->resolution, 0.4, 1e-9);
-  EXPECT_EQ(mesh->quads, 6u);
+  EXPECT_EQ(mesh->quadCount(), 6u);
 }
 
 TEST(ChooseLod, KeepsFinestCellsWhenTheyAreLargeOnScreen) {

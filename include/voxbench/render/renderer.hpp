@@ -60,10 +60,12 @@ struct FrameOptions {
 
 /// Statistics of the map upload and the last frame.
 struct FrameStats {
-  std::size_t mapTriangles = 0;
-  std::size_t gpuBytes = 0;  // buffers + framebuffers held by the renderer
-  int samples = 0;           // samples per pixel actually used
-  int supersample = 1;       // rendered pixels per output pixel along each side (2 = 2x2 SSAA)
+  std::size_t mapTriangles = 0;       // of the uploaded map mesh
+  std::size_t mapTrianglesDrawn = 0;  // of those, drawn by the last drawScene() after skipping
+                                      // chunks outside the view and faces turned away
+  std::size_t gpuBytes = 0;           // buffers + framebuffers held by the renderer
+  int samples = 0;                    // samples per pixel actually used
+  int supersample = 1;                // rendered pixels per output pixel along each side (2 = 2x2 SSAA)
 };
 
 /// The offscreen renderer. Owns its GL objects (move-only through unique_ptr).
