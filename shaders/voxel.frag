@@ -2,10 +2,18 @@
 // Voxel surface: per-cell height colour (viridis control points from C++), hemisphere plus
 // key light, and thin cell-edge lines that fade out when cells get small on screen. One face
 // direction per draw, so the normal is a uniform.
+//
+// Variants (the renderer picks one per face direction and chunk; each gives the same pixels
+// as the full shader where it is used):
+//   VOXEL_FLAT_COLOR - the colour comes from voxel.vert (top and bottom faces);
+//   VOXEL_EDGES      - draw cell edges; left out where the renderer has proved that cells
+//                      are at most 4 output pixels on screen, where the edge term is 0.
 in vec3 vPosition;
+#ifdef VOXEL_FLAT_COLOR
+flat in vec3 vColor;
+#endif
 
 uniform vec3 uNormal;        // the faces' outward unit normal
-
 uniform vec3 uColormap[9];
 uniform vec2 uHeightRange;   // z mapped to the ends of the colour map
 uniform vec3 uLightDir;      // unit vector towards the key light
@@ -23,6 +31,9 @@ vec3 colormap(float t) {
 
 void main() {
   vec3 n = uNormal;
+#ifdef VOXEL_FLAT_COLOR
+  vec3 shaded = vColor;
+#else
   // The height of the centre of the cell this fragment belongs to (step a half cell inwards).
   float z = vPosition.z - n.z * 0.5 * uResolution;
   float cellZ = (floor(z / uResolution) + 0.5) * uResolution;
@@ -32,7 +43,10 @@ void main() {
   float key = max(dot(n, uLightDir), 0.0);
   float sky = 0.5 + 0.5 * n.z;
   float light = 0.38 + 0.22 * sky + 0.5 * key;
+  vec3 shaded = base * light;
+#endif
 
+#ifdef VOXEL_EDGES
   // Cell edges, measured in output pixels.
   vec3 g = vPosition / uResolution;
   vec3 w = max(fwidth(g) * uPixelScale, vec3(1e-6));
@@ -41,6 +55,8 @@ void main() {
   float edge = max(line.x, max(line.y, line.z));
   float cellPixels = 1.0 / max(w.x * (1.0 - abs(n.x)), max(w.y * (1.0 - abs(n.y)), w.z * (1.0 - abs(n.z))));
   edge *= smoothstep(4.0, 10.0, cellPixels) * uEdgeStrength;
-
-  fragColor = vec4(base * light * (1.0 - edge), 1.0);
+  fragColor = vec4(shaded * (1.0 - edge), 1.0);
+#else
+  fragColor = vec4(shaded, 1.0);
+#endif
 }

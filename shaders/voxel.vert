@@ -2,6 +2,9 @@
 // Voxel surface, one face direction per draw: each quad's four corners are pulled from the
 // quad buffer (x, y, z, packed size) by gl_VertexID = 4 * quad + corner, so the mesh needs no
 // vertex attributes and no index buffer of its own.
+//
+// With VOXEL_FLAT_COLOR (top and bottom faces, which span a single cell in z) the shaded colour
+// is computed here, once per quad, with the same formulas as voxel.frag.
 uniform usamplerBuffer uQuads;
 uniform mat4 uViewProj;
 uniform float uResolution; // cell size, m
@@ -10,6 +13,20 @@ uniform vec3 uPlane;       // added to a quad's cell: 1 along the face axis for 
 uniform vec3 uAxisU;       // the face's u and v axes (unit vectors)
 uniform vec3 uAxisV;
 uniform bool uSwapUV;      // walk v before u, so that every face winds counter-clockwise
+
+#ifdef VOXEL_FLAT_COLOR
+uniform vec3 uNormal;
+uniform vec3 uColormap[9];
+uniform vec2 uHeightRange;
+uniform vec3 uLightDir;
+flat out vec3 vColor;
+
+vec3 colormap(float t) {  // as in voxel.frag
+  float x = clamp(t, 0.0, 1.0) * 8.0;
+  int i = min(int(x), 7);
+  return mix(uColormap[i], uColormap[i + 1], x - float(i));
+}
+#endif
 
 out vec3 vPosition;
 
@@ -22,4 +39,13 @@ void main() {
   vec3 cell = vec3(q.xyz) + uPlane + uAxisU * uv.x + uAxisV * uv.y;
   vPosition = (cell - uOrigin) * uResolution;
   gl_Position = uViewProj * vec4(vPosition, 1.0);
+#ifdef VOXEL_FLAT_COLOR
+  float cellZ = (float(q.z) - uOrigin + 0.5) * uResolution;
+  float span = max(uHeightRange.y - uHeightRange.x, 1e-6);
+  vec3 base = colormap((cellZ - uHeightRange.x) / span);
+  float key = max(dot(uNormal, uLightDir), 0.0);
+  float sky = 0.5 + 0.5 * uNormal.z;
+  float light = 0.38 + 0.22 * sky + 0.5 * key;
+  vColor = base * light;
+#endif
 }

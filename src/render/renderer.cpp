@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "gl_api.hpp"
@@ -101,7 +102,9 @@ glm::vec4 toVec4(const Color& c) {
 
 struct Renderer::Impl {
   GlContext* context = nullptr;
-  ShaderProgram voxelProgram, boxProgram, lineProgram, imguiProgram;
+  // voxelPrograms[flat colour][cell edges]: the variants of voxel.vert/voxel.frag.
+  std::array<std::array<ShaderProgram, 2>, 2> voxelPrograms;
+  ShaderProgram boxProgram, lineProgram, imguiProgram;
 
   // The map: quads in a buffer texture (pulled by the vertex shader), an attribute-less VAO
   // with the shared index pattern, and each chunk's bounds and per-direction quad ranges.
@@ -114,11 +117,18 @@ struct Renderer::Impl {
   double mapResolution = 0.1;
   int mapOrigin = 0;
   std::size_t mapBytes = 0;
-  // Per-frame draw lists (kept to avoid reallocating).
-  std::vector<GLsizei> drawCounts;
-  std::vector<const void*> drawOffsets;
-  std::vector<GLint> drawBaseVertices;
+  // Per-frame scratch (kept to avoid reallocating): visible chunks, their sort keys and
+  // whether they need the cell-edge shader, and one multi-draw list per shader variant.
+  struct DrawList {
+    std::vector<GLsizei> counts;
+    std::vector<const void*> offsets;
+    std::vector<GLint> baseVertices;
+    void clear() { counts.clear(), offsets.clear(), baseVertices.clear(); }
+  };
   std::vector<std::uint32_t> visibleChunks;
+  std::vector<double> chunkKeys;
+  std::vector<bool> chunkEdges;
+  std::array<DrawList, 2> drawLists;
 
   VertexArray cubeVao;
   Buffer cubeVbo, cubeIbo;
@@ -155,8 +165,17 @@ core::Status Renderer::Impl::init() {
     ShaderProgram* program;
     std::vector<std::string> files;
   };
-  for (auto& [program, files] : std::vector<Spec>{{&voxelProgram, {"voxel.vert", "voxel.frag"}},
-                                                  {&boxProgram, {"box.vert", "box.frag"}},
+  for (int flat = 0; flat < 2; ++flat) {
+    for (int edges = 0; edges < 2; ++edges) {
+      std::vector<std::string> defines;
+      if (flat) defines.push_back("VOXEL_FLAT_COLOR");
+      if (edges) defines.push_back("VOXEL_EDGES");
+      auto built = ShaderProgram::fromFiles({"voxel.vert", "voxel.frag"}, defines);
+      if (!built) return built.error();
+      voxelPrograms[flat][edges] = std::move(built.value());
+    }
+  }
+  for (auto& [program, files] : std::vector<Spec>{{&boxProgram, {"box.vert", "box.frag"}},
                                                   {&lineProgram, {"line.vert", "line.geom", "line.frag"}},
                                                   {&imguiProgram, {"imgui.vert", "imgui.frag"}}}) {
     auto built = ShaderProgram::fromFiles(files);
@@ -453,28 +472,37 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
 // every direction bucket whose faces all face away from the camera: a +x face at x = X is
 // front-facing only when the eye's x > X (perspective) or the view looks along -x
 // (orthographic). Both tests are exact or conservative, so the image is that of drawing
-// everything with back-face culling. Visible chunks are drawn nearest first so that the depth
-// test rejects more hidden fragments before they are shaded.
+// everything with back-face culling. Visible chunks are drawn nearest first.
+//
+// Shader variants: top and bottom faces take their colour from the vertex shader, and chunks
+// whose cells are provably at most kEdgeFreePixels on screen skip the cell-edge code, whose
+// term is exactly 0 below 4 pixels (voxel.frag). The bound: a one-pixel step on screen moves at
+// least 1 / M metres on a face, where M = focal * sqrt(1 + tx^2 + ty^2) / depth is the largest
+// magnification at that depth (tx, ty: the frustum's half-angle tangents), so the in-plane
+// cell coordinates change by at least 1 / (M * resolution) per pixel on x and on y together,
+// and voxel.frag's cellPixels is at most M * resolution.
 void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm::mat4& viewProj,
                              const glm::vec3& lightDir) {
-  ShaderProgram& p = voxelProgram;
-  p.use();
-  p.set("uViewProj", viewProj);
+  constexpr double kEdgeFreePixels = 3.6;  // < 4, the margin covers finite differences
   std::array<float, 27> cmap{};
   for (std::size_t i = 0; i < kViridisPoints.size(); ++i) {
     cmap[i * 3] = kViridisPoints[i].r, cmap[i * 3 + 1] = kViridisPoints[i].g,
              cmap[i * 3 + 2] = kViridisPoints[i].b;
   }
-  gl::Uniform3fv(p.uniform("uColormap"), 9, cmap.data());
   const double zMin = std::isnan(scene.style.colorMinZ) ? mapBounds.min.z : scene.style.colorMinZ;
   const double zMax = std::isnan(scene.style.colorMaxZ) ? mapBounds.max.z : scene.style.colorMaxZ;
-  p.set("uHeightRange", glm::vec2(static_cast<float>(zMin), static_cast<float>(zMax)));
-  p.set("uLightDir", lightDir);
-  p.set("uResolution", static_cast<float>(mapResolution));
-  p.set("uOrigin", static_cast<float>(mapOrigin));
-  p.set("uEdgeStrength", scene.style.edgeStrength);
-  p.set("uPixelScale", static_cast<float>(scale));
-  p.set("uQuads", 0);
+  auto setCommon = [&](ShaderProgram& p) {
+    p.set("uViewProj", viewProj);
+    gl::Uniform3fv(p.uniform("uColormap"), 9, cmap.data());
+    p.set("uHeightRange", glm::vec2(static_cast<float>(zMin), static_cast<float>(zMax)));
+    p.set("uLightDir", lightDir);
+    p.set("uResolution", static_cast<float>(mapResolution));
+    p.set("uOrigin", static_cast<float>(mapOrigin));
+    p.set("uEdgeStrength", scene.style.edgeStrength);
+    p.set("uPixelScale", static_cast<float>(scale));
+    p.set("uQuads", 0);
+  };
+  std::array<std::array<bool, 2>, 2> programReady{};
   gl::ActiveTexture(GL_TEXTURE0);
   gl::BindTexture(GL_TEXTURE_BUFFER, mapQuadTexture.id());
   gl::BindVertexArray(mapVao.id());
@@ -487,22 +515,40 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
   for (std::uint32_t c = 0; c < mapChunks.size(); ++c) {
     if (intersectsFrustum(planes, mapChunks[c].bounds)) visibleChunks.push_back(c);
   }
-  auto centreDistance2 = [&](std::uint32_t c) {
+  // Per visible chunk: the sort key (distance of its centre, or depth when orthographic) and
+  // whether its cells may be drawn larger than kEdgeFreePixels.
+  const double aspect = static_cast<double>(frame.width) / frame.height;
+  const double tanY = std::tan(glm::radians(camera.fovYDeg) / 2);
+  const double focalPx = 0.5 * frame.height / tanY;
+  const double spread = std::sqrt(1.0 + tanY * tanY * (1.0 + aspect * aspect));
+  chunkKeys.resize(mapChunks.size());
+  chunkEdges.resize(mapChunks.size());
+  for (std::uint32_t c : visibleChunks) {
     const core::Aabb& b = mapChunks[c].bounds;
-    const glm::dvec3 d =
-        glm::dvec3((b.min.x + b.max.x) / 2, (b.min.y + b.max.y) / 2, (b.min.z + b.max.z) / 2) - eye;
-    return perspective ? glm::dot(d, d) : glm::dot(d, forward);
-  };
-  std::vector<double> key(mapChunks.size());
-  for (std::uint32_t c : visibleChunks) key[c] = centreDistance2(c);
+    const glm::dvec3 centre((b.min.x + b.max.x) / 2, (b.min.y + b.max.y) / 2, (b.min.z + b.max.z) / 2);
+    chunkKeys[c] = perspective ? glm::dot(centre - eye, centre - eye) : glm::dot(centre - eye, forward);
+    double cellPixels =
+        static_cast<double>(frame.height) / std::max(camera.orthoHeight, 1e-9) * mapResolution;
+    if (perspective) {
+      double depth = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < 8; ++i) {
+        const glm::dvec3 corner(i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y,
+                                i & 4 ? b.max.z : b.min.z);
+        depth = std::min(depth, glm::dot(corner - eye, forward));
+      }
+      cellPixels =
+          depth > 1e-9 ? focalPx * spread * mapResolution / depth : std::numeric_limits<double>::infinity();
+    }
+    chunkEdges[c] = scene.style.edgeStrength > 0.0f && !(cellPixels <= kEdgeFreePixels);
+  }
   std::sort(visibleChunks.begin(), visibleChunks.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+            [&](std::uint32_t a, std::uint32_t b) { return chunkKeys[a] < chunkKeys[b]; });
 
   std::size_t drawn = 0;
   for (int d = 0; d < kFaceDirections; ++d) {
     const int axis = d >> 1;
     const bool positive = (d & 1) == 0;
-    drawCounts.clear(), drawOffsets.clear(), drawBaseVertices.clear();
+    for (auto& list : drawLists) list.clear();
     for (std::uint32_t c : visibleChunks) {
       const VoxelChunk& chunk = mapChunks[c];
       if (chunk.count[d] == 0) continue;
@@ -512,16 +558,16 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
       const bool facing = perspective ? (positive ? eye[axis] > lo : eye[axis] < hi)
                                       : (positive ? forward[axis] < 0 : forward[axis] > 0);
       if (!facing) continue;
+      DrawList& list = drawLists[chunkEdges[c] ? 1 : 0];
       for (std::uint32_t q = chunk.first[d], end = chunk.first[d] + chunk.count[d]; q < end;
            q += kPatternQuads) {
         const std::uint32_t n = std::min(kPatternQuads, end - q);
-        drawCounts.push_back(static_cast<GLsizei>(6 * n));
-        drawOffsets.push_back(nullptr);
-        drawBaseVertices.push_back(static_cast<GLint>(4 * q));
+        list.counts.push_back(static_cast<GLsizei>(6 * n));
+        list.offsets.push_back(nullptr);
+        list.baseVertices.push_back(static_cast<GLint>(4 * q));
         drawn += n;
       }
     }
-    if (drawCounts.empty()) continue;
     const int uAxis = faceUAxis(axis), vAxis = faceVAxis(axis);
     glm::vec3 normal(0.0f), plane(0.0f), axisU(0.0f), axisV(0.0f);
     normal[axis] = positive ? 1.0f : -1.0f;
@@ -529,13 +575,22 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
     axisU[uAxis] = 1.0f;
     axisV[vAxis] = 1.0f;
     const bool rightHanded = ((uAxis + 1) % 3) == vAxis;
-    p.set("uNormal", normal);
-    p.set("uPlane", plane);
-    p.set("uAxisU", axisU);
-    p.set("uAxisV", axisV);
-    p.set("uSwapUV", rightHanded != positive ? 1 : 0);
-    gl::MultiDrawElementsBaseVertex(GL_TRIANGLES, drawCounts.data(), GL_UNSIGNED_SHORT, drawOffsets.data(),
-                                    static_cast<GLsizei>(drawCounts.size()), drawBaseVertices.data());
+    const int flat = axis == 2 ? 1 : 0;
+    for (int edges = 0; edges < 2; ++edges) {
+      const DrawList& list = drawLists[edges];
+      if (list.counts.empty()) continue;
+      ShaderProgram& p = voxelPrograms[flat][edges];
+      p.use();
+      if (!programReady[flat][edges]) setCommon(p), programReady[flat][edges] = true;
+      p.set("uNormal", normal);
+      p.set("uPlane", plane);
+      p.set("uAxisU", axisU);
+      p.set("uAxisV", axisV);
+      p.set("uSwapUV", rightHanded != positive ? 1 : 0);
+      gl::MultiDrawElementsBaseVertex(GL_TRIANGLES, list.counts.data(), GL_UNSIGNED_SHORT,
+                                      list.offsets.data(), static_cast<GLsizei>(list.counts.size()),
+                                      list.baseVertices.data());
+    }
   }
   stats.mapTrianglesDrawn = 2 * drawn;
   gl::BindTexture(GL_TEXTURE_BUFFER, 0);

@@ -109,7 +109,8 @@ core::Result<ShaderProgram> ShaderProgram::build(const std::vector<ShaderStage>&
   return result;
 }
 
-core::Result<ShaderProgram> ShaderProgram::fromFiles(const std::vector<std::string>& files) {
+core::Result<ShaderProgram> ShaderProgram::fromFiles(const std::vector<std::string>& files,
+                                                     const std::vector<std::string>& defines) {
   std::vector<ShaderStage> stages;
   for (const auto& f : files) {
     const std::string_view src = shaderSource(f);
@@ -122,7 +123,16 @@ core::Result<ShaderProgram> ShaderProgram::fromFiles(const std::vector<std::stri
     } else if (!f.ends_with(".vert")) {
       return core::Error{"shader shaders/" + f + ": unknown stage (want .vert, .geom or .frag)"};
     }
-    stages.push_back({type, f, std::string(src)});
+    std::string text(src);
+    if (!defines.empty()) {
+      // After the #version line (GLSL wants it first), then #line 2 to keep the file's numbering.
+      const std::size_t eol = text.find('\n');
+      std::string block;
+      for (const auto& d : defines) block += "#define " + d + "\n";
+      block += "#line 2\n";
+      text.insert(eol == std::string::npos ? text.size() : eol + 1, block);
+    }
+    stages.push_back({type, f, std::move(text)});
   }
   return build(stages);
 }

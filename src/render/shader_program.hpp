@@ -31,8 +31,11 @@ class ShaderProgram {
 
   /// Compiles and links `stages`. Errors name the file and line of every GLSL diagnostic.
   [[nodiscard]] static core::Result<ShaderProgram> build(const std::vector<ShaderStage>& stages);
-  /// Builds from embedded files of shaders/ (type inferred from .vert/.geom/.frag).
-  [[nodiscard]] static core::Result<ShaderProgram> fromFiles(const std::vector<std::string>& files);
+  /// Builds from embedded files of shaders/ (type inferred from .vert/.geom/.frag), with
+  /// `#define NAME` for each of `defines` inserted after each file's #version line (line
+  /// numbers in messages stay those of the file).
+  [[nodiscard]] static core::Result<ShaderProgram> fromFiles(const std::vector<std::string>& files,
+                                                             const std::vector<std::string>& defines = {});
 
   void use() const { gl::UseProgram(program_.id()); }
   [[nodiscard]] GLuint id() const noexcept { return program_.id(); }
