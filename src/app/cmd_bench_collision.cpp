@@ -30,7 +30,8 @@ struct Timing {
   double checksPerSecond = 0.0;
   double p50ns = 0.0, p95ns = 0.0;
   std::size_t collisions = 0;
-  std::array<double, 4> kindNs{};  // summed latency per PoseKind
+  std::array<double, 4> kindNs{};     // summed latency per PoseKind
+  std::array<double, 4> kindHitNs{};  // of which on colliding poses
 };
 
 // One untimed-per-call pass for throughput and answers, then a pass timing every call.
@@ -50,6 +51,7 @@ Timing measure(const collision::CollisionChecker& checker, const std::vector<col
       latency.push_back(static_cast<double>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
       t.kindNs[static_cast<std::size_t>(poses[i].kind)] += latency.back();
+      if (answers[i] != 0) t.kindHitNs[static_cast<std::size_t>(poses[i].kind)] += latency.back();
     }
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -61,6 +63,7 @@ Timing measure(const collision::CollisionChecker& checker, const std::vector<col
       latency.push_back(static_cast<double>(
           std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
       t.kindNs[static_cast<std::size_t>(p.kind)] += latency.back();
+      if (hit) t.kindHitNs[static_cast<std::size_t>(p.kind)] += latency.back();
       asm volatile("" : : "r"(hit));
     }
   }
@@ -139,16 +142,19 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     std::printf("box:              %.3f x %.3f x %.3f m\n", box->x, box->y, box->z);
 
     const collision::VoxelChecker voxel(*map, box.value());
-    const auto& g = voxel.grid();
+    const auto& t = voxel.tree();
     std::printf("voxel build:      %.1f ms\n",
                 std::chrono::duration<double, std::milli>(voxel.buildTime()).count());
-    std::printf(
-        "voxel memory:     %.2f MiB (%zu occupied cells, grid %d x %d x %d, %zu chunks, %zu data bricks)\n",
-        mib(voxel.memoryBytes()), g.occupiedCells(), g.dims()[0], g.dims()[1], g.dims()[2], g.chunkCount(),
-        g.dataBricks());
+    std::printf("voxel memory:     %.2f MiB (%zu occupied cells, %zu blocks of 4^3", mib(voxel.memoryBytes()),
+                t.occupiedCells(), t.blockCount());
+    for (int level = 1; level <= t.top(); ++level) {
+      std::printf(", %zu nodes of %d^3", t.nodeCount(level), collision::VoxelTree::side(level));
+    }
+    std::printf(", root %d x %d x %d)\n", t.rootDims()[0], t.rootDims()[1], t.rootDims()[2]);
+    std::printf("                  dense bitmap: %s\n", t.denseBitmap() ? "yes (probes)" : "no (too large)");
     const auto& df = voxel.field();
     std::printf("distance field:   %d^3-cell blocks (%.3f m), %zu tiles, %.2f MiB, saturates at %.2f m\n",
-                df.cellsPerBlock(), df.cellsPerBlock() * g.resolution(), df.tileCount(),
+                df.cellsPerBlock(), df.cellsPerBlock() * t.resolution(), df.tileCount(),
                 mib(df.memoryBytes()), df.saturation());
     std::fflush(stdout);
     if (opt->poses == 0) {
@@ -187,11 +193,14 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
         hits += static_cast<std::size_t>(fclAnswers[i]);
       }
       if (n == 0) continue;
-      const double dn = static_cast<double>(n);
-      std::printf("  %-12s    %5.1f%% collide   fcl %8.0f ns/check   voxel %6.0f ns/check   ratio %6.1f\n",
-                  collision::poseKindName(static_cast<collision::PoseKind>(k)),
-                  100.0 * static_cast<double>(hits) / dn, tf.kindNs[k] / dn, tv.kindNs[k] / dn,
-                  tf.kindNs[k] / std::max(tv.kindNs[k], 1.0));
+      const double dn = static_cast<double>(n), dh = std::max<double>(static_cast<double>(hits), 1.0),
+                   dfree = std::max<double>(static_cast<double>(n - hits), 1.0);
+      std::printf(
+          "  %-12s    %5.1f%% collide   fcl %8.0f ns/check   voxel %6.0f ns/check (hit %5.0f, free %5.0f)   "
+          "ratio %6.1f\n",
+          collision::poseKindName(static_cast<collision::PoseKind>(k)),
+          100.0 * static_cast<double>(hits) / dn, tf.kindNs[k] / dn, tv.kindNs[k] / dn, tv.kindHitNs[k] / dh,
+          (tv.kindNs[k] - tv.kindHitNs[k]) / dfree, tf.kindNs[k] / std::max(tv.kindNs[k], 1.0));
     }
     std::printf("ratio:            %.1f x\n", tv.checksPerSecond / tf.checksPerSecond);
     std::printf("disagreements:    %zu\n", disagreements);

@@ -1,7 +1,7 @@
 add_library(voxbench_collision STATIC
   checker.cpp
   fcl_checker.cpp
-  voxel_grid.cpp
+  voxel_tree.cpp
   distance_field.cpp
   voxel_checker.cpp
   pose_sampler.cpp

@@ -4,7 +4,7 @@
 #include <bit>
 #include <cmath>
 
-#include "voxbench/collision/voxel_grid.hpp"
+#include "voxbench/collision/voxel_tree.hpp"
 
 namespace voxbench::collision {
 
@@ -31,55 +31,29 @@ struct BlockBits {
   }
 };
 
-// The k^3-block occupancy of `grid` (k a power of two, 2^log2).
-BlockBits occupiedBlocks(const VoxelGrid& grid, int log2) {
+// The k^3-block occupancy of `tree` (k a power of two, 2^log2).
+BlockBits occupiedBlocks(const VoxelTree& tree, int log2) {
   const int k = 1 << log2;
   BlockBits bits;
-  for (int a = 0; a < 3; ++a) bits.dims[a] = (grid.dims()[a] + k - 1) / k;
+  for (int a = 0; a < 3; ++a) bits.dims[a] = (tree.dims()[a] + k - 1) / k;
   bits.words.assign((static_cast<std::size_t>(bits.dims[0]) * static_cast<std::size_t>(bits.dims[1]) *
                          static_cast<std::size_t>(bits.dims[2]) +
                      63) /
                         64,
                     0);
-  constexpr int kBX = VoxelGrid::kBrickX, kBY = VoxelGrid::kBrickY, kBZ = VoxelGrid::kBrickZ;
-  const auto& cd = grid.chunkDims();
-  for (int cz = 0; cz < cd[2]; ++cz) {
-    for (int cy = 0; cy < cd[1]; ++cy) {
-      for (int cx = 0; cx < cd[0]; ++cx) {
-        const VoxelGrid::Chunk* c = grid.chunk(cx, cy, cz);
-        if (c == nullptr) continue;
-        for (std::size_t s = 0; s < c->bricks.size(); ++s) {
-          const std::uint32_t id = c->bricks[s];
-          if (id == VoxelGrid::kEmptyBrick) continue;
-          const int bx = cx * VoxelGrid::kChunkX + static_cast<int>(s % VoxelGrid::kChunkX);
-          const int by =
-              cy * VoxelGrid::kChunkY + static_cast<int>((s / VoxelGrid::kChunkX) % VoxelGrid::kChunkY);
-          const int bz =
-              cz * VoxelGrid::kChunkZ + static_cast<int>(s / (VoxelGrid::kChunkX * VoxelGrid::kChunkY));
-          const VoxelGrid::Brick& b = grid.brick(id);
-          for (int r = 0; r < kBY * kBZ; ++r) {
-            std::uint64_t w = b.rows[static_cast<std::size_t>(r)];
-            if (w == 0) continue;
-            const int j = by * kBY + r % kBY, kk = bz * kBZ + r / kBY;
-            while (w != 0) {
-              const int x = bx * kBX + std::countr_zero(w);
-              const int blockX = x >> log2;
-              bits.set(blockX, j >> log2, kk >> log2);
-              // Skip the rest of this block's cells in the word.
-              const int next = (blockX + 1) * k - bx * kBX;
-              w = next >= 64 ? 0 : (w & (~0ull << next));
-            }
-          }
-        }
-      }
+  tree.forEachBlock([&](int x, int y, int z, std::uint64_t w) {
+    for (; w != 0; w &= w - 1) {
+      const int b = std::countr_zero(w);
+      bits.set((x + (b & 3)) >> log2, (y + ((b >> 2) & 3)) >> log2, (z + (b >> 4)) >> log2);
+      if (log2 >= 2) break;  // the whole 4^3 block lies in one k^3 block
     }
-  }
+  });
   return bits;
 }
 
 }  // namespace
 
-DistanceField DistanceField::build(const VoxelGrid& grid, double saturation, double minBlock,
+DistanceField DistanceField::build(const VoxelTree& grid, double saturation, double minBlock,
                                    std::size_t maxBytes, std::size_t maxWork) {
   DistanceField df;
   if (grid.empty()) return df;

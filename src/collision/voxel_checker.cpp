@@ -7,6 +7,8 @@
 #include <climits>
 #include <cmath>
 
+#include <octomap/OcTree.h>
+
 #include "box_box_sat.hpp"
 #include "voxbench/env/map.hpp"
 
@@ -14,96 +16,15 @@ namespace voxbench::collision {
 
 namespace {
 
-// Classification margin, in cells. Cells whose centre is within this distance of a classification
-// boundary go to the exact test, so rounding in the fast path (~1e-11 cells) never decides.
+// Classification margin, in cells. Boxes within this distance of a classification boundary are
+// left undecided (descended, or handed to FCL's test), so rounding in the fast path (~1e-11 cells)
+// never decides.
 constexpr double kMargin = 1e-6;
 
-constexpr std::uint64_t bitRange(int lo, int hi) noexcept {  // bits lo..hi, 0 <= lo <= hi < 64
-  return (~0ull >> (63 - (hi - lo))) << lo;
-}
-
-// floor() and ceil() for x >= -8 without a libm call; the margins make the last-ulp rounding harmless.
-inline int floorInt(double x) noexcept {
-  return static_cast<int>(x + 8.0) - 8;
-}
-// floor() for |x| < 2^30.
+// floor() for |x| < 2^30 without a libm call.
 inline int floorWide(double x) noexcept {
   return static_cast<int>(x + 1073741824.0) - 1073741824;
 }
-inline int ceilInt(double x) noexcept {
-  const double y = x + 8.0;
-  const int t = static_cast<int>(y);
-  return (static_cast<double>(t) < y ? t + 1 : t) - 8;
-}
-
-// One robot axis m seen along a grid x-row: the body coordinate is l(s) = r * s + off(j, k) with
-// s = x - c0 in cells and off = ry * dy + rz * dz. |l| <= w holds for s between (wLo - off) * invR
-// and (wHi - off) * invR, with wLo/wHi = -/+ w ordered by the sign of r.
-struct Slab {
-  bool flat = true;  // r == 0 (to the last denormal): l does not depend on s
-  double invR = 0.0;
-  double ry = 0.0, rz = 0.0;
-};
-
-// The cells (s = 1) or 4^3 blocks (s = 4) of grid row (j, k) whose centres lie within the half
-// widths w[m] along the three robot axes (and within xLimit of the centre along x), set up once per
-// query so that a row costs a few multiply-adds. In index units the bounds of slab m are
-// base - gy * j - gz * k; slabs whose axis is orthogonal to x ("flat") test |fy j + fz k + f0| <= w.
-// The cell ranges [a, b] of one row (empty when a > b).
-struct Range {
-  int a, b;
-};
-
-struct RowClassifier {
-  double lo[3], hi[3], gy[3], gz[3];
-  double fy[3], fz[3], f0[3], fw[3];
-  int n = 0, nf = 0;
-  double xLo = 0.0, xHi = 0.0, maxX = 0.0;
-  bool never = false;  // some width is negative: no centre qualifies
-
-  RowClassifier(const Slab slabs[3], const double c[3], const double w[3], double xLimit, double s,
-                double maxIndex) {
-    maxX = maxIndex;
-    xLo = (-xLimit - 0.5 * s + c[0]) / s;
-    xHi = (xLimit - 0.5 * s + c[0]) / s;
-    for (int m = 0; m < 3; ++m) {
-      if (w[m] < 0.0) never = true;
-      const Slab& sl = slabs[m];
-      const double sy = sl.ry * s, sz = sl.rz * s, o = sl.ry * (0.5 * s - c[1]) + sl.rz * (0.5 * s - c[2]);
-      if (sl.flat) {
-        fy[nf] = sy;
-        fz[nf] = sz;
-        f0[nf] = o;
-        fw[nf] = w[m];
-        ++nf;
-        continue;
-      }
-      const double half = std::abs(w[m] * sl.invR), shift = -o * sl.invR - 0.5 * s + c[0];
-      lo[n] = (shift - half) / s;
-      hi[n] = (shift + half) / s;
-      gy[n] = sl.ry * sl.invR;
-      gz[n] = sl.rz * sl.invR;
-      ++n;
-    }
-  }
-
-  // The qualifying index range of row (j, k), clipped to [xa, xb]; empty when a > b.
-  [[nodiscard]] Range row(int j, int k, int xa, int xb) const noexcept {
-    const double dj = j, dk = k;
-    for (int f = 0; f < nf; ++f) {
-      if (std::abs(fy[f] * dj + fz[f] * dk + f0[f]) > fw[f]) return Range{1, 0};
-    }
-    double a = xLo, b = xHi;
-    for (int m = 0; m < n; ++m) {
-      const double t = gy[m] * dj + gz[m] * dk;
-      a = std::max(a, lo[m] - t);
-      b = std::min(b, hi[m] - t);
-    }
-    if (!(a <= b)) return Range{1, 0};
-    return Range{std::max(ceilInt(std::clamp(a, -4.0, maxX)), xa),
-                 std::min(floorInt(std::clamp(b, -4.0, maxX)), xb)};
-  }
-};
 
 // FclChecker's rotation, bit for bit: core::quaternion() and Eigen's toRotationMatrix(), with
 // sin/cos of a zero angle replaced by their exact values (yaw-only poses skip four libm calls).
@@ -117,276 +38,540 @@ Eigen::Matrix3d fclRotation(const core::Pose& p) noexcept {
   return Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
 }
 
-struct ShellRow {
-  int base, j, k;
-  std::uint64_t bits;
+// sin and cos of x to within a few units in the last place (Taylor polynomials on a quarter-period
+// reduced argument): the classification's rotation, which only needs to be accurate to far below its
+// 1e-6-cell margin. Exact FCL arithmetic (fclRotation) is used where FCL's answer is reproduced.
+inline void fastSinCos(double x, double& s, double& c) noexcept {
+  if (!(std::abs(x) < 1e4)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  constexpr double kTwoOverPi = 0.63661977236758134308, kHalfPiHi = 1.5707963267948966,
+                   kHalfPiLo = 6.123233995736766e-17;
+  const double t = x * kTwoOverPi;
+  const long k = static_cast<long>(t + (t >= 0 ? 0.5 : -0.5));
+  const double r = (x - static_cast<double>(k) * kHalfPiHi) - static_cast<double>(k) * kHalfPiLo;
+  const double r2 = r * r;
+  // sin r = r (1 - r^2/3! + ... + r^16/17!), cos r = 1 - r^2/2! + ... - r^18/18!: with |r| <= pi/4
+  // the first omitted terms are below 1e-19.
+  double sp = 1.0 / 355687428096000.0;  // 1/17!
+  for (double d : {-1.0 / 1307674368000.0, 1.0 / 6227020800.0, -1.0 / 39916800.0, 1.0 / 362880.0,
+                   -1.0 / 5040.0, 1.0 / 120.0, -1.0 / 6.0, 1.0}) {
+    sp = sp * r2 + d;
+  }
+  double cp = -1.0 / 6402373705728000.0;  // -1/18!
+  for (double d : {1.0 / 20922789888000.0, -1.0 / 87178291200.0, 1.0 / 479001600.0, -1.0 / 3628800.0,
+                   1.0 / 40320.0, -1.0 / 720.0, 1.0 / 24.0, -0.5, 1.0}) {
+    cp = cp * r2 + d;
+  }
+  const double sr = r * sp, cr = cp;
+  switch (k & 3) {
+    case 0:
+      s = sr;
+      c = cr;
+      break;
+    case 1:
+      s = cr;
+      c = -sr;
+      break;
+    case 2:
+      s = -sr;
+      c = -cr;
+      break;
+    default:
+      s = -cr;
+      c = sr;
+      break;
+  }
+}
+
+// The rotation R = Rz(yaw) Ry(pitch) Rx(roll) of pose p, from fastSinCos(): R[a][m] = grid axis a,
+// body axis m.
+void fastRotation(const core::Pose& p, double R[3][3]) noexcept {
+  double sr = 0.0, cr = 1.0, sp = 0.0, cp = 1.0, sy, cy;
+  if (p.roll != 0) fastSinCos(p.roll, sr, cr);
+  if (p.pitch != 0) fastSinCos(p.pitch, sp, cp);
+  fastSinCos(p.yaw, sy, cy);
+  R[0][0] = cy * cp;
+  R[0][1] = cy * sp * sr - sy * cr;
+  R[0][2] = cy * sp * cr + sy * sr;
+  R[1][0] = sy * cp;
+  R[1][1] = sy * sp * sr + cy * cr;
+  R[1][2] = sy * sp * cr - cy * sr;
+  R[2][0] = -sp;
+  R[2][1] = cp * sr;
+  R[2][2] = cp * cr;
+}
+
+// The oriented box in grid units: cell (i, j, k) spans [i, i + 1] x [j, j + 1] x [k, k + 1].
+struct Query {
+  double R[3][3];  // world from body: R[a][m] = grid axis a, body axis m
+  double Q[3][3];  // |R|
+  double c[3];     // centre
+  double B[3];     // half sides
+  double e[3];     // half extents of the axis-aligned bounds
+  double q[3];     // half extent of one cell along body axis m
+  double invB[3];  // 1 / B
+};
+
+enum class Class { kOut, kIn, kMaybe };
+
+// The axis-aligned box with centre m and half sides h against the query box, on the 3 grid axes
+// and the 3 box axes: kOut when one separates them, kIn when it lies inside, kMaybe otherwise.
+// `depth` is how far the box reaches past the query box's faces relative to their half widths
+// (<= 1 inside): undecided boxes with the smaller value are searched first.
+inline Class classify(const Query& q, const double m[3], const double h[3], double& depth) noexcept {
+  const double d0 = m[0] - q.c[0], d1 = m[1] - q.c[1], d2 = m[2] - q.c[2];
+  bool out = (std::abs(d0) > h[0] + q.e[0] + kMargin) | (std::abs(d1) > h[1] + q.e[1] + kMargin) |
+             (std::abs(d2) > h[2] + q.e[2] + kMargin);
+  bool inside = true;
+  depth = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double l = std::abs(q.R[0][k] * d0 + q.R[1][k] * d1 + q.R[2][k] * d2);
+    const double r = q.Q[0][k] * h[0] + q.Q[1][k] * h[1] + q.Q[2][k] * h[2];
+    out = out | (l > r + q.B[k] + kMargin);
+    inside = inside & (l + r < q.B[k] - kMargin);
+    depth = std::max(depth, (l + r) * q.invB[k]);
+  }
+  return out ? Class::kOut : (inside ? Class::kIn : Class::kMaybe);
+}
+
+// True when the centre of cell c lies inside the query box (so the cell, if occupied, collides).
+inline bool centreInside(const Query& q, const double c[3]) noexcept {
+  const double d[3] = {c[0] + 0.5 - q.c[0], c[1] + 0.5 - q.c[1], c[2] + 0.5 - q.c[2]};
+  for (int k = 0; k < 3; ++k) {
+    if (!(std::abs(q.R[0][k] * d[0] + q.R[1][k] * d[1] + q.R[2][k] * d[2]) < q.B[k] - kMargin)) return false;
+  }
+  return true;
+}
+
+// Undecided children in the order they are searched (ascending depth), by insertion.
+template <typename T, int N>
+struct Undecided {
+  T item[N];
+  double key[N];
+  int count = 0;
+  [[nodiscard]] bool full() const noexcept { return count == N; }
+  void add(const T& t, double k) noexcept {
+    int i = count++;
+    for (; i > 0 && key[i - 1] > k; --i) {
+      item[i] = item[i - 1];
+      key[i] = key[i - 1];
+    }
+    item[i] = t;
+    key[i] = k;
+  }
+};
+
+// Tight bounds of the set bits of a block word (bit = x + 4 y + 16 z), w != 0, as centre and half
+// sides relative to the block's lower corner.
+inline void blockBox(std::uint64_t w, double m[3], double h[3]) noexcept {
+  const unsigned zm = ((w & 0xFFFFull) != 0 ? 1u : 0u) | ((w & 0xFFFF0000ull) != 0 ? 2u : 0u) |
+                      ((w & 0xFFFF00000000ull) != 0 ? 4u : 0u) | ((w >> 48) != 0 ? 8u : 0u);
+  const std::uint64_t t = (w | (w >> 16) | (w >> 32) | (w >> 48)) & 0xFFFFu;
+  const unsigned ym = ((t & 0xFu) != 0 ? 1u : 0u) | ((t & 0xF0u) != 0 ? 2u : 0u) |
+                      ((t & 0xF00u) != 0 ? 4u : 0u) | ((t & 0xF000u) != 0 ? 8u : 0u);
+  const unsigned xm = static_cast<unsigned>((t | (t >> 4) | (t >> 8) | (t >> 12)) & 0xFu);
+  const unsigned masks[3] = {xm, ym, zm};
+  for (int a = 0; a < 3; ++a) {
+    const int lo = std::countr_zero(masks[a]), hi = 31 - std::countl_zero(masks[a]);
+    m[a] = (lo + hi + 1) * 0.5;
+    h[a] = (hi + 1 - lo) * 0.5;
+  }
+}
+
+// Children masks (bit = x + 4 y + 16 z) of the children whose coordinate on one axis lies in
+// [lo, hi]: kAxisMask[axis][lo][hi].
+constexpr auto kAxisMask = [] {
+  std::array<std::array<std::array<std::uint64_t, 4>, 4>, 3> t{};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int lo = 0; lo < 4; ++lo) {
+      for (int hi = lo; hi < 4; ++hi) {
+        for (int b = 0; b < 64; ++b) {
+          const int v = axis == 0 ? (b & 3) : axis == 1 ? ((b >> 2) & 3) : (b >> 4);
+          if (v >= lo && v <= hi) t[axis][lo][hi] |= 1ull << b;
+        }
+      }
+    }
+  }
+  return t;
+}();
+
+// The children of a node with lower corner o and child side cs that the query's axis-aligned
+// bounds reach.
+inline std::uint64_t reachable(const Query& q, const int o[3], int cs) noexcept {
+  std::uint64_t mask = ~0ull;
+  const double inv = 1.0 / cs;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = (q.c[a] - q.e[a] - kMargin - o[a]) * inv, hi = (q.c[a] + q.e[a] + kMargin - o[a]) * inv;
+    if (hi < 0.0 || lo >= 4.0) return 0;
+    const int l = lo <= 0.0 ? 0 : static_cast<int>(lo), h = hi >= 3.0 ? 3 : static_cast<int>(hi);
+    mask &= kAxisMask[static_cast<std::size_t>(a)][static_cast<std::size_t>(l)][static_cast<std::size_t>(h)];
+  }
+  return mask;
+}
+
+// Depth-first walk of the tree for one query.
+class Walker {
+ public:
+  Walker(const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box)
+      : t_(tree), q_(q), pose_(pose), box_(box) {}
+
+  // Non-empty node `n` of level L >= 1 with lower corner o, already undecided.
+  bool node(int level, const VoxelTree::Node& n, const int o[3]) {
+    if (n.first == VoxelTree::kFull) return fullNode(level, o);
+    const int cs = VoxelTree::side(level - 1);
+    struct Child {
+      std::uint32_t index;
+      int b;
+    };
+    Undecided<Child, 64> undecided;
+    std::uint32_t index = n.first;
+    const VoxelTree::Node* below = level >= 2 ? t_.nodes(level - 1) : nullptr;
+    const std::uint64_t* blocks = t_.blocks();
+    const std::uint64_t near = reachable(q_, o, cs);
+    // Every reachable child is classified (without branching on the outcome) before any is searched.
+    Child items[64];
+    double keys[64];
+    int count = 0;
+    bool hit = false;
+    for (std::uint64_t bits = n.mask & near; bits != 0; bits &= bits - 1) {
+      const int b = std::countr_zero(bits);
+      index = n.first + static_cast<std::uint32_t>(std::popcount(n.mask & ((1ull << b) - 1)));
+      const double co[3] = {static_cast<double>(o[0] + (b & 3) * cs),
+                            static_cast<double>(o[1] + ((b >> 2) & 3) * cs),
+                            static_cast<double>(o[2] + (b >> 4) * cs)};
+      double m[3], h[3];
+      if (below == nullptr) {
+        blockBox(blocks[index], m, h);
+      } else {
+        const VoxelTree::Node& c = below[index];
+        for (int a = 0; a < 3; ++a) {
+          m[a] = (c.lo[a] + c.hi[a] + 1) * 0.5;
+          h[a] = (c.hi[a] + 1 - c.lo[a]) * 0.5;
+        }
+      }
+      for (int a = 0; a < 3; ++a) m[a] += co[a];
+      double depth;
+      const Class k = classify(q_, m, h, depth);
+      hit = hit | (k == Class::kIn);
+      if (below != nullptr) {
+        const VoxelTree::Node& c = below[index];
+        const double rep[3] = {co[0] + c.rep[0], co[1] + c.rep[1], co[2] + c.rep[2]};
+        hit = hit | ((k == Class::kMaybe) & centreInside(q_, rep));
+      }
+      items[count] = {index, b};
+      keys[count] = depth;
+      count += k == Class::kMaybe ? 1 : 0;
+    }
+    if (hit) return true;
+    for (int i = 0; i < count; ++i) undecided.add(items[i], keys[i]);
+    // The children's own children are read next: ask for them all at once.
+    if (below != nullptr) {
+      for (int u = 0; u < undecided.count; ++u) prefetchChildren(level - 1, below[undecided.item[u].index]);
+    }
+    for (int u = 0; u < undecided.count; ++u) {
+      const auto [i, b] = undecided.item[u];
+      const int co[3] = {o[0] + (b & 3) * cs, o[1] + ((b >> 2) & 3) * cs, o[2] + (b >> 4) * cs};
+      if (below == nullptr ? block(blocks[i], co) : node(level - 1, below[i], co)) return true;
+    }
+    return false;
+  }
+
+  // Starts loading the children of node n of level L >= 1.
+  void prefetchChildren(int level, const VoxelTree::Node& n) const noexcept {
+    if (n.first == VoxelTree::kFull) return;
+    if (level == 1) {
+      __builtin_prefetch(t_.blocks() + n.first);
+    } else {
+      __builtin_prefetch(t_.nodes(level - 1) + n.first);
+    }
+  }
+
+  // A full node of level L >= 1 (every cell occupied) with lower corner o, already undecided.
+  bool fullNode(int level, const int o[3]) {
+    const int cs = VoxelTree::side(level - 1);
+    Undecided<int, 64> undecided;
+    const double h[3] = {cs * 0.5, cs * 0.5, cs * 0.5};
+    for (std::uint64_t bits = reachable(q_, o, cs); bits != 0; bits &= bits - 1) {
+      const int b = std::countr_zero(bits);
+      const double m[3] = {o[0] + ((b & 3) + 0.5) * cs, o[1] + (((b >> 2) & 3) + 0.5) * cs,
+                           o[2] + ((b >> 4) + 0.5) * cs};
+      double depth;
+      const Class k = classify(q_, m, h, depth);
+      if (k == Class::kIn) return true;
+      if (k == Class::kMaybe) undecided.add(b, depth);
+    }
+    for (int u = 0; u < undecided.count; ++u) {
+      const int b = undecided.item[u];
+      const int co[3] = {o[0] + (b & 3) * cs, o[1] + ((b >> 2) & 3) * cs, o[2] + (b >> 4) * cs};
+      if (level >= 2 ? fullNode(level - 1, co) : block(~0ull, co)) return true;
+    }
+    return false;
+  }
+
+  // The occupied cells of block word w with lower corner o, already undecided: classified without
+  // branching on the outcome, then a cell whose centre is inside collides; the others that may
+  // touch the box wait for FCL's test.
+  bool block(std::uint64_t w, const int o[3]) {
+    if (!cellTable_) {
+      // Body-axis offsets of the cells of a block from its first cell, per grid axis and coordinate.
+      for (int k = 0; k < 3; ++k) {
+        for (int v = 0; v < 4; ++v) {
+          for (int a = 0; a < 3; ++a) step_[k][a][v] = q_.R[a][k] * v;
+        }
+        touch_[k] = q_.B[k] + q_.q[k] + kMargin;
+        in_[k] = q_.B[k] - kMargin;
+        reach_[k] = 0.5 + q_.e[k] + kMargin;
+      }
+      cellTable_ = true;
+    }
+    const double base[3] = {o[0] + 0.5 - q_.c[0], o[1] + 0.5 - q_.c[1], o[2] + 0.5 - q_.c[2]};
+    double l0[3];
+    for (int k = 0; k < 3; ++k) l0[k] = q_.R[0][k] * base[0] + q_.R[1][k] * base[1] + q_.R[2][k] * base[2];
+    // Cells beyond the box's axis-aligned bounds, by coordinate within the block.
+    std::uint64_t reachable = ~0ull;
+    for (int a = 0; a < 3; ++a) {
+      for (int v = 0; v < 4; ++v) {
+        if (std::abs(base[a] + v) > reach_[a])
+          reachable &= ~kAxisMask[static_cast<std::size_t>(a)][static_cast<std::size_t>(v)]
+                                 [static_cast<std::size_t>(v)];
+      }
+    }
+    std::uint64_t inside = 0, maybe = 0;
+    for (std::uint64_t bits = w & reachable; bits != 0; bits &= bits - 1) {
+      const int b = std::countr_zero(bits);
+      const int x = b & 3, y = (b >> 2) & 3, z = b >> 4;
+      const double l0b = std::abs(l0[0] + step_[0][0][x] + step_[0][1][y] + step_[0][2][z]);
+      const double l1b = std::abs(l0[1] + step_[1][0][x] + step_[1][1][y] + step_[1][2][z]);
+      const double l2b = std::abs(l0[2] + step_[2][0][x] + step_[2][1][y] + step_[2][2][z]);
+      const bool out = (l0b > touch_[0]) | (l1b > touch_[1]) | (l2b > touch_[2]);
+      const bool centre = (l0b < in_[0]) & (l1b < in_[1]) & (l2b < in_[2]);
+      inside |= static_cast<std::uint64_t>(centre) << b;  // the cell holds a point of the box
+      maybe |= static_cast<std::uint64_t>(!out & !centre) << b;
+    }
+    if (inside != 0) return true;
+    for (; maybe != 0; maybe &= maybe - 1) {
+      const int b = std::countr_zero(maybe);
+      const int cell[3] = {o[0] + (b & 3), o[1] + ((b >> 2) & 3), o[2] + (b >> 4)};
+      if (pending_ == static_cast<int>(std::size(cells_))) {
+        if (exact(cell)) return true;
+      } else {
+        cells_[pending_++] = {cell[0], cell[1], cell[2]};
+      }
+    }
+    return false;
+  }
+
+  // FCL's test on every cell left undecided.
+  bool finish() {
+    for (int p = 0; p < pending_; ++p) {
+      if (exact(cells_[p].data())) return true;
+    }
+    return false;
+  }
+
+ private:
+  // FCL's box-box test of the cell (or of the pruned leaf holding it) against the box, with the
+  // rotation computed exactly as FclChecker hands it to FCL (on first use).
+  bool exact(const int cell[3]) {
+    if (!rbReady_) {
+      const Eigen::Matrix3d M = fclRotation(pose_);
+      const double side[3] = {box_.x, box_.y, box_.z};
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+          rb_.R[i][j] = M(i, j);
+          rb_.Q[i][j] = std::abs(M(i, j));
+        }
+        rb_.B[i] = side[i] * 0.5;
+      }
+      rb_.T[0] = pose_.x;
+      rb_.T[1] = pose_.y;
+      rb_.T[2] = pose_.z;
+      rb_.maxB = std::max(rb_.B[0], std::max(rb_.B[1], rb_.B[2]));
+      rbReady_ = true;
+    }
+    const double* bx = t_.boundaries(0);
+    const double* by = t_.boundaries(1);
+    const double* bz = t_.boundaries(2);
+    int leafLo[3], leafHi[3];
+    if (t_.hasCoarseLeaves() && t_.coarseLeaf(cell[0], cell[1], cell[2], leafLo, leafHi)) {
+      const double lo[3] = {bx[leafLo[0]], by[leafLo[1]], bz[leafLo[2]]};
+      const double hi[3] = {bx[leafHi[0] + 1], by[leafHi[1] + 1], bz[leafHi[2] + 1]};
+      return detail::fclBoxBoxIntersect(lo, hi, rb_);
+    }
+    const double lo[3] = {bx[cell[0]], by[cell[1]], bz[cell[2]]};
+    const double hi[3] = {bx[cell[0] + 1], by[cell[1] + 1], bz[cell[2] + 1]};
+    return detail::fclBoxBoxIntersect(lo, hi, rb_);
+  }
+
+  const VoxelTree& t_;
+  const Query& q_;
+  const core::Pose& pose_;
+  const core::BoxSize& box_;
+  detail::RobotBox rb_{};
+  bool rbReady_ = false;
+  bool cellTable_ = false;
+  double step_[3][3][4];  // step_[k][a][v]: body coordinate k of v cells along grid axis a
+  double touch_[3], in_[3], reach_[3];
+  std::array<int, 3> cells_[256];
+  int pending_ = 0;
 };
 
 }  // namespace
 
-VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : grid_(), box_(box) {
+VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_(box) {
   const auto start = std::chrono::steady_clock::now();
-  grid_ = VoxelGrid::build(map.tree());
-  blocks_ = VoxelGrid::coarsen(grid_);
+  const double diameter =
+      std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z) / map.tree().getResolution();
+  tree_ = VoxelTree::build(map.tree(), static_cast<int>(std::min(diameter, 256.0)));
   radius_ = 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
-  const double side[3] = {box.x, box.y, box.z};
-  const double minSide = std::max(std::min(box.x, std::min(box.y, box.z)), 1e-9);
-  double sub2 = 0.0;
-  for (int m = 0; m < 3; ++m) {
-    sub_[m] = std::clamp(static_cast<int>(std::ceil(side[m] / minSide - 1e-9)), 1, 8);
-    sub2 += (side[m] / sub_[m]) * (side[m] / sub_[m]);
-  }
-  subRadius_ = 0.5 * std::sqrt(sub2);
-  slack_ = 1e-6 * grid_.resolution() + 1e-9;
-  field_ = DistanceField::build(grid_, radius_ + 0.2, 0.1);
+  slack_ = 1e-6 * tree_.resolution() + 1e-9;
+  field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
 }
 
 bool VoxelChecker::collides(const core::Pose& pose) const {
   countCheck();
-  if (grid_.empty()) return false;
+  if (tree_.empty()) return false;
 
-  const double invRes = 1.0 / grid_.resolution();
-  const auto& dims = grid_.dims();
-  double centreClearance = 0.0;  // the distance field's bound at the centre's block
-  {
-    // Rotation-free filters (the three sincos of the rotation cost more than most queries):
-    // the cube around the box's bounding sphere must reach a non-empty brick, and an occupied
-    // cell containing the box centre is a certain hit.
-    const double radius = 0.5 * std::sqrt(box_.x * box_.x + box_.y * box_.y + box_.z * box_.z) * invRes + 1.0;
-    const double u[3] = {(pose.x - grid_.boundary(0, 0)) * invRes, (pose.y - grid_.boundary(1, 0)) * invRes,
-                         (pose.z - grid_.boundary(2, 0)) * invRes};
-    int cubeLo[3], cubeHi[3];
-    for (int a = 0; a < 3; ++a) {
-      if (!(u[a] + radius >= 0.0 && u[a] - radius <= static_cast<double>(dims[a]))) return false;  // also NaN
-      cubeLo[a] = std::max(floorInt(std::max(u[a] - radius, -4.0)), 0);
-      cubeHi[a] = std::min(floorInt(std::min(u[a] + radius, dims[a] + 4.0)), dims[a] - 1);
-    }
-    if (!grid_.anyBrickIn(cubeLo, cubeHi)) return false;
-    // The clearance of the centre's block exceeds the bounding sphere.
-    if (!field_.empty()) {
-      const double invK = 1.0 / field_.cellsPerBlock();
-      centreClearance =
-          field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK));
-      if (centreClearance > radius_ + slack_) return false;
-    }
-    if (std::min(box_.x, std::min(box_.y, box_.z)) * invRes > 1e-3 &&
-        grid_.occupied(floorInt(std::clamp(u[0], -4.0, dims[0] + 4.0)),
-                       floorInt(std::clamp(u[1], -4.0, dims[1] + 4.0)),
-                       floorInt(std::clamp(u[2], -4.0, dims[2] + 4.0)))) {
-      return true;
+  const double invRes = 1.0 / tree_.resolution();
+  const auto& dims = tree_.dims();
+  const double u[3] = {(pose.x - tree_.boundary(0, 0)) * invRes, (pose.y - tree_.boundary(1, 0)) * invRes,
+                       (pose.z - tree_.boundary(2, 0)) * invRes};
+  // 1. Rotation-free: the top-level nodes whose tight bounds reach the box's bounding sphere.
+  const double radius = radius_ * invRes;
+  const int top = tree_.top(), ts = VoxelTree::side(top);
+  int r0[3], r1[3];
+  for (int a = 0; a < 3; ++a) {
+    if (!(u[a] + radius + 1.0 >= 0.0 && u[a] - radius - 1.0 <= static_cast<double>(dims[a])))
+      return false;  // also NaN
+    r0[a] = std::max(floorWide((u[a] - radius - 1.0) / ts), 0);
+    r1[a] = std::min(floorWide((u[a] + radius + 1.0) / ts), tree_.rootDims()[a] - 1);
+  }
+  // The clearance of the centre's block exceeds the bounding sphere.
+  double centreClearance = 0.0;
+  if (!field_.empty()) {
+    const double invK = 1.0 / field_.cellsPerBlock();
+    centreClearance =
+        field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK));
+    if (centreClearance > radius_ + slack_) return false;
+  }
+  const VoxelTree::Node* tops = tree_.nodes(top);
+  const double reach2 = (radius + kMargin) * (radius + kMargin);
+  struct TopNode {
+    std::uint32_t index;
+    int o[3];
+  };
+  TopNode near[64];
+  int nearCount = 0;
+  bool overflow = false;  // more than 64 (a box far larger than the top level's nodes): scan again
+  for (int z = r0[2]; z <= r1[2]; ++z) {
+    for (int y = r0[1]; y <= r1[1]; ++y) {
+      for (int x = r0[0]; x <= r1[0]; ++x) {
+        if (!tree_.rootOccupied(x, y, z)) continue;
+        const TopNode t{tree_.root(x, y, z) - 1, {x * ts, y * ts, z * ts}};
+        const VoxelTree::Node& n = tops[t.index];
+        double d2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          const double lo = t.o[a] + n.lo[a], hi = t.o[a] + n.hi[a] + 1.0;
+          const double g = u[a] < lo ? lo - u[a] : (u[a] > hi ? u[a] - hi : 0.0);
+          d2 += g * g;
+        }
+        if (d2 > reach2) continue;
+        if (nearCount < static_cast<int>(std::size(near))) {
+          near[nearCount++] = t;
+        } else {
+          overflow = true;
+        }
+      }
     }
   }
+  if (nearCount == 0) return false;
 
-  // The rotation exactly as FclChecker hands it to FCL.
-  const Eigen::Matrix3d M = fclRotation(pose);
-  detail::RobotBox rb{};
+  // The classification's rotation (the exact one is computed only for FCL's test).
+  Query q;
+  fastRotation(pose, q.R);
   const double side[3] = {box_.x, box_.y, box_.z};
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      rb.R[i][j] = M(i, j);
-      rb.Q[i][j] = std::abs(M(i, j));
-    }
-    rb.B[i] = side[i] * 0.5;
+    for (int j = 0; j < 3; ++j) q.Q[i][j] = std::abs(q.R[i][j]);
+    q.B[i] = side[i] * 0.5 * invRes;
+    q.invB[i] = q.B[i] > 0.0 ? 1.0 / q.B[i] : 1e300;
+    q.c[i] = u[i];
   }
-  rb.T[0] = pose.x;
-  rb.T[1] = pose.y;
-  rb.T[2] = pose.z;
-  rb.maxB = std::max(rb.B[0], std::max(rb.B[1], rb.B[2]));
-
-  // Sphere cover: every sub-box of the sub_ grid lies in a ball of subRadius_ around its centre; when
-  // each ball's block has more clearance than that, nothing touches the box.
-  // With an odd sub-box count per axis the middle ball is centred on the pose: when the centre's
-  // clearance is below its radius the cover cannot succeed, so skip it.
-  const bool middleFails = (sub_[0] & sub_[1] & sub_[2] & 1) != 0 && !(centreClearance > subRadius_ + slack_);
-  if (!field_.empty() && !middleFails) {
-    const double invKRes = invRes / field_.cellsPerBlock();
-    const double o0 = grid_.boundary(0, 0), o1 = grid_.boundary(1, 0), o2 = grid_.boundary(2, 0);
-    bool allFree = true;
-    for (int a = 0; a < sub_[0] && allFree; ++a) {
-      const double sa = (2.0 * a + 1.0 - sub_[0]) / sub_[0] * rb.B[0];
-      for (int b = 0; b < sub_[1] && allFree; ++b) {
-        const double sb = (2.0 * b + 1.0 - sub_[1]) / sub_[1] * rb.B[1];
-        for (int d = 0; d < sub_[2]; ++d) {
-          const double sd = (2.0 * d + 1.0 - sub_[2]) / sub_[2] * rb.B[2];
-          const double p0 = rb.T[0] + rb.R[0][0] * sa + rb.R[0][1] * sb + rb.R[0][2] * sd;
-          const double p1 = rb.T[1] + rb.R[1][0] * sa + rb.R[1][1] * sb + rb.R[1][2] * sd;
-          const double p2 = rb.T[2] + rb.R[2][0] * sa + rb.R[2][1] * sb + rb.R[2][2] * sd;
-          if (!(field_.lowerBound(floorWide((p0 - o0) * invKRes), floorWide((p1 - o1) * invKRes),
-                                  floorWide((p2 - o2) * invKRes)) > subRadius_ + slack_)) {
-            allFree = false;
-            break;
-          }
-        }
-      }
-    }
-    if (allFree) return false;
-  }
-
-  // Grid units: cell (i, j, k) spans [i, i + 1] x [j, j + 1] x [k, k + 1].
-  double c[3], e[3], Bu[3];
-  int lo[3], hi[3];
-  for (int m = 0; m < 3; ++m) Bu[m] = rb.B[m] * invRes;
   for (int a = 0; a < 3; ++a) {
-    c[a] = (rb.T[a] - grid_.boundary(a, 0)) * invRes;
-    e[a] = rb.Q[a][0] * Bu[0] + rb.Q[a][1] * Bu[1] + rb.Q[a][2] * Bu[2];
-    // Cells with |centre - c| <= e + 0.5 + margin along this axis.
-    const double first = std::max(c[a] - e[a] - 1.0 - kMargin, -2.0);
-    const double last = std::min(c[a] + e[a] + kMargin, static_cast<double>(dims[a]) + 2.0);
-    if (last < 0.0 || first > static_cast<double>(dims[a] - 1)) return false;
-    lo[a] = std::max(ceilInt(first), 0);
-    hi[a] = std::min(floorInt(last), dims[a] - 1);
-    if (lo[a] > hi[a]) return false;
+    q.e[a] = q.Q[a][0] * q.B[0] + q.Q[a][1] * q.B[1] + q.Q[a][2] * q.B[2];
+    q.q[a] = 0.5 * (q.Q[0][a] + q.Q[1][a] + q.Q[2][a]);
   }
 
-  Slab slabs[3];
-  double qSum[3];
-  for (int m = 0; m < 3; ++m) {
-    Slab& s = slabs[m];
-    const double r = rb.R[0][m];
-    s.flat = std::abs(r) < 1e-200;
-    s.invR = s.flat ? 0.0 : 1.0 / r;
-    s.ry = rb.R[1][m];
-    s.rz = rb.R[2][m];
-    qSum[m] = rb.Q[0][m] + rb.Q[1][m] + rb.Q[2][m];
-  }
-  // Half widths along each robot axis, for cells (s = 1) and 4^3 blocks (s = 4): "in" holds the
-  // centres of cells/blocks lying inside the box, "out" those of cells/blocks that may touch it.
-  const auto& bdims = blocks_.dims();
-  const double maxX = dims[0] + 4.0, maxBlockX = bdims[0] + 4.0;
-  double w[3];
-  for (int m = 0; m < 3; ++m) w[m] = Bu[m] - kMargin;
-  const RowClassifier cellIn(slabs, c, w, 1e300, 1.0, maxX);
-  for (int m = 0; m < 3; ++m) w[m] = Bu[m] + 0.5 * qSum[m] + kMargin;
-  const RowClassifier cellOut(slabs, c, w, e[0] + 0.5 + kMargin, 1.0, maxX);
-  for (int m = 0; m < 3; ++m) w[m] = Bu[m] - 2.0 * qSum[m] - kMargin;
-  const RowClassifier blockIn(slabs, c, w, 1e300, 4.0, maxBlockX);
-  for (int m = 0; m < 3; ++m) w[m] = Bu[m] + 2.0 * qSum[m] + kMargin;
-  const RowClassifier blockOut(slabs, c, w, e[0] + 2.0 + kMargin, 4.0, maxBlockX);
-  // Bits [a, b] of row (j, k) of `g`, word by word; calls f(base, word) for non-zero words.
-  constexpr int kBX = VoxelGrid::kBrickX;
-  auto anyIn = [](const VoxelGrid& g, Range r, int j, int k) {
-    for (int b = r.a / kBX; r.a <= r.b && b <= r.b / kBX; ++b) {
-      const int first = std::max(r.a, b * kBX) - b * kBX, last = std::min(r.b, b * kBX + kBX - 1) - b * kBX;
-      if ((g.rowWord(b, j, k) & bitRange(first, last)) != 0) return true;
+  // Probes, when occupancy is one bit test: points of a 3 x 3 x 3 lattice inside the box (inset by
+  // half a cell from its faces), the lowest layer first (ground contact); an occupied cell holding
+  // one collides.
+  if (tree_.denseBitmap()) {
+    double step[3][3];  // step[m]: grid offset of one lattice step along body axis m
+    for (int m = 0; m < 3; ++m) {
+      const double inset = std::max(q.B[m] - 0.5, 0.5 * q.B[m]);
+      for (int a = 0; a < 3; ++a) step[m][a] = q.R[a][m] * inset;
     }
-    return false;
-  };
-
-  // 1. Quick accept: an occupied cell whose centre is inside the box, on the 3 x 3 x-rows nearest
-  //    the centre (most colliding poses end here).
-  {
-    const int jc = std::clamp(floorInt(std::clamp(c[1], -4.0, dims[1] + 4.0)), lo[1], hi[1]);
-    const int kc = std::clamp(floorInt(std::clamp(c[2], -4.0, dims[2] + 4.0)), lo[2], hi[2]);
     static constexpr int kOrder[3] = {0, -1, 1};
-    for (int dk : kOrder) {
-      const int k = kc + dk;
-      if (k < lo[2] || k > hi[2]) continue;
-      for (int dj : kOrder) {
-        const int j = jc + dj;
-        if (j < lo[1] || j > hi[1]) continue;
-        const Range in = cellIn.row(j, k, lo[0], hi[0]);
-        if (in.a <= in.b && anyIn(grid_, in, j, k)) return true;
-      }
-    }
-  }
-
-  // 2. Coarse hit search, from the centre out: a non-empty 4^3 block lying inside the box holds an
-  //    occupied cell inside the box.
-  if (!blockIn.never) {
-    const int bLo[3] = {lo[0] / 4, lo[1] / 4, lo[2] / 4}, bHi[3] = {hi[0] / 4, hi[1] / 4, hi[2] / 4};
-    const int jc = std::clamp(floorInt(std::clamp(c[1] * 0.25, -4.0, bdims[1] + 4.0)), bLo[1], bHi[1]);
-    const int kc = std::clamp(floorInt(std::clamp(c[2] * 0.25, -4.0, bdims[2] + 4.0)), bLo[2], bHi[2]);
-    for (int dk = 0; kc - dk >= bLo[2] || kc + dk <= bHi[2]; ++dk) {
-      for (int sk = 0; sk < (dk == 0 ? 1 : 2); ++sk) {
-        const int k = sk == 0 ? kc + dk : kc - dk;
-        if (k < bLo[2] || k > bHi[2]) continue;
-        for (int dj = 0; jc - dj >= bLo[1] || jc + dj <= bHi[1]; ++dj) {
-          bool anyHere = false;
-          for (int sj = 0; sj < (dj == 0 ? 1 : 2); ++sj) {
-            const int j = sj == 0 ? jc + dj : jc - dj;
-            if (j < bLo[1] || j > bHi[1]) continue;
-            const Range in = blockIn.row(j, k, bLo[0], bHi[0]);
-            if (in.a > in.b) continue;
-            anyHere = true;
-            if (anyIn(blocks_, in, j, k)) return true;
-          }
-          if (!anyHere && dj > 0) break;  // the inner region is convex: past its edge in j
+    for (int dz : {-1, 0, 1}) {
+      for (int dy : kOrder) {
+        for (int dx : kOrder) {
+          const double p0 = u[0] + dx * step[0][0] + dy * step[1][0] + dz * step[2][0];
+          const double p1 = u[1] + dx * step[0][1] + dy * step[1][1] + dz * step[2][1];
+          const double p2 = u[2] + dx * step[0][2] + dy * step[1][2] + dz * step[2][2];
+          if (tree_.occupied(floorWide(p0), floorWide(p1), floorWide(p2))) return true;
         }
       }
     }
   }
 
-  ShellRow shell[96];
-  int shellCount = 0;
-  const double* bx = grid_.boundaries(0);
-  const double* by = grid_.boundaries(1);
-  const double* bz = grid_.boundaries(2);
-  auto exactRow = [&](const ShellRow& row) {
-    for (std::uint64_t bits = row.bits; bits != 0; bits &= bits - 1) {
-      const int i = row.base + std::countr_zero(bits);
-      int leafLo[3], leafHi[3];
-      if (grid_.coarseLeaf(i, row.j, row.k, leafLo, leafHi)) {  // FCL tests the whole cube
-        const double cubeLo[3] = {bx[leafLo[0]], by[leafLo[1]], bz[leafLo[2]]};
-        const double cubeHi[3] = {bx[leafHi[0] + 1], by[leafHi[1] + 1], bz[leafHi[2] + 1]};
-        if (detail::fclBoxBoxIntersect(cubeLo, cubeHi, rb)) return true;
-        continue;
-      }
-      const double cellLo[3] = {bx[i], by[row.j], bz[row.k]};
-      const double cellHi[3] = {bx[i + 1], by[row.j + 1], bz[row.k + 1]};
-      if (detail::fclBoxBoxIntersect(cellLo, cellHi, rb)) return true;
+  // 2. The top-level nodes, all classified before any is descended.
+  Walker walker(tree_, q, pose, box_);
+  Undecided<TopNode, 64> undecided;
+  auto classifyTop = [&](const TopNode& t) {  // true on a certain hit
+    const VoxelTree::Node& n = tops[t.index];
+    double m[3], h[3];
+    for (int a = 0; a < 3; ++a) {
+      m[a] = t.o[a] + (n.lo[a] + n.hi[a] + 1) * 0.5;
+      h[a] = (n.hi[a] + 1 - n.lo[a]) * 0.5;
     }
-    return false;
+    double depth;
+    const Class k = classify(q, m, h, depth);
+    if (k == Class::kIn) return true;
+    if (k == Class::kOut) return false;
+    const double rep[3] = {static_cast<double>(t.o[0] + n.rep[0]), static_cast<double>(t.o[1] + n.rep[1]),
+                           static_cast<double>(t.o[2] + n.rep[2])};
+    if (centreInside(q, rep)) return true;
+    if (!undecided.full()) {
+      undecided.add(t, depth);
+      return false;
+    }
+    return walker.node(top, n, t.o);
   };
-
-  // 3. Every 4^3 block row that may touch the box; in its candidate blocks, every cell row.
-  for (int bk = lo[2] / 4; bk <= hi[2] / 4; ++bk) {
-    for (int bj = lo[1] / 4; bj <= hi[1] / 4; ++bj) {
-      const Range ob = blockOut.row(bj, bk, lo[0] / 4, hi[0] / 4);
-      if (ob.a > ob.b) continue;
-      int first = INT_MAX, last = -1;  // occupied candidate blocks
-      for (int b = ob.a / kBX; b <= ob.b / kBX; ++b) {
-        const int f = std::max(ob.a, b * kBX) - b * kBX, l = std::min(ob.b, b * kBX + kBX - 1) - b * kBX;
-        const std::uint64_t word = blocks_.rowWord(b, bj, bk) & bitRange(f, l);
-        if (word == 0) continue;
-        first = std::min(first, b * kBX + std::countr_zero(word));
-        last = b * kBX + 63 - std::countl_zero(word);
-      }
-      if (last < 0) continue;
-      const int xa = std::max(lo[0], 4 * first), xb = std::min(hi[0], 4 * last + 3);
-      const int k0 = std::max(lo[2], 4 * bk), k1 = std::min(hi[2], 4 * bk + 3);
-      const int j0 = std::max(lo[1], 4 * bj), j1 = std::min(hi[1], 4 * bj + 3);
-      for (int k = k0; k <= k1; ++k) {
-        for (int j = j0; j <= j1; ++j) {
-          const Range out = cellOut.row(j, k, xa, xb);
-          if (out.a > out.b) continue;
-          for (int b = out.a / kBX; b <= out.b / kBX; ++b) {
-            const int base = b * kBX;
-            const int f = std::max(out.a, base) - base, l = std::min(out.b, base + kBX - 1) - base;
-            std::uint64_t candidates = grid_.rowWord(b, j, k) & bitRange(f, l);
-            if (candidates == 0) continue;
-            const Range in = cellIn.row(j, k, std::max(out.a, base), std::min(out.b, base + kBX - 1));
-            if (in.a <= in.b) {
-              const std::uint64_t innerMask = bitRange(in.a - base, in.b - base);
-              if ((candidates & innerMask) != 0) return true;
-              candidates &= ~innerMask;
-              if (candidates == 0) continue;
-            }
-            const ShellRow row{base, j, k, candidates};
-            if (shellCount < static_cast<int>(std::size(shell))) {
-              shell[shellCount++] = row;
-            } else if (exactRow(row)) {
-              return true;
-            }
+  if (!overflow) {
+    for (int i = 0; i < nearCount; ++i) {
+      if (classifyTop(near[i])) return true;
+    }
+  } else {
+    for (int z = r0[2]; z <= r1[2]; ++z) {
+      for (int y = r0[1]; y <= r1[1]; ++y) {
+        for (int x = r0[0]; x <= r1[0]; ++x) {
+          if (tree_.rootOccupied(x, y, z) &&
+              classifyTop({tree_.root(x, y, z) - 1, {x * ts, y * ts, z * ts}})) {
+            return true;
           }
         }
       }
     }
   }
-  for (int r = 0; r < shellCount; ++r) {
-    if (exactRow(shell[r])) return true;
+  for (int i = 0; i < undecided.count; ++i) walker.prefetchChildren(top, tops[undecided.item[i].index]);
+  for (int i = 0; i < undecided.count; ++i) {
+    if (walker.node(top, tops[undecided.item[i].index], undecided.item[i].o)) return true;
   }
-  return false;
+  // 3. FCL's test on the cells left undecided.
+  return walker.finish();
 }
 
 }  // namespace voxbench::collision

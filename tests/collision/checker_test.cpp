@@ -9,7 +9,7 @@
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/collision/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
-#include "voxbench/collision/voxel_grid.hpp"
+#include "voxbench/collision/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {
@@ -183,26 +183,10 @@ TEST(VoxelChecker, StoresAPrunedLeafAsItsCellsAndReportsItsMemory) {
   setLeaf(*tree, cellKey(*tree, 0, 0, 0), tree->getTreeDepth() - 2, tree->getClampingThresMaxLog());
   const env::Map map = toMap(tree);
   const VoxelChecker checker(map, {1.0, 1.0, 1.0});
-  EXPECT_EQ(checker.grid().occupiedCells(), 64u);
-  EXPECT_TRUE(checker.grid().occupied(3, 3, 3));
-  EXPECT_FALSE(checker.grid().occupied(4, 3, 3));
+  EXPECT_EQ(checker.tree().occupiedCells(), 64u);
+  EXPECT_TRUE(checker.tree().occupied(3, 3, 3));
+  EXPECT_FALSE(checker.tree().occupied(4, 3, 3));
   EXPECT_GT(checker.memoryBytes(), 0u);
-}
-
-TEST(VoxelGrid, CoarsenMarksEveryFourCubedBlockThatHoldsAnOccupiedCell) {
-  auto tree = emptyTree();
-  occupy(*tree, 0, 0, 0);
-  occupy(*tree, 9, 5, 2);
-  occupy(*tree, 70, 1, 1);  // a second fine brick column
-  const env::Map map = toMap(tree);
-  const VoxelGrid fine = VoxelGrid::build(map.tree());
-  const VoxelGrid blocks = VoxelGrid::coarsen(fine);
-  EXPECT_EQ(blocks.occupiedCells(), 3u);
-  EXPECT_TRUE(blocks.occupied(0, 0, 0));
-  EXPECT_TRUE(blocks.occupied(2, 1, 0));
-  EXPECT_TRUE(blocks.occupied(17, 0, 0));
-  EXPECT_FALSE(blocks.occupied(1, 0, 0));
-  for (int a = 0; a < 3; ++a) EXPECT_EQ(blocks.dims()[a], (fine.dims()[a] + 3) / 4);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 #include "voxbench/collision/pose_sampler.hpp"
 #include "voxbench/collision/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
-#include "voxbench/collision/voxel_grid.hpp"
+#include "voxbench/collision/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {
@@ -74,7 +74,7 @@ double trueClearance(const std::vector<std::array<int, 3>>& cells, const double 
 TEST(DistanceField, NeverExceedsTheTrueClearanceOnRandomPoints) {
   std::vector<std::array<int, 3>> cells;
   const env::Map map = randomMap(5, cells);
-  const VoxelGrid grid = VoxelGrid::build(map.tree());
+  const VoxelTree grid = VoxelTree::build(map.tree());
   ASSERT_GT(grid.occupiedCells(), 700u);
   std::mt19937_64 rng(6);
   std::uniform_real_distribution<double> ux(-2.5, 6.5), uz(-2.5, 4.5);
@@ -126,9 +126,9 @@ TEST(DistanceField, APoseJustBeyondTheBoundIsFreeForFcl) {
   // Walk away from the cell along x until the centre's block clears the bounding sphere.
   double firstFree = -1;
   for (double x = 0.05; x < 4.0; x += 0.001) {
-    const int b = static_cast<int>(std::floor((x - voxel.grid().boundary(0, 0)) / kRes / k));
-    const int b1 = static_cast<int>(std::floor((0.05 - voxel.grid().boundary(1, 0)) / kRes / k));
-    const int b2 = static_cast<int>(std::floor((0.05 - voxel.grid().boundary(2, 0)) / kRes / k));
+    const int b = static_cast<int>(std::floor((x - voxel.tree().boundary(0, 0)) / kRes / k));
+    const int b1 = static_cast<int>(std::floor((0.05 - voxel.tree().boundary(1, 0)) / kRes / k));
+    const int b2 = static_cast<int>(std::floor((0.05 - voxel.tree().boundary(2, 0)) / kRes / k));
     if (df.lowerBound(b, b1, b2) > radius) {
       firstFree = x;
       break;
@@ -156,7 +156,7 @@ TEST_P(BundledMap, FreeAnswersFromTheBoundAgreeWithFcl) {
   const FclChecker fcl(map.value(), box);
   const VoxelChecker voxel(map.value(), box);
   const DistanceField& df = voxel.field();
-  const VoxelGrid& g = voxel.grid();
+  const VoxelTree& g = voxel.tree();
   const double radius = 0.5 * std::sqrt(1.5 * 1.5 * 2 + 0.25);
   const double k = df.cellsPerBlock();
   int cleared = 0;

@@ -1,6 +1,6 @@
 #pragma once
 // voxbench::collision::DistanceField: a conservative clearance map over blocks of k^3 cells of a
-// VoxelGrid, for quick "free" answers.
+// VoxelTree, for quick "free" answers.
 //
 // Index:
 //   DistanceField::build() - stamps, from every occupied block, the block-to-block gap distance
@@ -18,7 +18,7 @@
 
 namespace voxbench::collision {
 
-class VoxelGrid;
+class VoxelTree;
 
 class DistanceField {
  public:
@@ -29,7 +29,7 @@ class DistanceField {
   /// Clearance of `grid` up to at least `saturation` metres, with blocks of the smallest power-of-two
   /// cell count whose side is >= `minBlock` metres, made coarser while the work (stamped block
   /// visits) or the tile memory would exceed the budgets.
-  [[nodiscard]] static DistanceField build(const VoxelGrid& grid, double saturation, double minBlock,
+  [[nodiscard]] static DistanceField build(const VoxelTree& grid, double saturation, double minBlock,
                                            std::size_t maxBytes = std::size_t{96} << 20,
                                            std::size_t maxWork = std::size_t{200} << 20);
 

@@ -1,0 +1,193 @@
+#pragma once
+// voxbench::collision::VoxelTree: the occupied cells of an OctoMap exactly as FCL's fcl::OcTree
+// sees them, in a compact 64-ary tree built for box queries that touch few cache lines.
+//
+// Index:
+//   VoxelTree::build() - walks the octree the way FCL's box-vs-OcTree traversal does.
+//   Blocks             - level 0: one 64-bit word per 4x4x4 cells (bit = x + 4 y + 16 z).
+//   Node               - levels 1..top(): 4x4x4 children (16^3, 64^3, 256^3 cells), a mask of the
+//                        non-empty ones stored contiguously, the tight bounds of the occupied
+//                        cells below and one of them as a representative (a quick witness);
+//                        "full" nodes (every cell occupied) keep no children.
+//   root()             - a dense table over the top level's nodes.
+//   boundary()         - FCL's own floating-point coordinate of every cell face.
+//
+// What counts as occupied (read from fcl/geometry/octree/octree-inl.h and
+// fcl/narrowphase/detail/traversal/octree/octree_solver-inl.h, FCL 0.7):
+//   - a leaf is occupied when its log-odds >= the tree's occupancy threshold (log-odds);
+//   - an inner node is descended only when it is itself occupied (>= threshold): FCL prunes free
+//     and uncertain inner nodes without looking at their children;
+//   - a pruned (coarse) leaf is one big cube: its cells are all occupied here, and coarseLeaf()
+//     returns the cube, which FCL tests as one box;
+//   - a cell's faces are FCL's: the root box [-2^d r/2, 2^d r/2] halved recursively with
+//     (min + max) * 0.5, so the separating-axis test sees bit-identical voxel boxes.
+// Cell (0, 0, 0) is octree key keyOrigin(), a multiple of the top level's side, so that every node
+// and every pruned leaf are aligned with each other.
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace octomap {
+class OcTree;
+}
+
+namespace voxbench::collision {
+
+class VoxelTree {
+ public:
+  static constexpr int kMaxLevels = 3;  // node levels above the blocks (sides 16, 64, 256 cells)
+  static constexpr std::uint32_t kFull = ~std::uint32_t{0};  // Node::first of a full node
+
+  struct Node {
+    std::uint64_t mask = 0;   // non-empty children, bit = x + 4 y + 16 z (child coordinates)
+    std::uint32_t first = 0;  // index of the first child one level down, or kFull
+    std::uint8_t lo[3]{}, hi[3]{};  // tight inclusive bounds of the occupied cells, node-relative
+    std::uint8_t rep[3]{};          // an occupied cell (the one nearest the bounds' centre), node-relative
+  };
+
+  VoxelTree() = default;
+
+  /// The occupied cells of `tree` as FCL sees them. The top level is the lowest whose nodes are at
+  /// least `minTopSide` cells wide (queries then start from few root nodes), raised while the root
+  /// table would exceed 2^21 entries.
+  [[nodiscard]] static VoxelTree build(const octomap::OcTree& tree, int minTopSide = 1);
+
+  [[nodiscard]] bool empty() const noexcept { return occupiedCells_ == 0; }
+  [[nodiscard]] double resolution() const noexcept { return resolution_; }
+  /// Cells per axis of the indexed region (whole top-level nodes); cell 0 is key keyOrigin().
+  [[nodiscard]] const std::array<int, 3>& dims() const noexcept { return dims_; }
+  [[nodiscard]] const std::array<int, 3>& keyOrigin() const noexcept { return keyOrigin_; }
+  /// FCL's coordinate of the lower face of cell `index` on `axis` (index in [0, dims()[axis]]).
+  [[nodiscard]] double boundary(int axis, int index) const noexcept {
+    return boundaries_[static_cast<std::size_t>(axis)][static_cast<std::size_t>(index)];
+  }
+  [[nodiscard]] const double* boundaries(int axis) const noexcept {
+    return boundaries_[static_cast<std::size_t>(axis)].data();
+  }
+
+  /// Node levels above the blocks (1..kMaxLevels); the root table indexes level top().
+  [[nodiscard]] int top() const noexcept { return top_; }
+  /// Cells per side of a level-`level` node (level 0: a block, 4 cells).
+  [[nodiscard]] static constexpr int side(int level) noexcept { return 4 << (2 * level); }
+  /// Root table size per axis (nodes of level top()).
+  [[nodiscard]] const std::array<int, 3>& rootDims() const noexcept { return rootDims_; }
+  /// Index + 1 into nodes(top()) of root node (x, y, z), 0 when empty or outside.
+  [[nodiscard]] std::uint32_t root(int x, int y, int z) const noexcept {
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(rootDims_[0]) ||
+        static_cast<unsigned>(y) >= static_cast<unsigned>(rootDims_[1]) ||
+        static_cast<unsigned>(z) >= static_cast<unsigned>(rootDims_[2])) {
+      return 0;
+    }
+    return root_[static_cast<std::size_t>(x) +
+                 static_cast<std::size_t>(rootDims_[0]) *
+                     (static_cast<std::size_t>(y) + static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z))];
+  }
+  /// True when root node (x, y, z) exists: one bit per root entry, small enough to stay in cache.
+  [[nodiscard]] bool rootOccupied(int x, int y, int z) const noexcept {
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(rootDims_[0]) ||
+        static_cast<unsigned>(y) >= static_cast<unsigned>(rootDims_[1]) ||
+        static_cast<unsigned>(z) >= static_cast<unsigned>(rootDims_[2])) {
+      return false;
+    }
+    const std::size_t i = static_cast<std::size_t>(x) +
+                          static_cast<std::size_t>(rootDims_[0]) *
+                              (static_cast<std::size_t>(y) + static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z));
+    return ((rootBits_[i / 64] >> (i % 64)) & 1u) != 0;
+  }
+  [[nodiscard]] const Node* nodes(int level) const noexcept {
+    return nodes_[static_cast<std::size_t>(level - 1)].data();
+  }
+  [[nodiscard]] std::size_t nodeCount(int level) const noexcept {
+    return nodes_[static_cast<std::size_t>(level - 1)].size();
+  }
+  [[nodiscard]] const std::uint64_t* blocks() const noexcept { return blocks_.data(); }
+  [[nodiscard]] std::size_t blockCount() const noexcept { return blocks_.size(); }
+
+  /// When occupied cell (i, j, k) comes from a pruned coarse leaf, that leaf's inclusive cell range.
+  [[nodiscard]] bool coarseLeaf(int i, int j, int k, int lo[3], int hi[3]) const;
+  /// True when any pruned leaf exists (coarseLeaf() can only answer true then).
+  [[nodiscard]] bool hasCoarseLeaves() const noexcept { return coarseSizes_ != 0; }
+
+  /// Calls fn(x, y, z, word) for every non-empty 4^3 block (x, y, z: its lowest cell), full nodes
+  /// included (as full words).
+  template <typename Fn>
+  void forEachBlock(Fn&& fn) const {
+    for (int z = 0; z < rootDims_[2]; ++z) {
+      for (int y = 0; y < rootDims_[1]; ++y) {
+        for (int x = 0; x < rootDims_[0]; ++x) {
+          const std::uint32_t id = root(x, y, z);
+          if (id == 0) continue;
+          const int s = side(top_);
+          const int o[3] = {x * s, y * s, z * s};
+          visitBlocks(top_, id - 1, o, false, fn);
+        }
+      }
+    }
+  }
+
+  /// occupied() by walking down the tree (what it does without a dense bitmap).
+  [[nodiscard]] bool occupiedInTree(int i, int j, int k) const noexcept;
+
+  /// True when grid cell (i, j, k) is occupied; cells outside the grid are free. One bit test when
+  /// the tree keeps a dense bitmap (denseBitmap()), a walk down the tree otherwise.
+  [[nodiscard]] bool occupied(int i, int j, int k) const noexcept {
+    if (!dense_.empty()) {
+      const unsigned x = static_cast<unsigned>(i - denseLo_[0]), y = static_cast<unsigned>(j - denseLo_[1]),
+                     z = static_cast<unsigned>(k - denseLo_[2]);
+      if (x >= denseDims_[0] || y >= denseDims_[1] || z >= denseDims_[2]) return false;
+      const std::size_t row = (static_cast<std::size_t>(z) * denseDims_[1] + y) * denseWords_;
+      return ((dense_[row + x / 64] >> (x % 64)) & 1u) != 0;
+    }
+    return occupiedInTree(i, j, k);
+  }
+  /// True when occupied() reads a dense bitmap over the occupied cells' bounds (kept when it takes
+  /// at most kDenseBytes).
+  [[nodiscard]] bool denseBitmap() const noexcept { return !dense_.empty(); }
+  static constexpr std::size_t kDenseBytes = std::size_t{32} << 20;
+
+  [[nodiscard]] std::size_t occupiedCells() const noexcept { return occupiedCells_; }
+  /// Bytes held by the tree (capacity of every table).
+  [[nodiscard]] std::size_t memoryBytes() const noexcept;
+
+ private:
+  template <typename Fn>
+  void visitBlocks(int level, std::uint32_t index, const int o[3], bool full, Fn& fn) const {
+    const Node* n = full ? nullptr : &nodes(level)[index];
+    const bool allFull = full || n->first == kFull;
+    const int cs = side(level - 1);
+    std::uint32_t child = allFull ? 0 : n->first;
+    for (std::uint64_t bits = allFull ? ~0ull : n->mask; bits != 0; bits &= bits - 1) {
+      const int b = std::countr_zero(bits);
+      const int co[3] = {o[0] + (b & 3) * cs, o[1] + ((b >> 2) & 3) * cs, o[2] + (b >> 4) * cs};
+      if (level == 1) {
+        fn(co[0], co[1], co[2], allFull ? ~0ull : blocks_[child]);
+      } else {
+        visitBlocks(level - 1, child, co, allFull, fn);
+      }
+      if (!allFull) ++child;
+    }
+  }
+
+  double resolution_ = 0.0;
+  int top_ = 1;
+  std::array<int, 3> dims_{};
+  std::array<int, 3> keyOrigin_{};
+  std::array<int, 3> rootDims_{};
+  std::array<std::vector<double>, 3> boundaries_{};
+  std::vector<std::uint32_t> root_;
+  std::vector<std::uint64_t> rootBits_;
+  std::array<std::vector<Node>, kMaxLevels> nodes_{};
+  std::vector<std::uint64_t> blocks_;
+  std::size_t occupiedCells_ = 0;
+  std::unordered_map<std::uint64_t, std::uint8_t> coarseLeaves_;  // lowest cell -> log2(side)
+  std::uint32_t coarseSizes_ = 0;                                 // bit s: some leaf has side 2^s
+  std::vector<std::uint64_t> dense_;  // bit x of row (y, z), relative to denseLo_; x-words fastest
+  std::array<int, 3> denseLo_{};
+  std::array<unsigned, 3> denseDims_{};
+  std::size_t denseWords_ = 0;  // words per x-row
+};
+
+}  // namespace voxbench::collision

@@ -1,0 +1,379 @@
+#include "voxbench/collision/voxel_tree.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <bit>
+#include <climits>
+
+namespace voxbench::collision {
+
+namespace {
+
+struct Leaf {
+  std::array<int, 3> key;  // lowest key of the cube
+  int size;                // cells per side
+};
+
+// FCL's OcTreeShapeIntersectRecurse without cost sources: descends occupied inner nodes only and
+// reports the occupied leaves it reaches.
+void collectLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, std::array<int, 3> key,
+                   int size, double occupiedLogOdds, std::vector<Leaf>& out) {
+  const double logOdds = node->getLogOdds();
+  if (!tree.nodeHasChildren(node)) {
+    if (logOdds >= occupiedLogOdds) out.push_back({key, size});
+    return;
+  }
+  if (logOdds <= 0.0) return;             // free inner node: FCL stops
+  if (logOdds < occupiedLogOdds) return;  // uncertain inner node: FCL stops (no cost query)
+  const int half = size / 2;
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;
+    const std::array<int, 3> child{key[0] + ((i & 1) ? half : 0), key[1] + ((i & 2) ? half : 0),
+                                   key[2] + ((i & 4) ? half : 0)};
+    collectLeaves(tree, tree.getNodeChild(node, i), child, half, occupiedLogOdds, out);
+  }
+}
+
+// FCL's computeChildBV: the faces of every cell along one axis, bit-identical.
+void splitBoundaries(std::vector<double>& b, std::size_t lo, std::size_t hi) {
+  if (hi - lo < 2) return;
+  const std::size_t mid = lo + (hi - lo) / 2;
+  b[mid] = (b[lo] + b[hi]) * 0.5;
+  splitBoundaries(b, lo, mid);
+  splitBoundaries(b, mid, hi);
+}
+
+// Node coordinates (< 2^16 each) packed into one key.
+std::uint64_t pack(int x, int y, int z) noexcept {
+  return static_cast<std::uint64_t>(x) | (static_cast<std::uint64_t>(y) << 20) |
+         (static_cast<std::uint64_t>(z) << 40);
+}
+std::array<int, 3> unpack(std::uint64_t k) noexcept {
+  return {static_cast<int>(k & 0xFFFFF), static_cast<int>((k >> 20) & 0xFFFFF), static_cast<int>(k >> 40)};
+}
+std::uint64_t parentOf(std::uint64_t k) noexcept {
+  const auto c = unpack(k);
+  return pack(c[0] >> 2, c[1] >> 2, c[2] >> 2);
+}
+int childBit(std::uint64_t k) noexcept {
+  const auto c = unpack(k);
+  return (c[0] & 3) + 4 * (c[1] & 3) + 16 * (c[2] & 3);
+}
+
+// Tight inclusive bounds of the set bits of a block word (bit = x + 4 y + 16 z), w != 0.
+void blockBounds(std::uint64_t w, std::uint8_t lo[3], std::uint8_t hi[3]) noexcept {
+  unsigned zm = 0;
+  for (int z = 0; z < 4; ++z) zm |= (((w >> (16 * z)) & 0xFFFFu) != 0 ? 1u : 0u) << z;
+  const std::uint64_t t = (w | (w >> 16) | (w >> 32) | (w >> 48)) & 0xFFFFu;
+  unsigned ym = 0;
+  for (int y = 0; y < 4; ++y) ym |= (((t >> (4 * y)) & 0xFu) != 0 ? 1u : 0u) << y;
+  const unsigned xm = static_cast<unsigned>((t | (t >> 4) | (t >> 8) | (t >> 12)) & 0xFu);
+  const unsigned m[3] = {xm, ym, zm};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<std::uint8_t>(std::countr_zero(m[a]));
+    hi[a] = static_cast<std::uint8_t>(31 - std::countl_zero(m[a]));
+  }
+}
+
+std::uint64_t packCell(int i, int j, int k) noexcept {
+  return static_cast<std::uint64_t>(i) | (static_cast<std::uint64_t>(j) << 21) |
+         (static_cast<std::uint64_t>(k) << 42);
+}
+
+}  // namespace
+
+VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
+  VoxelTree t;
+  t.resolution_ = tree.getResolution();
+  const int depth = static_cast<int>(tree.getTreeDepth());
+  const int keys = 1 << depth;
+  std::vector<Leaf> leaves;
+  if (tree.getRoot() != nullptr) {
+    collectLeaves(tree, tree.getRoot(), {0, 0, 0}, keys, static_cast<double>(tree.getOccupancyThresLog()),
+                  leaves);
+  }
+  if (leaves.empty()) return t;
+
+  std::array<int, 3> lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
+  for (const Leaf& l : leaves) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], l.key[a]);
+      hi[a] = std::max(hi[a], l.key[a] + l.size - 1);
+    }
+  }
+  // The top level (see build()); nodes are aligned to its side in key space.
+  for (t.top_ = 1;; ++t.top_) {
+    const int s = side(t.top_);
+    std::size_t entries = 1;
+    for (int a = 0; a < 3; ++a) {
+      t.keyOrigin_[a] = lo[a] / s * s;
+      t.rootDims_[a] = (hi[a] - t.keyOrigin_[a]) / s + 1;
+      t.dims_[a] = t.rootDims_[a] * s;
+      entries *= static_cast<std::size_t>(t.rootDims_[a]);
+    }
+    if ((entries <= (std::size_t{1} << 21) && s >= minTopSide) || t.top_ == kMaxLevels) break;
+  }
+
+  // FCL's root box is [-delta, delta], delta = 2^depth * resolution / 2, halved per level.
+  std::vector<double> all(static_cast<std::size_t>(keys) + 1);
+  const double delta = static_cast<double>(keys) * t.resolution_ / 2;
+  all.front() = -delta;
+  all.back() = delta;
+  splitBoundaries(all, 0, all.size() - 1);
+  for (int a = 0; a < 3; ++a) {
+    const auto first = all.begin() + t.keyOrigin_[a];
+    t.boundaries_[a].assign(first, first + t.dims_[a] + 1);
+  }
+
+  // Level 0 words and full nodes, keyed by node coordinates.
+  std::unordered_map<std::uint64_t, std::uint64_t> words;
+  std::array<std::vector<std::uint64_t>, kMaxLevels + 1> full;  // full[L]: full nodes of level L >= 1
+  for (const Leaf& l : leaves) {
+    const int c[3] = {l.key[0] - t.keyOrigin_[0], l.key[1] - t.keyOrigin_[1], l.key[2] - t.keyOrigin_[2]};
+    t.occupiedCells_ += static_cast<std::size_t>(l.size) * static_cast<std::size_t>(l.size) *
+                        static_cast<std::size_t>(l.size);
+    if (l.size > 1) {
+      const int log2 = std::countr_zero(static_cast<unsigned>(l.size));
+      t.coarseLeaves_.emplace(packCell(c[0], c[1], c[2]), static_cast<std::uint8_t>(log2));
+      t.coarseSizes_ |= 1u << log2;
+    }
+    if (l.size < 4) {
+      for (int z = c[2]; z < c[2] + l.size; ++z) {
+        for (int y = c[1]; y < c[1] + l.size; ++y) {
+          for (int x = c[0]; x < c[0] + l.size; ++x) {
+            words[pack(x >> 2, y >> 2, z >> 2)] |= 1ull << ((x & 3) + 4 * (y & 3) + 16 * (z & 3));
+          }
+        }
+      }
+      continue;
+    }
+    int level = 0;
+    while (level < t.top_ && side(level + 1) <= l.size) ++level;
+    const int s = side(level), n = l.size / s;
+    for (int z = 0; z < n; ++z) {
+      for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+          const std::uint64_t k = pack(c[0] / s + x, c[1] / s + y, c[2] / s + z);
+          if (level == 0) {
+            words[k] = ~0ull;
+          } else {
+            full[static_cast<std::size_t>(level)].push_back(k);
+          }
+        }
+      }
+    }
+  }
+
+  // Keys per level, bottom-up: a node exists when a child or itself (full) does.
+  std::array<std::vector<std::uint64_t>, kMaxLevels + 1> levelKeys;
+  levelKeys[0].reserve(words.size());
+  for (const auto& [k, w] : words) levelKeys[0].push_back(k);
+  for (int L = 1; L <= t.top_; ++L) {
+    auto& keysL = levelKeys[static_cast<std::size_t>(L)];
+    for (std::uint64_t k : levelKeys[static_cast<std::size_t>(L - 1)]) keysL.push_back(parentOf(k));
+    keysL.insert(keysL.end(), full[static_cast<std::size_t>(L)].begin(), full[static_cast<std::size_t>(L)].end());
+    std::sort(keysL.begin(), keysL.end());
+    keysL.erase(std::unique(keysL.begin(), keysL.end()), keysL.end());
+  }
+  std::array<std::vector<std::uint64_t>, kMaxLevels + 1> isFull;
+  for (int L = 1; L <= t.top_; ++L) {
+    auto& f = full[static_cast<std::size_t>(L)];
+    std::sort(f.begin(), f.end());
+    isFull[static_cast<std::size_t>(L)] = f;
+  }
+  auto fullAt = [&](int L, std::uint64_t k) {
+    const auto& f = isFull[static_cast<std::size_t>(L)];
+    return std::binary_search(f.begin(), f.end(), k);
+  };
+
+  // Top-down order: the top level by key; below, children grouped by parent order, then child bit.
+  std::array<std::vector<std::uint64_t>, kMaxLevels + 1> ordered;
+  ordered[static_cast<std::size_t>(t.top_)] = levelKeys[static_cast<std::size_t>(t.top_)];
+  for (int L = t.top_; L >= 1; --L) {
+    const auto& parents = ordered[static_cast<std::size_t>(L)];
+    std::unordered_map<std::uint64_t, std::uint32_t> position;
+    position.reserve(parents.size());
+    for (std::size_t i = 0; i < parents.size(); ++i) position.emplace(parents[i], static_cast<std::uint32_t>(i));
+    auto children = levelKeys[static_cast<std::size_t>(L - 1)];
+    if (L - 1 >= 1) {  // children of full nodes do not exist
+      std::erase_if(children, [&](std::uint64_t k) { return fullAt(L, parentOf(k)); });
+    }
+    std::sort(children.begin(), children.end(), [&](std::uint64_t a, std::uint64_t b) {
+      const std::uint32_t pa = position.at(parentOf(a)), pb = position.at(parentOf(b));
+      return pa != pb ? pa < pb : childBit(a) < childBit(b);
+    });
+    ordered[static_cast<std::size_t>(L - 1)] = std::move(children);
+  }
+
+  // Blocks, then nodes bottom-up with masks, first-child indices and tight bounds.
+  const auto& blockKeys = ordered[0];
+  t.blocks_.resize(blockKeys.size());
+  for (std::size_t i = 0; i < blockKeys.size(); ++i) t.blocks_[i] = words.at(blockKeys[i]);
+  for (int L = 1; L <= t.top_; ++L) {
+    const auto& keysL = ordered[static_cast<std::size_t>(L)];
+    const auto& below = ordered[static_cast<std::size_t>(L - 1)];
+    auto& nodesL = t.nodes_[static_cast<std::size_t>(L - 1)];
+    nodesL.assign(keysL.size(), Node{});
+    const int childSide = side(L - 1);
+    std::size_t next = 0;  // children of node i are below[next...] while their parent is keysL[i]
+    for (std::size_t i = 0; i < keysL.size(); ++i) {
+      Node& n = nodesL[i];
+      if (fullAt(L, keysL[i])) {
+        n.mask = ~0ull;
+        n.first = kFull;
+        for (int a = 0; a < 3; ++a) {
+          n.lo[a] = 0;
+          n.hi[a] = static_cast<std::uint8_t>(side(L) - 1);
+          n.rep[a] = static_cast<std::uint8_t>(side(L) / 2);
+        }
+        continue;
+      }
+      n.first = static_cast<std::uint32_t>(next);
+      const std::size_t firstChild = next;
+      int blo[3] = {INT_MAX, INT_MAX, INT_MAX}, bhi[3] = {INT_MIN, INT_MIN, INT_MIN};
+      while (next < below.size() && parentOf(below[next]) == keysL[i]) {
+        const int b = childBit(below[next]);
+        n.mask |= 1ull << b;
+        std::uint8_t clo[3]{}, chi[3]{};
+        if (L == 1) {
+          blockBounds(t.blocks_[next], clo, chi);
+        } else {
+          const Node& c = t.nodes_[static_cast<std::size_t>(L - 2)][next];
+          std::copy(c.lo, c.lo + 3, clo);
+          std::copy(c.hi, c.hi + 3, chi);
+        }
+        const int off[3] = {(b & 3) * childSide, ((b >> 2) & 3) * childSide, (b >> 4) * childSide};
+        for (int a = 0; a < 3; ++a) {
+          blo[a] = std::min(blo[a], off[a] + clo[a]);
+          bhi[a] = std::max(bhi[a], off[a] + chi[a]);
+        }
+        ++next;
+      }
+      for (int a = 0; a < 3; ++a) {
+        n.lo[a] = static_cast<std::uint8_t>(blo[a]);
+        n.hi[a] = static_cast<std::uint8_t>(bhi[a]);
+      }
+      // The representative: of the children's occupied cells (their representatives above level
+      // 1), the one nearest the centre of the bounds (doubled coordinates, to stay integral).
+      long best = LONG_MAX;
+      auto consider = [&](int x, int y, int z) {
+        const long dx = 2 * x + 1 - (blo[0] + bhi[0] + 1), dy = 2 * y + 1 - (blo[1] + bhi[1] + 1),
+                   dz = 2 * z + 1 - (blo[2] + bhi[2] + 1);
+        const long d = dx * dx + dy * dy + dz * dz;
+        if (d >= best) return;
+        best = d;
+        n.rep[0] = static_cast<std::uint8_t>(x);
+        n.rep[1] = static_cast<std::uint8_t>(y);
+        n.rep[2] = static_cast<std::uint8_t>(z);
+      };
+      std::size_t c = firstChild;
+      for (std::uint64_t bits = n.mask; bits != 0; bits &= bits - 1, ++c) {
+        const int b = std::countr_zero(bits);
+        const int off[3] = {(b & 3) * childSide, ((b >> 2) & 3) * childSide, (b >> 4) * childSide};
+        if (L == 1) {
+          for (std::uint64_t w = t.blocks_[c]; w != 0; w &= w - 1) {
+            const int cb = std::countr_zero(w);
+            consider(off[0] + (cb & 3), off[1] + ((cb >> 2) & 3), off[2] + (cb >> 4));
+          }
+        } else {
+          const Node& ch = t.nodes_[static_cast<std::size_t>(L - 2)][c];
+          consider(off[0] + ch.rep[0], off[1] + ch.rep[1], off[2] + ch.rep[2]);
+        }
+      }
+    }
+  }
+  const auto& tops = ordered[static_cast<std::size_t>(t.top_)];
+  t.root_.assign(static_cast<std::size_t>(t.rootDims_[0]) * static_cast<std::size_t>(t.rootDims_[1]) *
+                     static_cast<std::size_t>(t.rootDims_[2]),
+                 0u);
+  for (std::size_t i = 0; i < tops.size(); ++i) {
+    const auto c = unpack(tops[i]);
+    t.root_[static_cast<std::size_t>(c[0]) +
+            static_cast<std::size_t>(t.rootDims_[0]) *
+                (static_cast<std::size_t>(c[1]) +
+                 static_cast<std::size_t>(t.rootDims_[1]) * static_cast<std::size_t>(c[2]))] =
+        static_cast<std::uint32_t>(i + 1);
+  }
+  t.rootBits_.assign((t.root_.size() + 63) / 64, 0);
+  for (std::size_t i = 0; i < t.root_.size(); ++i) {
+    if (t.root_[i] != 0) t.rootBits_[i / 64] |= 1ull << (i % 64);
+  }
+  for (auto& n : t.nodes_) n.shrink_to_fit();
+
+  // The dense bitmap over the occupied cells' bounds, when small.
+  std::size_t bits = 1;
+  for (int a = 0; a < 3; ++a) {
+    t.denseLo_[a] = lo[a] - t.keyOrigin_[a];
+    t.denseDims_[a] = static_cast<unsigned>(hi[a] - lo[a] + 1);
+  }
+  t.denseWords_ = (t.denseDims_[0] + 63) / 64;
+  bits = t.denseWords_ * 64 * t.denseDims_[1] * t.denseDims_[2];
+  if (bits / 8 <= kDenseBytes) {
+    std::vector<std::uint64_t> dense(bits / 64, 0);
+    t.forEachBlock([&](int x, int y, int z, std::uint64_t w) {
+      for (; w != 0; w &= w - 1) {
+        const int b = std::countr_zero(w);
+        const std::size_t cx = static_cast<std::size_t>(x + (b & 3) - t.denseLo_[0]);
+        const std::size_t cy = static_cast<std::size_t>(y + ((b >> 2) & 3) - t.denseLo_[1]);
+        const std::size_t cz = static_cast<std::size_t>(z + (b >> 4) - t.denseLo_[2]);
+        dense[(cz * t.denseDims_[1] + cy) * t.denseWords_ + cx / 64] |= 1ull << (cx % 64);
+      }
+    });
+    t.dense_ = std::move(dense);
+  }
+  return t;
+}
+
+bool VoxelTree::occupiedInTree(int i, int j, int k) const noexcept {
+  if (empty() || i < 0 || j < 0 || k < 0 || i >= dims_[0] || j >= dims_[1] || k >= dims_[2]) return false;
+  const int ts = side(top_);
+  std::uint32_t id = root(i / ts, j / ts, k / ts);
+  if (id == 0) return false;
+  const Node* n = &nodes(top_)[id - 1];
+  for (int L = top_; L >= 1; --L) {
+    if (n->first == kFull) return true;
+    const int cs = side(L - 1);
+    const int b = ((i / cs) & 3) + 4 * ((j / cs) & 3) + 16 * ((k / cs) & 3);
+    if (((n->mask >> b) & 1u) == 0) return false;
+    const std::uint32_t index = n->first + static_cast<std::uint32_t>(std::popcount(n->mask & ((1ull << b) - 1)));
+    if (L == 1) {
+      return ((blocks_[index] >> ((i & 3) + 4 * (j & 3) + 16 * (k & 3))) & 1u) != 0;
+    }
+    n = &nodes(L - 1)[index];
+  }
+  return false;
+}
+
+bool VoxelTree::coarseLeaf(int i, int j, int k, int lo[3], int hi[3]) const {
+  if (coarseSizes_ == 0) return false;
+  const int cell[3] = {i, j, k};
+  for (std::uint32_t sizes = coarseSizes_; sizes != 0; sizes &= sizes - 1) {
+    const int log2 = std::countr_zero(sizes);
+    const int s = 1 << log2;
+    int first[3];
+    for (int a = 0; a < 3; ++a) first[a] = ((cell[a] + keyOrigin_[a]) & ~(s - 1)) - keyOrigin_[a];
+    const auto it = coarseLeaves_.find(packCell(first[0], first[1], first[2]));
+    if (it == coarseLeaves_.end() || it->second != log2) continue;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = first[a];
+      hi[a] = first[a] + s - 1;
+    }
+    return true;
+  }
+  return false;
+}
+
+std::size_t VoxelTree::memoryBytes() const noexcept {
+  std::size_t bytes = sizeof(*this) + root_.capacity() * sizeof(std::uint32_t) +
+                      rootBits_.capacity() * sizeof(std::uint64_t) +
+                      blocks_.capacity() * sizeof(std::uint64_t);
+  for (const auto& n : nodes_) bytes += n.capacity() * sizeof(Node);
+  bytes += dense_.capacity() * sizeof(std::uint64_t);
+  for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
+  // unordered_map: a bucket pointer each, and a node (next pointer + key + value, rounded) per leaf.
+  bytes += coarseLeaves_.bucket_count() * sizeof(void*) + coarseLeaves_.size() * 32;
+  return bytes;
+}
+
+}  // namespace voxbench::collision
