@@ -9,9 +9,9 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <thread>
-#include <unordered_map>
 #include <vector>
 
 #include "voxbench/render/voxel_mesh.hpp"
@@ -36,19 +36,66 @@ BlockKey packKey(int bx, int by, int bz) {
   return (static_cast<BlockKey>(bx) << 32) | (static_cast<BlockKey>(by) << 16) | static_cast<BlockKey>(bz);
 }
 
-// Blocks in a vector (in order of first touch, so meshing order is deterministic) with a
-// key -> index map for neighbour lookups.
-class BlockGrid {
+// Block key -> block index, open addressing with linear probing (no allocation per block,
+// unlike std::unordered_map; a sparse map has hundreds of thousands of blocks).
+class BlockIndex {
  public:
   static constexpr std::uint32_t kNone = ~std::uint32_t{0};
 
+  std::uint32_t find(BlockKey k) const {
+    if (slots_.empty()) return kNone;
+    for (std::size_t i = hash(k) & mask_;; i = (i + 1) & mask_) {
+      if (slots_[i].value == kNone) return kNone;
+      if (slots_[i].key == k) return slots_[i].value;
+    }
+  }
+  // The index stored for `k`, inserting `value` when there is none; second = inserted.
+  std::pair<std::uint32_t, bool> findOrInsert(BlockKey k, std::uint32_t value) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    for (std::size_t i = hash(k) & mask_;; i = (i + 1) & mask_) {
+      if (slots_[i].value == kNone) {
+        slots_[i] = {k, value};
+        ++size_;
+        return {value, true};
+      }
+      if (slots_[i].key == k) return {slots_[i].value, false};
+    }
+  }
+
+ private:
+  struct Slot {
+    BlockKey key = 0;
+    std::uint32_t value = kNone;
+  };
+  static std::size_t hash(BlockKey k) { return static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> 20); }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<std::size_t>(1024, old.size() * 2), Slot{});
+    mask_ = slots_.size() - 1;
+    for (const Slot& s : old) {
+      if (s.value == kNone) continue;
+      std::size_t i = hash(s.key) & mask_;
+      while (slots_[i].value != kNone) i = (i + 1) & mask_;
+      slots_[i] = s;
+    }
+  }
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+  std::size_t size_ = 0;
+};
+
+// Blocks in pages of 4096 (in order of first touch, so meshing order is deterministic; pages
+// never move, so growing copies nothing) with a key -> index map for neighbour lookups.
+class BlockGrid {
+ public:
+  static constexpr std::uint32_t kNone = BlockIndex::kNone;
+
   std::uint32_t find(int bx, int by, int bz) const {
     if (bx < 0 || by < 0 || bz < 0) return kNone;
-    auto it = index_.find(packKey(bx, by, bz));
-    return it == index_.end() ? kNone : it->second;
+    return index_.find(packKey(bx, by, bz));
   }
-  std::size_t size() const { return blocks_.size(); }
-  const Block& block(std::size_t i) const { return blocks_[i]; }
+  std::size_t size() const { return keys_.size(); }
+  const Block& block(std::size_t i) const { return pages_[i >> kPageShift][i & (kPageSize - 1)]; }
   BlockKey key(std::size_t i) const { return keys_[i]; }
 
   // Marks cells [x0, x0+n) x {y} x {z} occupied.
@@ -69,23 +116,26 @@ class BlockGrid {
   }
 
  private:
+  static constexpr int kPageShift = 12;
+  static constexpr std::size_t kPageSize = std::size_t{1} << kPageShift;
+
   Block& cached(int bx, int by, int bz) {
     const BlockKey k = packKey(bx, by, bz);
     if (last_ == kNone || lastKey_ != k) {
-      auto [it, inserted] = index_.try_emplace(k, static_cast<std::uint32_t>(blocks_.size()));
+      const auto [i, inserted] = index_.findOrInsert(k, static_cast<std::uint32_t>(keys_.size()));
       if (inserted) {
-        blocks_.emplace_back();
+        if ((i & (kPageSize - 1)) == 0) pages_.push_back(std::make_unique<Block[]>(kPageSize));
         keys_.push_back(k);
       }
-      last_ = it->second;
+      last_ = i;
       lastKey_ = k;
     }
-    return blocks_[last_];
+    return pages_[last_ >> kPageShift][last_ & (kPageSize - 1)];
   }
 
-  std::vector<Block> blocks_;
+  std::vector<std::unique_ptr<Block[]>> pages_;
   std::vector<BlockKey> keys_;
-  std::unordered_map<BlockKey, std::uint32_t> index_;
+  BlockIndex index_;
   std::uint32_t last_ = kNone;
   BlockKey lastKey_ = ~BlockKey{0};
 };
@@ -150,12 +200,28 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
   const Block& mz = nb(0, 0, -1);
   auto row = [&](const Block& b, int y, int z) -> std::uint32_t { return b.rows[z * kBlock + y]; };
 
+  // Most blocks of a sparse map hold a few cells: visit only non-empty z slices, and run the
+  // greedy pass only over planes that received faces (it clears every bit it takes, so the
+  // planes are all zero again afterwards).
+  std::uint32_t zSlices = 0;
+  for (int z = 0; z < kBlock; ++z) {
+    std::uint32_t any = 0;
+    for (int y = 0; y < kBlock; ++y) any |= row(blk, y, z);
+    zSlices |= (any != 0 ? 1u : 0u) << z;
+  }
+  auto forEachBit = [](std::uint32_t bits, auto&& f) {
+    while (bits) {
+      f(std::countr_zero(bits));
+      bits &= bits - 1;
+    }
+  };
+
   std::size_t exposed = 0;
   std::array<std::array<std::uint32_t, kBlock>, kBlock> planes{};  // [slice][row]
   for (int sign : {1, -1}) {
     // Faces perpendicular to x: bits over x; transpose into planes[x][z] with bits over y.
-    for (auto& p : planes) p.fill(0);
-    for (int z = 0; z < kBlock; ++z) {
+    std::uint32_t touched = 0;
+    forEachBit(zSlices, [&](int z) {
       for (int y = 0; y < kBlock; ++y) {
         const std::uint32_t b = row(blk, y, z);
         if (b == 0) continue;
@@ -163,21 +229,22 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
                                              : (((b << 1) | (row(mx, y, z) >> 15)) & kRowMask);
         std::uint32_t face = b & ~other;
         exposed += static_cast<std::size_t>(std::popcount(face));
+        touched |= face;
         while (face) {
           const int x = std::countr_zero(face);
           face &= face - 1;
           planes[x][z] |= 1u << y;
         }
       }
-    }
-    for (int x = 0; x < kBlock; ++x) {
+    });
+    forEachBit(touched, [&](int x) {
       greedy(planes[x], merge, [&](int u0, int w, int v0, int h) {
         quad(sign > 0 ? kPosX : kNegX, ox + x, oy + u0, w, oz + v0, h);
       });
-    }
+    });
     // Faces perpendicular to y: planes[y][z] with bits over x.
-    for (auto& p : planes) p.fill(0);
-    for (int z = 0; z < kBlock; ++z) {
+    touched = 0;
+    forEachBit(zSlices, [&](int z) {
       for (int y = 0; y < kBlock; ++y) {
         const std::uint32_t b = row(blk, y, z);
         if (b == 0) continue;
@@ -189,16 +256,17 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
         const std::uint32_t face = b & ~other;
         exposed += static_cast<std::size_t>(std::popcount(face));
         planes[y][z] = face;
+        touched |= (face != 0 ? 1u : 0u) << y;
       }
-    }
-    for (int y = 0; y < kBlock; ++y) {
+    });
+    forEachBit(touched, [&](int y) {
       greedy(planes[y], merge, [&](int u0, int w, int v0, int h) {
         quad(sign > 0 ? kPosY : kNegY, oy + y, ox + u0, w, oz + v0, h);
       });
-    }
+    });
     // Faces perpendicular to z: planes[z][y] with bits over x.
-    for (auto& p : planes) p.fill(0);
-    for (int z = 0; z < kBlock; ++z) {
+    touched = 0;
+    forEachBit(zSlices, [&](int z) {
       for (int y = 0; y < kBlock; ++y) {
         const std::uint32_t b = row(blk, y, z);
         if (b == 0) continue;
@@ -210,31 +278,33 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
         const std::uint32_t face = b & ~other;
         exposed += static_cast<std::size_t>(std::popcount(face));
         planes[z][y] = face;
+        touched |= (face != 0 ? 1u : 0u) << z;
       }
-    }
-    for (int z = 0; z < kBlock; ++z) {
+    });
+    forEachBit(touched, [&](int z) {
       greedy(planes[z], merge, [&](int u0, int w, int v0, int h) {
         quad(sign > 0 ? kPosZ : kNegZ, oz + z, ox + u0, w, oy + v0, h);
       });
-    }
+    });
   }
   return exposed;
 }
 
-// Runs work(i) for i in [0, n) on up to `threads` threads, in chunks handed out in order.
+// Runs work(i, thread) for i in [0, n) on up to `threads` threads (thread = 0 .. threads - 1),
+// in chunks handed out in order.
 template <typename Work>
 void parallelFor(std::size_t n, unsigned threads, Work&& work) {
   constexpr std::size_t kChunk = 256;
   std::atomic<std::size_t> next{0};
-  auto run = [&] {
+  auto run = [&](unsigned thread) {
     for (std::size_t start = next.fetch_add(kChunk); start < n; start = next.fetch_add(kChunk)) {
       const std::size_t end = std::min(n, start + kChunk);
-      for (std::size_t i = start; i < end; ++i) work(i);
+      for (std::size_t i = start; i < end; ++i) work(i, thread);
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads && t * kChunk < n; ++t) pool.emplace_back(run);
-  run();
+  for (unsigned t = 1; t < threads && t * kChunk < n; ++t) pool.emplace_back(run, t);
+  run(0);
   for (auto& t : pool) t.join();
 }
 
@@ -302,20 +372,33 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
   chunkStart.push_back(blocks);
   const std::size_t chunks = chunkStart.size() - 1;
 
-  // Pass 1 counts each block's quads per direction and finds its occupied cells' bounds; pass 2
-  // writes them at prefix-sum offsets (direction, then chunk, then block): blocks are meshed in
-  // parallel, the output is allocated once, and the mesh is the same for any thread count.
+  // Blocks are meshed in parallel, each into its thread's buffer direction by direction, with
+  // their occupied cells' bounds; then the quads are copied to prefix-sum offsets (direction,
+  // then chunk, then block). The mesh is the same for any thread count.
   struct BlockCounts {
-    std::array<std::uint64_t, kFaceDirections> quads{};
+    std::array<std::uint32_t, kFaceDirections> quads{};
+    unsigned thread = 0;
+    std::size_t offset = 0;  // of the block's quads in its thread's buffer
     std::size_t exposed = 0;
     std::array<int, 3> lo{}, hi{};  // occupied cells, inclusive
   };
   const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   std::vector<BlockCounts> counts(blocks);
-  parallelFor(blocks, threads, [&](std::size_t i) {
+  std::vector<std::vector<VoxelQuad>> buffers(threads);
+  std::vector<std::array<std::vector<VoxelQuad>, kFaceDirections>> scratch(threads);
+  parallelFor(blocks, threads, [&](std::size_t i, unsigned t) {
     BlockCounts& c = counts[i];
-    c.exposed =
-        meshBlock(grid, i, options.mergeFaces, [&](int dir, int, int, int, int, int) { ++c.quads[dir]; });
+    auto& perDir = scratch[t];
+    c.exposed = meshBlock(grid, i, options.mergeFaces, [&](int dir, int cell, int u0, int w, int v0, int h) {
+      perDir[dir].push_back(packQuad(dir, cell, u0, w, v0, h));
+    });
+    c.thread = t;
+    c.offset = buffers[t].size();
+    for (int d = 0; d < kFaceDirections; ++d) {
+      c.quads[d] = static_cast<std::uint32_t>(perDir[d].size());
+      buffers[t].insert(buffers[t].end(), perDir[d].begin(), perDir[d].end());
+      perDir[d].clear();
+    }
     const BlockKey key = grid.key(i);
     const std::array<int, 3> o{static_cast<int>(key >> 32) * kBlock,
                                static_cast<int>((key >> 16) & 0xFFFF) * kBlock,
@@ -360,12 +443,13 @@ core::Result<VoxelMesh> buildVoxelMesh(const octomap::OcTree& tree, const VoxelM
                     {(chi[0] + 1 - origin) * res, (chi[1] + 1 - origin) * res, (chi[2] + 1 - origin) * res}};
   }
   mesh.quads.resize(static_cast<std::size_t>(quads));
-  parallelFor(blocks, threads, [&](std::size_t i) {
-    std::array<VoxelQuad*, kFaceDirections> out{};
-    for (int d = 0; d < kFaceDirections; ++d) out[d] = mesh.quads.data() + start[i][d];
-    (void)meshBlock(grid, i, options.mergeFaces, [&](int dir, int cell, int u0, int w, int v0, int h) {
-      *out[dir]++ = packQuad(dir, cell, u0, w, v0, h);
-    });
+  parallelFor(blocks, threads, [&](std::size_t i, unsigned) {
+    const BlockCounts& c = counts[i];
+    const VoxelQuad* in = buffers[c.thread].data() + c.offset;
+    for (int d = 0; d < kFaceDirections; ++d) {
+      std::copy(in, in + c.quads[d], mesh.quads.data() + start[i][d]);
+      in += c.quads[d];
+    }
   });
   return mesh;
 }
