@@ -429,6 +429,9 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
   radius_ = 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
+  // Probes through the tree pay off where surfaces fill their blocks (not on sparse point maps).
+  probeByWalk_ = !tree_.denseBitmap() &&
+                 static_cast<double>(tree_.occupiedCells()) >= 8.0 * static_cast<double>(tree_.blockCount());
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
 }
 
@@ -505,19 +508,26 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
     q.q[a] = 0.5 * (q.Q[0][a] + q.Q[1][a] + q.Q[2][a]);
   }
 
-  // Probes, when occupancy is one bit test: points of a 3 x 3 x 3 lattice inside the box (inset by
-  // half a cell from its faces), the lowest layer first (ground contact); an occupied cell holding
-  // one collides.
-  if (tree_.denseBitmap()) {
+  // Probes: points inside the box (inset by half a cell from its faces); an occupied cell holding
+  // one collides. With the dense bitmap (one bit test each) a 3 x 3 x 3 lattice, its lowest layer
+  // first (ground contact); without it each probe walks the tree, so only the centres of the lowest
+  // face and of the box, and only on maps whose occupied blocks are dense enough for probes to find
+  // surfaces (not on sparse point maps).
+  if (tree_.denseBitmap() || probeByWalk_) {
     double step[3][3];  // step[m]: grid offset of one lattice step along body axis m
     for (int m = 0; m < 3; ++m) {
       const double inset = std::max(q.B[m] - 0.5, 0.5 * q.B[m]);
       for (int a = 0; a < 3; ++a) step[m][a] = q.R[a][m] * inset;
     }
+    // With the bitmap a 3 x 3 x 3 lattice, lowest layer first; through the tree two points.
+    const bool lattice = tree_.denseBitmap();
+    const int around = lattice ? 3 : 1;
     static constexpr int kOrder[3] = {0, -1, 1};
     for (int dz : {-1, 0, 1}) {
-      for (int dy : kOrder) {
-        for (int dx : kOrder) {
+      if (!lattice && dz == 1) break;
+      for (int iy = 0; iy < around; ++iy) {
+        for (int ix = 0; ix < around; ++ix) {
+          const int dx = kOrder[ix], dy = kOrder[iy];
           const double p0 = u[0] + dx * step[0][0] + dy * step[1][0] + dz * step[2][0];
           const double p1 = u[1] + dx * step[0][1] + dy * step[1][1] + dz * step[2][1];
           const double p2 = u[2] + dx * step[0][2] + dy * step[1][2] + dz * step[2][2];

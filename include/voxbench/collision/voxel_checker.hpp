@@ -46,8 +46,9 @@ class VoxelChecker final : public CollisionChecker {
  private:
   VoxelTree tree_;
   DistanceField field_;
-  double radius_ = 0.0;  // half the box diagonal, m
-  double slack_ = 0.0;   // clearance margin against rounding, m
+  double radius_ = 0.0;       // half the box diagonal, m
+  double slack_ = 0.0;        // clearance margin against rounding, m
+  bool probeByWalk_ = false;  // probe through the tree when there is no dense bitmap
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };
