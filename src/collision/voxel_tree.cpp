@@ -172,7 +172,8 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
   for (int L = 1; L <= t.top_; ++L) {
     auto& keysL = levelKeys[static_cast<std::size_t>(L)];
     for (std::uint64_t k : levelKeys[static_cast<std::size_t>(L - 1)]) keysL.push_back(parentOf(k));
-    keysL.insert(keysL.end(), full[static_cast<std::size_t>(L)].begin(), full[static_cast<std::size_t>(L)].end());
+    keysL.insert(keysL.end(), full[static_cast<std::size_t>(L)].begin(),
+                 full[static_cast<std::size_t>(L)].end());
     std::sort(keysL.begin(), keysL.end());
     keysL.erase(std::unique(keysL.begin(), keysL.end()), keysL.end());
   }
@@ -194,7 +195,8 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
     const auto& parents = ordered[static_cast<std::size_t>(L)];
     std::unordered_map<std::uint64_t, std::uint32_t> position;
     position.reserve(parents.size());
-    for (std::size_t i = 0; i < parents.size(); ++i) position.emplace(parents[i], static_cast<std::uint32_t>(i));
+    for (std::size_t i = 0; i < parents.size(); ++i)
+      position.emplace(parents[i], static_cast<std::uint32_t>(i));
     auto children = levelKeys[static_cast<std::size_t>(L - 1)];
     if (L - 1 >= 1) {  // children of full nodes do not exist
       std::erase_if(children, [&](std::uint64_t k) { return fullAt(L, parentOf(k)); });
@@ -336,7 +338,8 @@ bool VoxelTree::occupiedInTree(int i, int j, int k) const noexcept {
     const int cs = side(L - 1);
     const int b = ((i / cs) & 3) + 4 * ((j / cs) & 3) + 16 * ((k / cs) & 3);
     if (((n->mask >> b) & 1u) == 0) return false;
-    const std::uint32_t index = n->first + static_cast<std::uint32_t>(std::popcount(n->mask & ((1ull << b) - 1)));
+    const std::uint32_t index =
+        n->first + static_cast<std::uint32_t>(std::popcount(n->mask & ((1ull << b) - 1)));
     if (L == 1) {
       return ((blocks_[index] >> ((i & 3) + 4 * (j & 3) + 16 * (k & 3))) & 1u) != 0;
     }

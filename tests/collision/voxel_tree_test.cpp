@@ -48,7 +48,8 @@ env::Map randomMap(std::uint64_t seed, std::set<Cell>& cells) {
     }
   }
   auto leaf = [&](double at, unsigned levelsUp, int side) {
-    setLeaf(*tree, tree->coordToKey(at, at, at), tree->getTreeDepth() - levelsUp, tree->getClampingThresMaxLog());
+    setLeaf(*tree, tree->coordToKey(at, at, at), tree->getTreeDepth() - levelsUp,
+            tree->getClampingThresMaxLog());
     const int cell = static_cast<int>(std::floor(at / kRes));
     const int first = (cell >= 0 ? cell / side : -((-cell + side - 1) / side)) * side;
     for (int i = first; i < first + side; ++i) {
@@ -65,7 +66,8 @@ env::Map randomMap(std::uint64_t seed, std::set<Cell>& cells) {
 
 // The tree's cell index of an octree-frame cell.
 Cell toTree(const VoxelTree& t, const octomap::OcTree& tree, const Cell& c) {
-  const octomap::OcTreeKey key = tree.coordToKey((c[0] + 0.5) * kRes, (c[1] + 0.5) * kRes, (c[2] + 0.5) * kRes);
+  const octomap::OcTreeKey key =
+      tree.coordToKey((c[0] + 0.5) * kRes, (c[1] + 0.5) * kRes, (c[2] + 0.5) * kRes);
   return {key[0] - t.keyOrigin()[0], key[1] - t.keyOrigin()[1], key[2] - t.keyOrigin()[2]};
 }
 
@@ -133,7 +135,8 @@ TEST(VoxelTree, HoldsExactlyTheOccupiedCellsWithTightBoundsAtEveryLevel) {
     EXPECT_GT(tops, 0u);
     // forEachBlock visits every occupied cell once.
     std::size_t visited = 0;
-    t.forEachBlock([&](int, int, int, std::uint64_t w) { visited += static_cast<std::size_t>(std::popcount(w)); });
+    t.forEachBlock(
+        [&](int, int, int, std::uint64_t w) { visited += static_cast<std::size_t>(std::popcount(w)); });
     EXPECT_EQ(visited, cells.size());
   }
 }
@@ -158,7 +161,8 @@ TEST(VoxelTree, CoarseLeafReturnsThePrunedCubeOfItsCells) {
     EXPECT_EQ(lo[a], cube[a]);
     EXPECT_EQ(hi[a], cube[a] + 3);
   }
-  const Cell single = toTree(t, map.tree(), {20, 4, 2});  // in the block's 2^3 leaf [20, 21] x [4, 5] x [2, 3]
+  const Cell single =
+      toTree(t, map.tree(), {20, 4, 2});  // in the block's 2^3 leaf [20, 21] x [4, 5] x [2, 3]
   ASSERT_TRUE(t.coarseLeaf(single[0], single[1], single[2], lo, hi));
   EXPECT_EQ(hi[0] - lo[0], 1);
   bool isolated = false;  // a random cell with no occupied sibling is a leaf of its own
@@ -215,8 +219,8 @@ TEST(VoxelTree, CheckerAgreesWithFclForBoxesOfEverySizeOnTheRandomMap) {
       hits += expected ? 1 : 0;
       ++n;
       ASSERT_EQ(voxel.collides(p), expected)
-          << "box " << box.x << "x" << box.y << "x" << box.z << " pose " << p.x << "," << p.y << "," << p.z << ","
-          << p.roll << "," << p.pitch << "," << p.yaw;
+          << "box " << box.x << "x" << box.y << "x" << box.z << " pose " << p.x << "," << p.y << "," << p.z
+          << "," << p.roll << "," << p.pitch << "," << p.yaw;
     }
     EXPECT_GT(hits, n / 20);
     EXPECT_LT(hits, n);

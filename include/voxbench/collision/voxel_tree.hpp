@@ -42,8 +42,8 @@ class VoxelTree {
   static constexpr std::uint32_t kFull = ~std::uint32_t{0};  // Node::first of a full node
 
   struct Node {
-    std::uint64_t mask = 0;   // non-empty children, bit = x + 4 y + 16 z (child coordinates)
-    std::uint32_t first = 0;  // index of the first child one level down, or kFull
+    std::uint64_t mask = 0;         // non-empty children, bit = x + 4 y + 16 z (child coordinates)
+    std::uint32_t first = 0;        // index of the first child one level down, or kFull
     std::uint8_t lo[3]{}, hi[3]{};  // tight inclusive bounds of the occupied cells, node-relative
     std::uint8_t rep[3]{};          // an occupied cell (the one nearest the bounds' centre), node-relative
   };
@@ -83,7 +83,8 @@ class VoxelTree {
     }
     return root_[static_cast<std::size_t>(x) +
                  static_cast<std::size_t>(rootDims_[0]) *
-                     (static_cast<std::size_t>(y) + static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z))];
+                     (static_cast<std::size_t>(y) +
+                      static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z))];
   }
   /// True when root node (x, y, z) exists: one bit per root entry, small enough to stay in cache.
   [[nodiscard]] bool rootOccupied(int x, int y, int z) const noexcept {
@@ -94,7 +95,8 @@ class VoxelTree {
     }
     const std::size_t i = static_cast<std::size_t>(x) +
                           static_cast<std::size_t>(rootDims_[0]) *
-                              (static_cast<std::size_t>(y) + static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z));
+                              (static_cast<std::size_t>(y) +
+                               static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z));
     return ((rootBits_[i / 64] >> (i % 64)) & 1u) != 0;
   }
   [[nodiscard]] const Node* nodes(int level) const noexcept {
