@@ -5,16 +5,19 @@
 // How a query works (every step exact; ties go to FCL's own arithmetic):
 //   1. rotation-free: a conservative clearance field (DistanceField) at the centre beyond the
 //      box's bounding sphere, or no top-level node whose tight bounds reach the sphere, means free
-//      (most poses in open space end here); then, with the rotation, a cover of the box by smaller
-//      balls that all have that clearance;
-//   2. a depth-first walk of the VoxelTree: each non-empty child's tight bounds are classified
+//      (most poses in open space end here);
+//   2. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
+//      tree's dense bitmap; two points through the tree on large maps with dense blocks);
+//   3. a depth-first walk of the VoxelTree: each reachable child's tight bounds are classified
 //      against the oriented box on the 3 grid axes and the 3 box axes (with a 1e-6-cell margin):
-//      separated (skip), inside (collides: it holds an occupied cell) or neither (descend);
-//      all children of a node are classified before any is descended, so hits are found at the
-//      coarsest level that shows them;
-//   3. occupied cells of undecided blocks: separated, centre inside the box (collides), or kept for
+//      separated (skip), inside (collides: it holds an occupied cell) or neither (descend, after
+//      testing the child's witness cell); all children of a node are classified before any is
+//      descended, the most inside first, so hits are found at the coarsest level that shows them;
+//   4. occupied cells of undecided blocks: separated, centre inside the box (collides), or kept for
 //      FCL's box-box separating-axis test (box_box_sat.hpp), run last, on the cell or on the pruned
-//      leaf it belongs to, so that faces touching exactly are decided as FCL decides them.
+//      leaf it belongs to, with FCL's rotation bit for bit, so that faces touching exactly are
+//      decided as FCL decides them. Steps 1-3 use a fast rotation whose error (~1e-16) is far below
+//      the margin.
 #include <chrono>
 
 #include "voxbench/collision/checker.hpp"
