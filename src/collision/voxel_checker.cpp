@@ -6,6 +6,8 @@
 #include <bit>
 #include <climits>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include <octomap/OcTree.h>
 
@@ -419,6 +421,52 @@ class Walker {
   int pending_ = 0;
 };
 
+// The query box of `pose` (u: its centre in grid cells) for a box of full extents `box`.
+Query makeQuery(const core::Pose& pose, const double u[3], double invRes, const core::BoxSize& box) noexcept {
+  Query q;
+  fastRotation(pose, q.R);
+  const double side[3] = {box.x, box.y, box.z};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) q.Q[i][j] = std::abs(q.R[i][j]);
+    q.B[i] = side[i] * 0.5 * invRes;
+    q.invB[i] = q.B[i] > 0.0 ? 1.0 / q.B[i] : 1e300;
+    q.c[i] = u[i];
+  }
+  for (int a = 0; a < 3; ++a) {
+    q.e[a] = q.Q[a][0] * q.B[0] + q.Q[a][1] * q.B[1] + q.Q[a][2] * q.B[2];
+    q.q[a] = 0.5 * (q.Q[0][a] + q.Q[1][a] + q.Q[2][a]);
+  }
+  return q;
+}
+
+// Probes: points inside the box (inset by half a cell from its faces); an occupied cell holding
+// one collides. With the tree's dense bitmap (one bit test each) a 3 x 3 x 3 lattice, its lowest
+// layer first (ground contact); without it each probe walks the tree, so only the centres of the
+// lowest face and of the box.
+bool probesHit(const VoxelTree& tree, const Query& q) noexcept {
+  double step[3][3];  // step[m]: grid offset of one lattice step along body axis m
+  for (int m = 0; m < 3; ++m) {
+    const double inset = std::max(q.B[m] - 0.5, 0.5 * q.B[m]);
+    for (int a = 0; a < 3; ++a) step[m][a] = q.R[a][m] * inset;
+  }
+  const bool lattice = tree.denseBitmap();
+  const int around = lattice ? 3 : 1;
+  static constexpr int kOrder[3] = {0, -1, 1};
+  for (int dz : {-1, 0, 1}) {
+    if (!lattice && dz == 1) break;
+    for (int iy = 0; iy < around; ++iy) {
+      for (int ix = 0; ix < around; ++ix) {
+        const int dx = kOrder[ix], dy = kOrder[iy];
+        const double p0 = q.c[0] + dx * step[0][0] + dy * step[1][0] + dz * step[2][0];
+        const double p1 = q.c[1] + dx * step[0][1] + dy * step[1][1] + dz * step[2][1];
+        const double p2 = q.c[2] + dx * step[0][2] + dy * step[1][2] + dz * step[2][2];
+        if (tree.occupied(floorWide(p0), floorWide(p1), floorWide(p2))) return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_(box) {
@@ -429,9 +477,41 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
   radius_ = 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
-  // Probes through the tree pay off where surfaces fill their blocks (not on sparse point maps).
-  probeByWalk_ = !tree_.denseBitmap() &&
-                 static_cast<double>(tree_.occupiedCells()) >= 8.0 * static_cast<double>(tree_.blockCount());
+  // Probes cost a few bit tests (or tree walks) on every query that gets that far, and save a walk
+  // when they find a hit: they are used where they find one on at least 30% of 1024 poses next to
+  // occupied cells (fixed seed: the same map and box always make the same choice; either choice
+  // gives the same answers). Through the tree only where surfaces fill their blocks.
+  probes_ = tree_.denseBitmap() ||
+            static_cast<double>(tree_.occupiedCells()) >= 8.0 * static_cast<double>(tree_.blockCount());
+  if (probes_) {
+    std::vector<std::array<int, 3>> cells;
+    const std::size_t stride = std::max<std::size_t>(1, tree_.blockCount() / 1024);
+    std::size_t n = 0;
+    tree_.forEachBlock([&](int x, int y, int z, std::uint64_t w) {
+      if (n++ % stride != 0) return;
+      const int b = std::countr_zero(w);
+      cells.push_back({x + (b & 3), y + ((b >> 2) & 3), z + (b >> 4)});
+    });
+    std::mt19937_64 rng(0x70726f6265ull);
+    std::uniform_real_distribution<double> offset(-radius_, radius_), angle(-M_PI, M_PI);
+    const double invRes = 1.0 / tree_.resolution();
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      core::Pose p;
+      p.x = tree_.boundary(0, 0) + (cells[i][0] + 0.5) * tree_.resolution() + offset(rng);
+      p.y = tree_.boundary(1, 0) + (cells[i][1] + 0.5) * tree_.resolution() + offset(rng);
+      p.z = tree_.boundary(2, 0) + (cells[i][2] + 0.5) * tree_.resolution() + offset(rng);
+      p.yaw = angle(rng);
+      if (i % 2 == 1) {
+        p.roll = angle(rng);
+        p.pitch = angle(rng) / 2;
+      }
+      const double u[3] = {(p.x - tree_.boundary(0, 0)) * invRes, (p.y - tree_.boundary(1, 0)) * invRes,
+                           (p.z - tree_.boundary(2, 0)) * invRes};
+      hits += probesHit(tree_, makeQuery(p, u, invRes, box_)) ? 1 : 0;
+    }
+    probes_ = static_cast<double>(hits) >= 0.3 * static_cast<double>(cells.size());
+  }
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
 }
 
@@ -494,48 +574,10 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   if (nearCount == 0) return false;
 
   // The classification's rotation (the exact one is computed only for FCL's test).
-  Query q;
-  fastRotation(pose, q.R);
-  const double side[3] = {box_.x, box_.y, box_.z};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) q.Q[i][j] = std::abs(q.R[i][j]);
-    q.B[i] = side[i] * 0.5 * invRes;
-    q.invB[i] = q.B[i] > 0.0 ? 1.0 / q.B[i] : 1e300;
-    q.c[i] = u[i];
-  }
-  for (int a = 0; a < 3; ++a) {
-    q.e[a] = q.Q[a][0] * q.B[0] + q.Q[a][1] * q.B[1] + q.Q[a][2] * q.B[2];
-    q.q[a] = 0.5 * (q.Q[0][a] + q.Q[1][a] + q.Q[2][a]);
-  }
+  const Query q = makeQuery(pose, u, invRes, box_);
 
-  // Probes: points inside the box (inset by half a cell from its faces); an occupied cell holding
-  // one collides. With the dense bitmap (one bit test each) a 3 x 3 x 3 lattice, its lowest layer
-  // first (ground contact); without it each probe walks the tree, so only the centres of the lowest
-  // face and of the box, and only on maps whose occupied blocks are dense enough for probes to find
-  // surfaces (not on sparse point maps).
-  if (tree_.denseBitmap() || probeByWalk_) {
-    double step[3][3];  // step[m]: grid offset of one lattice step along body axis m
-    for (int m = 0; m < 3; ++m) {
-      const double inset = std::max(q.B[m] - 0.5, 0.5 * q.B[m]);
-      for (int a = 0; a < 3; ++a) step[m][a] = q.R[a][m] * inset;
-    }
-    // With the bitmap a 3 x 3 x 3 lattice, lowest layer first; through the tree two points.
-    const bool lattice = tree_.denseBitmap();
-    const int around = lattice ? 3 : 1;
-    static constexpr int kOrder[3] = {0, -1, 1};
-    for (int dz : {-1, 0, 1}) {
-      if (!lattice && dz == 1) break;
-      for (int iy = 0; iy < around; ++iy) {
-        for (int ix = 0; ix < around; ++ix) {
-          const int dx = kOrder[ix], dy = kOrder[iy];
-          const double p0 = u[0] + dx * step[0][0] + dy * step[1][0] + dz * step[2][0];
-          const double p1 = u[1] + dx * step[0][1] + dy * step[1][1] + dz * step[2][1];
-          const double p2 = u[2] + dx * step[0][2] + dy * step[1][2] + dz * step[2][2];
-          if (tree_.occupied(floorWide(p0), floorWide(p1), floorWide(p2))) return true;
-        }
-      }
-    }
-  }
+  // Probes (probesHit()), where they pay off on this map (see the constructor).
+  if (probes_ && probesHit(tree_, q)) return true;
 
   // 2. The top-level nodes, all classified before any is descended.
   Walker walker(tree_, q, pose, box_);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/collision/pose_sampler.hpp"
@@ -42,6 +43,19 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclForALongThinBoxOnTheBotanbotMap) {
 
 TEST(Agreement, VoxelCheckerAnswersLikeFclForABoxThatHoldsWholeBlocksOnTheForestMap) {
   expectAgreement("forest_gen_forest0.bt", {3.0, 2.0, 1.2}, 10000, 13);
+}
+
+// The checker decides per map whether probing points inside the box pays; the decision is the same
+// on every build, and the agreement tests above cover both (forest: probes, botanbot: none).
+TEST(Agreement, TheProbeChoiceIsMadeTheSameWayEveryTimeAndDiffersBetweenTheBundledMaps) {
+  for (const auto& [file, expected] : {std::pair<std::string, bool>{"forest_gen_forest0.bt", true},
+                                       std::pair<std::string, bool>{"vox_nav_botanbot_f.bt", false}}) {
+    auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
+    ASSERT_TRUE(map.ok()) << map.error().describe();
+    const VoxelChecker a(map.value(), {1.5, 1.5, 0.5}), b(map.value(), {1.5, 1.5, 0.5});
+    EXPECT_EQ(a.probes(), b.probes()) << file;
+    EXPECT_EQ(a.probes(), expected) << file;
+  }
 }
 
 }  // namespace

@@ -7,7 +7,8 @@
 //      box's bounding sphere, or no top-level node whose tight bounds reach the sphere, means free
 //      (most poses in open space end here);
 //   2. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
-//      tree's dense bitmap; two points through the tree on large maps with dense blocks);
+//      tree's dense bitmap; two points through the tree on large maps with dense blocks), where
+//      they find hits often enough on this map to pay (probes());
 //   3. a depth-first walk of the VoxelTree: each reachable child's tight bounds are classified
 //      against the oriented box on the 3 grid axes and the 3 box axes (with a 1e-6-cell margin):
 //      separated (skip), inside (collides: it holds an occupied cell) or neither (descend, after
@@ -43,15 +44,17 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] const VoxelTree& tree() const noexcept { return tree_; }
   /// The clearance field used for quick free answers.
   [[nodiscard]] const DistanceField& field() const noexcept { return field_; }
+  /// True when queries probe points inside the box before walking the tree (chosen at build).
+  [[nodiscard]] bool probes() const noexcept { return probes_; }
   /// Wall time spent building the tree.
   [[nodiscard]] std::chrono::nanoseconds buildTime() const noexcept { return buildTime_; }
 
  private:
   VoxelTree tree_;
   DistanceField field_;
-  double radius_ = 0.0;       // half the box diagonal, m
-  double slack_ = 0.0;        // clearance margin against rounding, m
-  bool probeByWalk_ = false;  // probe through the tree when there is no dense bitmap
+  double radius_ = 0.0;  // half the box diagonal, m
+  double slack_ = 0.0;   // clearance margin against rounding, m
+  bool probes_ = false;  // probe inside the box before walking (chosen per map and box)
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };
