@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <climits>
+#include <utility>
 
 namespace voxbench::collision {
 
@@ -201,10 +202,15 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
     if (L - 1 >= 1) {  // children of full nodes do not exist
       std::erase_if(children, [&](std::uint64_t k) { return fullAt(L, parentOf(k)); });
     }
-    std::sort(children.begin(), children.end(), [&](std::uint64_t a, std::uint64_t b) {
-      const std::uint32_t pa = position.at(parentOf(a)), pb = position.at(parentOf(b));
-      return pa != pb ? pa < pb : childBit(a) < childBit(b);
-    });
+    // Sort by (parent's position, child bit), looked up once per child.
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> byParent(children.size());
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      const std::uint64_t order = (static_cast<std::uint64_t>(position.at(parentOf(children[i]))) << 6) |
+                                  static_cast<std::uint64_t>(childBit(children[i]));
+      byParent[i] = {order, children[i]};
+    }
+    std::sort(byParent.begin(), byParent.end());
+    for (std::size_t i = 0; i < children.size(); ++i) children[i] = byParent[i].second;
     ordered[static_cast<std::size_t>(L - 1)] = std::move(children);
   }
 
