@@ -227,5 +227,44 @@ TEST(VoxelTree, CheckerAgreesWithFclForBoxesOfEverySizeOnTheRandomMap) {
   }
 }
 
+// A box far longer than the top level's nodes reaches more top nodes than the checker keeps in its
+// first list (64): the second scan must give FCL's answers too. One pruned 16^3-cell leaf per
+// 256^3-cell top node, and a 150 m rod.
+TEST(VoxelTree, CheckerAgreesWithFclForABoxReachingHundredsOfTopLevelNodes) {
+  auto tree = std::make_shared<octomap::OcTree>(kRes);
+  for (int i = 0; i < 7; ++i) {
+    for (int j = 0; j < 7; ++j) {
+      for (int k = 0; k < 7; ++k) {
+        const double c[3] = {(256 * i + 120) * kRes, (256 * j + 120) * kRes, (256 * k + 120) * kRes};
+        setLeaf(*tree, tree->coordToKey(c[0], c[1], c[2]), tree->getTreeDepth() - 4,
+                tree->getClampingThresMaxLog());
+      }
+    }
+  }
+  tree->updateInnerOccupancy();
+  const env::Map map(std::move(tree), "lattice", "OcTree");
+  const core::BoxSize box{150.0, 0.5, 0.5};  // its bounding sphere holds ~100 of the leaves
+  const FclChecker fcl(map, box);
+  const VoxelChecker voxel(map, box);
+  const VoxelTree& t = voxel.tree();
+  ASSERT_EQ(VoxelTree::side(t.top()), 256);
+  ASSERT_EQ(t.rootDims()[0] * t.rootDims()[1] * t.rootDims()[2], 343);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> at(0.0, 180.0), angle(-M_PI, M_PI);
+  std::size_t hits = 0;
+  const int poses = 1500;
+  for (int s = 0; s < poses; ++s) {
+    const core::Pose p{
+        at(rng),   at(rng), at(rng), s % 2 == 0 ? angle(rng) : 0.0, s % 3 == 0 ? angle(rng) / 2 : 0.0,
+        angle(rng)};
+    const bool expected = fcl.collides(p);
+    hits += expected ? 1 : 0;
+    ASSERT_EQ(voxel.collides(p), expected)
+        << p.x << "," << p.y << "," << p.z << "," << p.roll << "," << p.yaw;
+  }
+  EXPECT_GT(hits, 15u);
+  EXPECT_LT(hits, static_cast<std::size_t>(poses) - 15u);
+}
+
 }  // namespace
 }  // namespace voxbench::collision
