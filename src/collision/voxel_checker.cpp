@@ -1,7 +1,5 @@
 #include "voxbench/collision/voxel_checker.hpp"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <bit>
 #include <climits>
@@ -12,6 +10,7 @@
 #include <octomap/OcTree.h>
 
 #include "box_box_sat.hpp"
+#include "rotation.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {
@@ -26,84 +25,6 @@ constexpr double kMargin = 1e-6;
 // floor() for |x| < 2^30 without a libm call.
 inline int floorWide(double x) noexcept {
   return static_cast<int>(x + 1073741824.0) - 1073741824;
-}
-
-// FclChecker's rotation, bit for bit: core::quaternion() and Eigen's toRotationMatrix(), with
-// sin/cos of a zero angle replaced by their exact values (yaw-only poses skip four libm calls).
-Eigen::Matrix3d fclRotation(const core::Pose& p) noexcept {
-  const double hr = p.roll / 2, hp = p.pitch / 2, hy = p.yaw / 2;
-  const double cr = hr == 0 ? 1.0 : std::cos(hr), sr = hr == 0 ? hr : std::sin(hr);
-  const double cp = hp == 0 ? 1.0 : std::cos(hp), sp = hp == 0 ? hp : std::sin(hp);
-  const double cy = std::cos(hy), sy = std::sin(hy);
-  const core::QuaternionWxyz q{cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
-                               cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy};
-  return Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
-}
-
-// sin and cos of x to within a few units in the last place (Taylor polynomials on a quarter-period
-// reduced argument): the classification's rotation, which only needs to be accurate to far below its
-// 1e-6-cell margin. Exact FCL arithmetic (fclRotation) is used where FCL's answer is reproduced.
-inline void fastSinCos(double x, double& s, double& c) noexcept {
-  if (!(std::abs(x) < 1e4)) {
-    s = std::sin(x);
-    c = std::cos(x);
-    return;
-  }
-  constexpr double kTwoOverPi = 0.63661977236758134308, kHalfPiHi = 1.5707963267948966,
-                   kHalfPiLo = 6.123233995736766e-17;
-  const double t = x * kTwoOverPi;
-  const long k = static_cast<long>(t + (t >= 0 ? 0.5 : -0.5));
-  const double r = (x - static_cast<double>(k) * kHalfPiHi) - static_cast<double>(k) * kHalfPiLo;
-  const double r2 = r * r;
-  // sin r = r (1 - r^2/3! + ... + r^16/17!), cos r = 1 - r^2/2! + ... - r^18/18!: with |r| <= pi/4
-  // the first omitted terms are below 1e-19.
-  double sp = 1.0 / 355687428096000.0;  // 1/17!
-  for (double d : {-1.0 / 1307674368000.0, 1.0 / 6227020800.0, -1.0 / 39916800.0, 1.0 / 362880.0,
-                   -1.0 / 5040.0, 1.0 / 120.0, -1.0 / 6.0, 1.0}) {
-    sp = sp * r2 + d;
-  }
-  double cp = -1.0 / 6402373705728000.0;  // -1/18!
-  for (double d : {1.0 / 20922789888000.0, -1.0 / 87178291200.0, 1.0 / 479001600.0, -1.0 / 3628800.0,
-                   1.0 / 40320.0, -1.0 / 720.0, 1.0 / 24.0, -0.5, 1.0}) {
-    cp = cp * r2 + d;
-  }
-  const double sr = r * sp, cr = cp;
-  switch (k & 3) {
-    case 0:
-      s = sr;
-      c = cr;
-      break;
-    case 1:
-      s = cr;
-      c = -sr;
-      break;
-    case 2:
-      s = -sr;
-      c = -cr;
-      break;
-    default:
-      s = -cr;
-      c = sr;
-      break;
-  }
-}
-
-// The rotation R = Rz(yaw) Ry(pitch) Rx(roll) of pose p, from fastSinCos(): R[a][m] = grid axis a,
-// body axis m.
-void fastRotation(const core::Pose& p, double R[3][3]) noexcept {
-  double sr = 0.0, cr = 1.0, sp = 0.0, cp = 1.0, sy, cy;
-  if (p.roll != 0) fastSinCos(p.roll, sr, cr);
-  if (p.pitch != 0) fastSinCos(p.pitch, sp, cp);
-  fastSinCos(p.yaw, sy, cy);
-  R[0][0] = cy * cp;
-  R[0][1] = cy * sp * sr - sy * cr;
-  R[0][2] = cy * sp * cr + sy * sr;
-  R[1][0] = sy * cp;
-  R[1][1] = sy * sp * sr + cy * cr;
-  R[1][2] = sy * sp * cr - cy * sr;
-  R[2][0] = -sp;
-  R[2][1] = cp * sr;
-  R[2][2] = cp * cr;
 }
 
 // The oriented box in grid units: cell (i, j, k) spans [i, i + 1] x [j, j + 1] x [k, k + 1].
@@ -166,20 +87,14 @@ struct Undecided {
   }
 };
 
-// Tight bounds of the set bits of a block word (bit = x + 4 y + 16 z), w != 0, as centre and half
-// sides relative to the block's lower corner.
+// Tight bounds of the set bits of a block word (VoxelTree::blockBounds()), w != 0, as centre and
+// half sides relative to the block's lower corner.
 inline void blockBox(std::uint64_t w, double m[3], double h[3]) noexcept {
-  const unsigned zm = ((w & 0xFFFFull) != 0 ? 1u : 0u) | ((w & 0xFFFF0000ull) != 0 ? 2u : 0u) |
-                      ((w & 0xFFFF00000000ull) != 0 ? 4u : 0u) | ((w >> 48) != 0 ? 8u : 0u);
-  const std::uint64_t t = (w | (w >> 16) | (w >> 32) | (w >> 48)) & 0xFFFFu;
-  const unsigned ym = ((t & 0xFu) != 0 ? 1u : 0u) | ((t & 0xF0u) != 0 ? 2u : 0u) |
-                      ((t & 0xF00u) != 0 ? 4u : 0u) | ((t & 0xF000u) != 0 ? 8u : 0u);
-  const unsigned xm = static_cast<unsigned>((t | (t >> 4) | (t >> 8) | (t >> 12)) & 0xFu);
-  const unsigned masks[3] = {xm, ym, zm};
+  int lo[3], hi[3];
+  VoxelTree::blockBounds(w, lo, hi);
   for (int a = 0; a < 3; ++a) {
-    const int lo = std::countr_zero(masks[a]), hi = 31 - std::countl_zero(masks[a]);
-    m[a] = (lo + hi + 1) * 0.5;
-    h[a] = (hi + 1 - lo) * 0.5;
+    m[a] = (lo[a] + hi[a] + 1) * 0.5;
+    h[a] = (hi[a] + 1 - lo[a]) * 0.5;
   }
 }
 
@@ -229,18 +144,14 @@ class Walker {
       int b;
     };
     Undecided<Child, 64> undecided;
-    std::uint32_t index = n.first;
     const VoxelTree::Node* below = level >= 2 ? t_.nodes(level - 1) : nullptr;
     const std::uint64_t* blocks = t_.blocks();
     const std::uint64_t near = reachable(q_, o, cs);
-    // Every reachable child is classified (without branching on the outcome) before any is searched.
-    Child items[64];
-    double keys[64];
-    int count = 0;
-    bool hit = false;
+    // Every reachable child is classified before any is searched.
     for (std::uint64_t bits = n.mask & near; bits != 0; bits &= bits - 1) {
       const int b = std::countr_zero(bits);
-      index = n.first + static_cast<std::uint32_t>(std::popcount(n.mask & ((1ull << b) - 1)));
+      const std::uint32_t index =
+          n.first + static_cast<std::uint32_t>(std::popcount(n.mask & ((1ull << b) - 1)));
       const double co[3] = {static_cast<double>(o[0] + (b & 3) * cs),
                             static_cast<double>(o[1] + ((b >> 2) & 3) * cs),
                             static_cast<double>(o[2] + (b >> 4) * cs)};
@@ -257,18 +168,15 @@ class Walker {
       for (int a = 0; a < 3; ++a) m[a] += co[a];
       double depth;
       const Class k = classify(q_, m, h, depth);
-      hit = hit | (k == Class::kIn);
-      if (below != nullptr) {
+      if (k == Class::kIn) return true;
+      if (k == Class::kOut) continue;
+      if (below != nullptr) {  // the child's witness cell
         const VoxelTree::Node& c = below[index];
         const double rep[3] = {co[0] + c.rep[0], co[1] + c.rep[1], co[2] + c.rep[2]};
-        hit = hit | ((k == Class::kMaybe) & centreInside(q_, rep));
+        if (centreInside(q_, rep)) return true;
       }
-      items[count] = {index, b};
-      keys[count] = depth;
-      count += k == Class::kMaybe ? 1 : 0;
+      undecided.add({index, b}, depth);
     }
-    if (hit) return true;
-    for (int i = 0; i < count; ++i) undecided.add(items[i], keys[i]);
     // The children's own children are read next: ask for them all at once.
     if (below != nullptr) {
       for (int u = 0; u < undecided.count; ++u) prefetchChildren(level - 1, below[undecided.item[u].index]);
@@ -379,7 +287,7 @@ class Walker {
   // rotation computed exactly as FclChecker hands it to FCL (on first use).
   bool exact(const int cell[3]) {
     if (!rbReady_) {
-      const Eigen::Matrix3d M = fclRotation(pose_);
+      const Eigen::Matrix3d M = detail::fclRotation(pose_);
       const double side[3] = {box_.x, box_.y, box_.z};
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
@@ -424,7 +332,7 @@ class Walker {
 // The query box of `pose` (u: its centre in grid cells) for a box of full extents `box`.
 Query makeQuery(const core::Pose& pose, const double u[3], double invRes, const core::BoxSize& box) noexcept {
   Query q;
-  fastRotation(pose, q.R);
+  detail::fastRotation(pose, q.R);
   const double side[3] = {box.x, box.y, box.z};
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) q.Q[i][j] = std::abs(q.R[i][j]);

@@ -62,21 +62,6 @@ int childBit(std::uint64_t k) noexcept {
   return (c[0] & 3) + 4 * (c[1] & 3) + 16 * (c[2] & 3);
 }
 
-// Tight inclusive bounds of the set bits of a block word (bit = x + 4 y + 16 z), w != 0.
-void blockBounds(std::uint64_t w, std::uint8_t lo[3], std::uint8_t hi[3]) noexcept {
-  unsigned zm = 0;
-  for (int z = 0; z < 4; ++z) zm |= (((w >> (16 * z)) & 0xFFFFu) != 0 ? 1u : 0u) << z;
-  const std::uint64_t t = (w | (w >> 16) | (w >> 32) | (w >> 48)) & 0xFFFFu;
-  unsigned ym = 0;
-  for (int y = 0; y < 4; ++y) ym |= (((t >> (4 * y)) & 0xFu) != 0 ? 1u : 0u) << y;
-  const unsigned xm = static_cast<unsigned>((t | (t >> 4) | (t >> 8) | (t >> 12)) & 0xFu);
-  const unsigned m[3] = {xm, ym, zm};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<std::uint8_t>(std::countr_zero(m[a]));
-    hi[a] = static_cast<std::uint8_t>(31 - std::countl_zero(m[a]));
-  }
-}
-
 std::uint64_t packCell(int i, int j, int k) noexcept {
   return static_cast<std::uint64_t>(i) | (static_cast<std::uint64_t>(j) << 21) |
          (static_cast<std::uint64_t>(k) << 42);
@@ -178,30 +163,23 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
     std::sort(keysL.begin(), keysL.end());
     keysL.erase(std::unique(keysL.begin(), keysL.end()), keysL.end());
   }
-  std::array<std::vector<std::uint64_t>, kMaxLevels + 1> isFull;
-  for (int L = 1; L <= t.top_; ++L) {
-    auto& f = full[static_cast<std::size_t>(L)];
-    std::sort(f.begin(), f.end());
-    isFull[static_cast<std::size_t>(L)] = f;
-  }
+  for (auto& f : full) std::sort(f.begin(), f.end());
   auto fullAt = [&](int L, std::uint64_t k) {
-    const auto& f = isFull[static_cast<std::size_t>(L)];
+    const auto& f = full[static_cast<std::size_t>(L)];
     return std::binary_search(f.begin(), f.end(), k);
   };
 
   // Top-down order: the top level by key; below, children grouped by parent order, then child bit.
   std::array<std::vector<std::uint64_t>, kMaxLevels + 1> ordered;
-  ordered[static_cast<std::size_t>(t.top_)] = levelKeys[static_cast<std::size_t>(t.top_)];
+  ordered[static_cast<std::size_t>(t.top_)] = std::move(levelKeys[static_cast<std::size_t>(t.top_)]);
   for (int L = t.top_; L >= 1; --L) {
     const auto& parents = ordered[static_cast<std::size_t>(L)];
     std::unordered_map<std::uint64_t, std::uint32_t> position;
     position.reserve(parents.size());
     for (std::size_t i = 0; i < parents.size(); ++i)
       position.emplace(parents[i], static_cast<std::uint32_t>(i));
-    auto children = levelKeys[static_cast<std::size_t>(L - 1)];
-    if (L - 1 >= 1) {  // children of full nodes do not exist
-      std::erase_if(children, [&](std::uint64_t k) { return fullAt(L, parentOf(k)); });
-    }
+    // (Pruned leaves are disjoint: no key lies inside a full node.)
+    auto children = std::move(levelKeys[static_cast<std::size_t>(L - 1)]);
     // Sort by (parent's position, child bit), looked up once per child.
     std::vector<std::pair<std::uint64_t, std::uint64_t>> byParent(children.size());
     for (std::size_t i = 0; i < children.size(); ++i) {
@@ -243,7 +221,7 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
       while (next < below.size() && parentOf(below[next]) == keysL[i]) {
         const int b = childBit(below[next]);
         n.mask |= 1ull << b;
-        std::uint8_t clo[3]{}, chi[3]{};
+        int clo[3]{}, chi[3]{};
         if (L == 1) {
           blockBounds(t.blocks_[next], clo, chi);
         } else {
@@ -295,17 +273,12 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
   t.root_.assign(static_cast<std::size_t>(t.rootDims_[0]) * static_cast<std::size_t>(t.rootDims_[1]) *
                      static_cast<std::size_t>(t.rootDims_[2]),
                  0u);
+  t.rootBits_.assign((t.root_.size() + 63) / 64, 0);
   for (std::size_t i = 0; i < tops.size(); ++i) {
     const auto c = unpack(tops[i]);
-    t.root_[static_cast<std::size_t>(c[0]) +
-            static_cast<std::size_t>(t.rootDims_[0]) *
-                (static_cast<std::size_t>(c[1]) +
-                 static_cast<std::size_t>(t.rootDims_[1]) * static_cast<std::size_t>(c[2]))] =
-        static_cast<std::uint32_t>(i + 1);
-  }
-  t.rootBits_.assign((t.root_.size() + 63) / 64, 0);
-  for (std::size_t i = 0; i < t.root_.size(); ++i) {
-    if (t.root_[i] != 0) t.rootBits_[i / 64] |= 1ull << (i % 64);
+    const std::size_t r = t.rootIndex(c[0], c[1], c[2]);
+    t.root_[r] = static_cast<std::uint32_t>(i + 1);
+    t.rootBits_[r / 64] |= 1ull << (r % 64);
   }
   for (auto& n : t.nodes_) n.shrink_to_fit();
 

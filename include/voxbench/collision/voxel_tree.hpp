@@ -76,28 +76,13 @@ class VoxelTree {
   [[nodiscard]] const std::array<int, 3>& rootDims() const noexcept { return rootDims_; }
   /// Index + 1 into nodes(top()) of root node (x, y, z), 0 when empty or outside.
   [[nodiscard]] std::uint32_t root(int x, int y, int z) const noexcept {
-    if (static_cast<unsigned>(x) >= static_cast<unsigned>(rootDims_[0]) ||
-        static_cast<unsigned>(y) >= static_cast<unsigned>(rootDims_[1]) ||
-        static_cast<unsigned>(z) >= static_cast<unsigned>(rootDims_[2])) {
-      return 0;
-    }
-    return root_[static_cast<std::size_t>(x) +
-                 static_cast<std::size_t>(rootDims_[0]) *
-                     (static_cast<std::size_t>(y) +
-                      static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z))];
+    const std::size_t i = rootIndex(x, y, z);
+    return i == kOutside ? 0 : root_[i];
   }
   /// True when root node (x, y, z) exists: one bit per root entry, small enough to stay in cache.
   [[nodiscard]] bool rootOccupied(int x, int y, int z) const noexcept {
-    if (static_cast<unsigned>(x) >= static_cast<unsigned>(rootDims_[0]) ||
-        static_cast<unsigned>(y) >= static_cast<unsigned>(rootDims_[1]) ||
-        static_cast<unsigned>(z) >= static_cast<unsigned>(rootDims_[2])) {
-      return false;
-    }
-    const std::size_t i = static_cast<std::size_t>(x) +
-                          static_cast<std::size_t>(rootDims_[0]) *
-                              (static_cast<std::size_t>(y) +
-                               static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z));
-    return ((rootBits_[i / 64] >> (i % 64)) & 1u) != 0;
+    const std::size_t i = rootIndex(x, y, z);
+    return i != kOutside && ((rootBits_[i / 64] >> (i % 64)) & 1u) != 0;
   }
   [[nodiscard]] const Node* nodes(int level) const noexcept {
     return nodes_[static_cast<std::size_t>(level - 1)].data();
@@ -106,6 +91,20 @@ class VoxelTree {
     return nodes_[static_cast<std::size_t>(level - 1)].size();
   }
   [[nodiscard]] const std::uint64_t* blocks() const noexcept { return blocks_.data(); }
+  /// Tight inclusive bounds (0..3 per axis) of the set bits of a non-zero block word.
+  static void blockBounds(std::uint64_t w, int lo[3], int hi[3]) noexcept {
+    const unsigned zm = ((w & 0xFFFFull) != 0 ? 1u : 0u) | ((w & 0xFFFF0000ull) != 0 ? 2u : 0u) |
+                        ((w & 0xFFFF00000000ull) != 0 ? 4u : 0u) | ((w >> 48) != 0 ? 8u : 0u);
+    const std::uint64_t t = (w | (w >> 16) | (w >> 32) | (w >> 48)) & 0xFFFFu;
+    const unsigned ym = ((t & 0xFu) != 0 ? 1u : 0u) | ((t & 0xF0u) != 0 ? 2u : 0u) |
+                        ((t & 0xF00u) != 0 ? 4u : 0u) | ((t & 0xF000u) != 0 ? 8u : 0u);
+    const unsigned xm = static_cast<unsigned>((t | (t >> 4) | (t >> 8) | (t >> 12)) & 0xFu);
+    const unsigned masks[3] = {xm, ym, zm};
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::countr_zero(masks[a]);
+      hi[a] = 31 - std::countl_zero(masks[a]);
+    }
+  }
   [[nodiscard]] std::size_t blockCount() const noexcept { return blocks_.size(); }
 
   /// When occupied cell (i, j, k) comes from a pruned coarse leaf, that leaf's inclusive cell range.
@@ -155,6 +154,19 @@ class VoxelTree {
   [[nodiscard]] std::size_t memoryBytes() const noexcept;
 
  private:
+  static constexpr std::size_t kOutside = ~std::size_t{0};
+  // Position of root node (x, y, z) in root_, or kOutside.
+  [[nodiscard]] std::size_t rootIndex(int x, int y, int z) const noexcept {
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(rootDims_[0]) ||
+        static_cast<unsigned>(y) >= static_cast<unsigned>(rootDims_[1]) ||
+        static_cast<unsigned>(z) >= static_cast<unsigned>(rootDims_[2])) {
+      return kOutside;
+    }
+    return static_cast<std::size_t>(x) +
+           static_cast<std::size_t>(rootDims_[0]) *
+               (static_cast<std::size_t>(y) +
+                static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z));
+  }
   template <typename Fn>
   void visitBlocks(int level, std::uint32_t index, const int o[3], bool full, Fn& fn) const {
     const Node* n = full ? nullptr : &nodes(level)[index];

@@ -5,7 +5,8 @@
 //   Vec3, Aabb   - plain 3-vectors and axis-aligned boxes (metres).
 //   BoxSize      - the robot body's full extents (metres).
 //   Pose         - box-centre position and ZYX (yaw-pitch-roll) orientation.
-//   rotation()   - the rotation matrix R = Rz(yaw) * Ry(pitch) * Rx(roll), row-major.
+//   rotation()   - the rotation matrix R = Rz(yaw) * Ry(pitch) * Rx(roll), row-major
+//                  (rotationFromSinCos(): the same from the angles' sines and cosines).
 //   quaternion() - the same rotation as a unit quaternion in (w, x, y, z) order.
 #include <array>
 #include <cmath>
@@ -44,11 +45,10 @@ struct QuaternionWxyz {
   double w = 1.0, x = 0.0, y = 0.0, z = 0.0;
 };
 
-/// Row-major 3x3 rotation R = Rz(yaw) * Ry(pitch) * Rx(roll).
-[[nodiscard]] inline std::array<double, 9> rotation(const Pose& p) noexcept {
-  const double cr = std::cos(p.roll), sr = std::sin(p.roll);
-  const double cp = std::cos(p.pitch), sp = std::sin(p.pitch);
-  const double cy = std::cos(p.yaw), sy = std::sin(p.yaw);
+/// Row-major 3x3 rotation R = Rz(yaw) * Ry(pitch) * Rx(roll) from the sines and cosines of the
+/// three angles.
+[[nodiscard]] inline std::array<double, 9> rotationFromSinCos(double sr, double cr, double sp, double cp,
+                                                              double sy, double cy) noexcept {
   return {cy * cp,
           cy * sp * sr - sy * cr,
           cy * sp * cr + sy * sr,
@@ -58,6 +58,12 @@ struct QuaternionWxyz {
           -sp,
           cp * sr,
           cp * cr};
+}
+
+/// Row-major 3x3 rotation R = Rz(yaw) * Ry(pitch) * Rx(roll).
+[[nodiscard]] inline std::array<double, 9> rotation(const Pose& p) noexcept {
+  return rotationFromSinCos(std::sin(p.roll), std::cos(p.roll), std::sin(p.pitch), std::cos(p.pitch),
+                            std::sin(p.yaw), std::cos(p.yaw));
 }
 
 /// The rotation of `p` as a (w, x, y, z) quaternion.
