@@ -242,50 +242,37 @@ std::size_t meshBlock(const BlockGrid& grid, std::size_t index, bool merge, Quad
         quad(sign > 0 ? kPosX : kNegX, ox + x, oy + u0, w, oz + v0, h);
       });
     });
-    // Faces perpendicular to y: planes[y][z] with bits over x.
-    touched = 0;
-    forEachBit(zSlices, [&](int z) {
-      for (int y = 0; y < kBlock; ++y) {
-        const std::uint32_t b = row(blk, y, z);
-        if (b == 0) continue;
-        std::uint32_t other = 0;
-        if (sign > 0)
-          other = y + 1 < kBlock ? row(blk, y + 1, z) : row(py, 0, z);
-        else
-          other = y > 0 ? row(blk, y - 1, z) : row(my, kBlock - 1, z);
-        const std::uint32_t face = b & ~other;
-        exposed += static_cast<std::size_t>(std::popcount(face));
-        planes[y][z] = face;
-        touched |= (face != 0 ? 1u : 0u) << y;
-      }
-    });
-    forEachBit(touched, [&](int y) {
-      greedy(planes[y], merge, [&](int u0, int w, int v0, int h) {
-        quad(sign > 0 ? kPosY : kNegY, oy + y, ox + u0, w, oz + v0, h);
+    // Faces perpendicular to y (planes[y][z]) and to z (planes[z][y]), bits over x: the row one
+    // step along the axis, from this block or from the neighbour across its face.
+    for (int axis : {1, 2}) {
+      const Block& across = axis == 1 ? (sign > 0 ? py : my) : (sign > 0 ? pz : mz);
+      touched = 0;
+      forEachBit(zSlices, [&](int z) {
+        for (int y = 0; y < kBlock; ++y) {
+          const std::uint32_t b = row(blk, y, z);
+          if (b == 0) continue;
+          int c[2] = {y, z};  // (y, z) of the row one step along the axis
+          int& step = c[axis - 1];
+          step += sign;
+          const bool inside = step >= 0 && step < kBlock;
+          step = (step + kBlock) % kBlock;
+          const std::uint32_t face = b & ~row(inside ? blk : across, c[0], c[1]);
+          exposed += static_cast<std::size_t>(std::popcount(face));
+          const int slice = axis == 1 ? y : z;
+          planes[slice][axis == 1 ? z : y] = face;
+          touched |= (face != 0 ? 1u : 0u) << slice;
+        }
       });
-    });
-    // Faces perpendicular to z: planes[z][y] with bits over x.
-    touched = 0;
-    forEachBit(zSlices, [&](int z) {
-      for (int y = 0; y < kBlock; ++y) {
-        const std::uint32_t b = row(blk, y, z);
-        if (b == 0) continue;
-        std::uint32_t other = 0;
-        if (sign > 0)
-          other = z + 1 < kBlock ? row(blk, y, z + 1) : row(pz, y, 0);
-        else
-          other = z > 0 ? row(blk, y, z - 1) : row(mz, y, kBlock - 1);
-        const std::uint32_t face = b & ~other;
-        exposed += static_cast<std::size_t>(std::popcount(face));
-        planes[z][y] = face;
-        touched |= (face != 0 ? 1u : 0u) << z;
-      }
-    });
-    forEachBit(touched, [&](int z) {
-      greedy(planes[z], merge, [&](int u0, int w, int v0, int h) {
-        quad(sign > 0 ? kPosZ : kNegZ, oz + z, ox + u0, w, oy + v0, h);
+      forEachBit(touched, [&](int slice) {
+        greedy(planes[slice], merge, [&](int u0, int w, int v0, int h) {
+          if (axis == 1) {
+            quad(sign > 0 ? kPosY : kNegY, oy + slice, ox + u0, w, oz + v0, h);
+          } else {
+            quad(sign > 0 ? kPosZ : kNegZ, oz + slice, ox + u0, w, oy + v0, h);
+          }
+        });
       });
-    });
+    }
   }
   return exposed;
 }
