@@ -327,15 +327,9 @@ TEST_F(BenchTest, ProgressIsRecordedRaceFreeForBitStarAndForPlannersWithoutCallb
   collision::FclChecker checker(*map_, cfg.robotBody);
   for (const char* planner : {"BITstar", "PRMstar", "AITstar"}) {
     for (int i = 0; i < 4; ++i) {
-      bench::TrialSpec spec;
-      spec.config = &cfg;
-      spec.checker = &checker;
-      spec.mapResolution = map_->resolution();
-      spec.planner = planner;
-      spec.timeLimit = 0.3;
-      spec.start = {-6, -6, 1.0, 0, 0, 0};
-      spec.goal = {6, 8, 1.0, 0, 0, 0};  // around the wall, through the gap
-      const bench::RunRecord r = bench::runTrial(spec);
+      // Around the wall, through the gap.
+      const bench::RunRecord r =
+          bench::runTrial(trial(cfg, checker, planner, 0.3, {-6, -6, 1.0, 0, 0, 0}, {6, 8, 1.0, 0, 0, 0}));
       ASSERT_TRUE(r.exact) << planner << " " << bench::statusName(r.status);
       ASSERT_FALSE(r.progress.empty()) << planner;
       for (std::size_t k = 1; k < r.progress.size(); ++k) {

@@ -198,15 +198,9 @@ TEST_F(IsolationTest, TheNoFaultPlannerReturnsTheStraightPathOrTimesOut) {
   const auto cfg = parse("DebugFaultPlanner", "planner_timeout: 0.2\nbatch_size: 1\nisolation: none\n");
   auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);
   ASSERT_TRUE(checker.ok());
-  bench::TrialSpec spec;
-  spec.config = &cfg;
-  spec.checker = checker.value().get();
-  spec.mapResolution = map_->resolution();
-  spec.space = config::SpaceType::SE2;
-  spec.planner = "DebugFaultPlanner";
-  spec.timeLimit = 0.2;
-  spec.start = {-5, -5, 1, 0, 0, 0};
-  spec.goal = {-5, 5, 1, 0, 0, 0};  // same side of the wall: the straight line is free
+  // Same side of the wall: the straight line is free.
+  bench::TrialSpec spec =
+      trial(cfg, *checker.value(), "DebugFaultPlanner", 0.2, {-5, -5, 1, 0, 0, 0}, {-5, 5, 1, 0, 0, 0});
   const bench::RunRecord free = bench::runTrial(spec);
   EXPECT_EQ(free.status, RunStatus::ExactSolution);
   ASSERT_EQ(free.path.size(), 2u);
@@ -230,15 +224,9 @@ TEST_F(IsolationTest, CForestAndApsWithFourInstancesPlanRaceFreeWithBothCheckers
     ASSERT_TRUE(checker.ok()) << checker.error().describe();
     for (const char* planner : {"CForest", "AnytimePathShortening"}) {
       for (int run = 0; run < 6; ++run) {
-        bench::TrialSpec spec;
-        spec.config = &cfg;
-        spec.checker = checker.value().get();
-        spec.mapResolution = map_->resolution();
-        spec.space = config::SpaceType::SE2;
-        spec.planner = planner;
-        spec.timeLimit = 0.3;
-        spec.start = {-3, 3, 1, 0, 0, 0};
-        spec.goal = {3, 3, 1, 0, 0, 0};  // around the wall's end at y = 6
+        // Around the wall's end at y = 6.
+        bench::TrialSpec spec =
+            trial(cfg, *checker.value(), planner, 0.3, {-3, 3, 1, 0, 0, 0}, {3, 3, 1, 0, 0, 0});
         spec.runIndex = run;
         const bench::RunRecord r = bench::runTrial(spec);
         SCOPED_TRACE(std::string(kind) + " " + planner + " run " + std::to_string(run));
@@ -253,25 +241,17 @@ TEST_F(IsolationTest, CForestAndApsWithFourInstancesPlanRaceFreeWithBothCheckers
 }
 
 // Planners that add solutions with ProblemDefinition::addSolutionPath(path, approximate, ...)
-// (APS, FMT*, DebugFaultPlanner) leave PlannerSolution::cost_ at its default, 0; the solution-set
-// watcher in trial.cpp (47e8087) takes that as the cost, records a 0 point, and then drops the
-// real final point. Disabled until trial.cpp uses `s.opt_ ? s.cost_.value() : s.length_`.
+// (APS, FMT*, DebugFaultPlanner) leave PlannerSolution::cost_ at its default, 0. The solution-set
+// watcher in trial.cpp used to take that as the cost, record a 0 point and drop the real final
+// point; it now reads `s.opt_ ? s.cost_.value() : s.length_`.
 TEST_F(IsolationTest, TheLastProgressPointIsTheSolutionsCostForPlannersThatLeaveCostUnset) {
   const auto cfg = parse("DebugFaultPlanner, AnytimePathShortening",
                          "planner_timeout: 0.3\nbatch_size: 1\nparallel_instances: 2\nisolation: none\n");
   auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);
   ASSERT_TRUE(checker.ok());
   for (const char* planner : {"DebugFaultPlanner", "AnytimePathShortening"}) {
-    bench::TrialSpec spec;
-    spec.config = &cfg;
-    spec.checker = checker.value().get();
-    spec.mapResolution = map_->resolution();
-    spec.space = config::SpaceType::SE2;
-    spec.planner = planner;
-    spec.timeLimit = 0.3;
-    spec.start = {-5, -5, 1, 0, 0, 0};
-    spec.goal = {-5, 5, 1, 0, 0, 0};
-    const bench::RunRecord r = bench::runTrial(spec);
+    const bench::RunRecord r = bench::runTrial(
+        trial(cfg, *checker.value(), planner, 0.3, {-5, -5, 1, 0, 0, 0}, {-5, 5, 1, 0, 0, 0}));
     SCOPED_TRACE(planner);
     ASSERT_TRUE(r.exact);
     ASSERT_FALSE(r.progress.empty());

@@ -6,7 +6,11 @@
 
 #include <filesystem>
 
+#include <string>
+#include <utility>
+
 #include "synthetic_map.hpp"
+#include "voxbench/bench/trial.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::testing {
@@ -28,6 +32,21 @@ class WallWorld : public ::testing::Test {
     map_ = nullptr;
     mapPath_ = nullptr;
     dir_ = nullptr;
+  }
+
+  /// An SE2 trial of `planner` on the wall map from `start` to `goal` within `timeLimit` seconds.
+  static bench::TrialSpec trial(const config::BenchmarkConfig& cfg,
+                                const collision::CollisionChecker& checker, std::string planner,
+                                double timeLimit, const core::Pose& start, const core::Pose& goal) {
+    bench::TrialSpec spec;
+    spec.config = &cfg;
+    spec.checker = &checker;
+    spec.mapResolution = map_->resolution();
+    spec.planner = std::move(planner);
+    spec.timeLimit = timeLimit;
+    spec.start = start;
+    spec.goal = goal;
+    return spec;
   }
 
   static inline TempDir* dir_ = nullptr;
