@@ -8,7 +8,11 @@
 //   VOXEL_FLAT_COLOR - the colour comes from voxel.vert (top and bottom faces);
 //   VOXEL_EDGES      - draw cell edges; left out where the renderer has proved that cells
 //                      are at most 4 output pixels on screen, where the edge term is 0.
+#if defined(VOXEL_EDGES)
 in vec3 vPosition;
+#elif !defined(VOXEL_FLAT_COLOR)
+in float vHeight;
+#endif
 #ifdef VOXEL_FLAT_COLOR
 flat in vec3 vColor;
 #endif
@@ -35,7 +39,11 @@ void main() {
   vec3 shaded = vColor;
 #else
   // The height of the centre of the cell this fragment belongs to (step a half cell inwards).
+#if defined(VOXEL_EDGES)
   float z = vPosition.z - n.z * 0.5 * uResolution;
+#else
+  float z = vHeight - n.z * 0.5 * uResolution;
+#endif
   float cellZ = (floor(z / uResolution) + 0.5) * uResolution;
   float span = max(uHeightRange.y - uHeightRange.x, 1e-6);
   vec3 base = colormap((cellZ - uHeightRange.x) / span);

@@ -28,7 +28,13 @@ vec3 colormap(float t) {  // as in voxel.frag
 }
 #endif
 
+// Only what voxel.frag's variant reads is interpolated (llvmpipe sets up every varying of every
+// triangle): the position for cell edges, else the height for the per-cell colour.
+#if defined(VOXEL_EDGES)
 out vec3 vPosition;
+#elif !defined(VOXEL_FLAT_COLOR)
+out float vHeight;
+#endif
 
 void main() {
   uvec4 q = texelFetch(uQuads, gl_VertexID >> 2);
@@ -37,8 +43,13 @@ void main() {
   if (uSwapUV) uv = uv.yx;
   uv *= vec2(float((q.w & 15u) + 1u), float(((q.w >> 4) & 15u) + 1u));
   vec3 cell = vec3(q.xyz) + uPlane + uAxisU * uv.x + uAxisV * uv.y;
-  vPosition = (cell - uOrigin) * uResolution;
-  gl_Position = uViewProj * vec4(vPosition, 1.0);
+  vec3 position = (cell - uOrigin) * uResolution;
+  gl_Position = uViewProj * vec4(position, 1.0);
+#if defined(VOXEL_EDGES)
+  vPosition = position;
+#elif !defined(VOXEL_FLAT_COLOR)
+  vHeight = position.z;
+#endif
 #ifdef VOXEL_FLAT_COLOR
   float cellZ = (float(q.z) - uOrigin + 0.5) * uResolution;
   float span = max(uHeightRange.y - uHeightRange.x, 1e-6);

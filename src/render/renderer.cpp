@@ -544,8 +544,18 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
   std::sort(visibleChunks.begin(), visibleChunks.end(),
             [&](std::uint32_t a, std::uint32_t b) { return chunkKeys[a] < chunkKeys[b]; });
 
-  std::size_t drawn = 0;
+  // Directions most facing the camera first: their faces are the ones most often in front,
+  // so fewer fragments behind them are shaded.
+  std::array<int, kFaceDirections> directions{};
+  std::array<double, kFaceDirections> facingKey{};
   for (int d = 0; d < kFaceDirections; ++d) {
+    directions[d] = d;
+    facingKey[d] = ((d & 1) == 0 ? 1.0 : -1.0) * forward[d >> 1];  // most negative: most facing
+  }
+  std::stable_sort(directions.begin(), directions.end(),
+                   [&](int a, int b) { return facingKey[a] < facingKey[b]; });
+  std::size_t drawn = 0;
+  for (const int d : directions) {
     const int axis = d >> 1;
     const bool positive = (d & 1) == 0;
     for (auto& list : drawLists) list.clear();
