@@ -1,7 +1,8 @@
-// `voxbench bench collision --map MAP [--poses N] [--box X,Y,Z] [--seed S]` and
+// `voxbench bench collision --map MAP [--poses N] [--box X,Y,Z] [--seed S] [--voxel-only]` and
 // `voxbench bench collision --synthetic 1000x1000 [--resolution 0.2]`: FCL and the voxel checker
 // on the same seeded poses in one process; prints speed, latency, disagreements, build time and
-// memory. Exits 1 on any disagreement.
+// memory. Exits 1 on any disagreement. --voxel-only times the voxel checker alone (no FCL, no
+// agreement check): quick runs while profiling.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -93,6 +94,7 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     std::uint64_t seed = 1;
     double resolution = 0.2;
     std::size_t pillars = 20000;
+    bool voxelOnly = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = benchCommand(app)->add_subcommand(
@@ -109,6 +111,8 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
       ->capture_default_str();
   cmd->add_option("--box", opt->box, "Box full extents X,Y,Z in metres")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Pose sampling seed")->capture_default_str();
+  cmd->add_flag("--voxel-only", opt->voxelOnly,
+                "Time only the voxel checker (no FCL run, no agreement check; for profiling)");
   cmd->callback([opt, &exitCode] {
     exitCode = kExitFailure;
     auto box = collision::parseBoxSize(opt->box);
@@ -157,14 +161,46 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     std::printf("distance field:   %d^3-cell blocks (%.3f m), %zu tiles, %.2f MiB, saturates at %.2f m\n",
                 df.cellsPerBlock(), df.cellsPerBlock() * t.resolution(), df.tileCount(),
                 mib(df.memoryBytes()), df.saturation());
+    auto hitMap = [](const collision::HitMap& h) {
+      return h.empty() ? std::string("none")
+                       : std::to_string(h.cellsPerUnit()) + "-cell units, " +
+                             std::to_string(mib(h.memoryBytes())).substr(0, 4) + " MiB";
+    };
+    std::printf("hit maps:         inscribed ball: %s; upright cylinder: %s\n",
+                hitMap(voxel.hitBall()).c_str(), hitMap(voxel.hitUpright()).c_str());
     std::fflush(stdout);
     if (opt->poses == 0) {
       exitCode = kExitOk;
       return;
     }
-    const collision::FclChecker fcl(*map, box.value());
     const auto poses = collision::samplePoses(*map, box.value(), opt->poses, opt->seed);
     std::vector<char> fclAnswers, voxelAnswers;
+    if (opt->voxelOnly) {
+      const Timing tv = measure(voxel, poses, voxelAnswers, true);
+      std::printf("poses:            %zu (seed %llu; uniform/near-surface x yaw-only/SE3), %.1f%% collide\n",
+                  poses.size(), static_cast<unsigned long long>(opt->seed),
+                  100.0 * static_cast<double>(tv.collisions) / static_cast<double>(poses.size()));
+      std::printf("voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns\n", tv.checksPerSecond,
+                  tv.p50ns, tv.p95ns);
+      for (std::size_t k = 0; k < 4; ++k) {
+        std::size_t n = 0, hits = 0;
+        for (std::size_t i = 0; i < poses.size(); ++i) {
+          if (static_cast<std::size_t>(poses[i].kind) != k) continue;
+          ++n;
+          hits += static_cast<std::size_t>(voxelAnswers[i]);
+        }
+        if (n == 0) continue;
+        const double dn = static_cast<double>(n), dh = std::max<double>(static_cast<double>(hits), 1.0),
+                     dfree = std::max<double>(static_cast<double>(n - hits), 1.0);
+        std::printf("  %-12s    %5.1f%% collide   voxel %6.0f ns/check (hit %5.0f, free %5.0f)\n",
+                    collision::poseKindName(static_cast<collision::PoseKind>(k)),
+                    100.0 * static_cast<double>(hits) / dn, tv.kindNs[k] / dn, tv.kindHitNs[k] / dh,
+                    (tv.kindNs[k] - tv.kindHitNs[k]) / dfree);
+      }
+      exitCode = kExitOk;
+      return;
+    }
+    const collision::FclChecker fcl(*map, box.value());
     const Timing tf = measure(fcl, poses, fclAnswers, false);
     const Timing tv = measure(voxel, poses, voxelAnswers, true);
     std::size_t disagreements = 0;

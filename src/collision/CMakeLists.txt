@@ -3,6 +3,7 @@ add_library(voxbench_collision STATIC
   fcl_checker.cpp
   voxel_tree.cpp
   distance_field.cpp
+  hit_map.cpp
   voxel_checker.cpp
   pose_sampler.cpp
   synthetic_map.cpp

@@ -375,6 +375,25 @@ bool probesHit(const VoxelTree& tree, const Query& q) noexcept {
   return false;
 }
 
+// Up to 26 centres of a shape inscribed in a box whose half sides exceed the shape's by `core`
+// (cells, per body axis): the corners, edge and face midpoints of the core, the centre left out
+// (probed first, without the rotation).
+int coreLattice(const double core[3], std::array<std::array<double, 3>, 26>& out) noexcept {
+  int n = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int d[3] = {dx, dy, dz};
+        bool degenerate = dx == 0 && dy == 0 && dz == 0;
+        for (int a = 0; a < 3; ++a) degenerate = degenerate || (d[a] != 0 && !(core[a] > 0.0));
+        if (degenerate) continue;
+        out[static_cast<std::size_t>(n++)] = {dx * core[0], dy * core[1], dz * core[2]};
+      }
+    }
+  }
+  return n;
+}
+
 }  // namespace
 
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_(box) {
@@ -385,10 +404,26 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
   radius_ = 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
+  {
+    // The inscribed ball and upright cylinder, shrunk by the margin so that any occupied cell they
+    // reach overlaps the box by more than rounding (FCL reports it too).
+    const double invRes = 1.0 / tree_.resolution();
+    const double B[3] = {box.x * 0.5 * invRes, box.y * 0.5 * invRes, box.z * 0.5 * invRes};
+    const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
+    hitBall_ = HitMap::build(tree_, HitMap::Shape::kBall, ball - kMargin, 0.0, VoxelTree::kDenseBytes);
+    hitUpright_ = HitMap::build(tree_, HitMap::Shape::kCylinder, disc - kMargin, B[2] - kMargin,
+                                VoxelTree::kDenseBytes);
+    ballIsCell_ = hitBall_.empty() && tree_.denseBitmap() && ball > kMargin;
+    const double ballCore[3] = {B[0] - ball, B[1] - ball, B[2] - ball};
+    const double uprightCore[3] = {B[0] - disc, B[1] - disc, 0.0};
+    ballCoreCount_ = coreLattice(ballCore, ballCore_);
+    uprightCoreCount_ = coreLattice(uprightCore, uprightCore_);
+  }
   // Probes cost a few bit tests (or tree walks) on every query that gets that far, and save a walk
-  // when they find a hit: they are used where they find one on at least 30% of 1024 poses next to
-  // occupied cells (fixed seed: the same map and box always make the same choice; either choice
-  // gives the same answers). Through the tree only where surfaces fill their blocks.
+  // when they find a hit: they are used where they find one on at least 30% of the poses that the
+  // inscribed shapes leave undecided, of 1024 poses next to occupied cells (fixed seed: the same
+  // map and box always make the same choice; either choice gives the same answers). Through the
+  // tree only where surfaces fill their blocks.
   probes_ = tree_.denseBitmap() ||
             static_cast<double>(tree_.occupiedCells()) >= 8.0 * static_cast<double>(tree_.blockCount());
   if (probes_) {
@@ -403,7 +438,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
     std::mt19937_64 rng(0x70726f6265ull);
     std::uniform_real_distribution<double> offset(-radius_, radius_), angle(-M_PI, M_PI);
     const double invRes = 1.0 / tree_.resolution();
-    std::size_t hits = 0;
+    std::size_t hits = 0, reached = 0;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       core::Pose p;
       p.x = tree_.boundary(0, 0) + (cells[i][0] + 0.5) * tree_.resolution() + offset(rng);
@@ -416,11 +451,43 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
       }
       const double u[3] = {(p.x - tree_.boundary(0, 0)) * invRes, (p.y - tree_.boundary(1, 0)) * invRes,
                            (p.z - tree_.boundary(2, 0)) * invRes};
-      hits += probesHit(tree_, makeQuery(p, u, invRes, box_)) ? 1 : 0;
+      const Query q = makeQuery(p, u, invRes, box_);
+      const bool upright = p.roll == 0.0 && p.pitch == 0.0 && !hitUpright_.empty();
+      if (centreHits(upright, u) || coreHits(upright, u, q.R)) continue;  // decided before the probes
+      ++reached;
+      hits += probesHit(tree_, q) ? 1 : 0;
     }
-    probes_ = static_cast<double>(hits) >= 0.3 * static_cast<double>(cells.size());
+    probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
+}
+
+bool VoxelChecker::centreHits(bool upright, const double u[3]) const noexcept {
+  if (upright) return hitUpright_.certain(u[0], u[1], u[2]);
+  if (ballIsCell_) return tree_.occupied(floorWide(u[0]), floorWide(u[1]), floorWide(u[2]));
+  return hitBall_.certain(u[0], u[1], u[2]);
+}
+
+bool VoxelChecker::coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept {
+  if (upright) {  // R is a rotation about z: the cylinder stays upright
+    for (int i = 0; i < uprightCoreCount_; ++i) {
+      const auto& d = uprightCore_[static_cast<std::size_t>(i)];
+      if (hitUpright_.certain(u[0] + R[0][0] * d[0] + R[0][1] * d[1], u[1] + R[1][0] * d[0] + R[1][1] * d[1],
+                              u[2]))
+        return true;
+    }
+    return false;
+  }
+  if (!ballIsCell_ && hitBall_.empty()) return false;
+  for (int i = 0; i < ballCoreCount_; ++i) {
+    const auto& d = ballCore_[static_cast<std::size_t>(i)];
+    double p[3];
+    for (int a = 0; a < 3; ++a) p[a] = u[a] + R[a][0] * d[0] + R[a][1] * d[1] + R[a][2] * d[2];
+    if (ballIsCell_ ? tree_.occupied(floorWide(p[0]), floorWide(p[1]), floorWide(p[2]))
+                    : hitBall_.certain(p[0], p[1], p[2]))
+      return true;
+  }
+  return false;
 }
 
 bool VoxelChecker::collides(const core::Pose& pose) const {
@@ -449,6 +516,10 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
         field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK));
     if (centreClearance > radius_ + slack_) return false;
   }
+  // 2. Rotation-free hits: the inscribed ball (or, yaw only, the upright cylinder) at the centre.
+  const bool upright = pose.roll == 0.0 && pose.pitch == 0.0 && !hitUpright_.empty();
+  if (centreHits(upright, u)) return true;
+
   const VoxelTree::Node* tops = tree_.nodes(top);
   const double reach2 = (radius + kMargin) * (radius + kMargin);
   struct TopNode {
@@ -483,6 +554,9 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
 
   // The classification's rotation (the exact one is computed only for FCL's test).
   const Query q = makeQuery(pose, u, invRes, box_);
+
+  // The inscribed shape moved within the box.
+  if (coreHits(upright, u, q.R)) return true;
 
   // Probes (probesHit()), where they pay off on this map (see the constructor).
   if (probes_ && probesHit(tree_, q)) return true;

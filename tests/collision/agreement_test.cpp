@@ -45,16 +45,24 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclForABoxThatHoldsWholeBlocksOnTheForest
   expectAgreement("forest_gen_forest0.bt", {3.0, 2.0, 1.2}, 10000, 13);
 }
 
-// The checker decides per map whether probing points inside the box pays; the decision is the same
-// on every build, and the agreement tests above cover both (forest: probes, botanbot: none).
+TEST(Agreement, VoxelCheckerAnswersLikeFclForAThinPoleThatProbesTheForestMap) {
+  expectAgreement("forest_gen_forest0.bt", {0.2, 0.2, 2.0}, 10000, 14);
+}
+
+// The checker decides per map and box whether probing points inside the box pays after the
+// inscribed shapes; the decision is the same on every build, and the agreement tests above cover
+// both (the pole on the forest map probes, every other case does not).
 TEST(Agreement, TheProbeChoiceIsMadeTheSameWayEveryTimeAndDiffersBetweenTheBundledMaps) {
+  const core::BoxSize pole{0.2, 0.2, 2.0};
   for (const auto& [file, expected] : {std::pair<std::string, bool>{"forest_gen_forest0.bt", true},
                                        std::pair<std::string, bool>{"vox_nav_botanbot_f.bt", false}}) {
     auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
     ASSERT_TRUE(map.ok()) << map.error().describe();
-    const VoxelChecker a(map.value(), {1.5, 1.5, 0.5}), b(map.value(), {1.5, 1.5, 0.5});
+    const VoxelChecker a(map.value(), pole), b(map.value(), pole);
     EXPECT_EQ(a.probes(), b.probes()) << file;
     EXPECT_EQ(a.probes(), expected) << file;
+    // The default box's inscribed ball and cylinder decide nearly every hit the probes would find.
+    EXPECT_FALSE(VoxelChecker(map.value(), {1.5, 1.5, 0.5}).probes()) << file;
   }
 }
 

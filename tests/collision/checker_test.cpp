@@ -85,6 +85,27 @@ TEST_P(BothCheckers, BoxRotated45DegreesAcrossAVoxelCornerCollidesOnlyWhenItsFac
   EXPECT_TRUE(checker->collides(at(0.5 + 0.37, 0.5 + 0.37, 0.25, 0.0)));  // unrotated it overlaps
 }
 
+TEST_P(BothCheckers, CellJustOutsideTheInscribedCylinderCollidesOnlyAtTheYawsWhoseCornerReachesIt) {
+  // A 2 x 2 x 1 m box: its upright inscribed cylinder has radius 1 m. With the centre 0.75 m from
+  // the cell corner (0.5, 0.5) along both x and y (1.06 m away), the cylinder misses the cell at
+  // every yaw; unrotated the box's corner quadrant covers it, at 45 degrees its face stays 1 m
+  // from the centre. 0.7 m along the diagonal (0.99 m), the cylinder reaches it at every yaw.
+  const env::Map map = singleCell();
+  auto checker = make(map, {2.0, 2.0, 1.0});
+  EXPECT_TRUE(checker->collides(at(0.5 + 0.75, 0.5 + 0.75, 0.25, 0.0)));
+  EXPECT_FALSE(checker->collides(at(0.5 + 0.75, 0.5 + 0.75, 0.25, M_PI / 4)));
+  EXPECT_FALSE(checker->collides(at(0.5 + 0.75, 0.5 + 0.75, 0.25, -3 * M_PI / 4)));
+  for (double yaw : {0.0, 0.4, M_PI / 4, 2.0, -3 * M_PI / 4}) {
+    EXPECT_TRUE(checker->collides(at(0.5 + 0.7, 0.5 + 0.7, 0.25, yaw))) << yaw;
+  }
+  // Pitched upright, the same centre misses: only the inscribed ball (radius 0.5 m) is inside at
+  // every rotation, and here the box is 0.5 m deep along the diagonal.
+  EXPECT_FALSE(checker->collides(at(0.5 + 0.7, 0.5 + 0.7, 0.25, M_PI / 4, 0.0, M_PI / 2)));
+  // Above the cylinder's top face (z = 0.5 + 0.5 m) the cell is not reached at any yaw.
+  EXPECT_FALSE(checker->collides(at(0.25, 0.25, 1.0 + 1e-9, 0.3)));
+  EXPECT_TRUE(checker->collides(at(0.25, 0.25, 1.0 - 1e-9, 0.3)));
+}
+
 TEST_P(BothCheckers, BoxLargerThanTheWholeMapCollides) {
   const env::Map map = singleCell();
   auto checker = make(map, {100.0, 100.0, 100.0});

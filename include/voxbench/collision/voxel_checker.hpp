@@ -4,25 +4,31 @@
 //
 // How a query works (every step exact; ties go to FCL's own arithmetic):
 //   1. rotation-free: a conservative clearance field (DistanceField) at the centre beyond the
-//      box's bounding sphere, or no top-level node whose tight bounds reach the sphere, means free
-//      (most poses in open space end here);
-//   2. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
+//      box's bounding sphere means free;
+//   2. rotation-free: the box's inscribed ball (any rotation) or, for yaw-only poses, its upright
+//      inscribed cylinder (every yaw), shrunk by the margin, reaching an occupied cell from the
+//      centre means a hit: one bit of a HitMap (the dilation of the occupied cells by the shape);
+//   3. no top-level node whose tight bounds reach the bounding sphere means free;
+//   4. the same shape moved within the box (the corners, edges and faces of the box shrunk by its
+//      radius) hitting, from the rotated centres, means a hit;
+//   5. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
 //      tree's dense bitmap; two points through the tree on large maps with dense blocks), where
-//      they find hits often enough on this map to pay (probes());
-//   3. a depth-first walk of the VoxelTree: each reachable child's tight bounds are classified
+//      they find hits often enough after step 4 on this map to pay (probes());
+//   6. a depth-first walk of the VoxelTree: each reachable child's tight bounds are classified
 //      against the oriented box on the 3 grid axes and the 3 box axes (with a 1e-6-cell margin):
 //      separated (skip), inside (collides: it holds an occupied cell) or neither (descend, after
 //      testing the child's witness cell); all children of a node are classified before any is
 //      descended, the most inside first, so hits are found at the coarsest level that shows them;
-//   4. occupied cells of undecided blocks: separated, centre inside the box (collides), or kept for
+//   7. occupied cells of undecided blocks: separated, centre inside the box (collides), or kept for
 //      FCL's box-box separating-axis test (box_box_sat.hpp), run last, on the cell or on the pruned
 //      leaf it belongs to, with FCL's rotation bit for bit, so that faces touching exactly are
-//      decided as FCL decides them. Steps 1-3 use a fast rotation whose error (~1e-16) is far below
+//      decided as FCL decides them. Steps 4-6 use a fast rotation whose error (~1e-16) is far below
 //      the margin.
 #include <chrono>
 
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/collision/distance_field.hpp"
+#include "voxbench/collision/hit_map.hpp"
 #include "voxbench/collision/voxel_tree.hpp"
 
 namespace voxbench::collision {
@@ -38,20 +44,36 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] core::BoxSize box() const noexcept override { return box_; }
   [[nodiscard]] std::string_view name() const noexcept override { return "voxel"; }
   [[nodiscard]] std::size_t memoryBytes() const noexcept override {
-    return tree_.memoryBytes() + field_.memoryBytes();
+    return tree_.memoryBytes() + field_.memoryBytes() + hitBall_.memoryBytes() + hitUpright_.memoryBytes();
   }
 
   [[nodiscard]] const VoxelTree& tree() const noexcept { return tree_; }
   /// The clearance field used for quick free answers.
   [[nodiscard]] const DistanceField& field() const noexcept { return field_; }
+  /// Hit certificates: the box's inscribed ball (any rotation) and, for yaw-only poses, its upright
+  /// inscribed cylinder, in grid cells less the classification margin.
+  [[nodiscard]] const HitMap& hitBall() const noexcept { return hitBall_; }
+  [[nodiscard]] const HitMap& hitUpright() const noexcept { return hitUpright_; }
   /// True when queries probe points inside the box before walking the tree (chosen at build).
   [[nodiscard]] bool probes() const noexcept { return probes_; }
   /// Wall time spent building the tree.
   [[nodiscard]] std::chrono::nanoseconds buildTime() const noexcept { return buildTime_; }
 
  private:
+  // The inscribed ball (or, for an upright pose, cylinder) at the centre u (grid cells) reaches an
+  // occupied cell.
+  [[nodiscard]] bool centreHits(bool upright, const double u[3]) const noexcept;
+  // The same shape moved within the box (R: the pose's rotation, grid from body axes).
+  [[nodiscard]] bool coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept;
+
   VoxelTree tree_;
   DistanceField field_;
+  HitMap hitBall_, hitUpright_;
+  bool ballIsCell_ = false;  // the inscribed ball reaches no other cell: probe tree_.occupied() instead
+  // Centres, in body coordinates (cells), of the inscribed ball (cylinder) translated within the
+  // box: probed after the box's centre, with the rotation.
+  std::array<std::array<double, 3>, 26> ballCore_{}, uprightCore_{};
+  int ballCoreCount_ = 0, uprightCoreCount_ = 0;
   double radius_ = 0.0;  // half the box diagonal, m
   double slack_ = 0.0;   // clearance margin against rounding, m
   bool probes_ = false;  // probe inside the box before walking (chosen per map and box)

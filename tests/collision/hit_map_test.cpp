@@ -1,0 +1,151 @@
+// The voxel checker's hit map: at one cell per unit exactly the cells its definition names, and at
+// every unit size a sound certificate (every point of a set unit reaches an occupied cell).
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "voxbench/collision/hit_map.hpp"
+#include "voxbench/collision/synthetic_map.hpp"
+#include "voxbench/collision/voxel_tree.hpp"
+#include "voxbench/env/map.hpp"
+
+namespace voxbench::collision {
+namespace {
+
+constexpr double kRes = 0.1;
+
+// Random cells in a 3 x 3 x 1.5 m region, a solid 5^3-cell block and an 8^3-cell pruned leaf.
+env::Map randomMap(std::uint64_t seed) {
+  auto tree = std::make_shared<octomap::OcTree>(kRes);
+  auto occupy = [&](int i, int j, int k) {
+    tree->setNodeValue(tree->coordToKey((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes),
+                       tree->getClampingThresMaxLog());
+  };
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> xy(0, 29), z(0, 14);
+  for (int n = 0; n < 60; ++n) occupy(xy(rng), xy(rng), z(rng));
+  for (int i = 10; i < 15; ++i) {
+    for (int j = 20; j < 25; ++j) {
+      for (int k = 3; k < 8; ++k) occupy(i, j, k);
+    }
+  }
+  setLeaf(*tree, tree->coordToKey(-0.75, -0.75, -0.75), tree->getTreeDepth() - 3,
+          tree->getClampingThresMaxLog());
+  tree->updateInnerOccupancy();
+  return env::Map(std::move(tree), "random", "OcTree");
+}
+
+std::vector<std::array<int, 3>> occupiedCells(const VoxelTree& tree) {
+  std::vector<std::array<int, 3>> cells;
+  tree.forEachBlock([&](int x, int y, int z, std::uint64_t w) {
+    for (; w != 0; w &= w - 1) {
+      const int b = std::countr_zero(w);
+      cells.push_back({x + (b & 3), y + ((b >> 2) & 3), z + (b >> 4)});
+    }
+  });
+  return cells;
+}
+
+// True when the open shape centred at p (grid cells) meets an occupied cell's closed box.
+bool reaches(const std::vector<std::array<int, 3>>& cells, HitMap::Shape shape, double r, double h,
+             const double p[3]) {
+  for (const auto& c : cells) {
+    double g[3];
+    for (int a = 0; a < 3; ++a) g[a] = std::max({0.0, c[a] - p[a], p[a] - (c[a] + 1)});
+    if (shape == HitMap::Shape::kBall ? g[0] * g[0] + g[1] * g[1] + g[2] * g[2] < r * r
+                                      : g[0] * g[0] + g[1] * g[1] < r * r && g[2] < h) {
+      return true;
+    }
+  }
+  return false;
+}
+
+struct ShapeCase {
+  HitMap::Shape shape;
+  double radius, halfHeight;
+};
+constexpr ShapeCase kShapes[] = {{HitMap::Shape::kBall, 2.3, 0.0}, {HitMap::Shape::kCylinder, 3.2, 1.4}};
+
+TEST(HitMap, SetsExactlyTheCellsWithinTheShapeOfAnOccupiedCellAtOneCellPerUnit) {
+  const env::Map map = randomMap(3);
+  const VoxelTree tree = VoxelTree::build(map.tree());
+  const auto cells = occupiedCells(tree);
+  ASSERT_GT(cells.size(), 600u);
+  for (const ShapeCase& s : kShapes) {
+    const HitMap hits = HitMap::build(tree, s.shape, s.radius, s.halfHeight);
+    ASSERT_FALSE(hits.empty());
+    ASSERT_EQ(hits.cellsPerUnit(), 1);
+    int set = 0;
+    for (int z = -3; z < tree.dims()[2] + 3; ++z) {
+      for (int y = -4; y < tree.dims()[1] + 4; ++y) {
+        for (int x = -4; x < tree.dims()[0] + 4; ++x) {
+          // The definition at one cell per unit: an occupied cell whose offset k has
+          // |k|^2 < r^2 (ball), or |kx, ky|^2 < r^2 and |kz| < h (cylinder).
+          bool expected = false;
+          for (const auto& c : cells) {
+            const int dx = c[0] - x, dy = c[1] - y, dz = c[2] - z;
+            expected = s.shape == HitMap::Shape::kBall
+                           ? dx * dx + dy * dy + dz * dz < s.radius * s.radius
+                           : dx * dx + dy * dy < s.radius * s.radius && std::abs(dz) < s.halfHeight;
+            if (expected) break;
+          }
+          ASSERT_EQ(hits.unitSet(x, y, z), expected) << x << "," << y << "," << z;
+          set += expected ? 1 : 0;
+        }
+      }
+    }
+    EXPECT_GT(set, static_cast<int>(cells.size()));  // the dilation grew the occupied set
+  }
+}
+
+TEST(HitMap, EveryPointOfASetUnitReachesAnOccupiedCellAtEveryUnitSize) {
+  const env::Map map = randomMap(4);
+  const VoxelTree tree = VoxelTree::build(map.tree());
+  const auto cells = occupiedCells(tree);
+  std::mt19937_64 rng(5);
+  for (const ShapeCase& base : kShapes) {
+    // Larger shapes so that coarse units still show hits; the budget forces the unit size.
+    const ShapeCase s{base.shape, base.radius * 3, base.halfHeight * 3};
+    std::size_t budget = std::size_t{1} << 30;
+    for (int wanted : {1, 2, 4}) {
+      HitMap hits = HitMap::build(tree, s.shape, s.radius, s.halfHeight, budget);
+      while (!hits.empty() && hits.cellsPerUnit() < wanted) {
+        budget = hits.memoryBytes() - 1;
+        hits = HitMap::build(tree, s.shape, s.radius, s.halfHeight, budget);
+      }
+      ASSERT_FALSE(hits.empty());
+      ASSERT_EQ(hits.cellsPerUnit(), wanted);
+      std::uniform_real_distribution<double> xy(-12.0, tree.dims()[0] + 12.0), z(-6.0, tree.dims()[2] + 6.0);
+      int certain = 0;
+      for (int n = 0; n < 20000; ++n) {
+        double p[3] = {xy(rng), xy(rng), z(rng)};
+        if (n % 4 == 0) {
+          for (double& v : p) v = std::round(v * wanted) / wanted;  // unit corners and faces
+        }
+        if (!hits.certain(p[0], p[1], p[2])) continue;
+        ++certain;
+        ASSERT_TRUE(reaches(cells, s.shape, s.radius, s.halfHeight, p))
+            << "unit " << wanted << " at " << p[0] << "," << p[1] << "," << p[2];
+      }
+      EXPECT_GT(certain, 200) << "unit " << wanted;
+    }
+  }
+}
+
+TEST(HitMap, IsEmptyWhenTheShapeReachesNoCellBeyondItsOwn) {
+  const env::Map map = randomMap(6);
+  const VoxelTree tree = VoxelTree::build(map.tree());
+  EXPECT_TRUE(HitMap::build(tree, HitMap::Shape::kBall, 0.99, 0.0).empty());
+  EXPECT_TRUE(HitMap::build(tree, HitMap::Shape::kCylinder, 3.0, 0.0).empty());
+  EXPECT_FALSE(HitMap::build(tree, HitMap::Shape::kBall, 1.01, 0.0).empty());
+}
+
+}  // namespace
+}  // namespace voxbench::collision
