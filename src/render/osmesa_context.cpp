@@ -10,6 +10,9 @@
 #include <array>
 #include <utility>
 #include <vector>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include "voxbench/render/context.hpp"
 
 namespace voxbench::render {
@@ -44,6 +47,19 @@ class OsMesaContext final : public GlContext {
   ContextInfo info_;
 };
 
+// llvmpipe mallocs each frame's binned scene (tens of MiB for a large map) and frees it when the
+// frame is rasterized. glibc hands freed memory at the top of the heap back to the kernel
+// beyond M_TRIM_THRESHOLD (128 KiB by default), so every frame faulted those pages in afresh:
+// ~6000 page faults and 20-25% of a 1080p frame's CPU time on forest_gen_big_forest0. Freed
+// memory up to 1 GiB now stays in the heap for the next frame (process-wide; set once, when the
+// first context is made).
+void keepFreedMemoryForNextFrame() {
+#if defined(__GLIBC__)
+  static const bool once = [] { return mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1; }();
+  (void)once;
+#endif
+}
+
 std::string glString(GLenum name) {
   const auto* s = reinterpret_cast<const char*>(gl::GetString(name));
   return s ? s : "";
@@ -52,6 +68,7 @@ std::string glString(GLenum name) {
 }  // namespace
 
 core::Result<std::unique_ptr<GlContext>> createContext(const ContextOptions& options) {
+  keepFreedMemoryForNextFrame();
   std::vector<std::pair<int, int>> versions;
   if (options.major > 0) {
     versions.emplace_back(options.major, options.minor);
