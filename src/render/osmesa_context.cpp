@@ -51,11 +51,16 @@ class OsMesaContext final : public GlContext {
 // frame is rasterized. glibc hands freed memory at the top of the heap back to the kernel
 // beyond M_TRIM_THRESHOLD (128 KiB by default), so every frame faulted those pages in afresh:
 // ~6000 page faults and 20-25% of a 1080p frame's CPU time on forest_gen_big_forest0. Freed
-// memory up to 1 GiB now stays in the heap for the next frame (process-wide; set once, when the
-// first context is made).
+// memory up to 1 GiB now stays in the heap for the next frame. Setting it turns off glibc's
+// sliding mmap threshold, so M_MMAP_THRESHOLD is fixed at that threshold's own ceiling (32 MiB):
+// per-frame buffers below it (a 1080p readback is 8 MiB) come from the heap and are reused
+// instead of being mapped and faulted in each frame. Process-wide; set once, with the first
+// context.
 void keepFreedMemoryForNextFrame() {
 #if defined(__GLIBC__)
-  static const bool once = [] { return mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1; }();
+  static const bool once = [] {
+    return mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1 && mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1;
+  }();
   (void)once;
 #endif
 }
