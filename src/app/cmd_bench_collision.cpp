@@ -166,8 +166,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
                        : std::to_string(h.cellsPerUnit()) + "-cell units, " +
                              std::to_string(mib(h.memoryBytes())).substr(0, 4) + " MiB";
     };
-    std::printf("hit maps:         inscribed ball: %s; upright cylinder: %s\n",
-                hitMap(voxel.hitBall()).c_str(), hitMap(voxel.hitUpright()).c_str());
+    std::printf("hit maps:         inscribed ball: %s; upright cylinder: %s; circumscribed upright: %s\n",
+                hitMap(voxel.hitBall()).c_str(), hitMap(voxel.hitUpright()).c_str(),
+                hitMap(voxel.nearUpright()).c_str());
     std::fflush(stdout);
     if (opt->poses == 0) {
       exitCode = kExitOk;

@@ -32,7 +32,7 @@ void dilateX(std::vector<std::uint64_t>& bits, std::size_t words, const std::vec
 
 }  // namespace
 
-HitMap HitMap::build(const VoxelTree& tree, Shape shape, double radius, double halfHeight,
+HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double radius, double halfHeight,
                      std::size_t maxBytes, std::size_t maxWork) {
   HitMap map;
   if (tree.empty() || !(radius > 0.0) || (shape == Shape::kCylinder && !(halfHeight > 0.0))) return map;
@@ -50,15 +50,22 @@ HitMap HitMap::build(const VoxelTree& tree, Shape shape, double radius, double h
   for (int log2 = 0; log2 <= 6; ++log2) {
     const int g = 1 << log2;
     // How far apart (cells, per axis) a point of a unit and an occupied cell of the unit k units
-    // away can lie: the point's unit spans [0, g], the cell [g k, g k + g - 1] + [0, 1].
-    auto gap = [g](int k) { return static_cast<double>(g * (std::abs(k) + 1) - 1); };
-    if (gap(0) >= radius || (shape == Shape::kCylinder && gap(0) >= halfHeight)) break;  // coarser: worse
-    int reach = 0;  // largest |k| with gap(k) < radius
-    while (gap(reach + 1) < radius) ++reach;
+    // away can lie: the point's unit spans [0, g], the cell [g k, g k + g - 1] + [0, 1]; at most
+    // (kCertain: whatever their positions, the shape reaches) or at least (kPossible: for some).
+    const bool certain = bound == Bound::kCertain;
+    auto gap = [g, certain](int k) {
+      return static_cast<double>(certain ? g * (std::abs(k) + 1) - 1 : g * std::max(std::abs(k) - 1, 0));
+    };
+    // kCertain: the open shape reaches; kPossible: the closed shape may reach.
+    auto within = [certain](double d, double r) { return certain ? d < r : d <= r; };
+    if (!within(gap(0), radius) || (shape == Shape::kCylinder && !within(gap(0), halfHeight)))
+      break;        // coarser: worse
+    int reach = 0;  // largest |k| with gap(k) within the radius
+    while (within(gap(reach + 1), radius)) ++reach;
     int reachZ = reach;
     if (shape == Shape::kCylinder) {
       reachZ = 0;
-      while (gap(reachZ + 1) < halfHeight) ++reachZ;
+      while (within(gap(reachZ + 1), halfHeight)) ++reachZ;
     }
     std::vector<StampRow> stamp;
     int widest = 0;
@@ -68,7 +75,7 @@ HitMap HitMap::build(const VoxelTree& tree, Shape shape, double radius, double h
         for (int kx = 0; kx <= reach; ++kx) {
           const double d2 =
               gap(kx) * gap(kx) + gap(ky) * gap(ky) + (shape == Shape::kBall ? gap(kz) * gap(kz) : 0.0);
-          if (!(d2 < radius * radius)) break;
+          if (!within(d2, radius * radius)) break;
           w = kx;
         }
         if (w < 0) continue;
@@ -77,7 +84,7 @@ HitMap HitMap::build(const VoxelTree& tree, Shape shape, double radius, double h
       }
     }
     // A stamp of one cell is the occupancy itself (VoxelTree::occupied() answers that).
-    if (log2 == 0 && stamp.size() == 1 && stamp[0].w == 0) break;
+    if (certain && log2 == 0 && stamp.size() == 1 && stamp[0].w == 0) break;
     std::array<int, 3> ulo{}, uhi{};
     for (std::size_t a = 0; a < 3; ++a) {
       const int pad = a == 2 ? reachZ : reach;
@@ -129,6 +136,7 @@ HitMap HitMap::build(const VoxelTree& tree, Shape shape, double radius, double h
         for (std::size_t i = 0; i < words; ++i) dst[i] |= src[i];
       }
     }
+    map.bound_ = bound;
     map.log2_ = log2;
     map.invUnit_ = 1.0 / g;
     map.lo_ = ulo;

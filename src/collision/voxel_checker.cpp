@@ -406,13 +406,20 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
   field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
   {
     // The inscribed ball and upright cylinder, shrunk by the margin so that any occupied cell they
-    // reach overlaps the box by more than rounding (FCL reports it too).
+    // reach overlaps the box by more than rounding (FCL reports it too), and the circumscribed
+    // cylinder, grown by it.
     const double invRes = 1.0 / tree_.resolution();
     const double B[3] = {box.x * 0.5 * invRes, box.y * 0.5 * invRes, box.z * 0.5 * invRes};
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
-    hitBall_ = HitMap::build(tree_, HitMap::Shape::kBall, ball - kMargin, 0.0, VoxelTree::kDenseBytes);
-    hitUpright_ = HitMap::build(tree_, HitMap::Shape::kCylinder, disc - kMargin, B[2] - kMargin,
-                                VoxelTree::kDenseBytes);
+    hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
+                             VoxelTree::kDenseBytes);
+    hitUpright_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kCylinder, disc - kMargin,
+                                B[2] - kMargin, VoxelTree::kDenseBytes);
+    // The upright circumscribed cylinder, grown by the margin: a yaw-only box lies inside it, so
+    // where it reaches no occupied cell the box is free.
+    nearUpright_ =
+        HitMap::build(tree_, HitMap::Bound::kPossible, HitMap::Shape::kCylinder,
+                      std::sqrt(B[0] * B[0] + B[1] * B[1]) + kMargin, B[2] + kMargin, VoxelTree::kDenseBytes);
     ballIsCell_ = hitBall_.empty() && tree_.denseBitmap() && ball > kMargin;
     const double ballCore[3] = {B[0] - ball, B[1] - ball, B[2] - ball};
     const double uprightCore[3] = {B[0] - disc, B[1] - disc, 0.0};
@@ -463,17 +470,17 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
 }
 
 bool VoxelChecker::centreHits(bool upright, const double u[3]) const noexcept {
-  if (upright) return hitUpright_.certain(u[0], u[1], u[2]);
+  if (upright) return hitUpright_.contains(u[0], u[1], u[2]);
   if (ballIsCell_) return tree_.occupied(floorWide(u[0]), floorWide(u[1]), floorWide(u[2]));
-  return hitBall_.certain(u[0], u[1], u[2]);
+  return hitBall_.contains(u[0], u[1], u[2]);
 }
 
 bool VoxelChecker::coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept {
   if (upright) {  // R is a rotation about z: the cylinder stays upright
     for (int i = 0; i < uprightCoreCount_; ++i) {
       const auto& d = uprightCore_[static_cast<std::size_t>(i)];
-      if (hitUpright_.certain(u[0] + R[0][0] * d[0] + R[0][1] * d[1], u[1] + R[1][0] * d[0] + R[1][1] * d[1],
-                              u[2]))
+      if (hitUpright_.contains(u[0] + R[0][0] * d[0] + R[0][1] * d[1], u[1] + R[1][0] * d[0] + R[1][1] * d[1],
+                               u[2]))
         return true;
     }
     return false;
@@ -484,7 +491,7 @@ bool VoxelChecker::coreHits(bool upright, const double u[3], const double R[3][3
     double p[3];
     for (int a = 0; a < 3; ++a) p[a] = u[a] + R[a][0] * d[0] + R[a][1] * d[1] + R[a][2] * d[2];
     if (ballIsCell_ ? tree_.occupied(floorWide(p[0]), floorWide(p[1]), floorWide(p[2]))
-                    : hitBall_.certain(p[0], p[1], p[2]))
+                    : hitBall_.contains(p[0], p[1], p[2]))
       return true;
   }
   return false;
@@ -517,8 +524,11 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
     if (centreClearance > radius_ + slack_) return false;
   }
   // 2. Rotation-free hits: the inscribed ball (or, yaw only, the upright cylinder) at the centre.
-  const bool upright = pose.roll == 0.0 && pose.pitch == 0.0 && !hitUpright_.empty();
+  const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
+  const bool upright = yawOnly && !hitUpright_.empty();
   if (centreHits(upright, u)) return true;
+  // No occupied cell near the upright circumscribed cylinder: free.
+  if (yawOnly && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
 
   const VoxelTree::Node* tops = tree_.nodes(top);
   const double reach2 = (radius + kMargin) * (radius + kMargin);

@@ -101,6 +101,11 @@ TEST_P(BothCheckers, CellJustOutsideTheInscribedCylinderCollidesOnlyAtTheYawsWho
   // Pitched upright, the same centre misses: only the inscribed ball (radius 0.5 m) is inside at
   // every rotation, and here the box is 0.5 m deep along the diagonal.
   EXPECT_FALSE(checker->collides(at(0.5 + 0.7, 0.5 + 0.7, 0.25, M_PI / 4, 0.0, M_PI / 2)));
+  // Near the circumscribed cylinder (radius 1.414 m), which a yaw-only box never leaves: the
+  // unrotated box's corner reaches the cell corner until the centre is 1 m from it along x and y.
+  EXPECT_TRUE(checker->collides(at(0.5 + 0.9999, 0.5 + 0.9999, 0.25, 0.0)));
+  EXPECT_FALSE(checker->collides(at(0.5 + 1.0001, 0.5 + 0.9999, 0.25, 0.0)));
+  EXPECT_FALSE(checker->collides(at(0.5 + 1.0001, 0.5 + 1.0001, 0.25, 0.1)));
   // Above the cylinder's top face (z = 0.5 + 0.5 m) the cell is not reached at any yaw.
   EXPECT_FALSE(checker->collides(at(0.25, 0.25, 1.0 + 1e-9, 0.3)));
   EXPECT_TRUE(checker->collides(at(0.25, 0.25, 1.0 - 1e-9, 0.3)));

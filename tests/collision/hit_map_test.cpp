@@ -1,5 +1,6 @@
-// The voxel checker's hit map: at one cell per unit exactly the cells its definition names, and at
-// every unit size a sound certificate (every point of a set unit reaches an occupied cell).
+// The voxel checker's hit maps: at one cell per unit exactly the cells their definition names, and
+// at every unit size sound certificates (kCertain: every point of a set unit reaches an occupied
+// cell; kPossible: no point of a clear unit does).
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -53,14 +54,15 @@ std::vector<std::array<int, 3>> occupiedCells(const VoxelTree& tree) {
   return cells;
 }
 
-// True when the open shape centred at p (grid cells) meets an occupied cell's closed box.
+// True when the shape centred at p (grid cells), open or closed, meets an occupied cell's closed box.
 bool reaches(const std::vector<std::array<int, 3>>& cells, HitMap::Shape shape, double r, double h,
-             const double p[3]) {
+             const double p[3], bool closed = false) {
+  auto within = [closed](double d, double limit) { return closed ? d <= limit : d < limit; };
   for (const auto& c : cells) {
     double g[3];
     for (int a = 0; a < 3; ++a) g[a] = std::max({0.0, c[a] - p[a], p[a] - (c[a] + 1)});
-    if (shape == HitMap::Shape::kBall ? g[0] * g[0] + g[1] * g[1] + g[2] * g[2] < r * r
-                                      : g[0] * g[0] + g[1] * g[1] < r * r && g[2] < h) {
+    if (shape == HitMap::Shape::kBall ? within(g[0] * g[0] + g[1] * g[1] + g[2] * g[2], r * r)
+                                      : within(g[0] * g[0] + g[1] * g[1], r * r) && within(g[2], h)) {
       return true;
     }
   }
@@ -79,7 +81,7 @@ TEST(HitMap, SetsExactlyTheCellsWithinTheShapeOfAnOccupiedCellAtOneCellPerUnit) 
   const auto cells = occupiedCells(tree);
   ASSERT_GT(cells.size(), 600u);
   for (const ShapeCase& s : kShapes) {
-    const HitMap hits = HitMap::build(tree, s.shape, s.radius, s.halfHeight);
+    const HitMap hits = HitMap::build(tree, HitMap::Bound::kCertain, s.shape, s.radius, s.halfHeight);
     ASSERT_FALSE(hits.empty());
     ASSERT_EQ(hits.cellsPerUnit(), 1);
     int set = 0;
@@ -115,10 +117,10 @@ TEST(HitMap, EveryPointOfASetUnitReachesAnOccupiedCellAtEveryUnitSize) {
     const ShapeCase s{base.shape, base.radius * 3, base.halfHeight * 3};
     std::size_t budget = std::size_t{1} << 30;
     for (int wanted : {1, 2, 4}) {
-      HitMap hits = HitMap::build(tree, s.shape, s.radius, s.halfHeight, budget);
+      HitMap hits = HitMap::build(tree, HitMap::Bound::kCertain, s.shape, s.radius, s.halfHeight, budget);
       while (!hits.empty() && hits.cellsPerUnit() < wanted) {
         budget = hits.memoryBytes() - 1;
-        hits = HitMap::build(tree, s.shape, s.radius, s.halfHeight, budget);
+        hits = HitMap::build(tree, HitMap::Bound::kCertain, s.shape, s.radius, s.halfHeight, budget);
       }
       ASSERT_FALSE(hits.empty());
       ASSERT_EQ(hits.cellsPerUnit(), wanted);
@@ -129,7 +131,7 @@ TEST(HitMap, EveryPointOfASetUnitReachesAnOccupiedCellAtEveryUnitSize) {
         if (n % 4 == 0) {
           for (double& v : p) v = std::round(v * wanted) / wanted;  // unit corners and faces
         }
-        if (!hits.certain(p[0], p[1], p[2])) continue;
+        if (!hits.contains(p[0], p[1], p[2])) continue;
         ++certain;
         ASSERT_TRUE(reaches(cells, s.shape, s.radius, s.halfHeight, p))
             << "unit " << wanted << " at " << p[0] << "," << p[1] << "," << p[2];
@@ -142,9 +144,79 @@ TEST(HitMap, EveryPointOfASetUnitReachesAnOccupiedCellAtEveryUnitSize) {
 TEST(HitMap, IsEmptyWhenTheShapeReachesNoCellBeyondItsOwn) {
   const env::Map map = randomMap(6);
   const VoxelTree tree = VoxelTree::build(map.tree());
-  EXPECT_TRUE(HitMap::build(tree, HitMap::Shape::kBall, 0.99, 0.0).empty());
-  EXPECT_TRUE(HitMap::build(tree, HitMap::Shape::kCylinder, 3.0, 0.0).empty());
-  EXPECT_FALSE(HitMap::build(tree, HitMap::Shape::kBall, 1.01, 0.0).empty());
+  EXPECT_TRUE(HitMap::build(tree, HitMap::Bound::kCertain, HitMap::Shape::kBall, 0.99, 0.0).empty());
+  EXPECT_TRUE(HitMap::build(tree, HitMap::Bound::kCertain, HitMap::Shape::kCylinder, 3.0, 0.0).empty());
+  EXPECT_FALSE(HitMap::build(tree, HitMap::Bound::kCertain, HitMap::Shape::kBall, 1.01, 0.0).empty());
+  // A possible-hit map always has the occupied cells themselves.
+  EXPECT_FALSE(HitMap::build(tree, HitMap::Bound::kPossible, HitMap::Shape::kBall, 0.5, 0.0).empty());
+}
+
+TEST(HitMap, PossibleSetsExactlyTheCellsWithinTheClosedShapeOfAnOccupiedCellAtOneCellPerUnit) {
+  const env::Map map = randomMap(7);
+  const VoxelTree tree = VoxelTree::build(map.tree());
+  const auto cells = occupiedCells(tree);
+  for (const ShapeCase& s : kShapes) {
+    const HitMap near = HitMap::build(tree, HitMap::Bound::kPossible, s.shape, s.radius, s.halfHeight);
+    ASSERT_FALSE(near.empty());
+    ASSERT_EQ(near.cellsPerUnit(), 1);
+    int clear = 0;
+    for (int z = -5; z < tree.dims()[2] + 5; ++z) {
+      for (int y = -5; y < tree.dims()[1] + 5; ++y) {
+        for (int x = -5; x < tree.dims()[0] + 5; ++x) {
+          // Some point of cell (x, y, z) lies within the closed shape of an occupied cell's box:
+          // per axis max(|k| - 1, 0) cells apart at least.
+          bool expected = false;
+          for (const auto& c : cells) {
+            auto gap = [](int k) { return std::max(std::abs(k) - 1, 0); };
+            const int dx = gap(c[0] - x), dy = gap(c[1] - y), dz = gap(c[2] - z);
+            expected = s.shape == HitMap::Shape::kBall
+                           ? dx * dx + dy * dy + dz * dz <= s.radius * s.radius
+                           : dx * dx + dy * dy <= s.radius * s.radius && dz <= s.halfHeight;
+            if (expected) break;
+          }
+          ASSERT_EQ(near.unitSet(x, y, z), expected) << x << "," << y << "," << z;
+          clear += expected ? 0 : 1;
+        }
+      }
+    }
+    EXPECT_GT(clear, 1000);
+  }
+}
+
+TEST(HitMap, NoPointOfAClearUnitOfAPossibleMapReachesAnOccupiedCellAtEveryUnitSize) {
+  const env::Map map = randomMap(8);
+  const VoxelTree tree = VoxelTree::build(map.tree());
+  const auto cells = occupiedCells(tree);
+  std::mt19937_64 rng(9);
+  for (const ShapeCase& s : kShapes) {
+    std::size_t budget = std::size_t{1} << 30;
+    for (int wanted : {1, 2, 4}) {
+      HitMap near = HitMap::build(tree, HitMap::Bound::kPossible, s.shape, s.radius, s.halfHeight, budget);
+      while (!near.empty() && near.cellsPerUnit() < wanted) {
+        budget = near.memoryBytes() - 1;
+        near = HitMap::build(tree, HitMap::Bound::kPossible, s.shape, s.radius, s.halfHeight, budget);
+      }
+      ASSERT_FALSE(near.empty());
+      ASSERT_EQ(near.cellsPerUnit(), wanted);
+      std::uniform_real_distribution<double> xy(-12.0, tree.dims()[0] + 12.0), z(-6.0, tree.dims()[2] + 6.0);
+      int clear = 0, set = 0;
+      for (int n = 0; n < 20000; ++n) {
+        double p[3] = {xy(rng), xy(rng), z(rng)};
+        if (n % 4 == 0) {
+          for (double& v : p) v = std::round(v * wanted) / wanted;  // unit corners and faces
+        }
+        if (near.contains(p[0], p[1], p[2])) {
+          ++set;
+          continue;
+        }
+        ++clear;
+        ASSERT_FALSE(reaches(cells, s.shape, s.radius, s.halfHeight, p, true))
+            << "unit " << wanted << " at " << p[0] << "," << p[1] << "," << p[2];
+      }
+      EXPECT_GT(clear, 1000) << "unit " << wanted;
+      EXPECT_GT(set, 1000) << "unit " << wanted;
+    }
+  }
 }
 
 }  // namespace

@@ -1,19 +1,22 @@
 #pragma once
 // voxbench::collision::HitMap: the points from which a ball, or an upright cylinder, centred there
-// certainly reaches into an occupied cell of a VoxelTree: a rotation-free "hit" certificate for the
-// voxel checker (the counterpart of DistanceField, which certifies "free").
+// certainly (or possibly) reaches into an occupied cell of a VoxelTree: rotation-free "hit" and
+// "free" certificates for the voxel checker, finer than DistanceField's.
 //
 // Index:
 //   HitMap::build() - dilates the occupied units (g^3 cells, g a power of two) by the stamp of unit
-//                     offsets k for which the shape reaches the cell whatever the positions of the
-//                     centre in its unit and of the cell in its unit (per axis the two lie at most
-//                     g (|k| + 1) - 1 cells apart), bit-parallel on a dense bitmap of units.
-//   certain()       - the bit of the unit holding a point (grid cells).
+//                     offsets k for which the shape reaches a cell of the unit k away whatever
+//                     (kCertain) or for some (kPossible) positions of the centre in its unit and of
+//                     the cell in its unit (per axis the two lie at most g (|k| + 1) - 1 and at
+//                     least g max(|k| - 1, 0) cells apart), bit-parallel on a dense bitmap of units.
+//   contains()      - the bit of the unit holding a point (grid cells).
 //
-// A set bit means: for every point p of the unit's closed box there is an occupied cell whose
-// closed box meets the open shape of the given radius (and half-height) centred at p. The voxel
-// checker builds it with its box's inscribed radius minus a margin, so a hit it shows is a real
-// overlap that FCL reports too.
+// kCertain: a set bit means that for every point p of the unit's closed box some occupied cell's
+// closed box meets the open shape centred at p. The voxel checker builds it for its box's inscribed
+// shapes less a margin, so a hit it shows is a real overlap that FCL reports too.
+// kPossible: a clear bit means that for no point p of the unit's closed box does an occupied cell's
+// closed box meet the closed shape centred at p. Built for the box's circumscribed shape plus a
+// margin, a clear bit is a real gap that FCL sees too.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -30,22 +33,29 @@ class HitMap {
     kCylinder,  // the cylinder of radius `radius` and half-height `halfHeight`, axis along z
   };
 
+  enum class Bound {
+    kCertain,   // set: every point of the unit reaches an occupied cell
+    kPossible,  // clear: no point of the unit reaches one
+  };
+
   HitMap() = default;
 
   /// The map of `shape` (sizes in cells) over `tree`, with the smallest unit whose bitmap takes at
-  /// most `maxBytes` and whose build does at most `maxWork` word operations. Empty when no unit
-  /// size shows any hit (the shape is smaller than a unit), when it would only repeat the occupied
-  /// cells (a ball or cylinder that reaches no neighbouring cell) or when the tree is empty.
-  [[nodiscard]] static HitMap build(const VoxelTree& tree, Shape shape, double radius, double halfHeight,
-                                    std::size_t maxBytes = std::size_t{16} << 20,
+  /// most `maxBytes` and whose build does at most `maxWork` word operations. Empty when the tree is
+  /// empty, or no unit size fits, or (kCertain) no unit size shows any hit (the shape is smaller
+  /// than a unit) or it would only repeat the occupied cells (the shape reaches no other cell).
+  [[nodiscard]] static HitMap build(const VoxelTree& tree, Bound bound, Shape shape, double radius,
+                                    double halfHeight, std::size_t maxBytes = std::size_t{16} << 20,
                                     std::size_t maxWork = std::size_t{64} << 20);
 
   [[nodiscard]] bool empty() const noexcept { return bits_.empty(); }
   /// Cells per unit side (a power of two).
   [[nodiscard]] int cellsPerUnit() const noexcept { return 1 << log2_; }
-  /// True when the shape centred at (x, y, z), in grid cells (cell i spans [i, i + 1]), certainly
-  /// meets an occupied cell. False outside the map and when empty(). |x|, |y|, |z| < 2^30.
-  [[nodiscard]] bool certain(double x, double y, double z) const noexcept {
+  [[nodiscard]] Bound bound() const noexcept { return bound_; }
+  /// The bit of the unit holding (x, y, z), in grid cells (cell i spans [i, i + 1]): kCertain, the
+  /// shape centred there certainly meets an occupied cell; kPossible, it may. False outside the
+  /// map and when empty(). |x|, |y|, |z| < 2^30.
+  [[nodiscard]] bool contains(double x, double y, double z) const noexcept {
     const unsigned ux = static_cast<unsigned>(floorExact(x * invUnit_) - lo_[0]);
     const unsigned uy = static_cast<unsigned>(floorExact(y * invUnit_) - lo_[1]);
     const unsigned uz = static_cast<unsigned>(floorExact(z * invUnit_) - lo_[2]);
@@ -64,6 +74,7 @@ class HitMap {
     return i - (x < static_cast<double>(i) ? 1 : 0);
   }
 
+  Bound bound_ = Bound::kCertain;
   int log2_ = 0;
   double invUnit_ = 1.0;
   std::array<int, 3> lo_{};  // unit coordinate of the bitmap's first unit

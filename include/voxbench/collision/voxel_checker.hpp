@@ -8,7 +8,9 @@
 //   2. rotation-free: the box's inscribed ball (any rotation) or, for yaw-only poses, its upright
 //      inscribed cylinder (every yaw), shrunk by the margin, reaching an occupied cell from the
 //      centre means a hit: one bit of a HitMap (the dilation of the occupied cells by the shape);
-//   3. no top-level node whose tight bounds reach the bounding sphere means free;
+//   3. for yaw-only poses, no occupied cell near the upright circumscribed cylinder (one bit of a
+//      kPossible HitMap) means free; no top-level node whose tight bounds reach the bounding sphere
+//      means free;
 //   4. the same shape moved within the box (the corners, edges and faces of the box shrunk by its
 //      radius) hitting, from the rotated centres, means a hit;
 //   5. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
@@ -44,7 +46,8 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] core::BoxSize box() const noexcept override { return box_; }
   [[nodiscard]] std::string_view name() const noexcept override { return "voxel"; }
   [[nodiscard]] std::size_t memoryBytes() const noexcept override {
-    return tree_.memoryBytes() + field_.memoryBytes() + hitBall_.memoryBytes() + hitUpright_.memoryBytes();
+    return tree_.memoryBytes() + field_.memoryBytes() + hitBall_.memoryBytes() + hitUpright_.memoryBytes() +
+           nearUpright_.memoryBytes();
   }
 
   [[nodiscard]] const VoxelTree& tree() const noexcept { return tree_; }
@@ -54,6 +57,9 @@ class VoxelChecker final : public CollisionChecker {
   /// inscribed cylinder, in grid cells less the classification margin.
   [[nodiscard]] const HitMap& hitBall() const noexcept { return hitBall_; }
   [[nodiscard]] const HitMap& hitUpright() const noexcept { return hitUpright_; }
+  /// Free certificate for yaw-only poses: where the upright circumscribed cylinder (plus the
+  /// margin) may reach an occupied cell.
+  [[nodiscard]] const HitMap& nearUpright() const noexcept { return nearUpright_; }
   /// True when queries probe points inside the box before walking the tree (chosen at build).
   [[nodiscard]] bool probes() const noexcept { return probes_; }
   /// Wall time spent building the tree.
@@ -68,7 +74,7 @@ class VoxelChecker final : public CollisionChecker {
 
   VoxelTree tree_;
   DistanceField field_;
-  HitMap hitBall_, hitUpright_;
+  HitMap hitBall_, hitUpright_, nearUpright_;
   bool ballIsCell_ = false;  // the inscribed ball reaches no other cell: probe tree_.occupied() instead
   // Centres, in body coordinates (cells), of the inscribed ball (cylinder) translated within the
   // box: probed after the box's centre, with the rotation.
