@@ -2,7 +2,7 @@
 // The voxel checker's two rotations of a pose, R = Rz(yaw) Ry(pitch) Rx(roll), R[a][m] = grid axis
 // a, body axis m. Internal to the collision module.
 //   fclRotation()  - bit for bit what FclChecker hands to FCL (for FCL's own box-box test);
-//   fastRotation() - from fastSinCos(), to within ~1e-16: for classifications that keep a margin.
+//   fastRotation() - from fastSinCos(), to within ~1e-15: for classifications that keep a margin.
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -17,23 +17,24 @@ inline Eigen::Matrix3d fclRotation(const core::Pose& p) noexcept {
   return Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
 }
 
-// sin and cos of x to within a few units in the last place (Taylor polynomials on a quarter-period
-// reduced argument): the classification's rotation, which only needs to be accurate to far below its
-// 1e-6-cell margin.
+// sin and cos of x, |x| < 1e4, to within 5e-16 (std::sin and std::cos beyond): the classification's
+// rotation, which needs errors far below its 1e-6-cell margin over the box (even 1e5 cells wide:
+// 5e-11 cells). No branch on the quadrant (random angles would mispredict it).
+//   - reduction: r = x - k pi/2 with pi/2 = kHalfPiHi + kHalfPiLo, kHalfPiHi of 33 bits so that
+//     k kHalfPiHi is exact for |k| < 2^20; |r| <= pi/4, error < 2e-16;
+//   - Taylor polynomials of degree 17 (sin) and 18 (cos): the first omitted terms are below 1e-19.
 inline void fastSinCos(double x, double& s, double& c) noexcept {
   if (!(std::abs(x) < 1e4)) {
     s = std::sin(x);
     c = std::cos(x);
     return;
   }
-  constexpr double kTwoOverPi = 0.63661977236758134308, kHalfPiHi = 1.5707963267948966,
-                   kHalfPiLo = 6.123233995736766e-17;
+  constexpr double kTwoOverPi = 0.6366197723675814, kHalfPiHi = 1.5707963267341256,
+                   kHalfPiLo = 6.077100506506192e-11;
   const double t = x * kTwoOverPi;
   const long k = static_cast<long>(t + (t >= 0 ? 0.5 : -0.5));
   const double r = (x - static_cast<double>(k) * kHalfPiHi) - static_cast<double>(k) * kHalfPiLo;
   const double r2 = r * r;
-  // sin r = r (1 - r^2/3! + ... + r^16/17!), cos r = 1 - r^2/2! + ... - r^18/18!: with |r| <= pi/4
-  // the first omitted terms are below 1e-19.
   double sp = 1.0 / 355687428096000.0;  // 1/17!
   for (double d : {-1.0 / 1307674368000.0, 1.0 / 6227020800.0, -1.0 / 39916800.0, 1.0 / 362880.0,
                    -1.0 / 5040.0, 1.0 / 120.0, -1.0 / 6.0, 1.0}) {
@@ -45,24 +46,11 @@ inline void fastSinCos(double x, double& s, double& c) noexcept {
     cp = cp * r2 + d;
   }
   const double sr = r * sp, cr = cp;
-  switch (k & 3) {
-    case 0:
-      s = sr;
-      c = cr;
-      break;
-    case 1:
-      s = cr;
-      c = -sr;
-      break;
-    case 2:
-      s = -sr;
-      c = -cr;
-      break;
-    default:
-      s = -cr;
-      c = sr;
-      break;
-  }
+  // Quadrant k mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). The selection by
+  // multiplying with 0 or 1 and the signs by +-1 are exact.
+  const double odd = static_cast<double>(k & 1), even = 1.0 - odd;
+  s = (even * sr + odd * cr) * static_cast<double>(1 - (k & 2));
+  c = (even * cr + odd * sr) * static_cast<double>(1 - ((k + 1) & 2));
 }
 
 // The rotation of pose p from fastSinCos() (yaw-only poses skip two of them).

@@ -1,0 +1,71 @@
+// The voxel checker's fast rotation (src/collision/rotation.hpp) against libm: the classification
+// margin (1e-6 cells) relies on its error bound.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "rotation.hpp"
+
+namespace voxbench::collision::detail {
+namespace {
+
+void expectWithinBound(double x) {
+  double s = 0.0, c = 0.0;
+  fastSinCos(x, s, c);
+  EXPECT_LE(std::abs(s - std::sin(x)), 5e-16) << "sin at " << x;
+  EXPECT_LE(std::abs(c - std::cos(x)), 5e-16) << "cos at " << x;
+}
+
+TEST(FastSinCos, StaysWithinItsErrorBoundOnRandomAnglesUpToTenThousandRadians) {
+  std::mt19937_64 rng(17);
+  for (double range : {M_PI, 100.0, 9999.0}) {
+    std::uniform_real_distribution<double> angle(-range, range);
+    for (int n = 0; n < 200000; ++n) expectWithinBound(angle(rng));
+  }
+}
+
+TEST(FastSinCos, StaysWithinItsErrorBoundAtQuadrantBoundariesInEveryQuadrant) {
+  for (int k = -6400; k <= 6400; ++k) {
+    for (double off : {-1e-9, 0.0, 1e-9}) {
+      expectWithinBound(k * (M_PI / 4) + off);  // reduction boundaries (odd k) and axes (even k)
+    }
+  }
+  expectWithinBound(0.0);
+  expectWithinBound(-0.0);
+  expectWithinBound(1e-300);
+}
+
+TEST(FastSinCos, FallsBackToLibmBeyondTenThousandRadiansAndForNaN) {
+  for (double x : {1e4, -1e4, 3e7, -1e300}) {
+    double s = 0.0, c = 0.0;
+    fastSinCos(x, s, c);
+    EXPECT_EQ(s, std::sin(x));
+    EXPECT_EQ(c, std::cos(x));
+  }
+  double s = 0.0, c = 0.0;
+  fastSinCos(std::nan(""), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+}
+
+TEST(FastRotation, MatchesTheExactRotationOfRandomPosesToWithinTheBound) {
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (int n = 0; n < 20000; ++n) {
+    core::Pose p;
+    p.yaw = angle(rng);
+    if (n % 2 == 1) {
+      p.roll = angle(rng);
+      p.pitch = angle(rng) / 2;
+    }
+    double R[3][3];
+    fastRotation(p, R);
+    const Eigen::Matrix3d exact = fclRotation(p);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) ASSERT_NEAR(R[i][j], exact(i, j), 4e-15) << i << "," << j;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace voxbench::collision::detail
