@@ -22,6 +22,10 @@ namespace {
 // never decides.
 constexpr double kMargin = 1e-6;
 
+// Memory per hit map: beyond it a map takes coarser units (or is left out). On the largest maps the
+// hit maps would otherwise double the checker's memory for little speed.
+constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
+
 // floor() for |x| < 2^30 without a libm call.
 inline int floorWide(double x) noexcept {
   return static_cast<int>(x + 1073741824.0) - 1073741824;
@@ -150,8 +154,7 @@ class Walker {
     // Every reachable child is classified before any is searched.
     for (std::uint64_t bits = n.mask & near; bits != 0; bits &= bits - 1) {
       const int b = std::countr_zero(bits);
-      const std::uint32_t index =
-          n.first + static_cast<std::uint32_t>(std::popcount(n.mask & ((1ull << b) - 1)));
+      const std::uint32_t index = VoxelTree::childIndex(n, b);
       const double co[3] = {static_cast<double>(o[0] + (b & 3) * cs),
                             static_cast<double>(o[1] + ((b >> 2) & 3) * cs),
                             static_cast<double>(o[2] + (b >> 4) * cs)};
@@ -329,15 +332,15 @@ class Walker {
   int pending_ = 0;
 };
 
-// The query box of `pose` (u: its centre in grid cells) for a box of full extents `box`.
-Query makeQuery(const core::Pose& pose, const double u[3], double invRes, const core::BoxSize& box) noexcept {
+// The query box of `pose` (u: its centre in grid cells) for a box of half sides B (cells), with
+// invB = 1 / B (the checker computes both once).
+Query makeQuery(const core::Pose& pose, const double u[3], const double B[3], const double invB[3]) noexcept {
   Query q;
   detail::fastRotation(pose, q.R);
-  const double side[3] = {box.x, box.y, box.z};
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) q.Q[i][j] = std::abs(q.R[i][j]);
-    q.B[i] = side[i] * 0.5 * invRes;
-    q.invB[i] = q.B[i] > 0.0 ? 1.0 / q.B[i] : 1e300;
+    q.B[i] = B[i];
+    q.invB[i] = invB[i];
     q.c[i] = u[i];
   }
   for (int a = 0; a < 3; ++a) {
@@ -403,23 +406,31 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
   tree_ = VoxelTree::build(map.tree(), static_cast<int>(std::min(diameter, 256.0)));
   radius_ = 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
+  invRes_ = 1.0 / tree_.resolution();
   field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
   {
     // The inscribed ball and upright cylinder, shrunk by the margin so that any occupied cell they
     // reach overlaps the box by more than rounding (FCL reports it too), and the circumscribed
     // cylinder, grown by it.
     const double invRes = 1.0 / tree_.resolution();
-    const double B[3] = {box.x * 0.5 * invRes, box.y * 0.5 * invRes, box.z * 0.5 * invRes};
+    const double side[3] = {box.x, box.y, box.z};
+    for (int a = 0; a < 3; ++a) {
+      half_[a] = side[a] * 0.5 * invRes;
+      invHalf_[a] = half_[a] > 0.0 ? 1.0 / half_[a] : 1e300;
+    }
+    const double* B = half_;
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
     hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
-                             VoxelTree::kDenseBytes);
+                             kHitMapBytes);
     hitUpright_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kCylinder, disc - kMargin,
-                                B[2] - kMargin, VoxelTree::kDenseBytes);
+                                B[2] - kMargin, kHitMapBytes);
     // The upright circumscribed cylinder, grown by the margin: a yaw-only box lies inside it, so
-    // where it reaches no occupied cell the box is free.
-    nearUpright_ =
-        HitMap::build(tree_, HitMap::Bound::kPossible, HitMap::Shape::kCylinder,
-                      std::sqrt(B[0] * B[0] + B[1] * B[1]) + kMargin, B[2] + kMargin, VoxelTree::kDenseBytes);
+    // where it reaches no occupied cell the box is free. Units coarser than a quarter of its radius
+    // (large maps) leave too few poses clear to pay for the map (factory map: none faster).
+    const double around = std::sqrt(B[0] * B[0] + B[1] * B[1]);
+    nearUpright_ = HitMap::build(tree_, HitMap::Bound::kPossible, HitMap::Shape::kCylinder, around + kMargin,
+                                 B[2] + kMargin, kHitMapBytes);
+    if (4.0 * nearUpright_.cellsPerUnit() > around) nearUpright_ = HitMap{};
     ballIsCell_ = hitBall_.empty() && tree_.denseBitmap() && ball > kMargin;
     const double ballCore[3] = {B[0] - ball, B[1] - ball, B[2] - ball};
     const double uprightCore[3] = {B[0] - disc, B[1] - disc, 0.0};
@@ -458,7 +469,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
       }
       const double u[3] = {(p.x - tree_.boundary(0, 0)) * invRes, (p.y - tree_.boundary(1, 0)) * invRes,
                            (p.z - tree_.boundary(2, 0)) * invRes};
-      const Query q = makeQuery(p, u, invRes, box_);
+      const Query q = makeQuery(p, u, half_, invHalf_);
       const bool upright = p.roll == 0.0 && p.pitch == 0.0 && !hitUpright_.empty();
       if (centreHits(upright, u) || coreHits(upright, u, q.R)) continue;  // decided before the probes
       ++reached;
@@ -501,35 +512,38 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   countCheck();
   if (tree_.empty()) return false;
 
-  const double invRes = 1.0 / tree_.resolution();
+  const double invRes = invRes_;
   const auto& dims = tree_.dims();
   const double u[3] = {(pose.x - tree_.boundary(0, 0)) * invRes, (pose.y - tree_.boundary(1, 0)) * invRes,
                        (pose.z - tree_.boundary(2, 0)) * invRes};
-  // 1. Rotation-free: the top-level nodes whose tight bounds reach the box's bounding sphere.
+  // 1. Rotation-free: the box's bounding sphere outside the grid, or within the clearance of the
+  // centre's block, is free.
   const double radius = radius_ * invRes;
-  const int top = tree_.top(), ts = VoxelTree::side(top);
-  int r0[3], r1[3];
   for (int a = 0; a < 3; ++a) {
     if (!(u[a] + radius + 1.0 >= 0.0 && u[a] - radius - 1.0 <= static_cast<double>(dims[a])))
       return false;  // also NaN
-    r0[a] = std::max(floorWide((u[a] - radius - 1.0) / ts), 0);
-    r1[a] = std::min(floorWide((u[a] + radius + 1.0) / ts), tree_.rootDims()[a] - 1);
   }
-  // The clearance of the centre's block exceeds the bounding sphere.
-  double centreClearance = 0.0;
   if (!field_.empty()) {
-    const double invK = 1.0 / field_.cellsPerBlock();
-    centreClearance =
-        field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK));
-    if (centreClearance > radius_ + slack_) return false;
+    const double invK = 1.0 / field_.cellsPerBlock();  // a power of two: exact, and no division
+    if (field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK)) >
+        radius_ + slack_)
+      return false;
   }
   // 2. Rotation-free hits: the inscribed ball (or, yaw only, the upright cylinder) at the centre.
   const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
   const bool upright = yawOnly && !hitUpright_.empty();
   if (centreHits(upright, u)) return true;
-  // No occupied cell near the upright circumscribed cylinder: free.
+  // 3. Rotation-free: no occupied cell near the upright circumscribed cylinder (yaw only), or no
+  // top-level node whose tight bounds reach the bounding sphere, is free.
   if (yawOnly && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
 
+  const int top = tree_.top(), ts = VoxelTree::side(top);
+  const double invTs = 1.0 / ts;  // a power of two
+  int r0[3], r1[3];
+  for (int a = 0; a < 3; ++a) {
+    r0[a] = std::max(floorWide((u[a] - radius - 1.0) * invTs), 0);
+    r1[a] = std::min(floorWide((u[a] + radius + 1.0) * invTs), tree_.rootDims()[a] - 1);
+  }
   const VoxelTree::Node* tops = tree_.nodes(top);
   const double reach2 = (radius + kMargin) * (radius + kMargin);
   struct TopNode {
@@ -563,15 +577,15 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   if (nearCount == 0) return false;
 
   // The classification's rotation (the exact one is computed only for FCL's test).
-  const Query q = makeQuery(pose, u, invRes, box_);
+  const Query q = makeQuery(pose, u, half_, invHalf_);
 
-  // The inscribed shape moved within the box.
+  // 4. The inscribed shape moved within the box.
   if (coreHits(upright, u, q.R)) return true;
 
-  // Probes (probesHit()), where they pay off on this map (see the constructor).
+  // 5. Probes (probesHit()), where they pay off on this map (see the constructor).
   if (probes_ && probesHit(tree_, q)) return true;
 
-  // 2. The top-level nodes, all classified before any is descended.
+  // 6. The walk: the top-level nodes, all classified before any is descended.
   Walker walker(tree_, q, pose, box_);
   Undecided<TopNode, 64> undecided;
   auto classifyTop = [&](const TopNode& t) {  // true on a certain hit
@@ -614,7 +628,7 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   for (int i = 0; i < undecided.count; ++i) {
     if (walker.node(top, tops[undecided.item[i].index], undecided.item[i].o)) return true;
   }
-  // 3. FCL's test on the cells left undecided.
+  // 7. FCL's test on the cells left undecided.
   return walker.finish();
 }
 

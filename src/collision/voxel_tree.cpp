@@ -317,8 +317,7 @@ bool VoxelTree::occupiedInTree(int i, int j, int k) const noexcept {
     const int cs = side(L - 1);
     const int b = ((i / cs) & 3) + 4 * ((j / cs) & 3) + 16 * ((k / cs) & 3);
     if (((n->mask >> b) & 1u) == 0) return false;
-    const std::uint32_t index =
-        n->first + static_cast<std::uint32_t>(std::popcount(n->mask & ((1ull << b) - 1)));
+    const std::uint32_t index = childIndex(*n, b);
     if (L == 1) {
       return ((blocks_[index] >> ((i & 3) + 4 * (j & 3) + 16 * (k & 3))) & 1u) != 0;
     }

@@ -24,7 +24,7 @@
 //   7. occupied cells of undecided blocks: separated, centre inside the box (collides), or kept for
 //      FCL's box-box separating-axis test (box_box_sat.hpp), run last, on the cell or on the pruned
 //      leaf it belongs to, with FCL's rotation bit for bit, so that faces touching exactly are
-//      decided as FCL decides them. Steps 4-6 use a fast rotation whose error (~1e-16) is far below
+//      decided as FCL decides them. Steps 4-6 use a fast rotation whose error (~1e-15) is far below
 //      the margin.
 #include <chrono>
 
@@ -80,9 +80,12 @@ class VoxelChecker final : public CollisionChecker {
   // box: probed after the box's centre, with the rotation.
   std::array<std::array<double, 3>, 26> ballCore_{}, uprightCore_{};
   int ballCoreCount_ = 0, uprightCoreCount_ = 0;
-  double radius_ = 0.0;  // half the box diagonal, m
-  double slack_ = 0.0;   // clearance margin against rounding, m
-  bool probes_ = false;  // probe inside the box before walking (chosen per map and box)
+  double radius_ = 0.0;     // half the box diagonal, m
+  double slack_ = 0.0;      // clearance margin against rounding, m
+  double invRes_ = 0.0;     // cells per metre
+  double half_[3] = {};     // the box's half sides, in cells
+  double invHalf_[3] = {};  // 1 / half_
+  bool probes_ = false;     // probe inside the box before walking (chosen per map and box)
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };

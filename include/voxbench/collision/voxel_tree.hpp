@@ -36,6 +36,21 @@ class OcTree;
 
 namespace voxbench::collision {
 
+namespace detail {
+// Set bits of w. std::popcount is a libgcc call on x86-64 without POPCNT (-mpopcnt, not assumed
+// here); this SWAR count is inline and branch-free.
+[[nodiscard]] inline std::uint32_t bitCount(std::uint64_t w) noexcept {
+#if defined(__POPCNT__)
+  return static_cast<std::uint32_t>(std::popcount(w));
+#else
+  w = w - ((w >> 1) & 0x5555555555555555ull);
+  w = (w & 0x3333333333333333ull) + ((w >> 2) & 0x3333333333333333ull);
+  w = (w + (w >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+  return static_cast<std::uint32_t>((w * 0x0101010101010101ull) >> 56);
+#endif
+}
+}  // namespace detail
+
 class VoxelTree {
  public:
   static constexpr int kMaxLevels = 3;  // node levels above the blocks (sides 16, 64, 256 cells)
@@ -91,6 +106,10 @@ class VoxelTree {
     return nodes_[static_cast<std::size_t>(level - 1)].size();
   }
   [[nodiscard]] const std::uint64_t* blocks() const noexcept { return blocks_.data(); }
+  /// Index one level down of child `b` (its bit set in n.mask) of a node that is not full.
+  [[nodiscard]] static std::uint32_t childIndex(const Node& n, int b) noexcept {
+    return n.first + detail::bitCount(n.mask & ((1ull << b) - 1));
+  }
   /// Tight inclusive bounds (0..3 per axis) of the set bits of a non-zero block word.
   static void blockBounds(std::uint64_t w, int lo[3], int hi[3]) noexcept {
     const unsigned zm = ((w & 0xFFFFull) != 0 ? 1u : 0u) | ((w & 0xFFFF0000ull) != 0 ? 2u : 0u) |
