@@ -1,6 +1,6 @@
 #version 330 core
-// Voxel surface: per-cell height colour (viridis control points from C++), hemisphere plus
-// key light, and thin cell-edge lines that fade out when cells get small on screen. One face
+// Voxel surface: per-cell height colour (viridis; side faces look it up per cell row in a
+// table from C++), hemisphere plus key light, and thin cell-edge lines that fade out when cells get small on screen. One face
 // direction per draw, so the normal is a uniform.
 //
 // Variants (the renderer picks one per face direction and chunk; each gives the same pixels
@@ -18,40 +18,30 @@ flat in vec3 vColor;
 #endif
 
 uniform vec3 uNormal;        // the faces' outward unit normal
-uniform vec3 uColormap[9];
-uniform vec2 uHeightRange;   // z mapped to the ends of the colour map
-uniform vec3 uLightDir;      // unit vector towards the key light
+uniform float uLight;        // the faces' light: 0.38 + 0.22 sky + 0.5 key (see voxel.vert)
+uniform samplerBuffer uRowColors; // viridis at the centre height of each cell row
+uniform int uRowBase;        // the row (floor(z / uResolution)) of uRowColors' first entry
+uniform int uRowCount;
 uniform float uResolution;   // cell size, m
 uniform float uEdgeStrength; // 0 = no cell edges
 uniform float uPixelScale;   // rendered pixels per output pixel (2 when supersampling 2x2)
 
 out vec4 fragColor;
 
-vec3 colormap(float t) {
-  float x = clamp(t, 0.0, 1.0) * 8.0;
-  int i = min(int(x), 7);
-  return mix(uColormap[i], uColormap[i + 1], x - float(i));
-}
-
 void main() {
   vec3 n = uNormal;
 #ifdef VOXEL_FLAT_COLOR
   vec3 shaded = vColor;
 #else
-  // The height of the centre of the cell this fragment belongs to (step a half cell inwards).
+  // The row of the cell this fragment belongs to (a half cell inwards), coloured by the
+  // renderer's table: a lookup instead of the colour map's arithmetic on every fragment.
 #if defined(VOXEL_EDGES)
   float z = vPosition.z - n.z * 0.5 * uResolution;
 #else
   float z = vHeight - n.z * 0.5 * uResolution;
 #endif
-  float cellZ = (floor(z / uResolution) + 0.5) * uResolution;
-  float span = max(uHeightRange.y - uHeightRange.x, 1e-6);
-  vec3 base = colormap((cellZ - uHeightRange.x) / span);
-
-  float key = max(dot(n, uLightDir), 0.0);
-  float sky = 0.5 + 0.5 * n.z;
-  float light = 0.38 + 0.22 * sky + 0.5 * key;
-  vec3 shaded = base * light;
+  int row = clamp(int(floor(z / uResolution)) - uRowBase, 0, uRowCount - 1);
+  vec3 shaded = texelFetch(uRowColors, row).rgb * uLight;
 #endif
 
 #ifdef VOXEL_EDGES

@@ -4,7 +4,8 @@
 // vertex attributes and no index buffer of its own.
 //
 // With VOXEL_FLAT_COLOR (top and bottom faces, which span a single cell in z) the shaded colour
-// is computed here, once per quad, with the same formulas as voxel.frag.
+// is computed here, once per quad: viridis (as render::viridis(), which fills voxel.frag's row
+// table for the side faces) times the light of the face direction.
 uniform usamplerBuffer uQuads;
 uniform mat4 uViewProj;
 uniform float uResolution; // cell size, m
@@ -21,7 +22,7 @@ uniform vec2 uHeightRange;
 uniform vec3 uLightDir;
 flat out vec3 vColor;
 
-vec3 colormap(float t) {  // as in voxel.frag
+vec3 colormap(float t) {  // render::viridis()
   float x = clamp(t, 0.0, 1.0) * 8.0;
   int i = min(int(x), 7);
   return mix(uColormap[i], uColormap[i + 1], x - float(i));

@@ -111,6 +111,13 @@ struct Renderer::Impl {
   VertexArray mapVao;
   Buffer mapQuads, mapIbo;
   Texture mapQuadTexture;
+  // Side faces' colour per cell row (voxel.frag): viridis at each row's centre height, for the
+  // rows rowBase .. rowBase + rowCount - 1 of the map (world z / resolution, floored), rebuilt
+  // when the map, its level of detail or the colour range changes.
+  Buffer rowColors;
+  Texture rowColorTexture;
+  std::array<double, 5> rowKey{};  // resolution, map's z bounds, colour range
+  int rowBase = 0, rowCount = 0;
   std::vector<VoxelChunk> mapChunks;
   std::size_t mapQuadCount = 0;
   core::Aabb mapBounds{};
@@ -156,6 +163,7 @@ struct Renderer::Impl {
   core::Status allocateTargets(int width, int height, int samples, int scale);
   void resolve();
   void drawPaths(const Scene& scene, const glm::mat4& viewProj);
+  void updateRowColors(double zMin, double zMax);
   void drawMap(const Scene& scene, const Camera& camera, const glm::mat4& viewProj,
                const glm::vec3& lightDir);
 };
@@ -491,6 +499,7 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
   }
   const double zMin = std::isnan(scene.style.colorMinZ) ? mapBounds.min.z : scene.style.colorMinZ;
   const double zMax = std::isnan(scene.style.colorMaxZ) ? mapBounds.max.z : scene.style.colorMaxZ;
+  updateRowColors(zMin, zMax);
   auto setCommon = [&](ShaderProgram& p) {
     p.set("uViewProj", viewProj);
     gl::Uniform3fv(p.uniform("uColormap"), 9, cmap.data());
@@ -501,8 +510,13 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
     p.set("uEdgeStrength", scene.style.edgeStrength);
     p.set("uPixelScale", static_cast<float>(scale));
     p.set("uQuads", 0);
+    p.set("uRowColors", 1);
+    p.set("uRowBase", rowBase);
+    p.set("uRowCount", rowCount);
   };
   std::array<std::array<bool, 2>, 2> programReady{};
+  gl::ActiveTexture(GL_TEXTURE1);
+  gl::BindTexture(GL_TEXTURE_BUFFER, rowColorTexture.id());
   gl::ActiveTexture(GL_TEXTURE0);
   gl::BindTexture(GL_TEXTURE_BUFFER, mapQuadTexture.id());
   gl::BindVertexArray(mapVao.id());
@@ -593,6 +607,9 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
       p.use();
       if (!programReady[flat][edges]) setCommon(p), programReady[flat][edges] = true;
       p.set("uNormal", normal);
+      // voxel.frag's hemisphere plus key light of this direction's faces.
+      p.set("uLight",
+            0.38f + 0.22f * (0.5f + 0.5f * normal.z) + 0.5f * std::max(glm::dot(normal, lightDir), 0.0f));
       p.set("uPlane", plane);
       p.set("uAxisU", axisU);
       p.set("uAxisV", axisV);
@@ -603,7 +620,34 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
     }
   }
   stats.mapTrianglesDrawn = 2 * drawn;
+  gl::ActiveTexture(GL_TEXTURE1);
   gl::BindTexture(GL_TEXTURE_BUFFER, 0);
+  gl::ActiveTexture(GL_TEXTURE0);
+  gl::BindTexture(GL_TEXTURE_BUFFER, 0);
+}
+
+void Renderer::Impl::updateRowColors(double zMin, double zMax) {
+  const std::array<double, 5> key{mapResolution, mapBounds.min.z, mapBounds.max.z, zMin, zMax};
+  if (rowColorTexture && key == rowKey) return;
+  rowKey = key;
+  rowBase = static_cast<int>(std::floor(mapBounds.min.z / mapResolution + 0.5));
+  rowCount = std::max(1, static_cast<int>(std::lround((mapBounds.max.z - mapBounds.min.z) / mapResolution)));
+  const double span = std::max(zMax - zMin, 1e-6);
+  std::vector<float> rgba(4 * static_cast<std::size_t>(rowCount));
+  for (int r = 0; r < rowCount; ++r) {
+    const Color c = viridis(((rowBase + r + 0.5) * mapResolution - zMin) / span);
+    const auto i = 4 * static_cast<std::size_t>(r);
+    rgba[i] = c.r, rgba[i + 1] = c.g, rgba[i + 2] = c.b, rgba[i + 3] = 1.0f;
+  }
+  if (!rowColors) rowColors = Buffer::create();
+  gl::BindBuffer(GL_TEXTURE_BUFFER, rowColors.id());
+  gl::BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(),
+                 GL_DYNAMIC_DRAW);
+  if (!rowColorTexture) rowColorTexture = Texture::create();
+  gl::BindTexture(GL_TEXTURE_BUFFER, rowColorTexture.id());
+  gl::TexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, rowColors.id());
+  gl::BindTexture(GL_TEXTURE_BUFFER, 0);
+  gl::BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
 void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {
