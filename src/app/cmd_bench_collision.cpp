@@ -85,6 +85,30 @@ double mib(std::size_t bytes) {
   return static_cast<double>(bytes) / (1024.0 * 1024.0);
 }
 
+// One line per pose kind: its share of collisions (from `answers`) and the voxel checker's latency
+// on hits and on free poses, with FCL's latency and the ratio when `fcl` is given.
+void printKinds(const std::vector<collision::PoseSample>& poses, const std::vector<char>& answers,
+                const Timing& voxel, const Timing* fcl) {
+  for (std::size_t k = 0; k < 4; ++k) {
+    std::size_t n = 0, hits = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (static_cast<std::size_t>(poses[i].kind) != k) continue;
+      ++n;
+      hits += static_cast<std::size_t>(answers[i]);
+    }
+    if (n == 0) continue;
+    const double dn = static_cast<double>(n), dh = std::max<double>(static_cast<double>(hits), 1.0),
+                 dfree = std::max<double>(static_cast<double>(n - hits), 1.0);
+    std::printf("  %-12s    %5.1f%% collide", collision::poseKindName(static_cast<collision::PoseKind>(k)),
+                100.0 * static_cast<double>(hits) / dn);
+    if (fcl != nullptr) std::printf("   fcl %8.0f ns/check", fcl->kindNs[k] / dn);
+    std::printf("   voxel %6.0f ns/check (hit %5.0f, free %5.0f)", voxel.kindNs[k] / dn,
+                voxel.kindHitNs[k] / dh, (voxel.kindNs[k] - voxel.kindHitNs[k]) / dfree);
+    if (fcl != nullptr) std::printf("   ratio %6.1f", fcl->kindNs[k] / std::max(voxel.kindNs[k], 1.0));
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
@@ -183,21 +207,7 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
                   100.0 * static_cast<double>(tv.collisions) / static_cast<double>(poses.size()));
       std::printf("voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns\n", tv.checksPerSecond,
                   tv.p50ns, tv.p95ns);
-      for (std::size_t k = 0; k < 4; ++k) {
-        std::size_t n = 0, hits = 0;
-        for (std::size_t i = 0; i < poses.size(); ++i) {
-          if (static_cast<std::size_t>(poses[i].kind) != k) continue;
-          ++n;
-          hits += static_cast<std::size_t>(voxelAnswers[i]);
-        }
-        if (n == 0) continue;
-        const double dn = static_cast<double>(n), dh = std::max<double>(static_cast<double>(hits), 1.0),
-                     dfree = std::max<double>(static_cast<double>(n - hits), 1.0);
-        std::printf("  %-12s    %5.1f%% collide   voxel %6.0f ns/check (hit %5.0f, free %5.0f)\n",
-                    collision::poseKindName(static_cast<collision::PoseKind>(k)),
-                    100.0 * static_cast<double>(hits) / dn, tv.kindNs[k] / dn, tv.kindHitNs[k] / dh,
-                    (tv.kindNs[k] - tv.kindHitNs[k]) / dfree);
-      }
+      printKinds(poses, voxelAnswers, tv, nullptr);
       exitCode = kExitOk;
       return;
     }
@@ -223,23 +233,7 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
         "voxel:            %12.0f checks/s   p50 %8.0f ns   p95 %8.0f ns   (latency includes ~28 ns of "
         "timer)\n",
         tv.checksPerSecond, tv.p50ns, tv.p95ns);
-    for (std::size_t k = 0; k < 4; ++k) {
-      std::size_t n = 0, hits = 0;
-      for (std::size_t i = 0; i < poses.size(); ++i) {
-        if (static_cast<std::size_t>(poses[i].kind) != k) continue;
-        ++n;
-        hits += static_cast<std::size_t>(fclAnswers[i]);
-      }
-      if (n == 0) continue;
-      const double dn = static_cast<double>(n), dh = std::max<double>(static_cast<double>(hits), 1.0),
-                   dfree = std::max<double>(static_cast<double>(n - hits), 1.0);
-      std::printf(
-          "  %-12s    %5.1f%% collide   fcl %8.0f ns/check   voxel %6.0f ns/check (hit %5.0f, free %5.0f)   "
-          "ratio %6.1f\n",
-          collision::poseKindName(static_cast<collision::PoseKind>(k)),
-          100.0 * static_cast<double>(hits) / dn, tf.kindNs[k] / dn, tv.kindNs[k] / dn, tv.kindHitNs[k] / dh,
-          (tv.kindNs[k] - tv.kindHitNs[k]) / dfree, tf.kindNs[k] / std::max(tv.kindNs[k], 1.0));
-    }
+    printKinds(poses, fclAnswers, tv, &tf);
     std::printf("ratio:            %.1f x\n", tv.checksPerSecond / tf.checksPerSecond);
     std::printf("disagreements:    %zu\n", disagreements);
     exitCode = disagreements == 0 ? kExitOk : kExitFailure;
