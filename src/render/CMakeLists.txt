@@ -30,6 +30,7 @@ add_library(voxbench_render STATIC
   color.cpp
   gl_api.cpp
   image.cpp
+  map_drawing.cpp
   osmesa_context.cpp
   renderer.cpp
   scene.cpp
