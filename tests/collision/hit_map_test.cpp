@@ -219,5 +219,106 @@ TEST(HitMap, NoPointOfAClearUnitOfAPossibleMapReachesAnOccupiedCellAtEveryUnitSi
   }
 }
 
+// A map whose hit maps at one cell per unit have bricks of all three kinds and whole superbricks
+// flagged: a solid 24^3-cell cube (all-set bricks inside its dilation), scattered cells (stored
+// bricks) and one far cell that stretches the bounds over empty space (all-clear bricks and
+// superbricks).
+env::Map brickMap() {
+  auto tree = std::make_shared<octomap::OcTree>(kRes);
+  auto occupy = [&](int i, int j, int k) {
+    tree->setNodeValue(tree->coordToKey((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes),
+                       tree->getClampingThresMaxLog());
+  };
+  for (int i = 5; i < 29; ++i) {
+    for (int j = 5; j < 29; ++j) {
+      for (int k = 3; k < 27; ++k) occupy(i, j, k);
+    }
+  }
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> xy(0, 59), z(0, 29);
+  for (int n = 0; n < 80; ++n) occupy(xy(rng), xy(rng), z(rng));
+  occupy(199, 40, 10);
+  tree->updateInnerOccupancy();
+  return env::Map(std::move(tree), "bricks", "OcTree");
+}
+
+TEST(HitMap, SparseBricksAnswerWhatTheDenseDilationAnswersInsideAndOutsideTheMap) {
+  const env::Map map = brickMap();
+  const VoxelTree tree = VoxelTree::build(map.tree());
+  const auto cells = occupiedCells(tree);
+  const int pad = 6;
+  const std::array<int, 3> lo{-pad, -pad, -pad};
+  const std::array<int, 3> size{tree.dims()[0] + 2 * pad, tree.dims()[1] + 2 * pad, tree.dims()[2] + 2 * pad};
+  struct Case {
+    HitMap::Bound bound;
+    ShapeCase s;
+  };
+  const Case cases[] = {{HitMap::Bound::kCertain, kShapes[0]},
+                        {HitMap::Bound::kCertain, kShapes[1]},
+                        {HitMap::Bound::kPossible, kShapes[0]},
+                        {HitMap::Bound::kPossible, kShapes[1]}};
+  for (const Case& c : cases) {
+    const bool certain = c.bound == HitMap::Bound::kCertain;
+    const HitMap hits = HitMap::build(tree, c.bound, c.s.shape, c.s.radius, c.s.halfHeight);
+    ASSERT_FALSE(hits.empty());
+    ASSERT_EQ(hits.cellsPerUnit(), 1);
+    // The brute-force dilation on a dense grid: every occupied cell stamps the offsets k within
+    // the shape (kCertain: |k| < r; kPossible: per axis max(|k| - 1, 0) apart, <= r).
+    std::vector<char> expected(static_cast<std::size_t>(size[0]) * size[1] * size[2], 0);
+    auto at = [&](int x, int y, int z) -> char& {
+      return expected[(static_cast<std::size_t>(z - lo[2]) * size[1] + (y - lo[1])) * size[0] + (x - lo[0])];
+    };
+    auto gap = [certain](int k) { return certain ? std::abs(k) : std::max(std::abs(k) - 1, 0); };
+    auto inside = [&](int dx, int dy, int dz) {
+      const double r2 = c.s.radius * c.s.radius, gx = gap(dx), gy = gap(dy), gz = gap(dz);
+      const double d2 = gx * gx + gy * gy + (c.s.shape == HitMap::Shape::kBall ? gz * gz : 0.0);
+      const bool inR = certain ? d2 < r2 : d2 <= r2;
+      const bool inH =
+          c.s.shape == HitMap::Shape::kBall || (certain ? gz < c.s.halfHeight : gz <= c.s.halfHeight);
+      return inR && inH;
+    };
+    for (const auto& cell : cells) {
+      for (int dz = -5; dz <= 5; ++dz) {
+        for (int dy = -5; dy <= 5; ++dy) {
+          for (int dx = -5; dx <= 5; ++dx) {
+            if (inside(dx, dy, dz)) at(cell[0] + dx, cell[1] + dy, cell[2] + dz) = 1;
+          }
+        }
+      }
+    }
+    std::size_t mismatches = 0, set = 0;
+    for (int z = lo[2]; z < lo[2] + size[2]; ++z) {
+      for (int y = lo[1]; y < lo[1] + size[1]; ++y) {
+        for (int x = lo[0]; x < lo[0] + size[0]; ++x) {
+          const bool e = at(x, y, z) != 0;
+          set += e ? 1 : 0;
+          if (hits.unitSet(x, y, z) != e) {
+            if (++mismatches < 5) ADD_FAILURE() << x << "," << y << "," << z << " expected " << e;
+          }
+          const double p[3] = {x + 0.5, y + 0.5, z + 0.5};
+          if (hits.contains(p[0], p[1], p[2]) != e) ++mismatches;
+        }
+      }
+    }
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_GT(set, 24u * 24u * 24u);
+    // Far outside the map, on every side.
+    for (const double far : {-1e8, -1000.0, 1000.0, 1e8}) {
+      EXPECT_FALSE(hits.contains(far, 20.0, 10.0));
+      EXPECT_FALSE(hits.contains(20.0, far, 10.0));
+      EXPECT_FALSE(hits.contains(20.0, 20.0, far));
+    }
+    // All three kinds of brick, and superbricks stored as one flag.
+    const HitMap::Layout layout = hits.layout();
+    EXPECT_GT(layout.setBricks, 0u);
+    EXPECT_GT(layout.clearBricks, 0u);
+    EXPECT_GT(layout.storedBricks, 0u);
+    EXPECT_GT(layout.tables, 0u);
+    EXPECT_GT(layout.flaggedSuperbricks, 0u);
+    // Sparse: far less than the dense bitmap of the same units.
+    EXPECT_LT(hits.memoryBytes(), expected.size() / 8);
+  }
+}
+
 }  // namespace
 }  // namespace voxbench::collision

@@ -8,7 +8,8 @@
 //                     offsets k for which the shape reaches a cell of the unit k away whatever
 //                     (kCertain) or for some (kPossible) positions of the centre in its unit and of
 //                     the cell in its unit (per axis the two lie at most g (|k| + 1) - 1 and at
-//                     least g max(|k| - 1, 0) cells apart), bit-parallel on a dense bitmap of units.
+//                     least g max(|k| - 1, 0) cells apart), bit-parallel on one layer of bricks at a
+//                     time, and keeps the result sparse (see "Layout").
 //   contains()      - the bit of the unit holding a point (grid cells).
 //
 // kCertain: a set bit means that for every point p of the unit's closed box some occupied cell's
@@ -17,6 +18,17 @@
 // kPossible: a clear bit means that for no point p of the unit's closed box does an occupied cell's
 // closed box meet the closed shape centred at p. Built for the box's circumscribed shape plus a
 // margin, a clear bit is a real gap that FCL sees too.
+//
+// Layout: the units form bricks of 8^3 (512 bits, one 64-byte line: word z, bit 8 y + x) and
+// bricks form superbricks of 8^3 bricks (64^3 units). A top table holds one entry per superbrick
+// and a superbrick's table one entry per brick: 0 all clear, 1 all set, n >= 2 the (n - 2)th table
+// (or brick). Only bricks that are neither all clear nor all set are stored, and only superbricks
+// that are neither wholly clear nor wholly set have a table. A flag stands for exactly the bits it
+// replaces (the dilation is computed in full, brick layer by brick layer, and each brick is
+// compared with all-0 and all-1 before it is dropped), so the sparse layout answers bit for bit
+// what the dense bitmap of the same units would, and the soundness argument above is unchanged.
+// Units of the padding beyond the map's unit bounds (bricks and superbricks at the far edges) are
+// clear, and contains() answers false outside the bounds before reading any table.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -38,9 +50,16 @@ class HitMap {
     kPossible,  // clear: no point of the unit reaches one
   };
 
+  /// How the bricks of a map are stored (for tests and the benchmark's report).
+  struct Layout {
+    std::size_t clearBricks = 0, setBricks = 0, storedBricks = 0;  // bricks inside the unit bounds' bricks
+    std::size_t tables = 0;                                        // superbricks with a table
+    std::size_t flaggedSuperbricks = 0;  // superbricks all clear or all set (no table)
+  };
+
   HitMap() = default;
 
-  /// The map of `shape` (sizes in cells) over `tree`, with the smallest unit whose bitmap takes at
+  /// The map of `shape` (sizes in cells) over `tree`, with the smallest unit whose tables take at
   /// most `maxBytes` and whose build does at most `maxWork` word operations. Empty when the tree is
   /// empty, or no unit size fits, or (kCertain) no unit size shows any hit (the shape is smaller
   /// than a unit) or it would only repeat the occupied cells (the shape reaches no other cell).
@@ -48,7 +67,7 @@ class HitMap {
                                     double halfHeight, std::size_t maxBytes = std::size_t{16} << 20,
                                     std::size_t maxWork = std::size_t{64} << 20);
 
-  [[nodiscard]] bool empty() const noexcept { return bits_.empty(); }
+  [[nodiscard]] bool empty() const noexcept { return top_.empty(); }
   /// Cells per unit side (a power of two).
   [[nodiscard]] int cellsPerUnit() const noexcept { return 1 << log2_; }
   [[nodiscard]] Bound bound() const noexcept { return bound_; }
@@ -56,31 +75,51 @@ class HitMap {
   /// shape centred there certainly meets an occupied cell; kPossible, it may. False outside the
   /// map and when empty(). |x|, |y|, |z| < 2^30.
   [[nodiscard]] bool contains(double x, double y, double z) const noexcept {
-    const unsigned ux = static_cast<unsigned>(floorExact(x * invUnit_) - lo_[0]);
-    const unsigned uy = static_cast<unsigned>(floorExact(y * invUnit_) - lo_[1]);
-    const unsigned uz = static_cast<unsigned>(floorExact(z * invUnit_) - lo_[2]);
-    if (ux >= dims_[0] || uy >= dims_[1] || uz >= dims_[2]) return false;
-    return ((bits_[(static_cast<std::size_t>(uz) * dims_[1] + uy) * words_ + ux / 64] >> (ux % 64)) & 1u) !=
-           0;
+    return bit(static_cast<unsigned>(floorExact(x * invUnit_) - lo_[0]),
+               static_cast<unsigned>(floorExact(y * invUnit_) - lo_[1]),
+               static_cast<unsigned>(floorExact(z * invUnit_) - lo_[2]));
   }
   /// The unit bit of unit (ux, uy, uz) in unit coordinates (cell index >> log2): for tests.
   [[nodiscard]] bool unitSet(int ux, int uy, int uz) const noexcept;
-  [[nodiscard]] std::size_t memoryBytes() const noexcept { return bits_.capacity() * sizeof(std::uint64_t); }
+  [[nodiscard]] std::size_t memoryBytes() const noexcept {
+    return top_.capacity() * sizeof(std::uint32_t) + tables_.capacity() * sizeof(std::uint32_t) +
+           bricks_.capacity() * sizeof(Brick);
+  }
+  [[nodiscard]] Layout layout() const noexcept { return layout_; }
 
  private:
+  struct alignas(64) Brick {
+    std::uint64_t w[8];  // w[z]: bit 8 y + x
+  };
+
   // floor() for |x| < 2^31 without a libm call, exact (the unit of a point on a face is the upper one).
   static int floorExact(double x) noexcept {
     const int i = static_cast<int>(x);
     return i - (x < static_cast<double>(i) ? 1 : 0);
   }
 
+  // The bit of unit (x, y, z) relative to lo_ (wrapped negatives are outside).
+  [[nodiscard]] bool bit(unsigned x, unsigned y, unsigned z) const noexcept {
+    if (x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) return false;
+    std::uint32_t e =
+        top_[(static_cast<std::size_t>(z >> 6) * topDims_[1] + (y >> 6)) * topDims_[0] + (x >> 6)];
+    if (e < 2) return e != 0;
+    e = tables_[(static_cast<std::size_t>(e - 2) << 9) +
+                ((((z >> 3) & 7u) << 6) | (((y >> 3) & 7u) << 3) | ((x >> 3) & 7u))];
+    if (e < 2) return e != 0;
+    return ((bricks_[e - 2].w[z & 7u] >> (((y & 7u) << 3) | (x & 7u))) & 1u) != 0;
+  }
+
   Bound bound_ = Bound::kCertain;
   int log2_ = 0;
   double invUnit_ = 1.0;
-  std::array<int, 3> lo_{};  // unit coordinate of the bitmap's first unit
+  std::array<int, 3> lo_{};  // unit coordinate of the first unit
   std::array<unsigned, 3> dims_{};
-  std::size_t words_ = 0;  // words per x-row
-  std::vector<std::uint64_t> bits_;
+  std::array<unsigned, 3> topDims_{};  // superbricks per axis
+  std::vector<std::uint32_t> top_;     // per superbrick: 0 clear, 1 set, 2 + table
+  std::vector<std::uint32_t> tables_;  // 512 per table, per brick: 0 clear, 1 set, 2 + brick
+  std::vector<Brick> bricks_;
+  Layout layout_;
 };
 
 }  // namespace voxbench::collision
