@@ -412,10 +412,9 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
     // The inscribed ball and upright cylinder, shrunk by the margin so that any occupied cell they
     // reach overlaps the box by more than rounding (FCL reports it too), and the circumscribed
     // cylinder, grown by it.
-    const double invRes = 1.0 / tree_.resolution();
     const double side[3] = {box.x, box.y, box.z};
     for (int a = 0; a < 3; ++a) {
-      half_[a] = side[a] * 0.5 * invRes;
+      half_[a] = side[a] * 0.5 * invRes_;
       invHalf_[a] = half_[a] > 0.0 ? 1.0 / half_[a] : 1e300;
     }
     const double* B = half_;
@@ -455,7 +454,6 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
     });
     std::mt19937_64 rng(0x70726f6265ull);
     std::uniform_real_distribution<double> offset(-radius_, radius_), angle(-M_PI, M_PI);
-    const double invRes = 1.0 / tree_.resolution();
     std::size_t hits = 0, reached = 0;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       core::Pose p;
@@ -467,8 +465,8 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
         p.roll = angle(rng);
         p.pitch = angle(rng) / 2;
       }
-      const double u[3] = {(p.x - tree_.boundary(0, 0)) * invRes, (p.y - tree_.boundary(1, 0)) * invRes,
-                           (p.z - tree_.boundary(2, 0)) * invRes};
+      double u[3];
+      toGrid(p, u);
       const Query q = makeQuery(p, u, half_, invHalf_);
       const bool upright = p.roll == 0.0 && p.pitch == 0.0 && !hitUpright_.empty();
       if (centreHits(upright, u) || coreHits(upright, u, q.R)) continue;  // decided before the probes
@@ -512,13 +510,12 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   countCheck();
   if (tree_.empty()) return false;
 
-  const double invRes = invRes_;
   const auto& dims = tree_.dims();
-  const double u[3] = {(pose.x - tree_.boundary(0, 0)) * invRes, (pose.y - tree_.boundary(1, 0)) * invRes,
-                       (pose.z - tree_.boundary(2, 0)) * invRes};
+  double u[3];
+  toGrid(pose, u);
   // 1. Rotation-free: the box's bounding sphere outside the grid, or within the clearance of the
   // centre's block, is free.
-  const double radius = radius_ * invRes;
+  const double radius = radius_ * invRes_;
   for (int a = 0; a < 3; ++a) {
     if (!(u[a] + radius + 1.0 >= 0.0 && u[a] - radius - 1.0 <= static_cast<double>(dims[a])))
       return false;  // also NaN

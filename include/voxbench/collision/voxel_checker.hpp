@@ -66,6 +66,12 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] std::chrono::nanoseconds buildTime() const noexcept { return buildTime_; }
 
  private:
+  // The pose's centre in grid cells (cell i spans [i, i + 1]).
+  void toGrid(const core::Pose& pose, double u[3]) const noexcept {
+    u[0] = (pose.x - tree_.boundary(0, 0)) * invRes_;
+    u[1] = (pose.y - tree_.boundary(1, 0)) * invRes_;
+    u[2] = (pose.z - tree_.boundary(2, 0)) * invRes_;
+  }
   // The inscribed ball (or, for an upright pose, cylinder) at the centre u (grid cells) reaches an
   // occupied cell.
   [[nodiscard]] bool centreHits(bool upright, const double u[3]) const noexcept;
