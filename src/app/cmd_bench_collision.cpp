@@ -179,8 +179,11 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
       std::printf(", %zu nodes of %d^3", t.nodeCount(level), collision::VoxelTree::side(level));
     }
     std::printf(", root %d x %d x %d)\n", t.rootDims()[0], t.rootDims()[1], t.rootDims()[2]);
-    std::printf("                  dense bitmap: %s, probes: %s\n",
-                t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no");
+    const auto& st = voxel.strategy();
+    std::printf("                  dense bitmap: %s, probes: %s, row sweep: yaw-only %s, rotated %s\n",
+                t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
+                !st.uprightSweep ? "no" : (st.uprightMaps ? "yes (after the hit maps)" : "yes (no hit maps)"),
+                st.rotatedSweep ? "yes" : "no");
     const auto& df = voxel.field();
     std::printf("distance field:   %d^3-cell blocks (%.3f m), %zu tiles, %.2f MiB, saturates at %.2f m\n",
                 df.cellsPerBlock(), df.cellsPerBlock() * t.resolution(), df.tileCount(),

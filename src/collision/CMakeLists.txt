@@ -5,6 +5,7 @@ add_library(voxbench_collision STATIC
   distance_field.cpp
   hit_map.cpp
   voxel_checker.cpp
+  box_sweep.cpp
   pose_sampler.cpp
   synthetic_map.cpp
   pose_file.cpp)

@@ -9,38 +9,22 @@
 
 #include <octomap/OcTree.h>
 
-#include "box_box_sat.hpp"
-#include "rotation.hpp"
+#include "box_query.hpp"
+#include "box_sweep.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {
 
 namespace {
 
-// Classification margin, in cells. Boxes within this distance of a classification boundary are
-// left undecided (descended, or handed to FCL's test), so rounding in the fast path (~1e-11 cells)
-// never decides.
-constexpr double kMargin = 1e-6;
+using detail::floorWide;
+using detail::kMargin;
+using detail::makeQuery;
+using detail::Query;
 
 // Memory per hit map: beyond it a map takes coarser units (or is left out). On the largest maps the
 // hit maps would otherwise double the checker's memory for little speed.
 constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
-
-// floor() for |x| < 2^30 without a libm call.
-inline int floorWide(double x) noexcept {
-  return static_cast<int>(x + 1073741824.0) - 1073741824;
-}
-
-// The oriented box in grid units: cell (i, j, k) spans [i, i + 1] x [j, j + 1] x [k, k + 1].
-struct Query {
-  double R[3][3];  // world from body: R[a][m] = grid axis a, body axis m
-  double Q[3][3];  // |R|
-  double c[3];     // centre
-  double B[3];     // half sides
-  double e[3];     // half extents of the axis-aligned bounds
-  double q[3];     // half extent of one cell along body axis m
-  double invB[3];  // 1 / B
-};
 
 enum class Class { kOut, kIn, kMaybe };
 
@@ -137,7 +121,7 @@ inline std::uint64_t reachable(const Query& q, const int o[3], int cs) noexcept 
 class Walker {
  public:
   Walker(const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box)
-      : t_(tree), q_(q), pose_(pose), box_(box) {}
+      : t_(tree), q_(q), exact_(tree, pose, box) {}
 
   // Non-empty node `n` of level L >= 1 with lower corner o, already undecided.
   bool node(int level, const VoxelTree::Node& n, const int o[3]) {
@@ -269,7 +253,7 @@ class Walker {
       const int b = std::countr_zero(maybe);
       const int cell[3] = {o[0] + (b & 3), o[1] + ((b >> 2) & 3), o[2] + (b >> 4)};
       if (pending_ == static_cast<int>(std::size(cells_))) {
-        if (exact(cell)) return true;
+        if (exact_(cell)) return true;
       } else {
         cells_[pending_++] = {cell[0], cell[1], cell[2]};
       }
@@ -280,75 +264,21 @@ class Walker {
   // FCL's test on every cell left undecided.
   bool finish() {
     for (int p = 0; p < pending_; ++p) {
-      if (exact(cells_[p].data())) return true;
+      if (exact_(cells_[p].data())) return true;
     }
     return false;
   }
 
  private:
-  // FCL's box-box test of the cell (or of the pruned leaf holding it) against the box, with the
-  // rotation computed exactly as FclChecker hands it to FCL (on first use).
-  bool exact(const int cell[3]) {
-    if (!rbReady_) {
-      const Eigen::Matrix3d M = detail::fclRotation(pose_);
-      const double side[3] = {box_.x, box_.y, box_.z};
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-          rb_.R[i][j] = M(i, j);
-          rb_.Q[i][j] = std::abs(M(i, j));
-        }
-        rb_.B[i] = side[i] * 0.5;
-      }
-      rb_.T[0] = pose_.x;
-      rb_.T[1] = pose_.y;
-      rb_.T[2] = pose_.z;
-      rb_.maxB = std::max(rb_.B[0], std::max(rb_.B[1], rb_.B[2]));
-      rbReady_ = true;
-    }
-    const double* bx = t_.boundaries(0);
-    const double* by = t_.boundaries(1);
-    const double* bz = t_.boundaries(2);
-    int leafLo[3], leafHi[3];
-    if (t_.hasCoarseLeaves() && t_.coarseLeaf(cell[0], cell[1], cell[2], leafLo, leafHi)) {
-      const double lo[3] = {bx[leafLo[0]], by[leafLo[1]], bz[leafLo[2]]};
-      const double hi[3] = {bx[leafHi[0] + 1], by[leafHi[1] + 1], bz[leafHi[2] + 1]};
-      return detail::fclBoxBoxIntersect(lo, hi, rb_);
-    }
-    const double lo[3] = {bx[cell[0]], by[cell[1]], bz[cell[2]]};
-    const double hi[3] = {bx[cell[0] + 1], by[cell[1] + 1], bz[cell[2] + 1]};
-    return detail::fclBoxBoxIntersect(lo, hi, rb_);
-  }
-
   const VoxelTree& t_;
   const Query& q_;
-  const core::Pose& pose_;
-  const core::BoxSize& box_;
-  detail::RobotBox rb_{};
-  bool rbReady_ = false;
+  detail::ExactCellTest exact_;  // FCL's test of the cells left undecided
   bool cellTable_ = false;
   double step_[3][3][4];  // step_[k][a][v]: body coordinate k of v cells along grid axis a
   double touch_[3], in_[3], reach_[3];
   std::array<int, 3> cells_[256];
   int pending_ = 0;
 };
-
-// The query box of `pose` (u: its centre in grid cells) for a box of half sides B (cells), with
-// invB = 1 / B (the checker computes both once).
-Query makeQuery(const core::Pose& pose, const double u[3], const double B[3], const double invB[3]) noexcept {
-  Query q;
-  detail::fastRotation(pose, q.R);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) q.Q[i][j] = std::abs(q.R[i][j]);
-    q.B[i] = B[i];
-    q.invB[i] = invB[i];
-    q.c[i] = u[i];
-  }
-  for (int a = 0; a < 3; ++a) {
-    q.e[a] = q.Q[a][0] * q.B[0] + q.Q[a][1] * q.B[1] + q.Q[a][2] * q.B[2];
-    q.q[a] = 0.5 * (q.Q[0][a] + q.Q[1][a] + q.Q[2][a]);
-  }
-  return q;
-}
 
 // Probes: points inside the box (inset by half a cell from its faces); an occupied cell holding
 // one collides. With the tree's dense bitmap (one bit test each) a 3 x 3 x 3 lattice, its lowest
@@ -399,7 +329,13 @@ int coreLattice(const double core[3], std::array<std::array<double, 3>, 26>& out
 
 }  // namespace
 
-VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_(box) {
+VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box)
+    : VoxelChecker(map, box, Strategy{}) {
+  strategy_ = defaultStrategy();
+}
+
+VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy& strategy)
+    : box_(box) {
   const auto start = std::chrono::steady_clock::now();
   const double diameter =
       std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z) / map.tree().getResolution();
@@ -475,7 +411,26 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : box_
     }
     probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
+  strategy_ = strategy;
+  if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
+}
+
+VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
+  Strategy s;
+  if (!tree_.denseBitmap()) return s;
+  // Measured with `voxbench bench collision` on the maps of ../shared/data/octomaps (README):
+  //   - the upright sweep beats the walk on every map whose box it takes (up to 57 cells across);
+  //   - the upright hit maps cost three dependent loads each; on a map whose dense bitmap is beyond
+  //     the caches (ROSExamples: 27 MiB) those miss, and the sweep alone is faster;
+  //   - the rotated sweep visits a row per cell of the box's y-z bounds: it beats the walk while the
+  //     box's bounding diameter is up to about 30 cells (27 cells: even; 44 cells: slower).
+  const double across = 2.0 * std::sqrt(half_[0] * half_[0] + half_[1] * half_[1]) + 2.0;
+  s.uprightSweep = across < detail::kSweepWidth;
+  const auto& b = tree_.denseBricks();
+  s.uprightMaps = static_cast<double>(b[0]) * b[1] * b[2] * 64.0 <= static_cast<double>(kHitMapBytes);
+  s.rotatedSweep = 2.0 * radius_ * invRes_ <= 30.0;
+  return s;
 }
 
 bool VoxelChecker::centreHits(bool upright, const double u[3]) const noexcept {
@@ -508,6 +463,10 @@ bool VoxelChecker::coreHits(bool upright, const double u[3], const double R[3][3
 
 bool VoxelChecker::collides(const core::Pose& pose) const {
   countCheck();
+  return decide(pose);
+}
+
+bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   if (tree_.empty()) return false;
 
   const auto& dims = tree_.dims();
@@ -529,10 +488,22 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   // 2. Rotation-free hits: the inscribed ball (or, yaw only, the upright cylinder) at the centre.
   const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
   const bool upright = yawOnly && !hitUpright_.empty();
-  if (centreHits(upright, u)) return true;
+  const bool maps = !yawOnly || !strategy_.uprightSweep || strategy_.uprightMaps;
+  if (maps && centreHits(upright, u)) return true;
   // 3. Rotation-free: no occupied cell near the upright circumscribed cylinder (yaw only), or no
   // top-level node whose tight bounds reach the bounding sphere, is free.
-  if (yawOnly && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
+  if (yawOnly && maps && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
+
+  // The row sweep (box_sweep.hpp), where the strategy takes it; for rotated boxes after the
+  // inscribed ball's other positions.
+  if (yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep) {
+    const Query q = makeQuery(pose, u, half_, invHalf_);
+    if (!yawOnly && coreHits(false, u, q.R)) return true;
+    detail::ExactCellTest exact(tree_, pose, box_);
+    const detail::Sweep s =
+        yawOnly ? detail::sweepUpright(tree_, q, exact) : detail::sweepRotated(tree_, q, exact);
+    if (s != detail::Sweep::kUndecided) return s == detail::Sweep::kHit;
+  }
 
   const int top = tree_.top(), ts = VoxelTree::side(top);
   const double invTs = 1.0 / ts;  // a power of two

@@ -282,26 +282,29 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
   }
   for (auto& n : t.nodes_) n.shrink_to_fit();
 
-  // The dense bitmap over the occupied cells' bounds, when small.
-  std::size_t bits = 1;
-  for (int a = 0; a < 3; ++a) {
+  // The dense bitmap over the occupied cells' bounds, in bricks of 8^3 cells, when small.
+  std::size_t bricks = 1;
+  for (std::size_t a = 0; a < 3; ++a) {
     t.denseLo_[a] = lo[a] - t.keyOrigin_[a];
     t.denseDims_[a] = static_cast<unsigned>(hi[a] - lo[a] + 1);
+    t.denseBricks_[a] = (t.denseDims_[a] + 7) / 8;
+    bricks *= t.denseBricks_[a];
   }
-  t.denseWords_ = (t.denseDims_[0] + 63) / 64;
-  bits = t.denseWords_ * 64 * t.denseDims_[1] * t.denseDims_[2];
-  if (bits / 8 <= kDenseBytes) {
-    std::vector<std::uint64_t> dense(bits / 64, 0);
+  if (bricks * 64 <= kDenseBytes) {
+    t.dense_.assign(bricks * 8, 0);
     t.forEachBlock([&](int x, int y, int z, std::uint64_t w) {
       for (; w != 0; w &= w - 1) {
         const int b = std::countr_zero(w);
-        const std::size_t cx = static_cast<std::size_t>(x + (b & 3) - t.denseLo_[0]);
-        const std::size_t cy = static_cast<std::size_t>(y + ((b >> 2) & 3) - t.denseLo_[1]);
-        const std::size_t cz = static_cast<std::size_t>(z + (b >> 4) - t.denseLo_[2]);
-        dense[(cz * t.denseDims_[1] + cy) * t.denseWords_ + cx / 64] |= 1ull << (cx % 64);
+        const auto cx = static_cast<unsigned>(x + (b & 3) - t.denseLo_[0]);
+        const auto cy = static_cast<unsigned>(y + ((b >> 2) & 3) - t.denseLo_[1]);
+        const auto cz = static_cast<unsigned>(z + (b >> 4) - t.denseLo_[2]);
+        const std::size_t at =
+            static_cast<std::size_t>(t.denseBrick(cx >> 3, cy >> 3, cz >> 3) - t.dense_.data());
+        t.dense_[at + (cz & 7u)] |= 1ull << (((cy & 7u) << 3) | (cx & 7u));
       }
     });
-    t.dense_ = std::move(dense);
+  } else {
+    t.denseBricks_ = {};
   }
   return t;
 }

@@ -12,25 +12,39 @@
 namespace voxbench::collision {
 namespace {
 
+// FCL against the voxel checker with its own strategy and with each strategy forced (the walk
+// only, the row sweeps after the upright hit maps, the row sweeps alone).
 void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses,
                      std::uint64_t seed) {
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
   ASSERT_TRUE(map.ok()) << map.error().describe();
   const FclChecker fcl(map.value(), box);
   const VoxelChecker voxel(map.value(), box);
+  VoxelChecker::Strategy walk, sweep, sweepOnly;
+  sweep.uprightSweep = sweep.rotatedSweep = true;
+  sweepOnly = sweep;
+  sweepOnly.uprightMaps = false;
+  const VoxelChecker forced[3] = {
+      {map.value(), box, walk}, {map.value(), box, sweep}, {map.value(), box, sweepOnly}};
+  const char* names[4] = {"own", "walk", "sweep", "sweepOnly"};
   std::size_t disagreements = 0, collisions = 0;
   for (const PoseSample& s : samplePoses(map.value(), box, poses, seed)) {
     const bool expected = fcl.collides(s.pose);
     collisions += expected ? 1 : 0;
-    if (voxel.collides(s.pose) != expected && ++disagreements <= 5) {
-      ADD_FAILURE() << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y << "," << s.pose.z
-                    << "," << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw << ": fcl says "
-                    << expected;
+    const bool answers[4] = {voxel.collides(s.pose), forced[0].collides(s.pose), forced[1].collides(s.pose),
+                             forced[2].collides(s.pose)};
+    for (int c = 0; c < 4; ++c) {
+      if (answers[c] != expected && ++disagreements <= 5) {
+        ADD_FAILURE() << names[c] << ": " << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y
+                      << "," << s.pose.z << "," << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw
+                      << ": fcl says " << expected;
+      }
     }
   }
   EXPECT_EQ(disagreements, 0u);
   EXPECT_GT(collisions, poses / 10);  // the sample exercises both answers
   EXPECT_LT(collisions, poses);
+  EXPECT_EQ(forced[2].strategy(), sweepOnly);  // the bundled maps keep the dense bitmap the sweeps need
 }
 
 TEST(Agreement, VoxelCheckerAnswersLikeFclOnTwentyThousandForestPoses) {
@@ -64,6 +78,20 @@ TEST(Agreement, TheProbeChoiceIsMadeTheSameWayEveryTimeAndDiffersBetweenTheBundl
     // The default box's inscribed ball and cylinder decide nearly every hit the probes would find.
     EXPECT_FALSE(VoxelChecker(map.value(), {1.5, 1.5, 0.5}).probes()) << file;
   }
+}
+
+// The row sweeps are chosen from the box's size in cells: the quick-config robot on the 0.1 m
+// forest map takes both (21.8 cells across), a 6 m box neither (too wide for one x-row word and
+// beyond the rotated sweep's 30 cells).
+TEST(Agreement, TheRowSweepsAreChosenFromTheBoxSizeInCells) {
+  auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/forest_gen_forest0.bt");
+  ASSERT_TRUE(map.ok()) << map.error().describe();
+  const VoxelChecker robot(map.value(), {1.5, 1.5, 0.5}), big(map.value(), {6.0, 6.0, 1.0});
+  EXPECT_TRUE(robot.strategy().uprightSweep);
+  EXPECT_TRUE(robot.strategy().uprightMaps);  // a small map: its hit maps stay in cache
+  EXPECT_TRUE(robot.strategy().rotatedSweep);
+  EXPECT_FALSE(big.strategy().uprightSweep);
+  EXPECT_FALSE(big.strategy().rotatedSweep);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/collision/synthetic_map.hpp"
@@ -39,10 +40,24 @@ core::Pose at(double x, double y, double z, double yaw = 0.0, double roll = 0.0,
   return core::Pose{x, y, z, roll, pitch, yaw};
 }
 
+// "fcl", "voxel" (its own strategy) or the voxel checker with one strategy forced: "walk" (no row
+// sweeps), "sweep" (both sweeps, after the upright hit maps) and "sweepOnly" (both, no hit maps).
 class BothCheckers : public ::testing::TestWithParam<const char*> {
  protected:
   std::unique_ptr<CollisionChecker> make(const env::Map& map, core::BoxSize box) {
-    auto checker = makeChecker(GetParam(), map, box);
+    const std::string name = GetParam();
+    if (name == "walk" || name == "sweep" || name == "sweepOnly") {
+      VoxelChecker::Strategy s;
+      s.uprightSweep = s.rotatedSweep = name != "walk";
+      s.uprightMaps = name != "sweepOnly";
+      auto checker = std::make_unique<VoxelChecker>(map, box, s);
+      // The test maps are small: they keep the dense bitmap (unless FCL sees no occupied cell).
+      if (!checker->tree().empty()) {
+        EXPECT_EQ(checker->strategy(), s);
+      }
+      return checker;
+    }
+    auto checker = makeChecker(name, map, box);
     EXPECT_TRUE(checker.ok());
     return std::move(checker.value());
   }
@@ -189,7 +204,8 @@ TEST_P(BothCheckers, OccupiedLeafUnderAnUncertainInnerNodeIsIgnoredAsFclDoes) {
   EXPECT_FALSE(checker->collides(at(0.25, 0.25, 0.25)));
 }
 
-INSTANTIATE_TEST_SUITE_P(Checkers, BothCheckers, ::testing::Values("fcl", "voxel"),
+INSTANTIATE_TEST_SUITE_P(Checkers, BothCheckers,
+                         ::testing::Values("fcl", "voxel", "walk", "sweep", "sweepOnly"),
                          [](const ::testing::TestParamInfo<const char*>& param) {
                            return std::string(param.param);
                          });

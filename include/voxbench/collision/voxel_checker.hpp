@@ -37,9 +37,22 @@ namespace voxbench::collision {
 
 class VoxelChecker final : public CollisionChecker {
  public:
+  /// The paths a query takes after the rotation-free tests. Every choice gives the same answers;
+  /// only the speed differs, with the map's cell size against the box and the map's memory.
+  struct Strategy {
+    bool uprightSweep = false;  // yaw-only poses: the row sweep (box_sweep.hpp) rather than the walk
+    bool uprightMaps = true;    // yaw-only poses: the upright hit maps before the sweep
+    bool rotatedSweep = false;  // other poses: the row sweep rather than the probes and the walk
+    friend bool operator==(const Strategy&, const Strategy&) = default;
+  };
+
   /// Builds the tree from `map`'s octree (FCL's occupancy semantics). The map may be destroyed
-  /// afterwards: the checker keeps its own copy of what it needs.
+  /// afterwards: the checker keeps its own copy of what it needs. The strategy follows from the map's
+  /// cell size against the box and from the size of the map (defaultStrategy()).
   VoxelChecker(const env::Map& map, const core::BoxSize& box);
+  /// The same with a given strategy (for tests; the sweeps need the tree's dense bitmap and are
+  /// turned off without it).
+  VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy& strategy);
 
   /// Thread-safe; allocation-free.
   [[nodiscard]] bool collides(const core::Pose& pose) const override;
@@ -62,6 +75,7 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] const HitMap& nearUpright() const noexcept { return nearUpright_; }
   /// True when queries probe points inside the box before walking the tree (chosen at build).
   [[nodiscard]] bool probes() const noexcept { return probes_; }
+  [[nodiscard]] const Strategy& strategy() const noexcept { return strategy_; }
   /// Wall time spent building the tree.
   [[nodiscard]] std::chrono::nanoseconds buildTime() const noexcept { return buildTime_; }
 
@@ -77,6 +91,10 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] bool centreHits(bool upright, const double u[3]) const noexcept;
   // The same shape moved within the box (R: the pose's rotation, grid from body axes).
   [[nodiscard]] bool coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept;
+  // collides() without counting the check.
+  [[nodiscard]] bool decide(const core::Pose& pose) const noexcept;
+  // The strategy for this map and box (from the measurements quoted in the definition).
+  [[nodiscard]] Strategy defaultStrategy() const noexcept;
 
   VoxelTree tree_;
   DistanceField field_;
@@ -92,6 +110,7 @@ class VoxelChecker final : public CollisionChecker {
   double half_[3] = {};     // the box's half sides, in cells
   double invHalf_[3] = {};  // 1 / half_
   bool probes_ = false;     // probe inside the box before walking (chosen per map and box)
+  Strategy strategy_;
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };

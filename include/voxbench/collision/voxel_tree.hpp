@@ -158,8 +158,7 @@ class VoxelTree {
       const unsigned x = static_cast<unsigned>(i - denseLo_[0]), y = static_cast<unsigned>(j - denseLo_[1]),
                      z = static_cast<unsigned>(k - denseLo_[2]);
       if (x >= denseDims_[0] || y >= denseDims_[1] || z >= denseDims_[2]) return false;
-      const std::size_t row = (static_cast<std::size_t>(z) * denseDims_[1] + y) * denseWords_;
-      return ((dense_[row + x / 64] >> (x % 64)) & 1u) != 0;
+      return ((denseBrick(x >> 3, y >> 3, z >> 3)[z & 7u] >> (((y & 7u) << 3) | (x & 7u))) & 1u) != 0;
     }
     return occupiedInTree(i, j, k);
   }
@@ -167,6 +166,14 @@ class VoxelTree {
   /// at most kDenseBytes).
   [[nodiscard]] bool denseBitmap() const noexcept { return !dense_.empty(); }
   static constexpr std::size_t kDenseBytes = std::size_t{32} << 20;
+  /// The dense bitmap is stored in bricks of 8^3 cells (one 64-byte line: word z, bit 8 y + x), x
+  /// fastest, from cell denseOrigin(); denseBricks() per axis. Only with denseBitmap().
+  [[nodiscard]] const std::array<int, 3>& denseOrigin() const noexcept { return denseLo_; }
+  [[nodiscard]] const std::array<unsigned, 3>& denseBricks() const noexcept { return denseBricks_; }
+  /// Brick (bx, by, bz) of the dense bitmap, in brick coordinates (each < denseBricks()).
+  [[nodiscard]] const std::uint64_t* denseBrick(unsigned bx, unsigned by, unsigned bz) const noexcept {
+    return dense_.data() + ((static_cast<std::size_t>(bz) * denseBricks_[1] + by) * denseBricks_[0] + bx) * 8;
+  }
 
   [[nodiscard]] std::size_t occupiedCells() const noexcept { return occupiedCells_; }
   /// Bytes held by the tree (capacity of every table).
@@ -217,10 +224,10 @@ class VoxelTree {
   std::size_t occupiedCells_ = 0;
   std::unordered_map<std::uint64_t, std::uint8_t> coarseLeaves_;  // lowest cell -> log2(side)
   std::uint32_t coarseSizes_ = 0;                                 // bit s: some leaf has side 2^s
-  std::vector<std::uint64_t> dense_;  // bit x of row (y, z), relative to denseLo_; x-words fastest
+  std::vector<std::uint64_t> dense_;  // bricks of 8^3 cells from denseLo_ (see denseBrick())
   std::array<int, 3> denseLo_{};
-  std::array<unsigned, 3> denseDims_{};
-  std::size_t denseWords_ = 0;  // words per x-row
+  std::array<unsigned, 3> denseDims_{};    // cells covered, per axis
+  std::array<unsigned, 3> denseBricks_{};  // bricks per axis
 };
 
 }  // namespace voxbench::collision

@@ -1,0 +1,33 @@
+#pragma once
+// Exact box queries on the tree's dense bitmap, one x-row of cells at a time. Internal to the
+// collision module.
+//
+// For the cells i of one x-row (j, k fixed), the separating-axis test against the box is, axis by
+// axis, an interval of i: on a unit axis L, cell i and the box overlap along L iff
+// |L . (centre of cell i - box centre)| <= r_L (the box's half width along L plus the cell's), and
+// the left side is linear in i. The intersection over the 15 axes of two boxes (3 grid axes, 3 box
+// axes, 9 edge-edge cross products) is the run of cells the box overlaps. Shrunk by the margin it
+// gives the cells the box overlaps by more than rounding could undo (an occupied one is a hit that
+// FCL reports too); grown by it, the cells it may touch. Occupied cells between the two (exact
+// touching, within 1e-6 cells) get FCL's own test. An upright box (yaw only) is a prism: the 2D
+// test of its footprint (grid x and y, its two horizontal axes) and its z range decide, so the rows
+// of all its z layers are ORed into one first.
+//
+// The rows' bits come from the dense bitmap's 8^3-cell bricks (one cache line each), a handful per
+// query. Boxes whose bounds are wider than kSweepWidth cells along x or y, and rotations with an
+// edge within 1e-6 of a grid axis (a degenerate cross product), are left to the tree walk.
+#include "box_query.hpp"
+
+namespace voxbench::collision::detail {
+
+enum class Sweep { kHit, kFree, kUndecided };
+
+/// Widest axis-aligned bounds (cells, along x and along y) a sweep takes.
+inline constexpr int kSweepWidth = 57;
+
+/// A yaw-only pose's box (q.R a rotation about z). Needs tree.denseBitmap().
+[[nodiscard]] Sweep sweepUpright(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
+/// Any pose's box. Needs tree.denseBitmap().
+[[nodiscard]] Sweep sweepRotated(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
+
+}  // namespace voxbench::collision::detail
