@@ -120,9 +120,10 @@ bool bandHits(const VoxelTree& t, const Band& band, int x0, int z0, int z1, Exac
 
 // Byte `row` (0..7) of each of n <= 8 words, as consecutive bytes of one word.
 inline std::uint64_t gatherRow(const std::uint64_t* words, int n, int stride, unsigned row) noexcept {
-  std::uint64_t v = 0;
   const unsigned shift = row * 8;
-  for (int i = 0; i < n; ++i) v |= ((words[i * stride] >> shift) & 0xFFu) << (8 * i);
+  std::uint64_t v = (words[0] >> shift) & 0xFFu;  // n >= 1; the first two unrolled (small boxes)
+  if (n > 1) v |= ((words[stride] >> shift) & 0xFFu) << 8;
+  for (int i = 2; i < n; ++i) v |= ((words[i * stride] >> shift) & 0xFFu) << (8 * i);
   return v;
 }
 
@@ -195,71 +196,145 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
   if (x.p1 - x.p0 >= kSweepWidth) return Sweep::kUndecided;
 
   // The 12 axes besides the grid's: the box's 3 face normals and the 9 cross products of a grid
-  // axis with a box axis (unit length; a degenerate one is left to the walk).
-  Axis axes[12];
+  // axis with a box axis (unit length; a degenerate one is left to the walk). An axis L with
+  // L_x != 0 bounds the cells of a row: i in [t - w, t + w], t = A j + Bk k + C (line axes, the
+  // face normals first). One with L_x == 0 (e_x x v, always) does not depend on i: it bounds the
+  // rows of a layer, j in [t - w, t + w], t = Aj k + Cj, or (L_y == 0 too) the layer itself.
+  struct Line {
+    double A, Bk, C, wP, wC;
+  };
+  struct RowBound {
+    double Lz, k0, Aj, Cj, wP, wC, rP, rC;
+    bool perLayer;
+  };
+  Line lines[12];
+  RowBound rows[12];
+  int nLines = 0, nFaces = 0, nRows = 0;
+  auto add = [&](const double L[3], double r, bool face) {
+    const double reach = r + 0.5 * (std::abs(L[0]) + std::abs(L[1]) + std::abs(L[2]));
+    const double k0 = L[0] * (0.5 - cr[0]) + L[1] * (0.5 - cr[1]) + L[2] * (0.5 - cr[2]);
+    if (std::abs(L[0]) >= 1e-12) {
+      const double inv = 1.0 / L[0];
+      lines[nLines++] = {-L[1] * inv, -L[2] * inv, -k0 * inv, (reach + kMargin) * std::abs(inv),
+                         (reach - kMargin) * std::abs(inv)};
+      nFaces += face ? 1 : 0;
+      return;
+    }
+    RowBound b{L[2], k0, 0.0, 0.0, 0.0, 0.0, reach + kMargin, reach - kMargin, false};
+    if (std::abs(L[1]) >= 1e-12) {
+      const double inv = 1.0 / L[1];
+      b.Aj = -L[2] * inv;
+      b.Cj = -k0 * inv;
+      b.wP = b.rP * std::abs(inv);
+      b.wC = b.rC * std::abs(inv);
+    } else {
+      b.perLayer = true;
+    }
+    rows[nRows++] = b;
+  };
+  // A cross product e_a x v_m is degenerate when v_m is within 1e-6 of e_a; e_y x v_m and e_z x v_m
+  // (lines, added when a row first needs them) have L_x = v_m,z / n and -v_m,y / n.
+  for (int m = 0; m < 3; ++m) {
+    for (int a = 0; a < 3; ++a) {
+      if (!(1.0 - q.Q[a][m] * q.Q[a][m] >= 1e-12)) return Sweep::kUndecided;
+    }
+    if (!(q.Q[1][m] >= 1e-12 && q.Q[2][m] >= 1e-12)) return Sweep::kUndecided;
+  }
+  // e_a x v_m (unit) and the box's half width along it, B_m1 |R[a][m2]| + B_m2 |R[a][m1]| (the
+  // other two body axes m1, m2) over the normalisation.
+  auto addEdge = [&](int a, int m) {
+    double L[3] = {0.0, 0.0, 0.0};
+    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;  // e_a x v = (.., -v[a2] at a1, v[a1] at a2, ..)
+    const double n = std::sqrt(1.0 - q.Q[a][m] * q.Q[a][m]);
+    L[a1] = -q.R[a2][m] / n;
+    L[a2] = q.R[a1][m] / n;
+    const int m1 = (m + 1) % 3, m2 = (m + 2) % 3;
+    add(L, (q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1]) / n, false);
+  };
   for (int m = 0; m < 3; ++m) {
     const double v[3] = {q.R[0][m], q.R[1][m], q.R[2][m]};
-    axes[m] = rowAxis(v, cr, q.B[m]);
-    for (int a = 0; a < 3; ++a) {
-      double L[3] = {0.0, 0.0, 0.0};
-      const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;  // e_a x v = (.., v[a2] at a1 negated, ..)
-      L[a1] = -v[a2];
-      L[a2] = v[a1];
-      const double n = std::sqrt(L[a1] * L[a1] + L[a2] * L[a2]);
-      if (!(n >= 1e-6)) return Sweep::kUndecided;
-      L[a1] /= n;
-      L[a2] /= n;
-      double r = 0.0;
-      for (int mm = 0; mm < 3; ++mm)
-        r += q.B[mm] * std::abs(L[0] * q.R[0][mm] + L[1] * q.R[1][mm] + L[2] * q.R[2][mm]);
-      // Order: the face normals, then e_x x v (independent of i), then the rest.
-      axes[a == 0 ? 3 + m : 6 + 2 * m + (a - 1)] = rowAxis(L, cr, r);
-    }
+    add(v, q.B[m], true);
   }
+  for (int m = 0; m < 3; ++m) addEdge(0, m);  // L_x == 0: row bounds
+  bool edgesAdded = false;
+
   const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
   const int shift = x.p0 & 7;
   Band band;
-  for (int bz = z.p0 >> 3; bz <= (z.p1 >> 3); ++bz) {
-    for (int by = y.p0 >> 3; by <= (y.p1 >> 3); ++by) {
-      const std::uint64_t* bricks =
-          t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(bz));
-      std::uint64_t any = 0;
-      for (int w = 0; w < nbx * 8; ++w) any |= bricks[w];
-      if (any == 0) continue;
-      const int k0 = std::max(z.p0, bz * 8), k1 = std::min(z.p1, bz * 8 + 7);
-      const int j0 = std::max(y.p0, by * 8), j1 = std::min(y.p1, by * 8 + 7);
-      for (int k = k0; k <= k1; ++k) {
-        const std::uint64_t* words = bricks + (k & 7);
-        const bool layerC = k >= z.c0 && k <= z.c1;
-        for (int j = j0; j <= j1; ++j) {
-          const std::uint64_t bits = gatherRow(words, nbx, 8, static_cast<unsigned>(j & 7)) >> shift;
-          if (bits == 0) continue;
-          // The face normals and the axes independent of i first: most rows end there.
-          double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-          for (int a = 0; a < 6; ++a)
-            narrow(axes[a], axes[a].kj * j + axes[a].kk * k + axes[a].k0, pLo, pHi, cLo, cHi);
-          int p0 = ceilWide(std::max(pLo, -1.0)), p1 = floorWide(std::min(pHi, 1e8));
-          if ((bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0)) == 0) continue;
-          for (int a = 6; a < 12; ++a)
-            narrow(axes[a], axes[a].kj * j + axes[a].kk * k + axes[a].k0, pLo, pHi, cLo, cHi);
-          p0 = ceilWide(std::max(pLo, -1.0));
-          p1 = floorWide(std::min(pHi, 1e8));
-          const std::uint64_t touch = bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0);
-          if (touch == 0) continue;
-          if (layerC && j >= y.c0 && j <= y.c1) {
-            const int c0 = ceilWide(std::max(cLo, -1.0)), c1 = floorWide(std::min(cHi, 1e8));
-            if ((bits & bitRange(std::max(c0, x.p0) - x.p0, std::min(c1, x.p1) - x.p0)) != 0)
-              return Sweep::kHit;
-          }
-          if (band.count == Band::kRows) {
-            if (bandHits(t, band, x.p0, 0, -1, exact)) return Sweep::kHit;
-            band.count = 0;
-          }
-          band.j[band.count] = j;
-          band.k[band.count] = k;
-          band.bits[band.count++] = touch;
-        }
+  for (int k = z.p0; k <= z.p1; ++k) {
+    // The rows of this layer the box may touch (P) and may overlap (C).
+    double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
+    bool layerC = k >= z.c0 && k <= z.c1;
+    for (int r = 0; r < nRows; ++r) {
+      const RowBound& b = rows[r];
+      if (b.perLayer) {
+        const double v = std::abs(b.Lz * k + b.k0);
+        if (!(v <= b.rP)) jP0 = kNone;
+        if (!(v <= b.rC)) layerC = false;
+        continue;
       }
+      const double tj = b.Aj * k + b.Cj;
+      jP0 = std::max(jP0, tj - b.wP);
+      jP1 = std::min(jP1, tj + b.wP);
+      jC0 = std::max(jC0, tj - b.wC);
+      jC1 = std::min(jC1, tj + b.wC);
+    }
+    const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
+    const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
+    const std::uint64_t* layer = nullptr;
+    int layerBy = -1;
+    for (int j = j0; j <= j1; ++j) {
+      if ((j >> 3) != layerBy) {
+        layerBy = j >> 3;
+        layer = t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(layerBy),
+                             static_cast<unsigned>(k >> 3)) +
+                (k & 7);
+      }
+      const std::uint64_t bits = gatherRow(layer, nbx, 8, static_cast<unsigned>(j & 7)) >> shift;
+      if (bits == 0) continue;
+      // The face normals first: most rows end there.
+      double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
+      int a = 0;
+      for (; a < nFaces; ++a) {
+        const Line& l = lines[a];
+        const double c = l.A * j + l.Bk * k + l.C;
+        pLo = std::max(pLo, c - l.wP);
+        pHi = std::min(pHi, c + l.wP);
+        cLo = std::max(cLo, c - l.wC);
+        cHi = std::min(cHi, c + l.wC);
+      }
+      int p0 = ceilWide(std::max(pLo, -1.0)), p1 = floorWide(std::min(pHi, 1e8));
+      if ((bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0)) == 0) continue;
+      if (!edgesAdded) {
+        for (int m = 0; m < 3; ++m) {
+          addEdge(1, m);
+          addEdge(2, m);
+        }
+        edgesAdded = true;
+      }
+      for (; a < nLines; ++a) {
+        const Line& l = lines[a];
+        const double c = l.A * j + l.Bk * k + l.C;
+        pLo = std::max(pLo, c - l.wP);
+        pHi = std::min(pHi, c + l.wP);
+        cLo = std::max(cLo, c - l.wC);
+        cHi = std::min(cHi, c + l.wC);
+      }
+      p0 = ceilWide(std::max(pLo, -1.0));
+      p1 = floorWide(std::min(pHi, 1e8));
+      const std::uint64_t touch = bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0);
+      if (touch == 0) continue;
+      if (layerC && j >= c0j && j <= c1j) {
+        const int c0 = ceilWide(std::max(cLo, -1.0)), c1 = floorWide(std::min(cHi, 1e8));
+        if ((bits & bitRange(std::max(c0, x.p0) - x.p0, std::min(c1, x.p1) - x.p0)) != 0) return Sweep::kHit;
+      }
+      if (band.count == Band::kRows) {
+        if (bandHits(t, band, x.p0, 0, -1, exact)) return Sweep::kHit;
+        band.count = 0;
+      }
+      band.j[band.count] = j;
+      band.k[band.count] = k;
+      band.bits[band.count++] = touch;
     }
   }
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;

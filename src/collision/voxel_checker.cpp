@@ -411,6 +411,8 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     }
     probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
+  reachLo_ = -radius_ * invRes_ - 1.0;
+  for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
   strategy_ = strategy;
   if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
@@ -424,12 +426,12 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   //   - the upright hit maps cost three dependent loads each; on a map whose dense bitmap is beyond
   //     the caches (ROSExamples: 27 MiB) those miss, and the sweep alone is faster;
   //   - the rotated sweep visits a row per cell of the box's y-z bounds: it beats the walk while the
-  //     box's bounding diameter is up to about 30 cells (27 cells: even; 44 cells: slower).
+  //     box's bounding diameter is up to about 24 cells (22 cells: faster; 27 cells: slower).
   const double across = 2.0 * std::sqrt(half_[0] * half_[0] + half_[1] * half_[1]) + 2.0;
   s.uprightSweep = across < detail::kSweepWidth;
   const auto& b = tree_.denseBricks();
   s.uprightMaps = static_cast<double>(b[0]) * b[1] * b[2] * 64.0 <= static_cast<double>(kHitMapBytes);
-  s.rotatedSweep = 2.0 * radius_ * invRes_ <= 30.0;
+  s.rotatedSweep = 2.0 * radius_ * invRes_ <= 24.0;
   return s;
 }
 
@@ -469,16 +471,14 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
 bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   if (tree_.empty()) return false;
 
-  const auto& dims = tree_.dims();
   double u[3];
   toGrid(pose, u);
   // 1. Rotation-free: the box's bounding sphere outside the grid, or within the clearance of the
   // centre's block, is free.
   const double radius = radius_ * invRes_;
-  for (int a = 0; a < 3; ++a) {
-    if (!(u[a] + radius + 1.0 >= 0.0 && u[a] - radius - 1.0 <= static_cast<double>(dims[a])))
-      return false;  // also NaN
-  }
+  if (!((u[0] >= reachLo_) & (u[1] >= reachLo_) & (u[2] >= reachLo_) & (u[0] <= reachHi_[0]) &
+        (u[1] <= reachHi_[1]) & (u[2] <= reachHi_[2])))
+    return false;  // also NaN
   if (!field_.empty()) {
     const double invK = 1.0 / field_.cellsPerBlock();  // a power of two: exact, and no division
     if (field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK)) >

@@ -18,7 +18,7 @@ BoxValidityChecker::BoxValidityChecker(const ob::SpaceInformationPtr& si, const 
 
 bool BoxValidityChecker::isValid(const ob::State* state) const {
   if (!si_->satisfiesBounds(state)) return false;
-  checks_.fetch_add(1, std::memory_order_relaxed);
+  checks_.add();
   return !checker_.collides(poseOf(ctx_, state));
 }
 

@@ -82,7 +82,7 @@ TEST(Agreement, TheProbeChoiceIsMadeTheSameWayEveryTimeAndDiffersBetweenTheBundl
 
 // The row sweeps are chosen from the box's size in cells: the quick-config robot on the 0.1 m
 // forest map takes both (21.8 cells across), a 6 m box neither (too wide for one x-row word and
-// beyond the rotated sweep's 30 cells).
+// beyond the rotated sweep's 24 cells).
 TEST(Agreement, TheRowSweepsAreChosenFromTheBoxSizeInCells) {
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/forest_gen_forest0.bt");
   ASSERT_TRUE(map.ok()) << map.error().describe();

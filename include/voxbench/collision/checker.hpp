@@ -6,12 +6,12 @@
 //                      queries (CForest and APS plan in several threads).
 //   CheckerKind      - "fcl" (reference) or "voxel" (fast, exact).
 //   makeChecker()    - builds the checker a config names.
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
 
+#include "voxbench/core/counter.hpp"
 #include "voxbench/core/error.hpp"
 #include "voxbench/core/geometry.hpp"
 
@@ -40,13 +40,13 @@ class CollisionChecker {
   [[nodiscard]] virtual std::size_t memoryBytes() const noexcept { return 0; }
 
   /// Checks made so far by all threads (relaxed counter).
-  [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.total(); }
 
  protected:
-  void countCheck() const noexcept { checks_.fetch_add(1, std::memory_order_relaxed); }
+  void countCheck() const noexcept { checks_.add(); }
 
  private:
-  mutable std::atomic<std::uint64_t> checks_{0};
+  mutable core::ShardedCounter checks_;
 };
 
 /// Builds the checker called `kind` ("fcl" or "voxel") for `map` and `box`. The map must

@@ -104,12 +104,13 @@ class VoxelChecker final : public CollisionChecker {
   // box: probed after the box's centre, with the rotation.
   std::array<std::array<double, 3>, 26> ballCore_{}, uprightCore_{};
   int ballCoreCount_ = 0, uprightCoreCount_ = 0;
-  double radius_ = 0.0;     // half the box diagonal, m
-  double slack_ = 0.0;      // clearance margin against rounding, m
-  double invRes_ = 0.0;     // cells per metre
-  double half_[3] = {};     // the box's half sides, in cells
-  double invHalf_[3] = {};  // 1 / half_
-  bool probes_ = false;     // probe inside the box before walking (chosen per map and box)
+  double radius_ = 0.0;                     // half the box diagonal, m
+  double slack_ = 0.0;                      // clearance margin against rounding, m
+  double invRes_ = 0.0;                     // cells per metre
+  double reachLo_ = 0.0, reachHi_[3] = {};  // grid range of centres whose bounding sphere meets the grid
+  double half_[3] = {};                     // the box's half sides, in cells
+  double invHalf_[3] = {};                  // 1 / half_
+  bool probes_ = false;                     // probe inside the box before walking (chosen per map and box)
   Strategy strategy_;
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};

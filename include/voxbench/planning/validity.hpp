@@ -1,19 +1,18 @@
 #pragma once
 // voxbench::planning validity and motion checking. Kept apart, as in OMPL: the validity checker
 // answers for one state; the motion validator checks an edge every `resolution` metres.
-#include <atomic>
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 
 #include "voxbench/collision/checker.hpp"
+#include "voxbench/core/counter.hpp"
 
 namespace voxbench::planning {
 
 struct PlanningContext;
 
 /// A state is valid when it lies within the space bounds and the box does not collide.
-/// Thread-safe (the checker is; the counter is atomic).
+/// Thread-safe (the checker is; the counter is per thread).
 class BoxValidityChecker final : public ompl::base::StateValidityChecker {
  public:
   /// `ctx` and `checker` are borrowed and must outlive this object.
@@ -23,12 +22,12 @@ class BoxValidityChecker final : public ompl::base::StateValidityChecker {
   [[nodiscard]] bool isValid(const ompl::base::State* state) const override;
 
   /// Collision checks made through this checker (states outside the bounds cost none).
-  [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.total(); }
 
  private:
   const PlanningContext& ctx_;
   const collision::CollisionChecker& checker_;
-  mutable std::atomic<std::uint64_t> checks_{0};
+  mutable core::ShardedCounter checks_;
 };
 
 /// Checks a motion at states at most `resolution` metres apart along it (box-centre travel, plus
