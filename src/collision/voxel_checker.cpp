@@ -310,7 +310,10 @@ bool probesHit(const VoxelTree& tree, const Query& q) noexcept {
 
 // Up to 26 centres of a shape inscribed in a box whose half sides exceed the shape's by `core`
 // (cells, per body axis): the corners, edge and face midpoints of the core, the centre left out
-// (probed first, without the rotation).
+// (probed first, without the rotation); the farthest from the centre first (a box next to a surface
+// reaches it with its ends; 1% fewer instructions a query than lattice order). A finer lattice
+// (24 positions for a flat box) costs more lookups than it saves walks (callgrind, 4 maps: 7-10%
+// more instructions a query).
 int coreLattice(const double core[3], std::array<std::array<double, 3>, 26>& out) noexcept {
   int n = 0;
   for (int dz = -1; dz <= 1; ++dz) {
@@ -324,6 +327,9 @@ int coreLattice(const double core[3], std::array<std::array<double, 3>, 26>& out
       }
     }
   }
+  auto norm = [](const std::array<double, 3>& p) { return p[0] * p[0] + p[1] * p[1] + p[2] * p[2]; };
+  std::stable_sort(out.begin(), out.begin() + n,
+                   [&](const auto& a, const auto& b) { return norm(a) > norm(b); });
   return n;
 }
 
@@ -332,6 +338,12 @@ int coreLattice(const double core[3], std::array<std::array<double, 3>, 26>& out
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box)
     : VoxelChecker(map, box, Strategy{}) {
   strategy_ = defaultStrategy();
+  if (strategy_.uprightSweep && !strategy_.uprightMaps) {
+    // Unused: yaw-only poses go from the clearance field straight to the sweep, which takes every
+    // box this strategy gives it.
+    hitUpright_ = HitMap{};
+    nearUpright_ = HitMap{};
+  }
 }
 
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy& strategy)
