@@ -35,48 +35,68 @@ struct Timing {
   std::array<double, 4> kindHitNs{};  // of which on colliding poses
 };
 
-// One untimed-per-call pass for throughput and answers, then a pass timing every call.
-Timing measure(const collision::CollisionChecker& checker, const std::vector<collision::PoseSample>& poses,
-               std::vector<char>& answers, bool separateLatencyPass) {
-  Timing t;
-  answers.resize(poses.size());
-  std::vector<double> latency;
-  latency.reserve(poses.size());
-  const auto start = Clock::now();
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (separateLatencyPass) {
-      answers[i] = checker.collides(poses[i].pose) ? 1 : 0;
-    } else {
-      const auto a = Clock::now();
-      answers[i] = checker.collides(poses[i].pose) ? 1 : 0;
-      latency.push_back(static_cast<double>(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
-      t.kindNs[static_cast<std::size_t>(poses[i].kind)] += latency.back();
-      if (answers[i] != 0) t.kindHitNs[static_cast<std::size_t>(poses[i].kind)] += latency.back();
+// Poses per turn: the checkers take turns on the same chunk of poses, so that all of them see the
+// machine in the same state (on a shared host its speed drifts by tens of percent over seconds).
+// Large enough that refilling the caches after the other checker's turn costs little (a few
+// percent on a small map).
+constexpr std::size_t kChunk = 131072;
+
+// Times each checker on the same poses, chunk by chunk in turns. A checker with `separate` set gets
+// an untimed-per-call pass for throughput and answers, then a pass timing every call (its latency
+// includes the timer's ~28 ns); the others one pass timing every call, for both (the timer is
+// negligible beside FCL's microseconds).
+std::vector<Timing> measure(const std::vector<const collision::CollisionChecker*>& checkers,
+                            const std::vector<bool>& separate,
+                            const std::vector<collision::PoseSample>& poses,
+                            std::vector<std::vector<char>>& answers) {
+  const std::size_t n = checkers.size();
+  std::vector<Timing> t(n);
+  std::vector<double> seconds(n, 0.0);
+  std::vector<std::vector<double>> latency(n);
+  answers.assign(n, std::vector<char>(poses.size(), 0));
+  for (auto& l : latency) l.reserve(poses.size());
+  for (std::size_t begin = 0; begin < poses.size(); begin += kChunk) {
+    const std::size_t end = std::min(begin + kChunk, poses.size());
+    for (std::size_t c = 0; c < n; ++c) {
+      const collision::CollisionChecker& checker = *checkers[c];
+      const auto start = Clock::now();
+      for (std::size_t i = begin; i < end; ++i) {
+        if (separate[c]) {
+          answers[c][i] = checker.collides(poses[i].pose) ? 1 : 0;
+          continue;
+        }
+        const auto a = Clock::now();
+        answers[c][i] = checker.collides(poses[i].pose) ? 1 : 0;
+        latency[c].push_back(static_cast<double>(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+        t[c].kindNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
+        if (answers[c][i] != 0) t[c].kindHitNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
+      }
+      seconds[c] += std::chrono::duration<double>(Clock::now() - start).count();
+      if (!separate[c]) continue;
+      for (std::size_t i = begin; i < end; ++i) {
+        const auto a = Clock::now();
+        const bool hit = checker.collides(poses[i].pose);
+        latency[c].push_back(static_cast<double>(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
+        t[c].kindNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
+        if (hit) t[c].kindHitNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
+        asm volatile("" : : "r"(hit));
+      }
     }
   }
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  t.checksPerSecond = static_cast<double>(poses.size()) / std::max(seconds, 1e-12);
-  if (separateLatencyPass) {
-    for (const auto& p : poses) {
-      const auto a = Clock::now();
-      const bool hit = checker.collides(p.pose);
-      latency.push_back(static_cast<double>(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
-      t.kindNs[static_cast<std::size_t>(p.kind)] += latency.back();
-      if (hit) t.kindHitNs[static_cast<std::size_t>(p.kind)] += latency.back();
-      asm volatile("" : : "r"(hit));
-    }
-  }
-  for (char a : answers) t.collisions += static_cast<std::size_t>(a);
-  if (!latency.empty()) {
+  for (std::size_t c = 0; c < n; ++c) {
+    t[c].checksPerSecond = static_cast<double>(poses.size()) / std::max(seconds[c], 1e-12);
+    for (char a : answers[c]) t[c].collisions += static_cast<std::size_t>(a);
+    auto& l = latency[c];
+    if (l.empty()) continue;
     auto at = [&](double q) {
-      const auto k = static_cast<std::size_t>(q * static_cast<double>(latency.size() - 1));
-      std::nth_element(latency.begin(), latency.begin() + static_cast<std::ptrdiff_t>(k), latency.end());
-      return latency[k];
+      const auto k = static_cast<std::size_t>(q * static_cast<double>(l.size() - 1));
+      std::nth_element(l.begin(), l.begin() + static_cast<std::ptrdiff_t>(k), l.end());
+      return l[k];
     };
-    t.p50ns = at(0.50);
-    t.p95ns = at(0.95);
+    t[c].p50ns = at(0.50);
+    t[c].p95ns = at(0.95);
   }
   return t;
 }
@@ -202,9 +222,10 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
       return;
     }
     const auto poses = collision::samplePoses(*map, box.value(), opt->poses, opt->seed);
-    std::vector<char> fclAnswers, voxelAnswers;
+    std::vector<std::vector<char>> answers;
     if (opt->voxelOnly) {
-      const Timing tv = measure(voxel, poses, voxelAnswers, true);
+      const Timing tv = measure({&voxel}, {true}, poses, answers)[0];
+      const std::vector<char>& voxelAnswers = answers[0];
       std::printf("poses:            %zu (seed %llu; uniform/near-surface x yaw-only/SE3), %.1f%% collide\n",
                   poses.size(), static_cast<unsigned long long>(opt->seed),
                   100.0 * static_cast<double>(tv.collisions) / static_cast<double>(poses.size()));
@@ -215,8 +236,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
       return;
     }
     const collision::FclChecker fcl(*map, box.value());
-    const Timing tf = measure(fcl, poses, fclAnswers, false);
-    const Timing tv = measure(voxel, poses, voxelAnswers, true);
+    const auto timings = measure({&fcl, &voxel}, {false, true}, poses, answers);
+    const Timing &tf = timings[0], &tv = timings[1];
+    const std::vector<char>&fclAnswers = answers[0], &voxelAnswers = answers[1];
     std::size_t disagreements = 0;
     for (std::size_t i = 0; i < poses.size(); ++i) {
       if (fclAnswers[i] == voxelAnswers[i]) continue;

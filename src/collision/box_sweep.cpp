@@ -1,7 +1,9 @@
 #include "box_sweep.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <iterator>
 
 namespace voxbench::collision::detail {
 
@@ -259,6 +261,10 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
   bool edgesAdded = false;
 
   const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
+  const int by0 = y.p0 >> 3, bz0 = z.p0 >> 3;
+  if ((y.p1 >> 3) - by0 >= 8 || (z.p1 >> 3) - bz0 >= 8) return Sweep::kUndecided;
+  std::int8_t clear[64];  // per brick row (bz, by): 1 clear, 0 not, -1 not read yet
+  std::fill(std::begin(clear), std::end(clear), std::int8_t{-1});
   const int shift = x.p0 & 7;
   Band band;
   for (int k = z.p0; k <= z.p1; ++k) {
@@ -286,9 +292,21 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
     for (int j = j0; j <= j1; ++j) {
       if ((j >> 3) != layerBy) {
         layerBy = j >> 3;
-        layer = t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(layerBy),
-                             static_cast<unsigned>(k >> 3)) +
-                (k & 7);
+        const std::uint64_t* bricks = t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(layerBy),
+                                                   static_cast<unsigned>(k >> 3));
+        // A clear brick row (most of them next to a surface) skips its 8 rows at once; each is
+        // read once per query.
+        std::int8_t& known = clear[((k >> 3) - bz0) * 8 + (layerBy - by0)];
+        if (known < 0) {
+          std::uint64_t any = 0;
+          for (int w = 0; w < nbx * 8; ++w) any |= bricks[w];
+          known = any == 0 ? 1 : 0;
+        }
+        if (known == 1) {
+          j = layerBy * 8 + 7;
+          continue;
+        }
+        layer = bricks + (k & 7);
       }
       const std::uint64_t bits = gatherRow(layer, nbx, 8, static_cast<unsigned>(j & 7)) >> shift;
       if (bits == 0) continue;

@@ -506,11 +506,16 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   // top-level node whose tight bounds reach the bounding sphere, is free.
   if (yawOnly && maps && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
 
-  // The row sweep (box_sweep.hpp), where the strategy takes it; for rotated boxes after the
-  // inscribed ball's other positions.
-  if (yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep) {
-    const Query q = makeQuery(pose, u, half_, invHalf_);
-    if (!yawOnly && coreHits(false, u, q.R)) return true;
+  // The classification's rotation (the exact one is computed only for FCL's test).
+  const Query q = makeQuery(pose, u, half_, invHalf_);
+
+  // 4. The inscribed shape moved within the box (before the walk's first step below: it decides
+  // more poses than that step's free answers).
+  const bool sweep = yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep;
+  if ((!yawOnly || !sweep) && coreHits(upright, u, q.R)) return true;
+
+  // The row sweep (box_sweep.hpp), where the strategy takes it.
+  if (sweep) {
     detail::ExactCellTest exact(tree_, pose, box_);
     const detail::Sweep s =
         yawOnly ? detail::sweepUpright(tree_, q, exact) : detail::sweepRotated(tree_, q, exact);
@@ -555,12 +560,6 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
     }
   }
   if (nearCount == 0) return false;
-
-  // The classification's rotation (the exact one is computed only for FCL's test).
-  const Query q = makeQuery(pose, u, half_, invHalf_);
-
-  // 4. The inscribed shape moved within the box.
-  if (coreHits(upright, u, q.R)) return true;
 
   // 5. Probes (probesHit()), where they pay off on this map (see the constructor).
   if (probes_ && probesHit(tree_, q)) return true;
