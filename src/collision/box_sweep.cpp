@@ -150,18 +150,21 @@ Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
   for (int by = y.p0 >> 3; by <= (y.p1 >> 3); ++by) {
     // The brick row's columns: the OR of their words over the possible (P) and the certain (C) z
     // layers.
-    std::uint64_t colP[8], colC[8], any = 0;
-    for (int bx = 0; bx < nbx; ++bx) {
-      std::uint64_t p = 0, c = 0;
-      for (int k = z.p0; k <= z.p1; ++k) {
-        const std::uint64_t w = t.denseBrick(static_cast<unsigned>(bx0 + bx), static_cast<unsigned>(by),
-                                             static_cast<unsigned>(k >> 3))[k & 7];
-        p |= w;
-        c |= (k >= z.c0 && k <= z.c1) ? w : 0;
+    std::uint64_t colP[8] = {}, colC[8] = {}, any = 0;
+    for (int bz = z.p0 >> 3; bz <= (z.p1 >> 3); ++bz) {
+      const std::uint64_t* bricks =
+          t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(bz));
+      const int k0 = std::max(z.p0, bz * 8) & 7, k1 = std::min(z.p1, bz * 8 + 7) & 7;
+      const int c0 = std::max(z.c0, bz * 8) - bz * 8, c1 = std::min(z.c1, bz * 8 + 7) - bz * 8;
+      for (int bx = 0; bx < nbx; ++bx) {
+        const std::uint64_t* w = bricks + bx * 8;
+        std::uint64_t p = 0, c = 0;
+        for (int k = k0; k <= k1; ++k) p |= w[k];
+        for (int k = c0; k <= c1; ++k) c |= w[k];
+        colP[bx] |= p;
+        colC[bx] |= c;
+        any |= p;
       }
-      colP[bx] = p;
-      colC[bx] = c;
-      any |= p;
     }
     if (any == 0) continue;
     for (int j = std::max(y.p0, by * 8); j <= std::min(y.p1, by * 8 + 7); ++j) {
