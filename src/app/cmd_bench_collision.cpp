@@ -37,9 +37,9 @@ struct Timing {
 
 // Poses per turn: the checkers take turns on the same chunk of poses, so that all of them see the
 // machine in the same state (on a shared host its speed drifts by tens of percent over seconds).
-// Large enough that refilling the caches after the other checker's turn costs little (a few
-// percent on a small map).
+// Each turn starts after an untimed replay of the kWarm poses before its chunk.
 constexpr std::size_t kChunk = 131072;
+constexpr std::size_t kWarm = 16384;  // poses replayed before a turn
 
 // Times each checker on the same poses, chunk by chunk in turns. A checker with `separate` set gets
 // an untimed-per-call pass for throughput and answers, then a pass timing every call (its latency
@@ -59,6 +59,12 @@ std::vector<Timing> measure(const std::vector<const collision::CollisionChecker*
     const std::size_t end = std::min(begin + kChunk, poses.size());
     for (std::size_t c = 0; c < n; ++c) {
       const collision::CollisionChecker& checker = *checkers[c];
+      // The other checker's turn has evicted this one's data from the caches: replaying the poses
+      // just before the chunk (untimed) brings back what continuous running would have cached.
+      for (std::size_t i = begin - std::min(begin, kWarm); i < begin; ++i) {
+        const bool hit = checker.collides(poses[i].pose);
+        asm volatile("" : : "r"(hit));
+      }
       const auto start = Clock::now();
       for (std::size_t i = begin; i < end; ++i) {
         if (separate[c]) {
