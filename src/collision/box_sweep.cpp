@@ -315,15 +315,17 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       if (bits == 0) continue;
       // The face normals first: most rows end there.
       double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-      int a = 0;
-      for (; a < nFaces; ++a) {
-        const Line& l = lines[a];
-        const double c = l.A * j + l.Bk * k + l.C;
-        pLo = std::max(pLo, c - l.wP);
-        pHi = std::min(pHi, c + l.wP);
-        cLo = std::max(cLo, c - l.wC);
-        cHi = std::min(cHi, c + l.wC);
-      }
+      auto narrowBy = [&](int from, int to) {  // lines [from, to)
+        for (int a = from; a < to; ++a) {
+          const Line& l = lines[a];
+          const double c = l.A * j + l.Bk * k + l.C;
+          pLo = std::max(pLo, c - l.wP);
+          pHi = std::min(pHi, c + l.wP);
+          cLo = std::max(cLo, c - l.wC);
+          cHi = std::min(cHi, c + l.wC);
+        }
+      };
+      narrowBy(0, nFaces);
       int p0 = ceilWide(std::max(pLo, -1.0)), p1 = floorWide(std::min(pHi, 1e8));
       if ((bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0)) == 0) continue;
       if (!edgesAdded) {
@@ -333,14 +335,7 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
         }
         edgesAdded = true;
       }
-      for (; a < nLines; ++a) {
-        const Line& l = lines[a];
-        const double c = l.A * j + l.Bk * k + l.C;
-        pLo = std::max(pLo, c - l.wP);
-        pHi = std::min(pHi, c + l.wP);
-        cLo = std::max(cLo, c - l.wC);
-        cHi = std::min(cHi, c + l.wC);
-      }
+      narrowBy(nFaces, nLines);
       p0 = ceilWide(std::max(pLo, -1.0));
       p1 = floorWide(std::min(pHi, 1e8));
       const std::uint64_t touch = bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0);
