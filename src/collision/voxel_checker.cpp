@@ -23,8 +23,13 @@ using detail::makeQuery;
 using detail::Query;
 
 // Memory per hit map: beyond it a map takes coarser units (or is left out). On the largest maps the
-// hit maps would otherwise double the checker's memory for little speed.
+// hit maps would otherwise double the checker's memory for little speed: 2-cell units on the
+// factory map (375 x 427 m at 0.05 m, 28 MiB for the ball and the cylinder) take 23% fewer
+// instructions a query but are 8% slower (their lookups miss the caches).
 constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
+// A dense bitmap larger than this is beyond the caches: hit map lookups next to it miss (see
+// defaultStrategy()).
+constexpr std::size_t kCachedBytes = std::size_t{8} << 20;
 
 enum class Class { kOut, kIn, kMaybe };
 
@@ -335,18 +340,12 @@ int coreLattice(const double core[3], std::array<std::array<double, 3>, 26>& out
 
 }  // namespace
 
-VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box)
-    : VoxelChecker(map, box, Strategy{}) {
-  strategy_ = defaultStrategy();
-  if (strategy_.uprightSweep && !strategy_.uprightMaps) {
-    // Unused: yaw-only poses go from the clearance field straight to the sweep, which takes every
-    // box this strategy gives it.
-    hitUpright_ = HitMap{};
-    nearUpright_ = HitMap{};
-  }
-}
+VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : VoxelChecker(map, box, nullptr) {}
 
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy& strategy)
+    : VoxelChecker(map, box, &strategy) {}
+
+VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy* strategy)
     : box_(box) {
   const auto start = std::chrono::steady_clock::now();
   const double diameter =
@@ -366,18 +365,24 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
       invHalf_[a] = half_[a] > 0.0 ? 1.0 / half_[a] : 1e300;
     }
     const double* B = half_;
+    strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
+    if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
     hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
                              kHitMapBytes);
-    hitUpright_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kCylinder, disc - kMargin,
-                                B[2] - kMargin, kHitMapBytes);
-    // The upright circumscribed cylinder, grown by the margin: a yaw-only box lies inside it, so
-    // where it reaches no occupied cell the box is free. Units coarser than a quarter of its radius
-    // (large maps) leave too few poses clear to pay for the map (factory map: none faster).
-    const double around = std::sqrt(B[0] * B[0] + B[1] * B[1]);
-    nearUpright_ = HitMap::build(tree_, HitMap::Bound::kPossible, HitMap::Shape::kCylinder, around + kMargin,
-                                 B[2] + kMargin, kHitMapBytes);
-    if (4.0 * nearUpright_.cellsPerUnit() > around) nearUpright_ = HitMap{};
+    // The upright maps, unless yaw-only poses go from the clearance field straight to the sweep
+    // (which takes every box the strategy gives it).
+    if (!strategy_.uprightSweep || strategy_.uprightMaps) {
+      hitUpright_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kCylinder, disc - kMargin,
+                                  B[2] - kMargin, kHitMapBytes);
+      // The upright circumscribed cylinder, grown by the margin: a yaw-only box lies inside it, so
+      // where it reaches no occupied cell the box is free. Units coarser than a quarter of its radius
+      // (large maps) leave too few poses clear to pay for the map (factory map: none faster).
+      const double around = std::sqrt(B[0] * B[0] + B[1] * B[1]);
+      nearUpright_ = HitMap::build(tree_, HitMap::Bound::kPossible, HitMap::Shape::kCylinder,
+                                   around + kMargin, B[2] + kMargin, kHitMapBytes);
+      if (4.0 * nearUpright_.cellsPerUnit() > around) nearUpright_ = HitMap{};
+    }
     ballIsCell_ = hitBall_.empty() && tree_.denseBitmap() && ball > kMargin;
     const double ballCore[3] = {B[0] - ball, B[1] - ball, B[2] - ball};
     const double uprightCore[3] = {B[0] - disc, B[1] - disc, 0.0};
@@ -425,8 +430,6 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
   }
   reachLo_ = -radius_ * invRes_ - 1.0;
   for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
-  strategy_ = strategy;
-  if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
 }
 
@@ -442,7 +445,7 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   const double across = 2.0 * std::sqrt(half_[0] * half_[0] + half_[1] * half_[1]) + 2.0;
   s.uprightSweep = across < detail::kSweepWidth;
   const auto& b = tree_.denseBricks();
-  s.uprightMaps = static_cast<double>(b[0]) * b[1] * b[2] * 64.0 <= static_cast<double>(kHitMapBytes);
+  s.uprightMaps = static_cast<double>(b[0]) * b[1] * b[2] * 64.0 <= static_cast<double>(kCachedBytes);
   s.rotatedSweep = 2.0 * radius_ * invRes_ <= 24.0;
   return s;
 }

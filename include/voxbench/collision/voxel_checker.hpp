@@ -93,6 +93,8 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] bool coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept;
   // collides() without counting the check.
   [[nodiscard]] bool decide(const core::Pose& pose) const noexcept;
+  // `strategy`: the one given, or nullptr for defaultStrategy().
+  VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy* strategy);
   // The strategy for this map and box (from the measurements quoted in the definition).
   [[nodiscard]] Strategy defaultStrategy() const noexcept;
 
