@@ -428,6 +428,10 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     }
     probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
+  {
+    const auto& b = tree_.denseBricks();
+    prefetch_ = static_cast<double>(b[0]) * b[1] * b[2] * 64.0 > static_cast<double>(kCachedBytes);
+  }
   reachLo_ = -radius_ * invRes_ - 1.0;
   for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
@@ -508,6 +512,28 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   // 3. Rotation-free: no occupied cell near the upright circumscribed cylinder (yaw only), or no
   // top-level node whose tight bounds reach the bounding sphere, is free.
   if (yawOnly && maps && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
+
+  // The sweep reads the dense bitmap's bricks around the centre: on a bitmap beyond the caches,
+  // start loading them (those under the bounding sphere's bounds, at most 3 per axis) while the
+  // rotation is computed (ROSExamples: 10% faster; botanbot, whose bitmap is 3.5 MiB: 4% slower).
+  if (prefetch_ && (yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep)) {
+    const auto& o = tree_.denseOrigin();
+    const auto& nb = tree_.denseBricks();
+    unsigned lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const int l = floorWide(u[a] - radius) - o[static_cast<std::size_t>(a)];
+      const int h = floorWide(u[a] + radius) - o[static_cast<std::size_t>(a)];
+      const int last = static_cast<int>(nb[static_cast<std::size_t>(a)]) - 1;
+      lo[a] = static_cast<unsigned>(std::clamp(l >> 3, 0, last));
+      hi[a] = static_cast<unsigned>(std::clamp(h >> 3, 0, last));
+    }
+    for (unsigned z = lo[2]; z <= std::min(hi[2], lo[2] + 2); ++z) {
+      for (unsigned y = lo[1]; y <= std::min(hi[1], lo[1] + 2); ++y) {
+        for (unsigned x = lo[0]; x <= std::min(hi[0], lo[0] + 2); ++x)
+          __builtin_prefetch(tree_.denseBrick(x, y, z));
+      }
+    }
+  }
 
   // The classification's rotation (the exact one is computed only for FCL's test).
   const Query q = makeQuery(pose, u, half_, invHalf_);

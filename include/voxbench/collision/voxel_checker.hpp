@@ -114,6 +114,7 @@ class VoxelChecker final : public CollisionChecker {
   double invHalf_[3] = {};                  // 1 / half_
   bool probes_ = false;                     // probe inside the box before walking (chosen per map and box)
   Strategy strategy_;
+  bool prefetch_ = false;  // the dense bitmap is beyond the caches: prefetch the sweep's bricks
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };
