@@ -65,28 +65,25 @@ std::vector<Timing> measure(const std::vector<const collision::CollisionChecker*
         const bool hit = checker.collides(poses[i].pose);
         asm volatile("" : : "r"(hit));
       }
-      const auto start = Clock::now();
-      for (std::size_t i = begin; i < end; ++i) {
-        if (separate[c]) {
-          answers[c][i] = checker.collides(poses[i].pose) ? 1 : 0;
-          continue;
-        }
-        const auto a = Clock::now();
-        answers[c][i] = checker.collides(poses[i].pose) ? 1 : 0;
-        latency[c].push_back(static_cast<double>(
-            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
-        t[c].kindNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
-        if (answers[c][i] != 0) t[c].kindHitNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
-      }
-      seconds[c] += std::chrono::duration<double>(Clock::now() - start).count();
-      if (!separate[c]) continue;
-      for (std::size_t i = begin; i < end; ++i) {
+      // One call timed on its own, its latency recorded under its pose kind.
+      auto timedCall = [&](std::size_t i) {
         const auto a = Clock::now();
         const bool hit = checker.collides(poses[i].pose);
         latency[c].push_back(static_cast<double>(
             std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - a).count()));
         t[c].kindNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
         if (hit) t[c].kindHitNs[static_cast<std::size_t>(poses[i].kind)] += latency[c].back();
+        return hit;
+      };
+      const auto start = Clock::now();
+      for (std::size_t i = begin; i < end; ++i) {
+        const bool hit = separate[c] ? checker.collides(poses[i].pose) : timedCall(i);
+        answers[c][i] = hit ? 1 : 0;
+      }
+      seconds[c] += std::chrono::duration<double>(Clock::now() - start).count();
+      if (!separate[c]) continue;
+      for (std::size_t i = begin; i < end; ++i) {
+        const bool hit = timedCall(i);
         asm volatile("" : : "r"(hit));
       }
     }

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstdint>
 #include <iterator>
+#include <optional>
 
 namespace voxbench::collision::detail {
 
@@ -16,195 +17,15 @@ inline int ceilWide(double x) noexcept {
 // An empty interval of cell indices (as doubles).
 constexpr double kNone = 1e9;
 
-// One separating axis in row form: the cell centre's offset from the box centre along the (unit)
-// axis is a i + K(j, k), K = kj j + kk k + k0 (dense-relative cell indices); the cell and the box
-// overlap along it iff |a i + K| <= r. Axes along which a is (almost) 0 do not depend on i.
-struct Axis {
-  double a = 0.0, inv = 0.0, kj = 0.0, kk = 0.0, k0 = 0.0;
-  double rP = 0.0, rC = 0.0;  // r grown and shrunk by the margin
-  bool constant = false;
-};
-
-// Narrows [pLo, pHi] (cells that may touch) and [cLo, cHi] (cells overlapped by more than the
-// margin) by one axis at offset K.
-inline void narrow(const Axis& ax, double K, double& pLo, double& pHi, double& cLo, double& cHi) noexcept {
-  if (ax.constant) {
-    const double v = std::abs(K);
-    if (!(v <= ax.rP)) pLo = kNone;
-    if (!(v <= ax.rC)) cLo = kNone;
-    return;
-  }
-  const double p1 = (-ax.rP - K) * ax.inv, p2 = (ax.rP - K) * ax.inv;
-  const double c1 = (-ax.rC - K) * ax.inv, c2 = (ax.rC - K) * ax.inv;
-  pLo = std::max(pLo, std::min(p1, p2));
-  pHi = std::min(pHi, std::max(p1, p2));
-  cLo = std::max(cLo, std::min(c1, c2));
-  cHi = std::min(cHi, std::max(c1, c2));
-}
-
-// The axis L (unit) in row form for the box centre cr (dense-relative) with box radius along it r.
-inline Axis rowAxis(const double L[3], const double cr[3], double r) noexcept {
-  Axis ax;
-  ax.a = L[0];
-  ax.kj = L[1];
-  ax.kk = L[2];
-  ax.k0 = L[0] * (0.5 - cr[0]) + L[1] * (0.5 - cr[1]) + L[2] * (0.5 - cr[2]);
-  const double reach = r + 0.5 * (std::abs(L[0]) + std::abs(L[1]) + std::abs(L[2]));
-  ax.rP = reach + kMargin;
-  ax.rC = reach - kMargin;
-  // |a| below 1e-12 moves the offset by less than 1e-8 cells over any row: far inside the margin.
-  ax.constant = !(std::abs(L[0]) >= 1e-12);
-  ax.inv = ax.constant ? 0.0 : 1.0 / L[0];
-  return ax;
-}
-
-// Cells along grid axis a whose centre lies within e + 1/2 of the box centre (dense-relative):
-// [p0, p1] grown by the margin, [c0, c1] shrunk, clipped to [0, last].
-struct Range {
-  int p0, p1, c0, c1;
-};
-inline Range gridRange(double c, double e, int last) noexcept {
-  return {std::max(ceilWide(c - e - 1.0 - kMargin), 0), std::min(floorWide(c + e + kMargin), last),
-          std::max(ceilWide(c - e - 1.0 + kMargin), 0), std::min(floorWide(c + e - kMargin), last)};
-}
-
-// The box centre relative to the dense bitmap and the cells its axis-aligned bounds reach per axis
-// (for an upright box e[2] is its half height).
-struct Bounds {
-  Bounds(const VoxelTree& t, const Query& q) noexcept {
-    const auto& o = t.denseOrigin();
-    const auto& nb = t.denseBricks();
-    for (int a = 0; a < 3; ++a) cr[a] = q.c[a] - o[static_cast<std::size_t>(a)];
-    x = gridRange(cr[0], q.e[0], static_cast<int>(nb[0]) * 8 - 1);
-    y = gridRange(cr[1], q.e[1], static_cast<int>(nb[1]) * 8 - 1);
-    z = gridRange(cr[2], q.e[2], static_cast<int>(nb[2]) * 8 - 1);
-  }
-  double cr[3];
-  Range x, y, z;
-};
-
-// Bits [lo, hi] of a word (0 <= lo, hi <= 63; none when lo > hi).
-inline std::uint64_t bitRange(int lo, int hi) noexcept {
-  if (lo > hi) return 0;
-  return (~0ull >> (63 - (hi - lo))) << lo;
-}
-
-// Rows left for FCL's test: occupied cells that may touch the box, with none overlapped.
-struct Band {
-  static constexpr int kRows = 32;
-  int j[kRows], k[kRows];  // k < 0: every possible z layer (upright)
-  std::uint64_t bits[kRows];
-  int count = 0;
-};
-
-// The dense bitmap's bit of dense-relative cell (i, j, k).
-inline bool denseBit(const VoxelTree& t, int i, int j, int k) noexcept {
-  const auto x = static_cast<unsigned>(i), y = static_cast<unsigned>(j), z = static_cast<unsigned>(k);
-  return ((t.denseBrick(x >> 3, y >> 3, z >> 3)[z & 7u] >> (((y & 7u) << 3) | (x & 7u))) & 1u) != 0;
-}
-
-// FCL's test on the band's cells: bit b of row r is cell x0 + b; layers [z0, z1] for upright rows.
-bool bandHits(const VoxelTree& t, const Band& band, int x0, int z0, int z1, ExactCellTest& exact) {
-  const auto& o = t.denseOrigin();
-  for (int r = 0; r < band.count; ++r) {
-    const int k0 = band.k[r] < 0 ? z0 : band.k[r], k1 = band.k[r] < 0 ? z1 : band.k[r];
-    for (std::uint64_t bits = band.bits[r]; bits != 0; bits &= bits - 1) {
-      const int i = x0 + std::countr_zero(bits);
-      for (int k = k0; k <= k1; ++k) {
-        if (!denseBit(t, i, band.j[r], k)) continue;
-        const int cell[3] = {i + o[0], band.j[r] + o[1], k + o[2]};
-        if (exact(cell)) return true;
-      }
-    }
-  }
-  return false;
-}
-
-// Byte `row` (0..7) of each of n <= 8 words, as consecutive bytes of one word.
-inline std::uint64_t gatherRow(const std::uint64_t* words, int n, int stride, unsigned row) noexcept {
-  const unsigned shift = row * 8;
-  std::uint64_t v = (words[0] >> shift) & 0xFFu;  // n >= 1; the first two unrolled (small boxes)
-  if (n > 1) v |= ((words[stride] >> shift) & 0xFFu) << 8;
-  for (int i = 2; i < n; ++i) v |= ((words[i * stride] >> shift) & 0xFFu) << (8 * i);
-  return v;
-}
-
-}  // namespace
-
-Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  const Bounds bounds(t, q);
-  const double* cr = bounds.cr;
-  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
-  if (x.p0 > x.p1 || y.p0 > y.p1 || z.p0 > z.p1) return Sweep::kFree;
-  if (x.p1 - x.p0 >= kSweepWidth) return Sweep::kUndecided;
-
-  // The footprint's two axes (the box's x and y axes, horizontal).
-  Axis axes[2];
-  for (int m = 0; m < 2; ++m) {
-    const double L[3] = {q.R[0][m], q.R[1][m], 0.0};
-    axes[m] = rowAxis(L, cr, q.B[m]);
-  }
-  const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
-  const int shift = x.p0 & 7;
-  Band band;
-  for (int by = y.p0 >> 3; by <= (y.p1 >> 3); ++by) {
-    // The brick row's columns: the OR of their words over the possible (P) and the certain (C) z
-    // layers.
-    std::uint64_t colP[8] = {}, colC[8] = {}, any = 0;
-    for (int bz = z.p0 >> 3; bz <= (z.p1 >> 3); ++bz) {
-      const std::uint64_t* bricks =
-          t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(bz));
-      const int k0 = std::max(z.p0, bz * 8) & 7, k1 = std::min(z.p1, bz * 8 + 7) & 7;
-      const int c0 = std::max(z.c0, bz * 8) - bz * 8, c1 = std::min(z.c1, bz * 8 + 7) - bz * 8;
-      for (int bx = 0; bx < nbx; ++bx) {
-        const std::uint64_t* w = bricks + bx * 8;
-        std::uint64_t p = 0, c = 0;
-        for (int k = k0; k <= k1; ++k) p |= w[k];
-        for (int k = c0; k <= c1; ++k) c |= w[k];
-        colP[bx] |= p;
-        colC[bx] |= c;
-        any |= p;
-      }
-    }
-    if (any == 0) continue;
-    for (int j = std::max(y.p0, by * 8); j <= std::min(y.p1, by * 8 + 7); ++j) {
-      const auto row = static_cast<unsigned>(j & 7);
-      const std::uint64_t bitsP = gatherRow(colP, nbx, 1, row) >> shift;
-      if (bitsP == 0) continue;
-      double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-      for (const Axis& ax : axes) narrow(ax, ax.kj * j + ax.k0, pLo, pHi, cLo, cHi);
-      const int p0 = ceilWide(std::max(pLo, -1.0)), p1 = floorWide(std::min(pHi, 1e8));
-      const std::uint64_t touch = bitsP & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0);
-      if (touch == 0) continue;
-      if (j >= y.c0 && j <= y.c1 && z.c0 <= z.c1) {
-        const int c0 = ceilWide(std::max(cLo, -1.0)), c1 = floorWide(std::min(cHi, 1e8));
-        const std::uint64_t bitsC = gatherRow(colC, nbx, 1, row) >> shift;
-        if ((bitsC & bitRange(std::max(c0, x.p0) - x.p0, std::min(c1, x.p1) - x.p0)) != 0) return Sweep::kHit;
-      }
-      if (band.count == Band::kRows) {
-        if (bandHits(t, band, x.p0, z.p0, z.p1, exact)) return Sweep::kHit;
-        band.count = 0;
-      }
-      band.j[band.count] = j;
-      band.k[band.count] = -1;
-      band.bits[band.count++] = touch;
-    }
-  }
-  return bandHits(t, band, x.p0, z.p0, z.p1, exact) ? Sweep::kHit : Sweep::kFree;
-}
-
-Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  const Bounds bounds(t, q);
-  const double* cr = bounds.cr;
-  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
-  if (x.p0 > x.p1 || y.p0 > y.p1 || z.p0 > z.p1) return Sweep::kFree;
-  if (x.p1 - x.p0 >= kSweepWidth) return Sweep::kUndecided;
-
-  // The 12 axes besides the grid's: the box's 3 face normals and the 9 cross products of a grid
-  // axis with a box axis (unit length; a degenerate one is left to the walk). An axis L with
-  // L_x != 0 bounds the cells of a row: i in [t - w, t + w], t = A j + Bk k + C (line axes, the
-  // face normals first). One with L_x == 0 (e_x x v, always) does not depend on i: it bounds the
-  // rows of a layer, j in [t - w, t + w], t = Aj k + Cj, or (L_y == 0 too) the layer itself.
+// The separating axes besides the grid's, in row form. On a unit axis L the cell (i, j, k) and the
+// box overlap iff |L . (cell centre - box centre)| <= reach (the box's half width along L plus the
+// cell's). An axis with L_x != 0 bounds the cells of a row: i in [t - w, t + w], t = A j + Bk k + C
+// (a line; the face normals first). One with L_x == 0 does not depend on i: it bounds the rows of a
+// layer, j in [t - w, t + w], t = Aj k + Cj, or (L_y == 0 too) the layer itself. |L_x| or |L_y|
+// below 1e-12 moves the offset by less than 1e-8 cells over the bitmap: far inside the margin.
+// Every bound comes grown (P: the cells the box may touch) and shrunk (C: overlapped by more than
+// the margin).
+struct Axes {
   struct Line {
     double A, Bk, C, wP, wC;
   };
@@ -215,7 +36,9 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
   Line lines[12];
   RowBound rows[12];
   int nLines = 0, nFaces = 0, nRows = 0;
-  auto add = [&](const double L[3], double r, bool face) {
+
+  // Adds axis L (unit) for the box centre cr (dense-relative), the box's half width r along L.
+  void add(const double L[3], const double cr[3], double r, bool face) noexcept {
     const double reach = r + 0.5 * (std::abs(L[0]) + std::abs(L[1]) + std::abs(L[2]));
     const double k0 = L[0] * (0.5 - cr[0]) + L[1] * (0.5 - cr[1]) + L[2] * (0.5 - cr[2]);
     if (std::abs(L[0]) >= 1e-12) {
@@ -236,44 +59,11 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       b.perLayer = true;
     }
     rows[nRows++] = b;
-  };
-  // A cross product e_a x v_m is degenerate when v_m is within 1e-6 of e_a; e_y x v_m and e_z x v_m
-  // (lines, added when a row first needs them) have L_x = v_m,z / n and -v_m,y / n.
-  for (int m = 0; m < 3; ++m) {
-    for (int a = 0; a < 3; ++a) {
-      if (!(1.0 - q.Q[a][m] * q.Q[a][m] >= 1e-12)) return Sweep::kUndecided;
-    }
-    if (!(q.Q[1][m] >= 1e-12 && q.Q[2][m] >= 1e-12)) return Sweep::kUndecided;
   }
-  // e_a x v_m (unit) and the box's half width along it, B_m1 |R[a][m2]| + B_m2 |R[a][m1]| (the
-  // other two body axes m1, m2) over the normalisation.
-  auto addEdge = [&](int a, int m) {
-    double L[3] = {0.0, 0.0, 0.0};
-    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;  // e_a x v = (.., -v[a2] at a1, v[a1] at a2, ..)
-    const double n = std::sqrt(1.0 - q.Q[a][m] * q.Q[a][m]);
-    L[a1] = -q.R[a2][m] / n;
-    L[a2] = q.R[a1][m] / n;
-    const int m1 = (m + 1) % 3, m2 = (m + 2) % 3;
-    add(L, (q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1]) / n, false);
-  };
-  for (int m = 0; m < 3; ++m) {
-    const double v[3] = {q.R[0][m], q.R[1][m], q.R[2][m]};
-    add(v, q.B[m], true);
-  }
-  for (int m = 0; m < 3; ++m) addEdge(0, m);  // L_x == 0: row bounds
-  bool edgesAdded = false;
 
-  const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
-  const int by0 = y.p0 >> 3, bz0 = z.p0 >> 3;
-  if ((y.p1 >> 3) - by0 >= 8 || (z.p1 >> 3) - bz0 >= 8) return Sweep::kUndecided;
-  std::int8_t clear[64];  // per brick row (bz, by): 1 clear, 0 not, -1 not read yet
-  std::fill(std::begin(clear), std::end(clear), std::int8_t{-1});
-  const int shift = x.p0 & 7;
-  Band band;
-  for (int k = z.p0; k <= z.p1; ++k) {
-    // The rows of this layer the box may touch (P) and may overlap (C).
-    double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
-    bool layerC = k >= z.c0 && k <= z.c1;
+  // Narrows the rows [jP0, jP1] (may touch) and [jC0, jC1] (may be overlapped) of layer k; clears
+  // layerC when no cell of the layer can be overlapped.
+  void narrowRows(int k, double& jP0, double& jP1, double& jC0, double& jC1, bool& layerC) const noexcept {
     for (int r = 0; r < nRows; ++r) {
       const RowBound& b = rows[r];
       if (b.perLayer) {
@@ -288,6 +78,218 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       jC0 = std::max(jC0, tj - b.wC);
       jC1 = std::min(jC1, tj + b.wC);
     }
+  }
+
+  // Narrows the cells [pLo, pHi] and [cLo, cHi] of row (j, k) by lines [from, to).
+  void narrowCells(int from, int to, int j, int k, double& pLo, double& pHi, double& cLo,
+                   double& cHi) const noexcept {
+    for (int a = from; a < to; ++a) {
+      const Line& l = lines[a];
+      const double c = l.A * j + l.Bk * k + l.C;
+      pLo = std::max(pLo, c - l.wP);
+      pHi = std::min(pHi, c + l.wP);
+      cLo = std::max(cLo, c - l.wC);
+      cHi = std::min(cHi, c + l.wC);
+    }
+  }
+};
+
+// Cells along grid axis a whose centre lies within e + 1/2 of the box centre (dense-relative):
+// [p0, p1] grown by the margin, [c0, c1] shrunk, clipped to [0, last].
+struct Range {
+  int p0, p1, c0, c1;
+};
+inline Range gridRange(double c, double e, int last) noexcept {
+  return {std::max(ceilWide(c - e - 1.0 - kMargin), 0), std::min(floorWide(c + e + kMargin), last),
+          std::max(ceilWide(c - e - 1.0 + kMargin), 0), std::min(floorWide(c + e - kMargin), last)};
+}
+
+// Bits [lo, hi] of a word (0 <= lo, hi <= 63; none when lo > hi).
+inline std::uint64_t bitRange(int lo, int hi) noexcept {
+  if (lo > hi) return 0;
+  return (~0ull >> (63 - (hi - lo))) << lo;
+}
+
+// The box centre relative to the dense bitmap and the cells its axis-aligned bounds reach per axis
+// (for an upright box e[2] is its half height).
+struct Bounds {
+  Bounds(const VoxelTree& t, const Query& q) noexcept {
+    const auto& o = t.denseOrigin();
+    const auto& nb = t.denseBricks();
+    for (int a = 0; a < 3; ++a) cr[a] = q.c[a] - o[static_cast<std::size_t>(a)];
+    x = gridRange(cr[0], q.e[0], static_cast<int>(nb[0]) * 8 - 1);
+    y = gridRange(cr[1], q.e[1], static_cast<int>(nb[1]) * 8 - 1);
+    z = gridRange(cr[2], q.e[2], static_cast<int>(nb[2]) * 8 - 1);
+  }
+  // No cell in reach (kFree), too wide for one x-row word (kUndecided), or neither (nullopt).
+  [[nodiscard]] std::optional<Sweep> early() const noexcept {
+    if (x.p0 > x.p1 || y.p0 > y.p1 || z.p0 > z.p1) return Sweep::kFree;
+    if (x.p1 - x.p0 >= kSweepWidth) return Sweep::kUndecided;
+    return std::nullopt;
+  }
+  // The bits of cells [ceil(lo), floor(hi)] (clipped to the x range) of a row, from cell x.p0.
+  [[nodiscard]] std::uint64_t cells(double lo, double hi) const noexcept {
+    const int c0 = std::max(ceilWide(std::max(lo, -1.0)), x.p0),
+              c1 = std::min(floorWide(std::min(hi, 1e8)), x.p1);
+    return bitRange(c0 - x.p0, c1 - x.p0);
+  }
+  double cr[3];
+  Range x, y, z;
+};
+
+// Rows left for FCL's test: occupied cells that may touch the box, with none overlapped.
+struct Band {
+  static constexpr int kRows = 32;
+  int j[kRows], k[kRows];  // k < 0: every possible z layer (upright)
+  std::uint64_t bits[kRows];
+  int count = 0;
+};
+
+// FCL's test on the band's cells: bit b of row r is cell x0 + b; layers [z0, z1] for upright rows
+// (dense-relative cells).
+bool bandHits(const VoxelTree& t, const Band& band, int x0, int z0, int z1, ExactCellTest& exact) {
+  const auto& o = t.denseOrigin();
+  for (int r = 0; r < band.count; ++r) {
+    const int k0 = band.k[r] < 0 ? z0 : band.k[r], k1 = band.k[r] < 0 ? z1 : band.k[r];
+    for (std::uint64_t bits = band.bits[r]; bits != 0; bits &= bits - 1) {
+      const int i = x0 + std::countr_zero(bits);
+      for (int k = k0; k <= k1; ++k) {
+        const int cell[3] = {i + o[0], band.j[r] + o[1], k + o[2]};
+        if (t.occupied(cell[0], cell[1], cell[2]) && exact(cell)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Adds row (j, k) with cells `bits` to the band, testing a full band first: true on a hit.
+bool addBand(Band& band, int j, int k, std::uint64_t bits, const VoxelTree& t, int x0, int z0, int z1,
+             ExactCellTest& exact) {
+  if (band.count == Band::kRows) {
+    if (bandHits(t, band, x0, z0, z1, exact)) return true;
+    band.count = 0;
+  }
+  band.j[band.count] = j;
+  band.k[band.count] = k;
+  band.bits[band.count++] = bits;
+  return false;
+}
+
+// Byte `row` (0..7) of each of n <= 8 words, as consecutive bytes of one word.
+inline std::uint64_t gatherRow(const std::uint64_t* words, int n, int stride, unsigned row) noexcept {
+  const unsigned shift = row * 8;
+  std::uint64_t v = (words[0] >> shift) & 0xFFu;  // n >= 1; the first two unrolled (small boxes)
+  if (n > 1) v |= ((words[stride] >> shift) & 0xFFu) << 8;
+  for (int i = 2; i < n; ++i) v |= ((words[i * stride] >> shift) & 0xFFu) << (8 * i);
+  return v;
+}
+
+}  // namespace
+
+Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  const Bounds bounds(t, q);
+  if (const auto e = bounds.early()) return *e;
+  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
+
+  // The footprint's two axes (the box's x and y axes, horizontal: they bound the rows of every
+  // layer alike).
+  Axes axes;
+  for (int m = 0; m < 2; ++m) {
+    const double L[3] = {q.R[0][m], q.R[1][m], 0.0};
+    axes.add(L, bounds.cr, q.B[m], true);
+  }
+  double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
+  bool layersC = z.c0 <= z.c1;
+  axes.narrowRows(0, jP0, jP1, jC0, jC1, layersC);
+  const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
+  const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
+
+  const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
+  const int shift = x.p0 & 7;
+  Band band;
+  for (int by = j0 >> 3; by <= (j1 >> 3); ++by) {
+    // The brick row's columns: the OR of their words over the possible (P) and the certain (C) z
+    // layers.
+    std::uint64_t colP[8] = {}, colC[8] = {}, any = 0;
+    for (int bz = z.p0 >> 3; bz <= (z.p1 >> 3); ++bz) {
+      const std::uint64_t* bricks =
+          t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(bz));
+      const int k0 = std::max(z.p0, bz * 8) & 7, k1 = std::min(z.p1, bz * 8 + 7) & 7;
+      const int c0 = std::max(z.c0, bz * 8) - bz * 8, c1 = std::min(z.c1, bz * 8 + 7) - bz * 8;
+      for (int bx = 0; bx < nbx; ++bx) {
+        const std::uint64_t* w = bricks + bx * 8;
+        std::uint64_t p = 0, c = 0;
+        for (int k = k0; k <= k1; ++k) p |= w[k];
+        for (int k = c0; k <= c1; ++k) c |= w[k];
+        colP[bx] |= p;
+        colC[bx] |= c;
+        any |= p;
+      }
+    }
+    if (any == 0) continue;
+    for (int j = std::max(j0, by * 8); j <= std::min(j1, by * 8 + 7); ++j) {
+      const auto row = static_cast<unsigned>(j & 7);
+      const std::uint64_t bitsP = gatherRow(colP, nbx, 1, row) >> shift;
+      if (bitsP == 0) continue;
+      double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
+      axes.narrowCells(0, axes.nLines, j, 0, pLo, pHi, cLo, cHi);
+      const std::uint64_t touch = bitsP & bounds.cells(pLo, pHi);
+      if (touch == 0) continue;
+      if (layersC && j >= c0j && j <= c1j &&
+          ((gatherRow(colC, nbx, 1, row) >> shift) & bounds.cells(cLo, cHi)) != 0)
+        return Sweep::kHit;
+      if (addBand(band, j, -1, touch, t, x.p0, z.p0, z.p1, exact)) return Sweep::kHit;
+    }
+  }
+  return bandHits(t, band, x.p0, z.p0, z.p1, exact) ? Sweep::kHit : Sweep::kFree;
+}
+
+Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  const Bounds bounds(t, q);
+  if (const auto e = bounds.early()) return *e;
+  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
+
+  // The 12 axes besides the grid's: the box's 3 face normals and the 9 cross products e_a x v_m of
+  // a grid axis with a box axis (unit length). A cross product is degenerate when v_m is within
+  // 1e-6 of e_a (left to the walk); e_y x v_m and e_z x v_m (lines, added when a row first needs
+  // them) have L_x = v_m,z / n and -v_m,y / n; e_x x v_m has L_x == 0 (row bounds).
+  for (int m = 0; m < 3; ++m) {
+    for (int a = 0; a < 3; ++a) {
+      if (!(1.0 - q.Q[a][m] * q.Q[a][m] >= 1e-12)) return Sweep::kUndecided;
+    }
+    if (!(q.Q[1][m] >= 1e-12 && q.Q[2][m] >= 1e-12)) return Sweep::kUndecided;
+  }
+  Axes axes;
+  // e_a x v_m (unit) and the box's half width along it, B_m1 |R[a][m2]| + B_m2 |R[a][m1]| (the
+  // other two body axes m1, m2) over the normalisation.
+  auto addEdge = [&](int a, int m) {
+    double L[3] = {0.0, 0.0, 0.0};
+    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;  // e_a x v = (.., -v[a2] at a1, v[a1] at a2, ..)
+    const double n = std::sqrt(1.0 - q.Q[a][m] * q.Q[a][m]);
+    L[a1] = -q.R[a2][m] / n;
+    L[a2] = q.R[a1][m] / n;
+    const int m1 = (m + 1) % 3, m2 = (m + 2) % 3;
+    axes.add(L, bounds.cr, (q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1]) / n, false);
+  };
+  for (int m = 0; m < 3; ++m) {
+    const double v[3] = {q.R[0][m], q.R[1][m], q.R[2][m]};
+    axes.add(v, bounds.cr, q.B[m], true);
+  }
+  for (int m = 0; m < 3; ++m) addEdge(0, m);
+  bool edgesAdded = false;
+
+  const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
+  const int by0 = y.p0 >> 3, bz0 = z.p0 >> 3;
+  if ((y.p1 >> 3) - by0 >= 8 || (z.p1 >> 3) - bz0 >= 8) return Sweep::kUndecided;
+  std::int8_t clear[64];  // per brick row (bz, by): 1 clear, 0 not, -1 not read yet
+  std::fill(std::begin(clear), std::end(clear), std::int8_t{-1});
+  const int shift = x.p0 & 7;
+  Band band;
+  for (int k = z.p0; k <= z.p1; ++k) {
+    // The rows of this layer the box may touch (P) and may overlap (C).
+    double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
+    bool layerC = k >= z.c0 && k <= z.c1;
+    axes.narrowRows(k, jP0, jP1, jC0, jC1, layerC);
     const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
     const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
     const std::uint64_t* layer = nullptr;
@@ -315,19 +317,8 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       if (bits == 0) continue;
       // The face normals first: most rows end there.
       double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-      auto narrowBy = [&](int from, int to) {  // lines [from, to)
-        for (int a = from; a < to; ++a) {
-          const Line& l = lines[a];
-          const double c = l.A * j + l.Bk * k + l.C;
-          pLo = std::max(pLo, c - l.wP);
-          pHi = std::min(pHi, c + l.wP);
-          cLo = std::max(cLo, c - l.wC);
-          cHi = std::min(cHi, c + l.wC);
-        }
-      };
-      narrowBy(0, nFaces);
-      int p0 = ceilWide(std::max(pLo, -1.0)), p1 = floorWide(std::min(pHi, 1e8));
-      if ((bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0)) == 0) continue;
+      axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
+      if ((bits & bounds.cells(pLo, pHi)) == 0) continue;
       if (!edgesAdded) {
         for (int m = 0; m < 3; ++m) {
           addEdge(1, m);
@@ -335,22 +326,11 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
         }
         edgesAdded = true;
       }
-      narrowBy(nFaces, nLines);
-      p0 = ceilWide(std::max(pLo, -1.0));
-      p1 = floorWide(std::min(pHi, 1e8));
-      const std::uint64_t touch = bits & bitRange(p0 - x.p0, std::min(p1, x.p1) - x.p0);
+      axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
+      const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
       if (touch == 0) continue;
-      if (layerC && j >= c0j && j <= c1j) {
-        const int c0 = ceilWide(std::max(cLo, -1.0)), c1 = floorWide(std::min(cHi, 1e8));
-        if ((bits & bitRange(std::max(c0, x.p0) - x.p0, std::min(c1, x.p1) - x.p0)) != 0) return Sweep::kHit;
-      }
-      if (band.count == Band::kRows) {
-        if (bandHits(t, band, x.p0, 0, -1, exact)) return Sweep::kHit;
-        band.count = 0;
-      }
-      band.j[band.count] = j;
-      band.k[band.count] = k;
-      band.bits[band.count++] = touch;
+      if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return Sweep::kHit;
+      if (addBand(band, j, k, touch, t, x.p0, 0, -1, exact)) return Sweep::kHit;
     }
   }
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;

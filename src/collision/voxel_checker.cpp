@@ -355,6 +355,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   invRes_ = 1.0 / tree_.resolution();
   field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
+  fieldInvBlock_ = field_.empty() ? 0.0 : 1.0 / field_.cellsPerBlock();  // a power of two: exact
   {
     // The inscribed ball and upright cylinder, shrunk by the margin so that any occupied cell they
     // reach overlaps the box by more than rounding (FCL reports it too), and the circumscribed
@@ -365,6 +366,9 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
       invHalf_[a] = half_[a] > 0.0 ? 1.0 / half_[a] : 1e300;
     }
     const double* B = half_;
+    const auto& bricks = tree_.denseBricks();
+    denseUncached_ =
+        static_cast<double>(bricks[0]) * bricks[1] * bricks[2] * 64.0 > static_cast<double>(kCachedBytes);
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
@@ -428,10 +432,6 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     }
     probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
-  {
-    const auto& b = tree_.denseBricks();
-    prefetch_ = static_cast<double>(b[0]) * b[1] * b[2] * 64.0 > static_cast<double>(kCachedBytes);
-  }
   reachLo_ = -radius_ * invRes_ - 1.0;
   for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
@@ -448,8 +448,7 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   //     box's bounding diameter is up to about 24 cells (22 cells: faster; 27 cells: slower).
   const double across = 2.0 * std::sqrt(half_[0] * half_[0] + half_[1] * half_[1]) + 2.0;
   s.uprightSweep = across < detail::kSweepWidth;
-  const auto& b = tree_.denseBricks();
-  s.uprightMaps = static_cast<double>(b[0]) * b[1] * b[2] * 64.0 <= static_cast<double>(kCachedBytes);
+  s.uprightMaps = !denseUncached_;
   s.rotatedSweep = 2.0 * radius_ * invRes_ <= 24.0;
   return s;
 }
@@ -499,7 +498,7 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
         (u[1] <= reachHi_[1]) & (u[2] <= reachHi_[2])))
     return false;  // also NaN
   if (!field_.empty()) {
-    const double invK = 1.0 / field_.cellsPerBlock();  // a power of two: exact, and no division
+    const double invK = fieldInvBlock_;
     if (field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK)) >
         radius_ + slack_)
       return false;
@@ -509,14 +508,14 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   const bool upright = yawOnly && !hitUpright_.empty();
   const bool maps = !yawOnly || !strategy_.uprightSweep || strategy_.uprightMaps;
   if (maps && centreHits(upright, u)) return true;
-  // 3. Rotation-free: no occupied cell near the upright circumscribed cylinder (yaw only), or no
-  // top-level node whose tight bounds reach the bounding sphere, is free.
+  // 3. Rotation-free: no occupied cell near the upright circumscribed cylinder (yaw only) is free.
   if (yawOnly && maps && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
 
   // The sweep reads the dense bitmap's bricks around the centre: on a bitmap beyond the caches,
   // start loading them (those under the bounding sphere's bounds, at most 3 per axis) while the
   // rotation is computed (ROSExamples: 10% faster; botanbot, whose bitmap is 3.5 MiB: 4% slower).
-  if (prefetch_ && (yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep)) {
+  const bool sweep = yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep;
+  if (denseUncached_ && sweep) {
     const auto& o = tree_.denseOrigin();
     const auto& nb = tree_.denseBricks();
     unsigned lo[3], hi[3];
@@ -538,12 +537,11 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   // The classification's rotation (the exact one is computed only for FCL's test).
   const Query q = makeQuery(pose, u, half_, invHalf_);
 
-  // 4. The inscribed shape moved within the box (before the walk's first step below: it decides
-  // more poses than that step's free answers).
-  const bool sweep = yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep;
+  // 4. The inscribed shape moved within the box (before the walk's first step below, no top-level
+  // node reaching the bounding sphere: it decides more poses than that step's free answers).
   if ((!yawOnly || !sweep) && coreHits(upright, u, q.R)) return true;
 
-  // The row sweep (box_sweep.hpp), where the strategy takes it.
+  // 5. The row sweep (box_sweep.hpp), where the strategy takes it.
   if (sweep) {
     detail::ExactCellTest exact(tree_, pose, box_);
     const detail::Sweep s =
@@ -590,10 +588,10 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   }
   if (nearCount == 0) return false;
 
-  // 5. Probes (probesHit()), where they pay off on this map (see the constructor).
+  // 6. Probes (probesHit()), where they pay off on this map (see the constructor).
   if (probes_ && probesHit(tree_, q)) return true;
 
-  // 6. The walk: the top-level nodes, all classified before any is descended.
+  // 7. The walk: the top-level nodes, all classified before any is descended.
   Walker walker(tree_, q, pose, box_);
   Undecided<TopNode, 64> undecided;
   auto classifyTop = [&](const TopNode& t) {  // true on a certain hit
@@ -636,7 +634,7 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   for (int i = 0; i < undecided.count; ++i) {
     if (walker.node(top, tops[undecided.item[i].index], undecided.item[i].o)) return true;
   }
-  // 7. FCL's test on the cells left undecided.
+  // 8. FCL's test on the cells left undecided.
   return walker.finish();
 }
 

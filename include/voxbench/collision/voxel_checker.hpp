@@ -9,22 +9,24 @@
 //      inscribed cylinder (every yaw), shrunk by the margin, reaching an occupied cell from the
 //      centre means a hit: one bit of a HitMap (the dilation of the occupied cells by the shape);
 //   3. for yaw-only poses, no occupied cell near the upright circumscribed cylinder (one bit of a
-//      kPossible HitMap) means free; no top-level node whose tight bounds reach the bounding sphere
-//      means free;
+//      kPossible HitMap) means free;
 //   4. the same shape moved within the box (the corners, edges and faces of the box shrunk by its
 //      radius) hitting, from the rotated centres, means a hit;
-//   5. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
+//   5. where the strategy takes it (Strategy, on the dense bitmap), the row sweep (box_sweep.hpp)
+//      decides exactly, and steps 6-8 are skipped; otherwise no top-level node whose tight bounds
+//      reach the bounding sphere means free;
+//   6. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
 //      tree's dense bitmap; two points through the tree on large maps with dense blocks), where
 //      they find hits often enough after step 4 on this map to pay (probes());
-//   6. a depth-first walk of the VoxelTree: each reachable child's tight bounds are classified
+//   7. a depth-first walk of the VoxelTree: each reachable child's tight bounds are classified
 //      against the oriented box on the 3 grid axes and the 3 box axes (with a 1e-6-cell margin):
 //      separated (skip), inside (collides: it holds an occupied cell) or neither (descend, after
 //      testing the child's witness cell); all children of a node are classified before any is
 //      descended, the most inside first, so hits are found at the coarsest level that shows them;
-//   7. occupied cells of undecided blocks: separated, centre inside the box (collides), or kept for
+//   8. occupied cells of undecided blocks: separated, centre inside the box (collides), or kept for
 //      FCL's box-box separating-axis test (box_box_sat.hpp), run last, on the cell or on the pruned
 //      leaf it belongs to, with FCL's rotation bit for bit, so that faces touching exactly are
-//      decided as FCL decides them. Steps 4-6 use a fast rotation whose error (~1e-15) is far below
+//      decided as FCL decides them. Steps 4-7 use a fast rotation whose error (~1e-15) is far below
 //      the margin.
 #include <chrono>
 
@@ -109,12 +111,13 @@ class VoxelChecker final : public CollisionChecker {
   double radius_ = 0.0;                     // half the box diagonal, m
   double slack_ = 0.0;                      // clearance margin against rounding, m
   double invRes_ = 0.0;                     // cells per metre
+  double fieldInvBlock_ = 0.0;              // 1 / field_.cellsPerBlock()
   double reachLo_ = 0.0, reachHi_[3] = {};  // grid range of centres whose bounding sphere meets the grid
   double half_[3] = {};                     // the box's half sides, in cells
   double invHalf_[3] = {};                  // 1 / half_
   bool probes_ = false;                     // probe inside the box before walking (chosen per map and box)
   Strategy strategy_;
-  bool prefetch_ = false;  // the dense bitmap is beyond the caches: prefetch the sweep's bricks
+  bool denseUncached_ = false;  // the dense bitmap is beyond the caches (> 8 MiB): no upright maps, prefetch
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
 };
