@@ -207,10 +207,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
                 t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
                 !st.uprightSweep ? "no" : (st.uprightMaps ? "yes (after the hit maps)" : "yes (no hit maps)"),
                 st.rotatedSweep ? "yes" : "no");
-    const auto& df = voxel.field();
-    std::printf("distance field:   %d^3-cell blocks (%.3f m), %zu tiles, %.2f MiB, saturates at %.2f m\n",
-                df.cellsPerBlock(), df.cellsPerBlock() * t.resolution(), df.tileCount(),
-                mib(df.memoryBytes()), df.saturation());
+    std::printf("clearance:        %d^3-cell blocks (%.3f m), %zu distinct tiles of 8^3 blocks, %.2f MiB\n",
+                voxel.clearBlock(), voxel.clearBlock() * t.resolution(), voxel.clearBits().tileCount(),
+                mib(voxel.clearBits().memoryBytes()));
     auto hitMap = [](const collision::HitMap& h) {
       return h.empty() ? std::string("none")
                        : std::to_string(h.cellsPerUnit()) + "-cell units, " +

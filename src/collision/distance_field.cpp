@@ -187,6 +187,43 @@ DistanceField DistanceField::build(const VoxelTree& grid, double saturation, dou
   }
 }
 
+ClearBits::ClearBits(const DistanceField& field, double clearance) {
+  if (field.empty()) return;
+  beyond_ = field.saturation() > clearance;
+  origin_ = field.origin_;
+  extent_ = field.extent_;
+  tileDims_ = field.tileDims_;
+  // Tile 0 is the saturated one (the field's id 0); every tile whose bits are all alike maps to it
+  // or to the shared all-blocked tile 1.
+  Tile saturated{}, blocked{};
+  saturated.fill(beyond_ ? ~std::uint64_t{0} : 0);
+  tiles_ = {saturated, blocked};
+  std::vector<std::uint32_t> remap(field.tiles_.size(), 0);
+  for (std::size_t i = 1; i < field.tiles_.size(); ++i) {
+    Tile t{};
+    for (int z = 0; z < kTile; ++z) {
+      for (int b = 0; b < kTile * kTile; ++b) {
+        if (field.tiles_[i][static_cast<std::size_t>(z * kTile * kTile + b)] * field.unit_ > clearance)
+          t[static_cast<std::size_t>(z)] |= std::uint64_t{1} << b;
+      }
+    }
+    if (t == saturated) {
+      remap[i] = 0;
+    } else if (t == blocked) {
+      remap[i] = 1;
+    } else {
+      remap[i] = static_cast<std::uint32_t>(tiles_.size());
+      tiles_.push_back(t);
+    }
+  }
+  tileIds_.resize(field.tileIds_.size());
+  for (std::size_t i = 0; i < tileIds_.size(); ++i) tileIds_[i] = remap[field.tileIds_[i]];
+}
+
+std::size_t ClearBits::memoryBytes() const noexcept {
+  return sizeof(*this) + tileIds_.capacity() * sizeof(std::uint32_t) + tiles_.capacity() * sizeof(Tile);
+}
+
 std::size_t DistanceField::memoryBytes() const noexcept {
   return sizeof(*this) + tileIds_.capacity() * sizeof(std::uint32_t) + tiles_.capacity() * sizeof(Tile);
 }

@@ -354,8 +354,12 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
   radius_ = 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   invRes_ = 1.0 / tree_.resolution();
-  field_ = DistanceField::build(tree_, radius_ + 0.2, 0.1);
-  fieldInvBlock_ = field_.empty() ? 0.0 : 1.0 / field_.cellsPerBlock();  // a power of two: exact
+  {
+    const DistanceField field = DistanceField::build(tree_, radius_ + 0.2, 0.1);
+    clear_ = ClearBits(field, radius_ + slack_);
+    clearBlock_ = field.empty() ? 0 : field.cellsPerBlock();
+    clearInvBlock_ = field.empty() ? 0.0 : 1.0 / clearBlock_;  // a power of two: exact
+  }
   {
     // The inscribed ball and upright cylinder, shrunk by the margin so that any occupied cell they
     // reach overlaps the box by more than rounding (FCL reports it too), and the circumscribed
@@ -497,11 +501,9 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   if (!((u[0] >= reachLo_) & (u[1] >= reachLo_) & (u[2] >= reachLo_) & (u[0] <= reachHi_[0]) &
         (u[1] <= reachHi_[1]) & (u[2] <= reachHi_[2])))
     return false;  // also NaN
-  if (!field_.empty()) {
-    const double invK = fieldInvBlock_;
-    if (field_.lowerBound(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK)) >
-        radius_ + slack_)
-      return false;
+  if (!clear_.empty()) {
+    const double invK = clearInvBlock_;
+    if (clear_.clear(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK))) return false;
   }
   // 2. Rotation-free hits: the inscribed ball (or, yaw only, the upright cylinder) at the centre.
   const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;

@@ -1,5 +1,5 @@
 // The voxel checker's distance field: a true lower bound on the clearance, checked against brute
-// force on a small random map and against FCL.
+// force on a small random map and against FCL; and its bits against one clearance (ClearBits).
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -111,6 +111,45 @@ TEST(DistanceField, NeverExceedsTheTrueClearanceOnRandomPoints) {
   EXPECT_EQ(df.at(-4 + o[0], -4 + o[1], -4 + o[2]), 0);
 }
 
+TEST(ClearBits, AnswerTheFieldsComparisonOnEveryBlockAndBeyond) {
+  std::vector<std::array<int, 3>> cells;
+  const env::Map map = randomMap(7, cells);
+  const VoxelTree grid = VoxelTree::build(map.tree());
+  for (double minBlock : {0.1, 0.2}) {
+    const DistanceField df = DistanceField::build(grid, 1.2, minBlock);
+    ASSERT_FALSE(df.empty());
+    const int k = df.cellsPerBlock();
+    // Beyond the field's tiles: saturated, so clear for a clearance below the saturation only.
+    for (double clearance : {0.0, 0.35, 0.8, df.saturation() - 1e-9, df.saturation()}) {
+      const ClearBits bits(df, clearance);
+      ASSERT_FALSE(bits.empty());
+      int clear = 0, blocked = 0;
+      // The grid's blocks and a margin beyond the field's reach and its last tiles.
+      const int margin = static_cast<int>(df.saturation() / (k * kRes)) + 2 * DistanceField::kTile;
+      int hi[3];
+      for (int a = 0; a < 3; ++a) hi[a] = grid.dims()[a] / k + margin;
+      for (int z = -margin; z <= hi[2]; ++z) {
+        for (int y = -margin; y <= hi[1]; ++y) {
+          for (int x = -margin; x <= hi[0]; ++x) {
+            const bool expected = df.lowerBound(x, y, z) > clearance;
+            ASSERT_EQ(bits.clear(x, y, z), expected) << "block " << x << "," << y << "," << z << " k " << k;
+            (expected ? clear : blocked) += 1;
+          }
+        }
+      }
+      EXPECT_GT(blocked, 0);
+      if (clearance < df.saturation()) {
+        EXPECT_GT(clear, 0);
+      }
+      EXPECT_EQ(bits.clear(1 << 20, 0, 0), clearance < df.saturation());
+      EXPECT_EQ(bits.clear(0, -(1 << 20), 0), clearance < df.saturation());
+      // One bit per block and shared uniform tiles: well under the field's bytes.
+      EXPECT_LT(bits.memoryBytes() * 4, df.memoryBytes());
+      EXPECT_LE(bits.tileCount(), df.tileCount() + 1);
+    }
+  }
+}
+
 TEST(DistanceField, APoseJustBeyondTheBoundIsFreeForFcl) {
   auto tree = std::make_shared<octomap::OcTree>(kRes);
   occupy(*tree, 0, 0, 0);
@@ -119,17 +158,17 @@ TEST(DistanceField, APoseJustBeyondTheBoundIsFreeForFcl) {
   const core::BoxSize box{1.5, 1.5, 0.5};
   const FclChecker fcl(map, box);
   const VoxelChecker voxel(map, box);
-  const DistanceField& df = voxel.field();
-  ASSERT_FALSE(df.empty());
+  const ClearBits& bits = voxel.clearBits();
+  ASSERT_FALSE(bits.empty());
   const double radius = 0.5 * std::sqrt(1.5 * 1.5 * 2 + 0.25);
-  const int k = df.cellsPerBlock();
+  const int k = voxel.clearBlock();
   // Walk away from the cell along x until the centre's block clears the bounding sphere.
   double firstFree = -1;
   for (double x = 0.05; x < 4.0; x += 0.001) {
     const int b = static_cast<int>(std::floor((x - voxel.tree().boundary(0, 0)) / kRes / k));
     const int b1 = static_cast<int>(std::floor((0.05 - voxel.tree().boundary(1, 0)) / kRes / k));
     const int b2 = static_cast<int>(std::floor((0.05 - voxel.tree().boundary(2, 0)) / kRes / k));
-    if (df.lowerBound(b, b1, b2) > radius) {
+    if (bits.clear(b, b1, b2)) {
       firstFree = x;
       break;
     }
@@ -155,17 +194,16 @@ TEST_P(BundledMap, FreeAnswersFromTheBoundAgreeWithFcl) {
   const core::BoxSize box{1.5, 1.5, 0.5};
   const FclChecker fcl(map.value(), box);
   const VoxelChecker voxel(map.value(), box);
-  const DistanceField& df = voxel.field();
+  const ClearBits& bits = voxel.clearBits();
   const VoxelTree& g = voxel.tree();
-  const double radius = 0.5 * std::sqrt(1.5 * 1.5 * 2 + 0.25);
-  const double k = df.cellsPerBlock();
+  const double k = voxel.clearBlock();
   int cleared = 0;
   for (const PoseSample& s : samplePoses(map.value(), box, 20000, 21)) {
     int b[3];
     const double p[3] = {s.pose.x, s.pose.y, s.pose.z};
     for (int a = 0; a < 3; ++a)
       b[a] = static_cast<int>(std::floor((p[a] - g.boundary(a, 0)) / g.resolution() / k));
-    if (df.lowerBound(b[0], b[1], b[2]) <= radius) continue;
+    if (!bits.clear(b[0], b[1], b[2])) continue;
     ++cleared;
     ASSERT_FALSE(fcl.collides(s.pose)) << poseKindName(s.kind);
   }

@@ -7,6 +7,9 @@
 //                            (sqrt(sum max(|d|-1, 0)^2) blocks: no point of one block is closer
 //                            to any point of the other) into sparse 8^3-block tiles.
 //   lowerBound()           - metres: no occupied cell is closer than this to any point of the block.
+//   ClearBits              - the field against one clearance, one bit per block: what a query's
+//                            first test reads, in an eighth of the field's memory (nav2: 1.3 MiB
+//                            -> 0.1 MiB, within the caches that the field's random reads missed).
 //
 // Values are uint8 counts of unit() metres, rounded down (a true lower bound, also after
 // floating-point rounding); 255 means "at least saturation()". Blocks far from every occupied block
@@ -19,6 +22,7 @@
 namespace voxbench::collision {
 
 class VoxelTree;
+class ClearBits;
 
 class DistanceField {
  public:
@@ -59,6 +63,7 @@ class DistanceField {
   [[nodiscard]] std::size_t memoryBytes() const noexcept;
 
  private:
+  friend class ClearBits;
   using Tile = std::array<std::uint8_t, kTile * kTile * kTile>;
   int cellsPerBlock_ = 0, log2_ = 0;
   double unit_ = 0.0;
@@ -67,6 +72,39 @@ class DistanceField {
   std::array<std::size_t, 3> tileDims_{};
   std::vector<std::uint32_t> tileIds_;  // 0 = saturated
   std::vector<Tile> tiles_;             // tiles_[0] unused
+};
+
+/// Where a DistanceField's bound exceeds `clearance`: the same blocks, tiles and block coordinates,
+/// one bit per block. Tiles with every bit alike share one copy.
+class ClearBits {
+ public:
+  ClearBits() = default;
+  ClearBits(const DistanceField& field, double clearance);
+
+  [[nodiscard]] bool empty() const noexcept { return tiles_.empty(); }
+  /// True when field.lowerBound(bx, by, bz) > clearance.
+  [[nodiscard]] bool clear(int bx, int by, int bz) const noexcept {
+    const unsigned x = static_cast<unsigned>(bx - origin_[0]), y = static_cast<unsigned>(by - origin_[1]),
+                   z = static_cast<unsigned>(bz - origin_[2]);
+    if (x >= extent_[0] || y >= extent_[1] || z >= extent_[2]) return beyond_;
+    const std::uint32_t id =
+        tileIds_[(x / kTile) +
+                 tileDims_[0] * ((y / kTile) + tileDims_[1] * static_cast<std::size_t>(z / kTile))];
+    return ((tiles_[id][z % kTile] >> ((y % kTile) * kTile + x % kTile)) & 1u) != 0;
+  }
+  /// Tiles stored (the shared all-clear and all-blocked ones included).
+  [[nodiscard]] std::size_t tileCount() const noexcept { return tiles_.size(); }
+  [[nodiscard]] std::size_t memoryBytes() const noexcept;
+
+ private:
+  static constexpr int kTile = DistanceField::kTile;
+  using Tile = std::array<std::uint64_t, kTile>;  // one word per z layer, bit y * 8 + x
+  bool beyond_ = false;                           // the answer beyond the field's tiles (saturated)
+  std::array<int, 3> origin_{};
+  std::array<unsigned, 3> extent_{};
+  std::array<std::size_t, 3> tileDims_{};
+  std::vector<std::uint32_t> tileIds_;
+  std::vector<Tile> tiles_;  // tiles_[0]: the saturated one
 };
 
 }  // namespace voxbench::collision

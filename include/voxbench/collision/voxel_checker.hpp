@@ -4,7 +4,7 @@
 //
 // How a query works (every step exact; ties go to FCL's own arithmetic):
 //   1. rotation-free: a conservative clearance field (DistanceField) at the centre beyond the
-//      box's bounding sphere means free;
+//      box's bounding sphere means free (one bit of ClearBits);
 //   2. rotation-free: the box's inscribed ball (any rotation) or, for yaw-only poses, its upright
 //      inscribed cylinder (every yaw), shrunk by the margin, reaching an occupied cell from the
 //      centre means a hit: one bit of a HitMap (the dilation of the occupied cells by the shape);
@@ -61,13 +61,15 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] core::BoxSize box() const noexcept override { return box_; }
   [[nodiscard]] std::string_view name() const noexcept override { return "voxel"; }
   [[nodiscard]] std::size_t memoryBytes() const noexcept override {
-    return tree_.memoryBytes() + field_.memoryBytes() + hitBall_.memoryBytes() + hitUpright_.memoryBytes() +
+    return tree_.memoryBytes() + clear_.memoryBytes() + hitBall_.memoryBytes() + hitUpright_.memoryBytes() +
            nearUpright_.memoryBytes();
   }
 
   [[nodiscard]] const VoxelTree& tree() const noexcept { return tree_; }
-  /// The clearance field used for quick free answers.
-  [[nodiscard]] const DistanceField& field() const noexcept { return field_; }
+  /// The quick free answers: the blocks of the clearance field (DistanceField) whose bound exceeds
+  /// the box's bounding sphere, `clearBlock()` cells a side (0 when there is none).
+  [[nodiscard]] const ClearBits& clearBits() const noexcept { return clear_; }
+  [[nodiscard]] int clearBlock() const noexcept { return clearBlock_; }
   /// Hit certificates: the box's inscribed ball (any rotation) and, for yaw-only poses, its upright
   /// inscribed cylinder, in grid cells less the classification margin.
   [[nodiscard]] const HitMap& hitBall() const noexcept { return hitBall_; }
@@ -101,7 +103,8 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] Strategy defaultStrategy() const noexcept;
 
   VoxelTree tree_;
-  DistanceField field_;
+  ClearBits clear_;
+  int clearBlock_ = 0;
   HitMap hitBall_, hitUpright_, nearUpright_;
   bool ballIsCell_ = false;  // the inscribed ball reaches no other cell: probe tree_.occupied() instead
   // Centres, in body coordinates (cells), of the inscribed ball (cylinder) translated within the
@@ -111,7 +114,7 @@ class VoxelChecker final : public CollisionChecker {
   double radius_ = 0.0;                     // half the box diagonal, m
   double slack_ = 0.0;                      // clearance margin against rounding, m
   double invRes_ = 0.0;                     // cells per metre
-  double fieldInvBlock_ = 0.0;              // 1 / field_.cellsPerBlock()
+  double clearInvBlock_ = 0.0;              // 1 / clearBlock_
   double reachLo_ = 0.0, reachHi_[3] = {};  // grid range of centres whose bounding sphere meets the grid
   double half_[3] = {};                     // the box's half sides, in cells
   double invHalf_[3] = {};                  // 1 / half_
