@@ -184,6 +184,23 @@ inline std::uint64_t gatherRow(const std::uint64_t* words, int n, int stride, un
   return v;
 }
 
+// The rows (bit r: row r of a brick row, 0..7) of which any of n words at `stride` holds a bit.
+inline unsigned rowsWithBits(const std::uint64_t* words, int n, int stride) noexcept {
+  std::uint64_t any = 0;
+  for (int i = 0; i < n; ++i) any |= words[i * stride];
+  any |= any >> 4;  // each byte's bits into its lowest
+  any |= any >> 2;
+  any |= any >> 1;
+  // Byte r's lowest bit to bit 56 + r (the partial products never overlap, so nothing carries).
+  return static_cast<unsigned>(((any & 0x0101010101010101ull) * 0x0102040810204080ull) >> 56);
+}
+
+// Rows [lo, hi] of brick row b as bits 0..7 (none when they miss it).
+inline unsigned rowSpan(int lo, int hi, int b) noexcept {
+  const int l = std::max(lo - b * 8, 0), h = std::min(hi - b * 8, 7);
+  return l > h ? 0u : ((0xFFu >> (7 - (h - l))) << l) & 0xFFu;
+}
+
 }  // namespace
 
 Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
@@ -227,8 +244,9 @@ Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       }
     }
     if (any == 0) continue;
-    for (int j = std::max(j0, by * 8); j <= std::min(j1, by * 8 + 7); ++j) {
-      const auto row = static_cast<unsigned>(j & 7);
+    for (unsigned rows = rowsWithBits(colP, nbx, 1) & rowSpan(j0, j1, by); rows != 0; rows &= rows - 1) {
+      const auto row = static_cast<unsigned>(std::countr_zero(rows));
+      const int j = by * 8 + static_cast<int>(row);
       const std::uint64_t bitsP = gatherRow(colP, nbx, 1, row) >> shift;
       if (bitsP == 0) continue;
       double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
@@ -279,10 +297,6 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
   bool edgesAdded = false;
 
   const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
-  const int by0 = y.p0 >> 3, bz0 = z.p0 >> 3;
-  if ((y.p1 >> 3) - by0 >= 8 || (z.p1 >> 3) - bz0 >= 8) return Sweep::kUndecided;
-  std::int8_t clear[64];  // per brick row (bz, by): 1 clear, 0 not, -1 not read yet
-  std::fill(std::begin(clear), std::end(clear), std::int8_t{-1});
   const int shift = x.p0 & 7;
   Band band;
   for (int k = z.p0; k <= z.p1; ++k) {
@@ -292,45 +306,35 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
     axes.narrowRows(k, jP0, jP1, jC0, jC1, layerC);
     const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
     const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
-    const std::uint64_t* layer = nullptr;
-    int layerBy = -1;
-    for (int j = j0; j <= j1; ++j) {
-      if ((j >> 3) != layerBy) {
-        layerBy = j >> 3;
-        const std::uint64_t* bricks = t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(layerBy),
-                                                   static_cast<unsigned>(k >> 3));
-        // A clear brick row (most of them next to a surface) skips its 8 rows at once; each is
-        // read once per query.
-        std::int8_t& known = clear[((k >> 3) - bz0) * 8 + (layerBy - by0)];
-        if (known < 0) {
-          std::uint64_t any = 0;
-          for (int w = 0; w < nbx * 8; ++w) any |= bricks[w];
-          known = any == 0 ? 1 : 0;
+    if (j0 > j1) continue;
+    for (int by = j0 >> 3; by <= (j1 >> 3); ++by) {
+      // The layer's words in this brick row, and the rows among them that hold a bit (most rows
+      // next to a surface hold none: they cost nothing).
+      const std::uint64_t* layer =
+          t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(k >> 3)) +
+          (k & 7);
+      for (unsigned rows = rowsWithBits(layer, nbx, 8) & rowSpan(j0, j1, by); rows != 0; rows &= rows - 1) {
+        const auto row = static_cast<unsigned>(std::countr_zero(rows));
+        const int j = by * 8 + static_cast<int>(row);
+        const std::uint64_t bits = gatherRow(layer, nbx, 8, row) >> shift;
+        if (bits == 0) continue;
+        // The face normals first: most rows end there.
+        double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
+        axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
+        if ((bits & bounds.cells(pLo, pHi)) == 0) continue;
+        if (!edgesAdded) {
+          for (int m = 0; m < 3; ++m) {
+            addEdge(1, m);
+            addEdge(2, m);
+          }
+          edgesAdded = true;
         }
-        if (known == 1) {
-          j = layerBy * 8 + 7;
-          continue;
-        }
-        layer = bricks + (k & 7);
+        axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
+        const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
+        if (touch == 0) continue;
+        if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return Sweep::kHit;
+        if (addBand(band, j, k, touch, t, x.p0, 0, -1, exact)) return Sweep::kHit;
       }
-      const std::uint64_t bits = gatherRow(layer, nbx, 8, static_cast<unsigned>(j & 7)) >> shift;
-      if (bits == 0) continue;
-      // The face normals first: most rows end there.
-      double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-      axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
-      if ((bits & bounds.cells(pLo, pHi)) == 0) continue;
-      if (!edgesAdded) {
-        for (int m = 0; m < 3; ++m) {
-          addEdge(1, m);
-          addEdge(2, m);
-        }
-        edgesAdded = true;
-      }
-      axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
-      const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
-      if (touch == 0) continue;
-      if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return Sweep::kHit;
-      if (addBand(band, j, k, touch, t, x.p0, 0, -1, exact)) return Sweep::kHit;
     }
   }
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;
