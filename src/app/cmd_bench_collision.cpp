@@ -132,6 +132,53 @@ void printKinds(const std::vector<collision::PoseSample>& poses, const std::vect
   }
 }
 
+// The strategy's name as `bench collision` prints it.
+std::string strategyName(const collision::VoxelChecker::Strategy& st) {
+  if (!st.uprightSweep && !st.rotatedSweep) return "walk";
+  std::string name = st.uprightSweep ? (st.uprightMaps ? "upright sweep" : "upright sweep, no maps") : "";
+  if (st.rotatedSweep) name += name.empty() ? "rotated sweep" : " + rotated";
+  return name;
+}
+
+// Times the voxel checker under every strategy, in turns on the same poses (the default one's
+// checker is `voxel`); false when two of them disagree on a pose.
+bool compareStrategies(const env::Map& map, const core::BoxSize& box, const collision::VoxelChecker& voxel,
+                       const std::vector<collision::PoseSample>& poses) {
+  using Strategy = collision::VoxelChecker::Strategy;
+  const Strategy all[] = {{false, true, false}, {true, true, false}, {true, false, false},
+                          {false, true, true},  {true, true, true},  {true, false, true}};
+  std::vector<std::unique_ptr<collision::VoxelChecker>> own;
+  std::vector<const collision::CollisionChecker*> checkers{&voxel};
+  std::vector<std::string> names{strategyName(voxel.strategy()) + " (default)"};
+  for (const Strategy& st : all) {
+    auto c = std::make_unique<collision::VoxelChecker>(map, box, st);
+    if (c->strategy() == voxel.strategy()) continue;  // the default, or what this map turns it into
+    bool seen = false;
+    for (const auto& o : own) seen = seen || o->strategy() == c->strategy();
+    if (seen) continue;
+    names.push_back(strategyName(c->strategy()));
+    checkers.push_back(c.get());
+    own.push_back(std::move(c));
+  }
+  std::vector<std::vector<char>> answers;
+  const auto timings = measure(checkers, std::vector<bool>(checkers.size(), true), poses, answers);
+  std::size_t disagreements = 0;
+  for (std::size_t c = 1; c < checkers.size(); ++c) {
+    for (std::size_t i = 0; i < poses.size(); ++i) disagreements += answers[c][i] != answers[0][i] ? 1 : 0;
+  }
+  std::printf(
+      "poses:            %zu, %.1f%% collide; strategies timed in turns (latency includes ~28 ns of "
+      "timer)\n",
+      poses.size(), 100.0 * static_cast<double>(timings[0].collisions) / static_cast<double>(poses.size()));
+  for (std::size_t c = 0; c < checkers.size(); ++c) {
+    std::printf("%-42s %10.0f checks/s   %5.2f x the default\n", names[c].c_str(), timings[c].checksPerSecond,
+                timings[c].checksPerSecond / timings[0].checksPerSecond);
+    printKinds(poses, answers[0], timings[c], nullptr);
+  }
+  std::printf("disagreements:    %zu (between strategies)\n", disagreements);
+  return disagreements == 0;
+}
+
 }  // namespace
 
 void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
@@ -142,6 +189,7 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     double resolution = 0.2;
     std::size_t pillars = 20000;
     bool voxelOnly = false;
+    bool strategies = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = benchCommand(app)->add_subcommand(
@@ -160,6 +208,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--seed", opt->seed, "Pose sampling seed")->capture_default_str();
   cmd->add_flag("--voxel-only", opt->voxelOnly,
                 "Time only the voxel checker (no FCL run, no agreement check; for profiling)");
+  cmd->add_flag("--strategies", opt->strategies,
+                "Time the voxel checker under each of its strategies instead of FCL, in turns on the same "
+                "poses, and check that they agree (which one this map and box should take)");
   cmd->callback([opt, &exitCode] {
     exitCode = kExitFailure;
     auto box = collision::parseBoxSize(opt->box);
@@ -225,6 +276,10 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     }
     const auto poses = collision::samplePoses(*map, box.value(), opt->poses, opt->seed);
     std::vector<std::vector<char>> answers;
+    if (opt->strategies) {
+      exitCode = compareStrategies(*map, box.value(), voxel, poses) ? kExitOk : kExitFailure;
+      return;
+    }
     if (opt->voxelOnly) {
       const Timing tv = measure({&voxel}, {true}, poses, answers)[0];
       const std::vector<char>& voxelAnswers = answers[0];

@@ -15,8 +15,9 @@
 //
 // The rows' bits come from the dense bitmap's 8^3-cell bricks (one cache line each), a handful per
 // query. Only rows that hold a bit are visited: per brick row (and layer), the OR of its words gives
-// them at once (next to a surface most rows hold none; botanbot: 51 rows a query, 2 with bits). Boxes whose bounds are wider than kSweepWidth cells along x or y, and rotations with an
-// edge within 1e-6 of a grid axis (a degenerate cross product), are left to the tree walk.
+// them at once (next to a surface most rows hold none; botanbot: 51 rows a query, 2 with bits). Boxes whose
+// bounds are wider than kSweepWidth cells along x or y, and rotations with an edge within 1e-6 of a grid axis
+// (a degenerate cross product), are left to the tree walk.
 #include "box_query.hpp"
 
 namespace voxbench::collision::detail {

@@ -151,6 +151,15 @@ TEST_F(Cli, AStoredTrialReRunsFromItsSeedAndSaysWhetherItReproduced) {
   EXPECT_NE(missing.output.find("no run 5 of FMT"), std::string::npos) << missing.output;
 }
 
+TEST_F(Cli, BenchCollisionTimesEveryStrategyAndChecksThatTheyAgree) {
+  const Outcome o = run("bench collision --map " + map_.string() + " --poses 4000 --strategies");
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("(default)"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("\nwalk "), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("rotated sweep"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("disagreements:    0 (between strategies)"), std::string::npos) << o.output;
+}
+
 TEST_F(Cli, UsageErrorsExitWithCodeTwo) {
   EXPECT_EQ(run("run").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

@@ -90,6 +90,12 @@ TEST(Agreement, TheRowSweepsAreChosenFromTheBoxSizeInCells) {
   EXPECT_TRUE(robot.strategy().uprightSweep);
   EXPECT_TRUE(robot.strategy().uprightMaps);  // a small map: its hit maps stay in cache
   EXPECT_TRUE(robot.strategy().rotatedSweep);
+  // 25 x 20 x 5 cells: a bounding diameter of 32.4 cells, within the rotated sweep's 36; 30 x 30 x 5
+  // cells (42.7) is beyond it, but the upright sweep still takes it (44.4 cells across < 57).
+  const VoxelChecker mid(map.value(), {2.5, 2.0, 0.5}), wide(map.value(), {3.0, 3.0, 0.5});
+  EXPECT_TRUE(mid.strategy().rotatedSweep);
+  EXPECT_TRUE(wide.strategy().uprightSweep);
+  EXPECT_FALSE(wide.strategy().rotatedSweep);
   EXPECT_FALSE(big.strategy().uprightSweep);
   EXPECT_FALSE(big.strategy().rotatedSweep);
 }
