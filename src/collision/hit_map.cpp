@@ -142,8 +142,9 @@ HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double rad
     std::vector<std::uint64_t> any(words, 0);
     const std::size_t layerBricks = static_cast<std::size_t>(bdims[0]) * bdims[1];
     std::vector<std::uint32_t> index(8 * layerBricks, 0);  // one layer of superbricks
-    std::vector<std::uint32_t> top(topCount, 0), tables;
-    std::vector<Brick> bricks;
+    std::vector<std::uint32_t> top(topCount, 0);
+    decltype(HitMap::tables_) tables;
+    decltype(HitMap::bricks_) bricks;
     Layout layout;
     std::size_t work = 0;
     auto bytes = [&] {

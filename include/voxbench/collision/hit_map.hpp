@@ -34,6 +34,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "voxbench/core/huge_pages.hpp"
+
 namespace voxbench::collision {
 
 class VoxelTree;
@@ -117,8 +119,9 @@ class HitMap {
   std::array<unsigned, 3> dims_{};
   std::array<unsigned, 3> topDims_{};  // superbricks per axis
   std::vector<std::uint32_t> top_;     // per superbrick: 0 clear, 1 set, 2 + table
-  std::vector<std::uint32_t> tables_;  // 512 per table, per brick: 0 clear, 1 set, 2 + brick
-  std::vector<Brick> bricks_;
+  std::vector<std::uint32_t, core::HugePageAllocator<std::uint32_t>>
+      tables_;  // 512 per table, per brick: 0 clear, 1 set, 2 + brick
+  std::vector<Brick, core::HugePageAllocator<Brick>> bricks_;
   Layout layout_;
 };
 

@@ -30,6 +30,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "voxbench/core/huge_pages.hpp"
+
 namespace octomap {
 class OcTree;
 }
@@ -219,12 +221,13 @@ class VoxelTree {
   std::array<std::vector<double>, 3> boundaries_{};
   std::vector<std::uint32_t> root_;
   std::vector<std::uint64_t> rootBits_;
-  std::array<std::vector<Node>, kMaxLevels> nodes_{};
-  std::vector<std::uint64_t> blocks_;
+  std::array<std::vector<Node, core::HugePageAllocator<Node>>, kMaxLevels> nodes_{};
+  std::vector<std::uint64_t, core::HugePageAllocator<std::uint64_t>> blocks_;
   std::size_t occupiedCells_ = 0;
   std::unordered_map<std::uint64_t, std::uint8_t> coarseLeaves_;  // lowest cell -> log2(side)
   std::uint32_t coarseSizes_ = 0;                                 // bit s: some leaf has side 2^s
-  std::vector<std::uint64_t> dense_;  // bricks of 8^3 cells from denseLo_ (see denseBrick())
+  std::vector<std::uint64_t, core::HugePageAllocator<std::uint64_t>>
+      dense_;  // bricks of 8^3 cells from denseLo_ (see denseBrick())
   std::array<int, 3> denseLo_{};
   std::array<unsigned, 3> denseDims_{};    // cells covered, per axis
   std::array<unsigned, 3> denseBricks_{};  // bricks per axis
