@@ -201,6 +201,19 @@ inline unsigned rowSpan(int lo, int hi, int b) noexcept {
   return l > h ? 0u : ((0xFFu >> (7 - (h - l))) << l) & 0xFFu;
 }
 
+// Calls hit(j, bits) for each row j in [j0, j1] of brick row `by` whose bits (n words at `stride`,
+// from cell `shift` of the first) are not all clear, until it returns true; true when it did.
+template <typename Hit>
+bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, int by, int j0, int j1,
+                     Hit&& hit) {
+  for (unsigned rows = rowsWithBits(words, n, stride) & rowSpan(j0, j1, by); rows != 0; rows &= rows - 1) {
+    const auto row = static_cast<unsigned>(std::countr_zero(rows));
+    const std::uint64_t bits = gatherRow(words, n, stride, row) >> shift;
+    if (bits != 0 && hit(by * 8 + static_cast<int>(row), bits)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
@@ -244,20 +257,17 @@ Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       }
     }
     if (any == 0) continue;
-    for (unsigned rows = rowsWithBits(colP, nbx, 1) & rowSpan(j0, j1, by); rows != 0; rows &= rows - 1) {
-      const auto row = static_cast<unsigned>(std::countr_zero(rows));
-      const int j = by * 8 + static_cast<int>(row);
-      const std::uint64_t bitsP = gatherRow(colP, nbx, 1, row) >> shift;
-      if (bitsP == 0) continue;
+    const bool hit = forRowsWithBits(colP, nbx, 1, shift, by, j0, j1, [&](int j, std::uint64_t bitsP) {
       double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
       axes.narrowCells(0, axes.nLines, j, 0, pLo, pHi, cLo, cHi);
       const std::uint64_t touch = bitsP & bounds.cells(pLo, pHi);
-      if (touch == 0) continue;
+      if (touch == 0) return false;
       if (layersC && j >= c0j && j <= c1j &&
-          ((gatherRow(colC, nbx, 1, row) >> shift) & bounds.cells(cLo, cHi)) != 0)
-        return Sweep::kHit;
-      if (addBand(band, j, -1, touch, t, x.p0, z.p0, z.p1, exact)) return Sweep::kHit;
-    }
+          ((gatherRow(colC, nbx, 1, static_cast<unsigned>(j & 7)) >> shift) & bounds.cells(cLo, cHi)) != 0)
+        return true;
+      return addBand(band, j, -1, touch, t, x.p0, z.p0, z.p1, exact);
+    });
+    if (hit) return Sweep::kHit;
   }
   return bandHits(t, band, x.p0, z.p0, z.p1, exact) ? Sweep::kHit : Sweep::kFree;
 }
@@ -313,15 +323,11 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       const std::uint64_t* layer =
           t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(k >> 3)) +
           (k & 7);
-      for (unsigned rows = rowsWithBits(layer, nbx, 8) & rowSpan(j0, j1, by); rows != 0; rows &= rows - 1) {
-        const auto row = static_cast<unsigned>(std::countr_zero(rows));
-        const int j = by * 8 + static_cast<int>(row);
-        const std::uint64_t bits = gatherRow(layer, nbx, 8, row) >> shift;
-        if (bits == 0) continue;
+      const bool hit = forRowsWithBits(layer, nbx, 8, shift, by, j0, j1, [&](int j, std::uint64_t bits) {
         // The face normals first: most rows end there.
         double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
         axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
-        if ((bits & bounds.cells(pLo, pHi)) == 0) continue;
+        if ((bits & bounds.cells(pLo, pHi)) == 0) return false;
         if (!edgesAdded) {
           for (int m = 0; m < 3; ++m) {
             addEdge(1, m);
@@ -331,10 +337,11 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
         }
         axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
         const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
-        if (touch == 0) continue;
-        if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return Sweep::kHit;
-        if (addBand(band, j, k, touch, t, x.p0, 0, -1, exact)) return Sweep::kHit;
-      }
+        if (touch == 0) return false;
+        if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return true;
+        return addBand(band, j, k, touch, t, x.p0, 0, -1, exact);
+      });
+      if (hit) return Sweep::kHit;
     }
   }
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;
