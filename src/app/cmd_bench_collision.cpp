@@ -2,7 +2,8 @@
 // `voxbench bench collision --synthetic 1000x1000 [--resolution 0.2]`: FCL and the voxel checker
 // on the same seeded poses in one process; prints speed, latency, disagreements, build time and
 // memory. Exits 1 on any disagreement. --voxel-only times the voxel checker alone (no FCL, no
-// agreement check): quick runs while profiling.
+// agreement check): quick runs while profiling. --strategies times the voxel checker under each of
+// its strategies in turns instead of FCL, and exits 1 if two of them disagree.
 #include <algorithm>
 #include <array>
 #include <chrono>

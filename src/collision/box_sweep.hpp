@@ -14,17 +14,17 @@
 // of all its z layers are ORed into one first.
 //
 // The rows' bits come from the dense bitmap's 8^3-cell bricks (one cache line each), a handful per
-// query. Only rows that hold a bit are visited: per brick row (and layer), the OR of its words gives
-// them at once (next to a surface most rows hold none; botanbot: 51 rows a query, 2 with bits). Boxes whose
-// bounds are wider than kSweepWidth cells along x or y, and rotations with an edge within 1e-6 of a grid axis
-// (a degenerate cross product), are left to the tree walk.
+// query. Only rows that hold a bit are visited: per brick row (and layer), the OR of its words
+// gives them at once (next to a surface most rows hold none; botanbot: 51 rows a query, 2 with
+// bits). Boxes whose bounds are wider than kSweepWidth cells along x (one row word), and rotations
+// with an edge within 1e-6 of a grid axis (a degenerate cross product), are left to the tree walk.
 #include "box_query.hpp"
 
 namespace voxbench::collision::detail {
 
 enum class Sweep { kHit, kFree, kUndecided };
 
-/// Widest axis-aligned bounds (cells, along x and along y) a sweep takes.
+/// Widest axis-aligned bounds (cells, along x) a sweep takes.
 inline constexpr int kSweepWidth = 57;
 
 /// A yaw-only pose's box (q.R a rotation about z). Needs tree.denseBitmap().

@@ -375,6 +375,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
         static_cast<double>(bricks[0]) * bricks[1] * bricks[2] * 64.0 > static_cast<double>(kCachedBytes);
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
+    if (!strategy_.uprightSweep) strategy_.uprightMaps = true;  // the walk reads them in any case
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
     hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
                              kHitMapBytes);

@@ -59,6 +59,12 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclForABoxThatHoldsWholeBlocksOnTheForest
   expectAgreement("forest_gen_forest0.bt", {3.0, 2.0, 1.2}, 10000, 13);
 }
 
+// 70 cells tall: the forced rotated sweep reads up to 10 brick rows along y and z (the row word
+// limits only x), and leaves the rotations wider than that along x to the walk.
+TEST(Agreement, VoxelCheckerAnswersLikeFclForATallMastOnTheForestMap) {
+  expectAgreement("forest_gen_forest0.bt", {0.4, 0.4, 7.0}, 6000, 15);
+}
+
 TEST(Agreement, VoxelCheckerAnswersLikeFclForAThinPoleThatProbesTheForestMap) {
   expectAgreement("forest_gen_forest0.bt", {0.2, 0.2, 2.0}, 10000, 14);
 }
@@ -82,7 +88,7 @@ TEST(Agreement, TheProbeChoiceIsMadeTheSameWayEveryTimeAndDiffersBetweenTheBundl
 
 // The row sweeps are chosen from the box's size in cells: the quick-config robot on the 0.1 m
 // forest map takes both (21.8 cells across), a 6 m box neither (too wide for one x-row word and
-// beyond the rotated sweep's 24 cells).
+// beyond the rotated sweep's 36 cells).
 TEST(Agreement, TheRowSweepsAreChosenFromTheBoxSizeInCells) {
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/forest_gen_forest0.bt");
   ASSERT_TRUE(map.ok()) << map.error().describe();

@@ -145,7 +145,7 @@ TEST(ClearBits, AnswerTheFieldsComparisonOnEveryBlockAndBeyond) {
       EXPECT_EQ(bits.clear(0, -(1 << 20), 0), clearance < df.saturation());
       // One bit per block and shared uniform tiles: well under the field's bytes.
       EXPECT_LT(bits.memoryBytes() * 4, df.memoryBytes());
-      EXPECT_LE(bits.tileCount(), df.tileCount() + 1);
+      EXPECT_LE(bits.tileCount(), df.tileCount() + 2);  // the two shared tiles and every mixed one
     }
   }
 }

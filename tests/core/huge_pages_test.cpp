@@ -15,12 +15,21 @@ using Words = std::vector<std::uint64_t, HugePageAllocator<std::uint64_t>>;
 
 TEST(HugePageAllocator, PlacesLargeArraysOnHugePageBoundaries) {
   Words big(3 << 18);  // 6 MiB
+#if defined(__linux__)
+  EXPECT_TRUE(HugePageAllocator<std::uint64_t>::huge(big.size() * sizeof(std::uint64_t)));
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big.data()) % HugePageAllocator<std::uint64_t>::kHugePage, 0u);
+#endif
   std::iota(big.begin(), big.end(), 0u);
   EXPECT_EQ(big.front(), 0u);
   EXPECT_EQ(big.back(), big.size() - 1);
-  Words small(100);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % alignof(std::uint64_t), 0u);
+  // At the threshold and just below it: both paths hold their contents.
+  constexpr std::size_t kWords = HugePageAllocator<std::uint64_t>::kHugePage / sizeof(std::uint64_t);
+  Words at(kWords, 7), below(kWords - 1, 9);
+  if (HugePageAllocator<std::uint64_t>::huge(at.size() * sizeof(std::uint64_t))) {
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(at.data()) % HugePageAllocator<std::uint64_t>::kHugePage, 0u);
+  }
+  EXPECT_FALSE(HugePageAllocator<std::uint64_t>::huge(below.size() * sizeof(std::uint64_t)));
+  EXPECT_EQ(at.back() + below.back(), 16u);
 }
 
 TEST(HugePageAllocator, GrowsAcrossTheThresholdKeepingItsContents) {

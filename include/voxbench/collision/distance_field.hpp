@@ -8,8 +8,8 @@
 //                            to any point of the other) into sparse 8^3-block tiles.
 //   lowerBound()           - metres: no occupied cell is closer than this to any point of the block.
 //   ClearBits              - the field against one clearance, one bit per block: what a query's
-//                            first test reads, in an eighth of the field's memory (nav2: 1.3 MiB
-//                            -> 0.1 MiB, within the caches that the field's random reads missed).
+//                            first test reads, in an eighth of the tiles' bytes and fewer tiles
+//                            (nav2: 1.3 -> 0.18 MiB, within the caches the field's reads missed).
 //
 // Values are uint8 counts of unit() metres, rounded down (a true lower bound, also after
 // floating-point rounding); 255 means "at least saturation()". Blocks far from every occupied block

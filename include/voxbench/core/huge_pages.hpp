@@ -1,10 +1,12 @@
 #pragma once
 // voxbench::core::HugePageAllocator: a std::allocator for the collision checker's large lookup
-// arrays. Arrays of 2 MiB and more are placed on 2 MiB boundaries and marked MADV_HUGEPAGE before
-// they are first written, so that Linux backs them with transparent huge pages where it allows them
-// ("madvise" or "always" in /sys/kernel/mm/transparent_hugepage/enabled). Random queries over a map
-// of tens of MiB then miss the TLB far less often (ROSExamples' 26 MiB dense bitmap: 13 pages
-// instead of 6,700). Elsewhere, and for smaller arrays, it allocates as operator new does.
+// arrays. On Linux, arrays of 2 MiB and more are placed on 2 MiB boundaries and marked
+// MADV_HUGEPAGE as they are allocated, so that the kernel backs the pages not yet touched with
+// transparent huge pages where it allows them ("madvise" or "always" in
+// /sys/kernel/mm/transparent_hugepage/enabled). Random queries over a map of tens of MiB then miss
+// the TLB far less often (ROSExamples' 26 MiB dense bitmap: 13 pages instead of 6,700). Such an
+// array then occupies whole 2 MiB pages: up to 2 MiB more than its size, which memoryBytes()
+// figures do not count. Elsewhere, and for smaller arrays, it allocates as operator new does.
 #include <cstddef>
 #include <cstdlib>
 #include <limits>
@@ -28,21 +30,31 @@ struct HugePageAllocator {
   [[nodiscard]] T* allocate(std::size_t n) {
     if (n > (std::numeric_limits<std::size_t>::max() >> 2) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < kHugePage) return static_cast<T*>(::operator new (bytes, std::align_val_t{alignof(T)}));
-    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void* p = std::aligned_alloc(kHugePage, rounded);
-    if (p == nullptr) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-    ::madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without it the array works the same
+    if (huge(bytes)) {
+      const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+      void* p = std::aligned_alloc(kHugePage, rounded);
+      if (p == nullptr) throw std::bad_alloc();
+      ::madvise(p, rounded, MADV_HUGEPAGE);  // advice only: without it the array works the same
+      return static_cast<T*>(p);
+    }
 #endif
-    return static_cast<T*>(p);
+    return static_cast<T*>(::operator new (bytes, std::align_val_t{alignof(T)}));
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < kHugePage) {
-      ::operator delete (p, std::align_val_t{alignof(T)});
-    } else {
+    if (huge(n * sizeof(T))) {
       std::free(p);
+    } else {
+      ::operator delete (p, std::align_val_t{alignof(T)});
     }
+  }
+  /// True when an array of `bytes` goes on huge pages (Linux only).
+  [[nodiscard]] static constexpr bool huge([[maybe_unused]] std::size_t bytes) noexcept {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    return bytes >= kHugePage;
+#else
+    return false;
+#endif
   }
   template <typename U>
   friend bool operator==(const HugePageAllocator&, const HugePageAllocator<U>&) noexcept {
