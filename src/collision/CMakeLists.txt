@@ -6,6 +6,7 @@ add_library(voxbench_collision STATIC
   hit_map.cpp
   voxel_checker.cpp
   box_sweep.cpp
+  tree_walk.cpp
   pose_sampler.cpp
   synthetic_map.cpp
   pose_file.cpp)

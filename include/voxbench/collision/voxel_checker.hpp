@@ -43,7 +43,7 @@ class VoxelChecker final : public CollisionChecker {
   /// only the speed differs, with the map's cell size against the box and the map's memory.
   struct Strategy {
     bool uprightSweep = false;  // yaw-only poses: the row sweep (box_sweep.hpp) rather than the walk
-    bool uprightMaps = true;    // yaw-only poses: the upright hit maps before the sweep
+    bool uprightMaps = true;    // yaw-only poses: the upright hit maps first (always without the sweep)
     bool rotatedSweep = false;  // other poses: the row sweep rather than the probes and the walk
     friend bool operator==(const Strategy&, const Strategy&) = default;
   };

@@ -1,0 +1,21 @@
+#pragma once
+// The voxel checker's exact fallback, steps 6-8 of VoxelChecker (voxel_checker.hpp): probes inside
+// the box and a depth-first walk of the VoxelTree, each child's tight bounds classified against the
+// oriented box with the margin, and FCL's own test on the cells left undecided. Internal to the
+// collision module.
+#include "box_query.hpp"
+
+namespace voxbench::collision::detail {
+
+/// Points inside the box (inset by half a cell from its faces) whose cell is occupied: a 3 x 3 x 3
+/// lattice on the tree's dense bitmap, its lowest layer first (ground contact); without it (each
+/// probe walks the tree) only the centres of the lowest face and of the box. True on a hit.
+[[nodiscard]] bool probesHit(const VoxelTree& tree, const Query& q) noexcept;
+
+/// The exact answer for `pose` (q: its query box; radius: the box's bounding radius in cells): no
+/// top-level node whose tight bounds reach the bounding sphere is free; then the probes (where
+/// `probes`), then the walk and FCL's test.
+[[nodiscard]] bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose,
+                            const core::BoxSize& box, double radius, bool probes) noexcept;
+
+}  // namespace voxbench::collision::detail
