@@ -366,8 +366,7 @@ bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose, con
     for (int z = r0[2]; z <= r1[2]; ++z) {
       for (int y = r0[1]; y <= r1[1]; ++y) {
         for (int x = r0[0]; x <= r1[0]; ++x) {
-          if (tree.rootOccupied(x, y, z) &&
-              classifyTop({tree.root(x, y, z) - 1, {x * ts, y * ts, z * ts}})) {
+          if (tree.rootOccupied(x, y, z) && classifyTop({tree.root(x, y, z) - 1, {x * ts, y * ts, z * ts}})) {
             return true;
           }
         }
