@@ -80,6 +80,18 @@ struct Axes {
     }
   }
 
+  // Narrows [lo, hi] to the cells that rows [ja, jb] of layer k may touch by lines [from, to): each
+  // line's bounds are linear in j, so their loosest over the rows lie at the ends (every row's own
+  // bounds, narrowCells(), lie within).
+  void narrowSpan(int from, int to, int ja, int jb, int k, double& lo, double& hi) const noexcept {
+    for (int a = from; a < to; ++a) {
+      const Line& l = lines[a];
+      const double ca = l.A * ja + l.Bk * k + l.C, cb = l.A * jb + l.Bk * k + l.C;
+      lo = std::max(lo, std::min(ca, cb) - l.wP);
+      hi = std::min(hi, std::max(ca, cb) + l.wP);
+    }
+  }
+
   // Narrows the cells [pLo, pHi] and [cLo, cHi] of row (j, k) by lines [from, to).
   void narrowCells(int from, int to, int j, int k, double& pLo, double& pHi, double& cLo,
                    double& cHi) const noexcept {
@@ -184,10 +196,13 @@ inline std::uint64_t gatherRow(const std::uint64_t* words, int n, int stride, un
   return v;
 }
 
-// The rows (bit r: row r of a brick row, 0..7) of which any of n words at `stride` holds a bit.
-inline unsigned rowsWithBits(const std::uint64_t* words, int n, int stride) noexcept {
+// The rows (bit r: row r of a brick row, 0..7) of which any of n words at `stride` holds a bit in
+// the columns kept: bit 8 i + x of `columns` keeps cell x of word i.
+inline unsigned rowsWithBits(const std::uint64_t* words, int n, int stride,
+                             std::uint64_t columns = ~0ull) noexcept {
   std::uint64_t any = 0;
-  for (int i = 0; i < n; ++i) any |= words[i * stride];
+  for (int i = 0; i < n; ++i)
+    any |= words[i * stride] & (((columns >> (8 * i)) & 0xFFu) * 0x0101010101010101ull);
   any |= any >> 4;  // each byte's bits into its lowest
   any |= any >> 2;
   any |= any >> 1;
@@ -203,10 +218,17 @@ inline unsigned rowSpan(int lo, int hi, int b) noexcept {
 
 // Calls hit(j, bits) for each row j in [j0, j1] of brick row `by` whose bits (n words at `stride`,
 // from cell `shift` of the first) are not all clear, until it returns true; true when it did.
-template <typename Hit>
+// Where 3 rows or more of 3 bricks or more hold a bit, only those with a bit in columns() (as in
+// rowsWithBits(): the cells the brick row's rows may touch) are visited: next to a surface most
+// bits lie outside the box's rows (geb079: 19 rows a rotated sweep hold a bit, 2 in the columns).
+// Fewer rows or bricks seldom pay for columns().
+template <typename Hit, typename Columns>
 bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, int by, int j0, int j1,
-                     Hit&& hit) {
-  for (unsigned rows = rowsWithBits(words, n, stride) & rowSpan(j0, j1, by); rows != 0; rows &= rows - 1) {
+                     Columns&& columns, Hit&& hit) {
+  unsigned rows = rowsWithBits(words, n, stride) & rowSpan(j0, j1, by);
+  if (const unsigned two = rows & (rows - 1); n >= 3 && (two & (two - 1)) != 0)
+    rows &= rowsWithBits(words, n, stride, columns());
+  for (; rows != 0; rows &= rows - 1) {
     const auto row = static_cast<unsigned>(std::countr_zero(rows));
     const std::uint64_t bits = gatherRow(words, n, stride, row) >> shift;
     if (bits != 0 && hit(by * 8 + static_cast<int>(row), bits)) return true;
@@ -242,6 +264,9 @@ Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
     // layers.
     std::uint64_t colP[8] = {}, colC[8] = {}, any = 0;
     for (int bz = z.p0 >> 3; bz <= (z.p1 >> 3); ++bz) {
+      if (t.occupiedBricks(static_cast<unsigned>(bx0), nbx, static_cast<unsigned>(by),
+                           static_cast<unsigned>(bz)) == 0)
+        continue;  // most bricks next to a surface hold no cell: not read
       const std::uint64_t* bricks =
           t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(bz));
       const int k0 = std::max(z.p0, bz * 8) & 7, k1 = std::min(z.p1, bz * 8 + 7) & 7;
@@ -257,16 +282,23 @@ Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
       }
     }
     if (any == 0) continue;
-    const bool hit = forRowsWithBits(colP, nbx, 1, shift, by, j0, j1, [&](int j, std::uint64_t bitsP) {
-      double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-      axes.narrowCells(0, axes.nLines, j, 0, pLo, pHi, cLo, cHi);
-      const std::uint64_t touch = bitsP & bounds.cells(pLo, pHi);
-      if (touch == 0) return false;
-      if (layersC && j >= c0j && j <= c1j &&
-          ((gatherRow(colC, nbx, 1, static_cast<unsigned>(j & 7)) >> shift) & bounds.cells(cLo, cHi)) != 0)
-        return true;
-      return addBand(band, j, -1, touch, t, x.p0, z.p0, z.p1, exact);
-    });
+    auto columns = [&] {
+      double lo = x.p0, hi = x.p1;
+      axes.narrowSpan(0, axes.nLines, std::max(j0, by * 8), std::min(j1, by * 8 + 7), 0, lo, hi);
+      return bounds.cells(lo, hi) << shift;
+    };
+    const bool hit =
+        forRowsWithBits(colP, nbx, 1, shift, by, j0, j1, columns, [&](int j, std::uint64_t bitsP) {
+          double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
+          axes.narrowCells(0, axes.nLines, j, 0, pLo, pHi, cLo, cHi);
+          const std::uint64_t touch = bitsP & bounds.cells(pLo, pHi);
+          if (touch == 0) return false;
+          if (layersC && j >= c0j && j <= c1j &&
+              ((gatherRow(colC, nbx, 1, static_cast<unsigned>(j & 7)) >> shift) & bounds.cells(cLo, cHi)) !=
+                  0)
+            return true;
+          return addBand(band, j, -1, touch, t, x.p0, z.p0, z.p1, exact);
+        });
     if (hit) return Sweep::kHit;
   }
   return bandHits(t, band, x.p0, z.p0, z.p1, exact) ? Sweep::kHit : Sweep::kFree;
@@ -318,29 +350,38 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
     const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
     if (j0 > j1) continue;
     for (int by = j0 >> 3; by <= (j1 >> 3); ++by) {
-      // The layer's words in this brick row, and the rows among them that hold a bit (most rows
-      // next to a surface hold none: they cost nothing).
+      // The layer's words in this brick row (unless none of its bricks holds a cell), and the rows
+      // among them that hold a bit (most rows next to a surface hold none: they cost nothing).
+      if (t.occupiedBricks(static_cast<unsigned>(bx0), nbx, static_cast<unsigned>(by),
+                           static_cast<unsigned>(k >> 3)) == 0)
+        continue;
       const std::uint64_t* layer =
           t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(k >> 3)) +
           (k & 7);
-      const bool hit = forRowsWithBits(layer, nbx, 8, shift, by, j0, j1, [&](int j, std::uint64_t bits) {
-        // The face normals first: most rows end there.
-        double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-        axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
-        if ((bits & bounds.cells(pLo, pHi)) == 0) return false;
-        if (!edgesAdded) {
-          for (int m = 0; m < 3; ++m) {
-            addEdge(1, m);
-            addEdge(2, m);
-          }
-          edgesAdded = true;
-        }
-        axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
-        const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
-        if (touch == 0) return false;
-        if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return true;
-        return addBand(band, j, k, touch, t, x.p0, 0, -1, exact);
-      });
+      auto columns = [&] {  // by the face normals
+        double lo = x.p0, hi = x.p1;
+        axes.narrowSpan(0, axes.nFaces, std::max(j0, by * 8), std::min(j1, by * 8 + 7), k, lo, hi);
+        return bounds.cells(lo, hi) << shift;
+      };
+      const bool hit =
+          forRowsWithBits(layer, nbx, 8, shift, by, j0, j1, columns, [&](int j, std::uint64_t bits) {
+            // The face normals first: most rows end there.
+            double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
+            axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
+            if ((bits & bounds.cells(pLo, pHi)) == 0) return false;
+            if (!edgesAdded) {
+              for (int m = 0; m < 3; ++m) {
+                addEdge(1, m);
+                addEdge(2, m);
+              }
+              edgesAdded = true;
+            }
+            axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
+            const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
+            if (touch == 0) return false;
+            if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return true;
+            return addBand(band, j, k, touch, t, x.p0, 0, -1, exact);
+          });
       if (hit) return Sweep::kHit;
     }
   }

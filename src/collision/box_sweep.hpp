@@ -14,10 +14,12 @@
 // of all its z layers are ORed into one first.
 //
 // The rows' bits come from the dense bitmap's 8^3-cell bricks (one cache line each), a handful per
-// query. Only rows that hold a bit are visited: per brick row (and layer), the OR of its words
-// gives them at once (next to a surface most rows hold none; botanbot: 51 rows a query, 2 with
-// bits). Boxes whose bounds are wider than kSweepWidth cells along x (one row word), and rotations
-// with an edge within 1e-6 of a grid axis (a degenerate cross product), are left to the tree walk.
+// query; a row of bricks none of which holds a cell (VoxelTree::occupiedBricks()) is not read. Only
+// rows that hold a bit are visited: per brick row (and layer), the OR of its words gives them at
+// once (next to a surface most rows hold none; botanbot: 51 rows a query, 2 with bits), and where
+// many do, the OR of their cells that the brick row's rows may reach. Boxes whose bounds are wider than
+// kSweepWidth cells along x (one row word), and rotations with an edge within 1e-6 of a grid axis (a
+// degenerate cross product), are left to the tree walk.
 #include "box_query.hpp"
 
 namespace voxbench::collision::detail {

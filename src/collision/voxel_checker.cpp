@@ -168,13 +168,14 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   //   - the upright hit maps cost three dependent loads each; on a map whose dense bitmap is beyond
   //     the caches (ROSExamples: 27 MiB) those miss, and the sweep alone is faster;
   //   - the rotated sweep visits the rows of the box's y-z bounds that hold a bit: it beats the walk
-  //     while the box's bounding diameter is up to about 36 cells (`bench collision --strategies`:
-  //     geb079, 27 cells: +6%; nav2, 44 cells: -3%). It finds hits sooner, the walk proves free
-  //     poses sooner (its nodes' tight bounds).
+  //     while the box's bounding diameter is up to about 48 cells (`bench collision --strategies`:
+  //     geb079, 27 cells: +6%; nav2, 44 cells: +8% since the sweep skips empty bricks and cells
+  //     beyond the rows' reach, -3% before). It finds hits sooner, the walk proves free poses
+  //     sooner (its nodes' tight bounds).
   const double across = 2.0 * std::sqrt(half_[0] * half_[0] + half_[1] * half_[1]) + 2.0;
   s.uprightSweep = across < detail::kSweepWidth;
   s.uprightMaps = !denseUncached_;
-  s.rotatedSweep = 2.0 * radius_ * invRes_ <= 36.0;
+  s.rotatedSweep = 2.0 * radius_ * invRes_ <= 48.0;
   return s;
 }
 

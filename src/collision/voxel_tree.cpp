@@ -303,6 +303,18 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
         t.dense_[at + (cz & 7u)] |= 1ull << (((cy & 7u) << 3) | (cx & 7u));
       }
     });
+    // One bit per brick that holds a cell.
+    t.summaryWords_ = (t.denseBricks_[0] + 63) / 64;
+    t.summary_.assign(std::size_t{t.summaryWords_} * t.denseBricks_[1] * t.denseBricks_[2], 0);
+    for (unsigned bz = 0; bz < t.denseBricks_[2]; ++bz) {
+      for (unsigned by = 0; by < t.denseBricks_[1]; ++by) {
+        std::uint64_t* row = t.summary_.data() + (std::size_t{bz} * t.denseBricks_[1] + by) * t.summaryWords_;
+        for (unsigned bx = 0; bx < t.denseBricks_[0]; ++bx) {
+          const std::uint64_t* w = t.denseBrick(bx, by, bz);
+          if ((w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7]) != 0) row[bx / 64] |= 1ull << (bx % 64);
+        }
+      }
+    }
   } else {
     t.denseBricks_ = {};
   }
@@ -353,7 +365,7 @@ std::size_t VoxelTree::memoryBytes() const noexcept {
                       rootBits_.capacity() * sizeof(std::uint64_t) +
                       blocks_.capacity() * sizeof(std::uint64_t);
   for (const auto& n : nodes_) bytes += n.capacity() * sizeof(Node);
-  bytes += dense_.capacity() * sizeof(std::uint64_t);
+  bytes += (dense_.capacity() + summary_.capacity()) * sizeof(std::uint64_t);
   for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
   // unordered_map: a bucket pointer each, and a node (next pointer + key + value, rounded) per leaf.
   bytes += coarseLeaves_.bucket_count() * sizeof(void*) + coarseLeaves_.size() * 32;

@@ -88,7 +88,7 @@ TEST(Agreement, TheProbeChoiceIsMadeTheSameWayEveryTimeAndDiffersBetweenTheBundl
 
 // The row sweeps are chosen from the box's size in cells: the quick-config robot on the 0.1 m
 // forest map takes both (21.8 cells across), a 6 m box neither (too wide for one x-row word and
-// beyond the rotated sweep's 36 cells).
+// beyond the rotated sweep's 48 cells).
 TEST(Agreement, TheRowSweepsAreChosenFromTheBoxSizeInCells) {
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/forest_gen_forest0.bt");
   ASSERT_TRUE(map.ok()) << map.error().describe();
@@ -96,9 +96,9 @@ TEST(Agreement, TheRowSweepsAreChosenFromTheBoxSizeInCells) {
   EXPECT_TRUE(robot.strategy().uprightSweep);
   EXPECT_TRUE(robot.strategy().uprightMaps);  // a small map: its hit maps stay in cache
   EXPECT_TRUE(robot.strategy().rotatedSweep);
-  // 25 x 20 x 5 cells: a bounding diameter of 32.4 cells, within the rotated sweep's 36; 30 x 30 x 5
-  // cells (42.7) is beyond it, but the upright sweep still takes it (44.4 cells across < 57).
-  const VoxelChecker mid(map.value(), {2.5, 2.0, 0.5}), wide(map.value(), {3.0, 3.0, 0.5});
+  // 30 x 30 x 5 cells: a bounding diameter of 42.7 cells, within the rotated sweep's 48; 35 x 35 x 5
+  // cells (49.8) is beyond it, but the upright sweep still takes it (51.5 cells across < 57).
+  const VoxelChecker mid(map.value(), {3.0, 3.0, 0.5}), wide(map.value(), {3.5, 3.5, 0.5});
   EXPECT_TRUE(mid.strategy().rotatedSweep);
   EXPECT_TRUE(wide.strategy().uprightSweep);
   EXPECT_FALSE(wide.strategy().rotatedSweep);

@@ -141,6 +141,49 @@ TEST(VoxelTree, HoldsExactlyTheOccupiedCellsWithTightBoundsAtEveryLevel) {
   }
 }
 
+// occupiedBricks() against the dense bitmap's cells, for every run of 1-8 bricks along x: on the
+// random map, and on a map 900 cells long (15 bricks of 64 per summary word: runs that straddle
+// two words).
+TEST(VoxelTree, OccupiedBricksMarksTheBricksThatHoldACell) {
+  std::set<Cell> cells;
+  const env::Map random = randomMap(9, cells);
+  auto line = std::make_shared<octomap::OcTree>(kRes);
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> x(0, 899), yz(0, 9);
+  for (int n = 0; n < 60; ++n) occupy(*line, x(rng), yz(rng), yz(rng));
+  line->updateInnerOccupancy();
+  const env::Map longMap(std::move(line), "line", "OcTree");
+  for (const env::Map* map : {&random, &longMap}) {
+    const VoxelTree t = VoxelTree::build(map->tree());
+    ASSERT_TRUE(t.denseBitmap());
+    const auto& nb = t.denseBricks();
+    if (map == &longMap) {
+      EXPECT_GT(nb[0], 64u);
+    }
+    std::size_t occupiedBricks = 0, runs = 0;
+    for (unsigned bz = 0; bz < nb[2]; ++bz) {
+      for (unsigned by = 0; by < nb[1]; ++by) {
+        std::vector<bool> holds(nb[0]);
+        for (unsigned bx = 0; bx < nb[0]; ++bx) {
+          const std::uint64_t* w = t.denseBrick(bx, by, bz);
+          for (int i = 0; i < 8; ++i) holds[bx] = holds[bx] || w[i] != 0;
+          occupiedBricks += holds[bx] ? 1 : 0;
+        }
+        for (unsigned bx = 0; bx < nb[0]; ++bx) {
+          for (int n = 1; n <= 8 && bx + static_cast<unsigned>(n) <= nb[0]; ++n) {
+            unsigned want = 0;
+            for (int i = 0; i < n; ++i) want |= holds[bx + static_cast<unsigned>(i)] ? 1u << i : 0u;
+            ASSERT_EQ(t.occupiedBricks(bx, n, by, bz), want) << bx << "," << by << "," << bz << " n " << n;
+            ++runs;
+          }
+        }
+      }
+    }
+    EXPECT_GT(occupiedBricks, 10u);
+    EXPECT_GT(runs, 1000u);
+  }
+}
+
 TEST(VoxelTree, CoarseLeafReturnsThePrunedCubeOfItsCells) {
   std::set<Cell> cells;
   const env::Map map = randomMap(6, cells);

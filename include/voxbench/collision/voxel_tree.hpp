@@ -11,6 +11,8 @@
 //                        "full" nodes (every cell occupied) keep no children.
 //   root()             - a dense table over the top level's nodes.
 //   boundary()         - FCL's own floating-point coordinate of every cell face.
+//   denseBrick()       - the dense bitmap of the occupied cells' bounds, in 8^3-cell bricks, when
+//                        small; occupiedBricks(): one bit per brick that holds a cell.
 //
 // What counts as occupied (read from fcl/geometry/octree/octree-inl.h and
 // fcl/narrowphase/detail/traversal/octree/octree_solver-inl.h, FCL 0.7):
@@ -177,6 +179,18 @@ class VoxelTree {
     return dense_.data() + ((static_cast<std::size_t>(bz) * denseBricks_[1] + by) * denseBricks_[0] + bx) * 8;
   }
 
+  /// Bit i (i < n <= 8): dense brick (bx + i, by, bz) holds an occupied cell. The sweeps read it
+  /// before a row of bricks: one bit per brick (ROSExamples: 54 KiB for a 27 MiB bitmap) stays in
+  /// the caches that the bricks miss. Only with denseBitmap(); bx + n <= denseBricks()[0].
+  [[nodiscard]] unsigned occupiedBricks(unsigned bx, int n, unsigned by, unsigned bz) const noexcept {
+    const std::uint64_t* row =
+        summary_.data() + (static_cast<std::size_t>(bz) * denseBricks_[1] + by) * summaryWords_;
+    const unsigned w = bx / 64, s = bx % 64;
+    std::uint64_t v = row[w] >> s;
+    if (s + static_cast<unsigned>(n) > 64) v |= row[w + 1] << (64 - s);
+    return static_cast<unsigned>(v) & ((1u << n) - 1u);
+  }
+
   [[nodiscard]] std::size_t occupiedCells() const noexcept { return occupiedCells_; }
   /// Bytes held by the tree (capacity of every table).
   [[nodiscard]] std::size_t memoryBytes() const noexcept;
@@ -227,7 +241,9 @@ class VoxelTree {
   std::unordered_map<std::uint64_t, std::uint8_t> coarseLeaves_;  // lowest cell -> log2(side)
   std::uint32_t coarseSizes_ = 0;                                 // bit s: some leaf has side 2^s
   std::vector<std::uint64_t, core::HugePageAllocator<std::uint64_t>>
-      dense_;  // bricks of 8^3 cells from denseLo_ (see denseBrick())
+      dense_;                           // bricks of 8^3 cells from denseLo_ (see denseBrick())
+  std::vector<std::uint64_t> summary_;  // one bit per brick holding a cell, x fastest (occupiedBricks())
+  unsigned summaryWords_ = 0;           // words per (by, bz) row of summary_
   std::array<int, 3> denseLo_{};
   std::array<unsigned, 3> denseDims_{};    // cells covered, per axis
   std::array<unsigned, 3> denseBricks_{};  // bricks per axis
