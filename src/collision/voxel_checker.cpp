@@ -237,7 +237,8 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
 
   // The sweep reads the dense bitmap's bricks around the centre: on a bitmap beyond the caches,
   // start loading them (those under the bounding sphere's bounds, at most 3 per axis) while the
-  // rotation is computed (ROSExamples: 10% faster; botanbot, whose bitmap is 3.5 MiB: 4% slower).
+  // rotation is computed (ROSExamples: 10% faster; botanbot, whose bitmap is 3.5 MiB: 4% slower;
+  // measured before the sweeps skipped the bricks that hold no cell, which are prefetched too).
   const bool sweep = yawOnly ? strategy_.uprightSweep : strategy_.rotatedSweep;
   if (denseUncached_ && sweep) {
     const auto& o = tree_.denseOrigin();

@@ -142,8 +142,8 @@ TEST(VoxelTree, HoldsExactlyTheOccupiedCellsWithTightBoundsAtEveryLevel) {
 }
 
 // occupiedBricks() against the dense bitmap's cells, for every run of 1-8 bricks along x: on the
-// random map, and on a map 900 cells long (15 bricks of 64 per summary word: runs that straddle
-// two words).
+// random map, and on a map 900 cells long (over 100 bricks along x: two summary words per row of
+// bricks, and runs that straddle them).
 TEST(VoxelTree, OccupiedBricksMarksTheBricksThatHoldACell) {
   std::set<Cell> cells;
   const env::Map random = randomMap(9, cells);
