@@ -196,18 +196,28 @@ inline std::uint64_t gatherRow(const std::uint64_t* words, int n, int stride, un
   return v;
 }
 
-// The rows (bit r: row r of a brick row, 0..7) of which any of n words at `stride` holds a bit in
-// the columns kept: bit 8 i + x of `columns` keeps cell x of word i.
-inline unsigned rowsWithBits(const std::uint64_t* words, int n, int stride,
-                             std::uint64_t columns = ~0ull) noexcept {
-  std::uint64_t any = 0;
-  for (int i = 0; i < n; ++i)
-    any |= words[i * stride] & (((columns >> (8 * i)) & 0xFFu) * 0x0101010101010101ull);
+// The rows (bit r: row r of a brick row, 0..7) in which the OR of a brick row's words has a bit.
+inline unsigned rowsOf(std::uint64_t any) noexcept {
   any |= any >> 4;  // each byte's bits into its lowest
   any |= any >> 2;
   any |= any >> 1;
   // Byte r's lowest bit to bit 56 + r (the partial products never overlap, so nothing carries).
   return static_cast<unsigned>(((any & 0x0101010101010101ull) * 0x0102040810204080ull) >> 56);
+}
+
+// The rows of which any of n words at `stride` holds a bit.
+inline unsigned rowsWithBits(const std::uint64_t* words, int n, int stride) noexcept {
+  std::uint64_t any = 0;
+  for (int i = 0; i < n; ++i) any |= words[i * stride];
+  return rowsOf(any);
+}
+
+// The same in the columns kept: bit 8 i + x of `columns` keeps cell x of word i.
+inline unsigned rowsWithBits(const std::uint64_t* words, int n, int stride, std::uint64_t columns) noexcept {
+  std::uint64_t any = 0;
+  for (int i = 0; i < n; ++i)
+    any |= words[i * stride] & (((columns >> (8 * i)) & 0xFFu) * 0x0101010101010101ull);
+  return rowsOf(any);
 }
 
 // Rows [lo, hi] of brick row b as bits 0..7 (none when they miss it).
@@ -340,6 +350,7 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
 
   const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
   const int shift = x.p0 & 7;
+  const std::size_t brickRow = std::size_t{t.denseBricks()[0]} * 8;  // words from one brick row to the next
   Band band;
   for (int k = z.p0; k <= z.p1; ++k) {
     // The rows of this layer the box may touch (P) and may overlap (C).
@@ -349,15 +360,15 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
     const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
     const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
     if (j0 > j1) continue;
-    for (int by = j0 >> 3; by <= (j1 >> 3); ++by) {
+    const std::uint64_t* summary =
+        t.summaryRow(static_cast<unsigned>(j0 >> 3), static_cast<unsigned>(k >> 3));
+    const std::uint64_t* layer = t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(j0 >> 3),
+                                              static_cast<unsigned>(k >> 3)) +
+                                 (k & 7);
+    for (int by = j0 >> 3; by <= (j1 >> 3); ++by, summary += t.summaryWords(), layer += brickRow) {
       // The layer's words in this brick row (unless none of its bricks holds a cell), and the rows
       // among them that hold a bit (most rows next to a surface hold none: they cost nothing).
-      if (t.occupiedBricks(static_cast<unsigned>(bx0), nbx, static_cast<unsigned>(by),
-                           static_cast<unsigned>(k >> 3)) == 0)
-        continue;
-      const std::uint64_t* layer =
-          t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(by), static_cast<unsigned>(k >> 3)) +
-          (k & 7);
+      if (VoxelTree::occupiedBricks(summary, static_cast<unsigned>(bx0), nbx) == 0) continue;
       auto columns = [&] {  // by the face normals
         double lo = x.p0, hi = x.p1;
         axes.narrowSpan(0, axes.nFaces, std::max(j0, by * 8), std::min(j1, by * 8 + 7), k, lo, hi);

@@ -183,8 +183,15 @@ class VoxelTree {
   /// before a row of bricks: one bit per brick (ROSExamples: 54 KiB for a 27 MiB bitmap) stays in
   /// the caches that the bricks miss. Only with denseBitmap(); bx + n <= denseBricks()[0].
   [[nodiscard]] unsigned occupiedBricks(unsigned bx, int n, unsigned by, unsigned bz) const noexcept {
-    const std::uint64_t* row =
-        summary_.data() + (static_cast<std::size_t>(bz) * denseBricks_[1] + by) * summaryWords_;
+    return occupiedBricks(summaryRow(by, bz), bx, n);
+  }
+  /// The summary of bricks (*, by, bz), for occupiedBricks(row, bx, n); the next by's is
+  /// summaryWords() further.
+  [[nodiscard]] const std::uint64_t* summaryRow(unsigned by, unsigned bz) const noexcept {
+    return summary_.data() + (static_cast<std::size_t>(bz) * denseBricks_[1] + by) * summaryWords_;
+  }
+  [[nodiscard]] unsigned summaryWords() const noexcept { return summaryWords_; }
+  static unsigned occupiedBricks(const std::uint64_t* row, unsigned bx, int n) noexcept {
     const unsigned w = bx / 64, s = bx % 64;
     std::uint64_t v = row[w] >> s;
     if (s + static_cast<unsigned>(n) > 64) v |= row[w + 1] << (64 - s);
