@@ -228,7 +228,7 @@ inline unsigned rowSpan(int lo, int hi, int b) noexcept {
 
 // Calls hit(j, bits) for each row j in [j0, j1] of brick row `by` whose bits (n words at `stride`,
 // from cell `shift` of the first) are not all clear, until it returns true; true when it did.
-// Where 3 rows or more hold a bit in a row of 3 bricks or more, only those with a bit in
+// Where 2 rows or more hold a bit in a row of 3 bricks or more, only those with a bit in
 // columns() (as in rowsWithBits(): the cells the brick row's rows may touch) are visited: next to
 // a surface most bits lie outside the box's rows (geb079: 19 rows a rotated sweep hold a bit, 2 in
 // the columns). Fewer rows or bricks seldom pay for columns().
@@ -236,7 +236,7 @@ template <typename Hit, typename Columns>
 bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, int by, int j0, int j1,
                      Columns&& columns, Hit&& hit) {
   unsigned rows = rowsWithBits(words, n, stride) & rowSpan(j0, j1, by);
-  if (const unsigned two = rows & (rows - 1); n >= 3 && (two & (two - 1)) != 0)
+  if (const unsigned two = rows & (rows - 1); n >= 3 && two != 0)
     rows &= rowsWithBits(words, n, stride, columns());
   for (; rows != 0; rows &= rows - 1) {
     const auto row = static_cast<unsigned>(std::countr_zero(rows));
