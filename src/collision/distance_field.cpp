@@ -100,24 +100,24 @@ DistanceField DistanceField::build(const VoxelTree& grid, double saturation, dou
     f.log2_ = log2;
     f.unit_ = smax * blockMetres / 255.0;
     for (int a = 0; a < 3; ++a) {
-      f.origin_[a] = -smax;
-      f.extent_[a] = static_cast<unsigned>(occ.dims[a] + 2 * smax);
-      f.tileDims_[a] = (f.extent_[a] + kTile - 1) / kTile;
+      f.grid_.origin[a] = -smax;
+      f.grid_.extent[a] = static_cast<unsigned>(occ.dims[a] + 2 * smax);
+      f.grid_.tileDims[a] = (f.grid_.extent[a] + kTile - 1) / kTile;
     }
-    const std::size_t tileTable = f.tileDims_[0] * f.tileDims_[1] * f.tileDims_[2];
+    const std::size_t tileTable = f.grid_.tileDims[0] * f.grid_.tileDims[1] * f.grid_.tileDims[2];
     // Tiles touched by the stamps.
     std::vector<std::uint32_t> ids(tileTable, 0);
     std::size_t touched = 0;
     auto touch = [&](const std::array<int, 3>& b, int reach) {
       std::size_t lo[3], hi[3];
       for (int a = 0; a < 3; ++a) {
-        lo[a] = static_cast<std::size_t>(b[a] - reach - f.origin_[a]) / kTile;
-        hi[a] = static_cast<std::size_t>(b[a] + reach - f.origin_[a]) / kTile;
+        lo[a] = static_cast<std::size_t>(b[a] - reach - f.grid_.origin[a]) / kTile;
+        hi[a] = static_cast<std::size_t>(b[a] + reach - f.grid_.origin[a]) / kTile;
       }
       for (std::size_t z = lo[2]; z <= hi[2]; ++z) {
         for (std::size_t y = lo[1]; y <= hi[1]; ++y) {
           for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
-            std::uint32_t& id = ids[x + f.tileDims_[0] * (y + f.tileDims_[1] * z)];
+            std::uint32_t& id = ids[x + f.grid_.tileDims[0] * (y + f.grid_.tileDims[1] * z)];
             if (id == 0) id = static_cast<std::uint32_t>(++touched);
           }
         }
@@ -151,18 +151,18 @@ DistanceField DistanceField::build(const VoxelTree& grid, double saturation, dou
       for (int dz = -smax; dz <= smax; ++dz) {
         const int gz = gap2(dz);
         if (gz >= s2max) continue;
-        const unsigned z = static_cast<unsigned>(b[2] + dz - f.origin_[2]);
+        const unsigned z = static_cast<unsigned>(b[2] + dz - f.grid_.origin[2]);
         for (int dy = -smax; dy <= smax; ++dy) {
           const int gyz = gz + gap2(dy);
           if (gyz >= s2max) continue;
-          const unsigned y = static_cast<unsigned>(b[1] + dy - f.origin_[1]);
+          const unsigned y = static_cast<unsigned>(b[1] + dy - f.grid_.origin[1]);
           for (int dx = -smax; dx <= smax; ++dx) {
             rowVals[static_cast<std::size_t>(dx + smax)] =
                 q[static_cast<std::size_t>(std::min(gyz + gap2(dx), s2max))];
           }
-          const std::size_t rowBase = f.tileDims_[0] * (y / kTile + f.tileDims_[1] * (z / kTile));
+          const std::size_t rowBase = f.grid_.tileDims[0] * (y / kTile + f.grid_.tileDims[1] * (z / kTile));
           const std::size_t inTile = kTile * ((y % kTile) + kTile * (z % kTile));
-          unsigned x = static_cast<unsigned>(b[0] - smax - f.origin_[0]);
+          unsigned x = static_cast<unsigned>(b[0] - smax - f.grid_.origin[0]);
           const unsigned xEnd = x + static_cast<unsigned>(side);
           const std::uint8_t* src = rowVals.data();
           while (x < xEnd) {
@@ -177,11 +177,10 @@ DistanceField DistanceField::build(const VoxelTree& grid, double saturation, dou
     }
     // Occupied blocks far inside a solid: no stamp reaches them, but their clearance is 0.
     forEachOccupied([&](const std::array<int, 3>& b) {
-      const std::size_t x = static_cast<std::size_t>(b[0] - f.origin_[0]),
-                        y = static_cast<std::size_t>(b[1] - f.origin_[1]),
-                        z = static_cast<std::size_t>(b[2] - f.origin_[2]);
-      f.tiles_[f.tileIds_[x / kTile + f.tileDims_[0] * (y / kTile + f.tileDims_[1] * (z / kTile))]]
-              [x % kTile + kTile * ((y % kTile) + kTile * (z % kTile))] = 0;
+      std::size_t tile;
+      unsigned l[3];
+      if (f.grid_.locate(b[0], b[1], b[2], tile, l))
+        f.tiles_[f.tileIds_[tile]][l[0] + kTile * (l[1] + kTile * l[2])] = 0;
     });
     return f;
   }
@@ -190,9 +189,7 @@ DistanceField DistanceField::build(const VoxelTree& grid, double saturation, dou
 ClearBits::ClearBits(const DistanceField& field, double clearance) {
   if (field.empty()) return;
   beyond_ = field.saturation() > clearance;
-  origin_ = field.origin_;
-  extent_ = field.extent_;
-  tileDims_ = field.tileDims_;
+  grid_ = field.grid_;
   // Tile 0 is the saturated one (the field's id 0); every tile whose bits are all alike maps to it
   // or to the shared all-blocked tile 1.
   Tile saturated{}, blocked{};

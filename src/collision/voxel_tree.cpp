@@ -308,7 +308,7 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
     t.summary_.assign(std::size_t{t.summaryWords_} * t.denseBricks_[1] * t.denseBricks_[2], 0);
     for (unsigned bz = 0; bz < t.denseBricks_[2]; ++bz) {
       for (unsigned by = 0; by < t.denseBricks_[1]; ++by) {
-        std::uint64_t* row = t.summary_.data() + (std::size_t{bz} * t.denseBricks_[1] + by) * t.summaryWords_;
+        std::uint64_t* row = t.summary_.data() + t.summaryOffset(by, bz);
         for (unsigned bx = 0; bx < t.denseBricks_[0]; ++bx) {
           const std::uint64_t* w = t.denseBrick(bx, by, bz);
           if ((w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7]) != 0) row[bx / 64] |= 1ull << (bx % 64);

@@ -24,9 +24,31 @@ namespace voxbench::collision {
 class VoxelTree;
 class ClearBits;
 
+/// The tile table of DistanceField (and ClearBits, which shares it): blocks in tiles of 8^3 blocks,
+/// from block `origin`, `extent` blocks per axis.
+struct TileGrid {
+  static constexpr unsigned kTile = 8;  // blocks per tile side
+  std::array<int, 3> origin{};          // block coordinate of the first block of tile 0
+  std::array<unsigned, 3> extent{};     // blocks covered by the tile table, per axis
+  std::array<std::size_t, 3> tileDims{};
+
+  /// Block (bx, by, bz)'s tile (its index in the tile table) and its coordinates within the tile;
+  /// false beyond the table.
+  [[nodiscard]] bool locate(int bx, int by, int bz, std::size_t& tile, unsigned local[3]) const noexcept {
+    const unsigned x = static_cast<unsigned>(bx - origin[0]), y = static_cast<unsigned>(by - origin[1]),
+                   z = static_cast<unsigned>(bz - origin[2]);
+    if (x >= extent[0] || y >= extent[1] || z >= extent[2]) return false;
+    tile = (x / kTile) + tileDims[0] * ((y / kTile) + tileDims[1] * static_cast<std::size_t>(z / kTile));
+    local[0] = x % kTile;
+    local[1] = y % kTile;
+    local[2] = z % kTile;
+    return true;
+  }
+};
+
 class DistanceField {
  public:
-  static constexpr int kTile = 8;  // blocks per tile side
+  static constexpr int kTile = TileGrid::kTile;  // blocks per tile side
 
   DistanceField() = default;
 
@@ -47,14 +69,12 @@ class DistanceField {
 
   /// Stored count for block (bx, by, bz) (block = floor(cell index / k)); 255 when saturated.
   [[nodiscard]] std::uint8_t at(int bx, int by, int bz) const noexcept {
-    const unsigned x = static_cast<unsigned>(bx - origin_[0]), y = static_cast<unsigned>(by - origin_[1]),
-                   z = static_cast<unsigned>(bz - origin_[2]);
-    if (x >= extent_[0] || y >= extent_[1] || z >= extent_[2]) return 255;
-    const std::uint32_t id =
-        tileIds_[(x / kTile) +
-                 tileDims_[0] * ((y / kTile) + tileDims_[1] * static_cast<std::size_t>(z / kTile))];
+    std::size_t tile;
+    unsigned l[3];
+    if (!grid_.locate(bx, by, bz, tile, l)) return 255;
+    const std::uint32_t id = tileIds_[tile];
     if (id == 0) return 255;
-    return tiles_[id][(x % kTile) + kTile * ((y % kTile) + kTile * (z % kTile))];
+    return tiles_[id][l[0] + kTile * (l[1] + kTile * l[2])];
   }
   /// Lower bound (metres) on the distance from any point of block (bx, by, bz) to an occupied cell.
   [[nodiscard]] double lowerBound(int bx, int by, int bz) const noexcept { return at(bx, by, bz) * unit_; }
@@ -67,9 +87,7 @@ class DistanceField {
   using Tile = std::array<std::uint8_t, kTile * kTile * kTile>;
   int cellsPerBlock_ = 0, log2_ = 0;
   double unit_ = 0.0;
-  std::array<int, 3> origin_{};       // block coordinate of the first block of tile 0
-  std::array<unsigned, 3> extent_{};  // blocks covered by the tile table, per axis
-  std::array<std::size_t, 3> tileDims_{};
+  TileGrid grid_;
   std::vector<std::uint32_t> tileIds_;  // 0 = saturated
   std::vector<Tile> tiles_;             // tiles_[0] unused
 };
@@ -84,13 +102,10 @@ class ClearBits {
   [[nodiscard]] bool empty() const noexcept { return tiles_.empty(); }
   /// True when field.lowerBound(bx, by, bz) > clearance.
   [[nodiscard]] bool clear(int bx, int by, int bz) const noexcept {
-    const unsigned x = static_cast<unsigned>(bx - origin_[0]), y = static_cast<unsigned>(by - origin_[1]),
-                   z = static_cast<unsigned>(bz - origin_[2]);
-    if (x >= extent_[0] || y >= extent_[1] || z >= extent_[2]) return beyond_;
-    const std::uint32_t id =
-        tileIds_[(x / kTile) +
-                 tileDims_[0] * ((y / kTile) + tileDims_[1] * static_cast<std::size_t>(z / kTile))];
-    return ((tiles_[id][z % kTile] >> ((y % kTile) * kTile + x % kTile)) & 1u) != 0;
+    std::size_t tile;
+    unsigned l[3];
+    if (!grid_.locate(bx, by, bz, tile, l)) return beyond_;
+    return ((tiles_[tileIds_[tile]][l[2]] >> (l[1] * kTile + l[0])) & 1u) != 0;
   }
   /// Tiles stored (the shared all-clear and all-blocked ones included).
   [[nodiscard]] std::size_t tileCount() const noexcept { return tiles_.size(); }
@@ -100,9 +115,7 @@ class ClearBits {
   static constexpr int kTile = DistanceField::kTile;
   using Tile = std::array<std::uint64_t, kTile>;  // one word per z layer, bit y * 8 + x
   bool beyond_ = false;                           // the answer beyond the field's tiles (saturated)
-  std::array<int, 3> origin_{};
-  std::array<unsigned, 3> extent_{};
-  std::array<std::size_t, 3> tileDims_{};
+  TileGrid grid_;                                 // the field's
   std::vector<std::uint32_t> tileIds_;
   std::vector<Tile> tiles_;  // tiles_[0]: the saturated one
 };

@@ -188,7 +188,7 @@ class VoxelTree {
   /// The summary of bricks (*, by, bz), for occupiedBricks(row, bx, n); the next by's is
   /// summaryWords() further.
   [[nodiscard]] const std::uint64_t* summaryRow(unsigned by, unsigned bz) const noexcept {
-    return summary_.data() + (static_cast<std::size_t>(bz) * denseBricks_[1] + by) * summaryWords_;
+    return summary_.data() + summaryOffset(by, bz);
   }
   [[nodiscard]] unsigned summaryWords() const noexcept { return summaryWords_; }
   static unsigned occupiedBricks(const std::uint64_t* row, unsigned bx, int n) noexcept {
@@ -215,6 +215,10 @@ class VoxelTree {
            static_cast<std::size_t>(rootDims_[0]) *
                (static_cast<std::size_t>(y) +
                 static_cast<std::size_t>(rootDims_[1]) * static_cast<std::size_t>(z));
+  }
+  // Position of the summary of bricks (*, by, bz) in summary_.
+  [[nodiscard]] std::size_t summaryOffset(unsigned by, unsigned bz) const noexcept {
+    return (static_cast<std::size_t>(bz) * denseBricks_[1] + by) * summaryWords_;
   }
   template <typename Fn>
   void visitBlocks(int level, std::uint32_t index, const int o[3], bool full, Fn& fn) const {
