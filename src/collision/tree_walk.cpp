@@ -105,8 +105,9 @@ inline std::uint64_t reachable(const Query& q, const int o[3], int cs) noexcept 
 // Depth-first walk of the tree for one query.
 class Walker {
  public:
-  Walker(const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box)
-      : t_(tree), q_(q), exact_(tree, pose, box) {}
+  Walker(const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box,
+         bool prefetch)
+      : t_(tree), q_(q), exact_(tree, pose, box), prefetch_(prefetch) {}
 
   // Non-empty node `n` of level L >= 1 with lower corner o, already undecided.
   bool node(int level, const VoxelTree::Node& n, const int o[3]) {
@@ -120,6 +121,16 @@ class Walker {
     const VoxelTree::Node* below = level >= 2 ? t_.nodes(level - 1) : nullptr;
     const std::uint64_t* blocks = t_.blocks();
     const std::uint64_t near = reachable(q_, o, cs);
+    // On a tree beyond the caches, the reachable children's records (which may span many cache
+    // lines) are all asked for before the classification's branches.
+    for (std::uint64_t bits = prefetch_ ? n.mask & near : 0; bits != 0; bits &= bits - 1) {
+      const std::uint32_t index = VoxelTree::childIndex(n, std::countr_zero(bits));
+      if (below == nullptr) {
+        __builtin_prefetch(blocks + index);
+      } else {
+        __builtin_prefetch(below + index);
+      }
+    }
     // Every reachable child is classified before any is searched.
     for (std::uint64_t bits = n.mask & near; bits != 0; bits &= bits - 1) {
       const int b = std::countr_zero(bits);
@@ -258,6 +269,7 @@ class Walker {
   const VoxelTree& t_;
   const Query& q_;
   detail::ExactCellTest exact_;  // FCL's test of the cells left undecided
+  bool prefetch_;                // prefetch every reachable child before classifying them
   bool cellTable_ = false;
   double step_[3][3][4];  // step_[k][a][v]: body coordinate k of v cells along grid axis a
   double touch_[3], in_[3], reach_[3];
@@ -292,7 +304,7 @@ bool probesHit(const VoxelTree& tree, const Query& q) noexcept {
 }
 
 bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box,
-              double radius, bool probes) noexcept {
+              double radius, bool probes, bool prefetch) noexcept {
   const int top = tree.top(), ts = VoxelTree::side(top);
   const double invTs = 1.0 / ts;  // a power of two
   int r0[3], r1[3];
@@ -336,7 +348,7 @@ bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose, con
   if (probes && probesHit(tree, q)) return true;
 
   // 7. The walk: the top-level nodes, all classified before any is descended.
-  Walker walker(tree, q, pose, box);
+  Walker walker(tree, q, pose, box, prefetch);
   Undecided<TopNode, 64> undecided;
   auto classifyTop = [&](const TopNode& t) {  // true on a certain hit
     const VoxelTree::Node& n = tops[t.index];

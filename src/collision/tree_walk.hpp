@@ -14,8 +14,9 @@ namespace voxbench::collision::detail {
 
 /// The exact answer for `pose` (q: its query box; radius: the box's bounding radius in cells): no
 /// top-level node whose tight bounds reach the bounding sphere is free; then the probes (where
-/// `probes`), then the walk and FCL's test.
+/// `probes`), then the walk and FCL's test. `prefetch`: the tree's nodes and blocks are beyond
+/// the caches (VoxelTree::walkBytes()): each node's reachable children are prefetched.
 [[nodiscard]] bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose,
-                            const core::BoxSize& box, double radius, bool probes) noexcept;
+                            const core::BoxSize& box, double radius, bool probes, bool prefetch) noexcept;
 
 }  // namespace voxbench::collision::detail

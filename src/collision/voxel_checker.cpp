@@ -30,6 +30,9 @@ constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
 // A dense bitmap larger than this is beyond the caches: hit map lookups next to it miss (see
 // defaultStrategy()).
 constexpr std::size_t kCachedBytes = std::size_t{8} << 20;
+// The tree's nodes and blocks beyond the size of a core's L2 cache: the walk prefetches each node's
+// reachable children (factory map, 6.7 MiB: 5% faster; freiburg, 0.4 MiB: 2% slower, so not there).
+constexpr std::size_t kWalkCachedBytes = std::size_t{1} << 20;
 
 // Up to 26 centres of a shape inscribed in a box whose half sides exceed the shape's by `core`
 // (cells, per body axis): the corners, edge and face midpoints of the core, the centre left out
@@ -91,6 +94,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     const auto& bricks = tree_.denseBricks();
     denseUncached_ =
         static_cast<double>(bricks[0]) * bricks[1] * bricks[2] * 64.0 > static_cast<double>(kCachedBytes);
+    walkUncached_ = tree_.walkBytes() > kWalkCachedBytes;
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
     if (!strategy_.uprightSweep) strategy_.uprightMaps = true;  // the walk reads them in any case
@@ -223,12 +227,20 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   if (!((u[0] >= reachLo_) & (u[1] >= reachLo_) & (u[2] >= reachLo_) & (u[0] <= reachHi_[0]) &
         (u[1] <= reachHi_[1]) & (u[2] <= reachHi_[2])))
     return false;  // also NaN
+  // The hit maps read next may miss the caches: their brick tables are asked for now, so that
+  // those loads overlap the clearance bit's (factory map: 6% faster, freiburg: 6%).
+  const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
+  if (yawOnly) {
+    hitUpright_.prefetch(u[0], u[1], u[2]);
+    nearUpright_.prefetch(u[0], u[1], u[2]);
+  } else {
+    hitBall_.prefetch(u[0], u[1], u[2]);
+  }
   if (!clear_.empty()) {
     const double invK = clearInvBlock_;
     if (clear_.clear(floorWide(u[0] * invK), floorWide(u[1] * invK), floorWide(u[2] * invK))) return false;
   }
   // 2. Rotation-free hits: the inscribed ball (or, yaw only, the upright cylinder) at the centre.
-  const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
   const bool upright = yawOnly && !hitUpright_.empty();
   const bool maps = !yawOnly || strategy_.uprightMaps;
   if (maps && centreHits(upright, u)) return true;
@@ -275,7 +287,7 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   }
 
   // 6-8. The probes and the walk (tree_walk.hpp).
-  return detail::walkTree(tree_, q, pose, box_, radius, probes_);
+  return detail::walkTree(tree_, q, pose, box_, radius, probes_, walkUncached_);
 }
 
 }  // namespace voxbench::collision

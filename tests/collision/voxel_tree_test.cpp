@@ -133,6 +133,11 @@ TEST(VoxelTree, HoldsExactlyTheOccupiedCellsWithTightBoundsAtEveryLevel) {
       }
     }
     EXPECT_GT(tops, 0u);
+    // walkBytes(): the blocks and the nodes of every level, part of the whole.
+    std::size_t walk = t.blockCount() * sizeof(std::uint64_t);
+    for (int level = 1; level <= t.top(); ++level) walk += t.nodeCount(level) * sizeof(VoxelTree::Node);
+    EXPECT_EQ(t.walkBytes(), walk);
+    EXPECT_LT(t.walkBytes(), t.memoryBytes());
     // forEachBlock visits every occupied cell once.
     std::size_t visited = 0;
     t.forEachBlock(

@@ -81,6 +81,20 @@ class HitMap {
                static_cast<unsigned>(floorExact(y * invUnit_) - lo_[1]),
                static_cast<unsigned>(floorExact(z * invUnit_) - lo_[2]));
   }
+  /// Starts loading what contains(x, y, z) reads beyond the superbrick table (which is small enough
+  /// to stay in cache): the brick table entry. (Prefetching the brick too, once that entry is in,
+  /// gained nothing on the factory map.)
+  void prefetch(double x, double y, double z) const noexcept {
+    const unsigned ux = static_cast<unsigned>(floorExact(x * invUnit_) - lo_[0]),
+                   uy = static_cast<unsigned>(floorExact(y * invUnit_) - lo_[1]),
+                   uz = static_cast<unsigned>(floorExact(z * invUnit_) - lo_[2]);
+    if (ux >= dims_[0] || uy >= dims_[1] || uz >= dims_[2]) return;
+    const std::uint32_t e =
+        top_[(static_cast<std::size_t>(uz >> 6) * topDims_[1] + (uy >> 6)) * topDims_[0] + (ux >> 6)];
+    if (e < 2) return;
+    __builtin_prefetch(&tables_[(static_cast<std::size_t>(e - 2) << 9) +
+                                ((((uz >> 3) & 7u) << 6) | (((uy >> 3) & 7u) << 3) | ((ux >> 3) & 7u))]);
+  }
   /// The unit bit of unit (ux, uy, uz) in unit coordinates (cell index >> log2): for tests.
   [[nodiscard]] bool unitSet(int ux, int uy, int uz) const noexcept;
   [[nodiscard]] std::size_t memoryBytes() const noexcept {

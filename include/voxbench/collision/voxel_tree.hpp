@@ -199,6 +199,12 @@ class VoxelTree {
   }
 
   [[nodiscard]] std::size_t occupiedCells() const noexcept { return occupiedCells_; }
+  /// Bytes of the nodes and blocks, which a walk down the tree reads.
+  [[nodiscard]] std::size_t walkBytes() const noexcept {
+    std::size_t bytes = blocks_.size() * sizeof(std::uint64_t);
+    for (const auto& n : nodes_) bytes += n.size() * sizeof(Node);
+    return bytes;
+  }
   /// Bytes held by the tree (capacity of every table).
   [[nodiscard]] std::size_t memoryBytes() const noexcept;
 
