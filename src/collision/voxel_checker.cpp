@@ -30,9 +30,13 @@ constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
 // A dense bitmap larger than this is beyond the caches: hit map lookups next to it miss (see
 // defaultStrategy()).
 constexpr std::size_t kCachedBytes = std::size_t{8} << 20;
-// The tree's nodes and blocks beyond the size of a core's L2 cache: the walk prefetches each node's
-// reachable children (factory map, 6.7 MiB: 5% faster; freiburg, 0.4 MiB: 2% slower, so not there).
-constexpr std::size_t kWalkCachedBytes = std::size_t{1} << 20;
+// A core's L2 cache. Beyond it, prefetches pay for their instructions:
+//   - the tree's nodes and blocks (walkBytes()): the walk prefetches each node's reachable children
+//     (factory map, 6.7 MiB: 5% faster; freiburg, 0.4 MiB: 2% slower, so not there);
+//   - the whole checker (memoryBytes()): the hit maps' brick tables are prefetched before the
+//     clearance bit is read (factory 9%, freiburg 6%, botanbot 4% faster; forest0, 0.4 MiB: 4%
+//     slower, so not there).
+constexpr std::size_t kL2Bytes = std::size_t{1} << 20;
 
 // Up to 26 centres of a shape inscribed in a box whose half sides exceed the shape's by `core`
 // (cells, per body axis): the corners, edge and face midpoints of the core, the centre left out
@@ -94,7 +98,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     const auto& bricks = tree_.denseBricks();
     denseUncached_ =
         static_cast<double>(bricks[0]) * bricks[1] * bricks[2] * 64.0 > static_cast<double>(kCachedBytes);
-    walkUncached_ = tree_.walkBytes() > kWalkCachedBytes;
+    walkUncached_ = tree_.walkBytes() > kL2Bytes;
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
     if (!strategy_.uprightSweep) strategy_.uprightMaps = true;  // the walk reads them in any case
@@ -159,6 +163,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     }
     probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
+  mapsUncached_ = memoryBytes() > kL2Bytes;
   reachLo_ = -radius_ * invRes_ - 1.0;
   for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
@@ -228,12 +233,12 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
         (u[1] <= reachHi_[1]) & (u[2] <= reachHi_[2])))
     return false;  // also NaN
   // The hit maps read next may miss the caches: their brick tables are asked for now, so that
-  // those loads overlap the clearance bit's (factory map: 6% faster, freiburg: 6%).
+  // those loads overlap the clearance bit's.
   const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
-  if (yawOnly) {
+  if (mapsUncached_ && yawOnly) {
     hitUpright_.prefetch(u[0], u[1], u[2]);
     nearUpright_.prefetch(u[0], u[1], u[2]);
-  } else {
+  } else if (mapsUncached_) {
     hitBall_.prefetch(u[0], u[1], u[2]);
   }
   if (!clear_.empty()) {
