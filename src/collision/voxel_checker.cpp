@@ -163,7 +163,8 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     }
     probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
-  mapsUncached_ = memoryBytes() > kL2Bytes;
+  mapsUncached_ =
+      memoryBytes() > kL2Bytes && !(hitBall_.empty() && hitUpright_.empty() && nearUpright_.empty());
   reachLo_ = -radius_ * invRes_ - 1.0;
   for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
