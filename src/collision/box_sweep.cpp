@@ -353,6 +353,19 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
   const std::size_t brickRow = std::size_t{t.denseBricks()[0]} * 8;  // words from one brick row to the next
   Band band;
   for (int k = z.p0; k <= z.p1; ++k) {
+    // Entering a layer of bricks: where none of its bricks in the box's bounds holds a cell, its
+    // layers are skipped at once (above and below a surface most are empty).
+    if (k == z.p0 || (k & 7) == 0) {
+      const std::uint64_t* row =
+          t.summaryRow(static_cast<unsigned>(y.p0 >> 3), static_cast<unsigned>(k >> 3));
+      unsigned any = 0;
+      for (int by = y.p0 >> 3; by <= (y.p1 >> 3); ++by, row += t.summaryWords())
+        any |= VoxelTree::occupiedBricks(row, static_cast<unsigned>(bx0), nbx);
+      if (any == 0) {
+        k |= 7;  // the loop's ++k: the next brick layer
+        continue;
+      }
+    }
     // The rows of this layer the box may touch (P) and may overlap (C).
     double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
     bool layerC = k >= z.c0 && k <= z.c1;
