@@ -14,7 +14,9 @@
 // of all its z layers are ORed into one first.
 //
 // The rows' bits come from the dense bitmap's 8^3-cell bricks (one cache line each), a handful per
-// query; a row of bricks none of which holds a cell (VoxelTree::occupiedBricks()) is not read. Only
+// query; a row of bricks none of which holds a cell (VoxelTree::occupiedBricks()) is not read, and
+// the rotated sweep skips a layer of bricks (8 layers of cells) none of whose bricks in the box's
+// bounds holds one without visiting its layers (botanbot: 8% fewer instructions a query). Only
 // rows that hold a bit are visited: per brick row (and layer), the OR of its words gives them at
 // once (next to a surface most rows hold none; botanbot: 51 rows a query, 2 with bits), and where
 // many do, the OR of their cells that the brick row's rows may reach. Boxes whose bounds are wider than
