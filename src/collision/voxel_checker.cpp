@@ -236,11 +236,13 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   // The hit maps read next may miss the caches: their brick tables are asked for now, so that
   // those loads overlap the clearance bit's.
   const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
-  if (mapsUncached_ && yawOnly) {
-    hitUpright_.prefetch(u[0], u[1], u[2]);
-    nearUpright_.prefetch(u[0], u[1], u[2]);
-  } else if (mapsUncached_) {
-    hitBall_.prefetch(u[0], u[1], u[2]);
+  if (mapsUncached_) {
+    if (yawOnly) {
+      hitUpright_.prefetch(u[0], u[1], u[2]);
+      nearUpright_.prefetch(u[0], u[1], u[2]);
+    } else {
+      hitBall_.prefetch(u[0], u[1], u[2]);
+    }
   }
   if (!clear_.empty()) {
     const double invK = clearInvBlock_;

@@ -77,23 +77,16 @@ class HitMap {
   /// shape centred there certainly meets an occupied cell; kPossible, it may. False outside the
   /// map and when empty(). |x|, |y|, |z| < 2^30.
   [[nodiscard]] bool contains(double x, double y, double z) const noexcept {
-    return bit(static_cast<unsigned>(floorExact(x * invUnit_) - lo_[0]),
-               static_cast<unsigned>(floorExact(y * invUnit_) - lo_[1]),
-               static_cast<unsigned>(floorExact(z * invUnit_) - lo_[2]));
+    return bit(unitOf(x, 0), unitOf(y, 1), unitOf(z, 2));
   }
   /// Starts loading what contains(x, y, z) reads beyond the superbrick table (which is small enough
   /// to stay in cache): the brick table entry. (Prefetching the brick too, once that entry is in,
   /// gained nothing on the factory map.)
   void prefetch(double x, double y, double z) const noexcept {
-    const unsigned ux = static_cast<unsigned>(floorExact(x * invUnit_) - lo_[0]),
-                   uy = static_cast<unsigned>(floorExact(y * invUnit_) - lo_[1]),
-                   uz = static_cast<unsigned>(floorExact(z * invUnit_) - lo_[2]);
-    if (ux >= dims_[0] || uy >= dims_[1] || uz >= dims_[2]) return;
-    const std::uint32_t e =
-        top_[(static_cast<std::size_t>(uz >> 6) * topDims_[1] + (uy >> 6)) * topDims_[0] + (ux >> 6)];
-    if (e < 2) return;
-    __builtin_prefetch(&tables_[(static_cast<std::size_t>(e - 2) << 9) +
-                                ((((uz >> 3) & 7u) << 6) | (((uy >> 3) & 7u) << 3) | ((ux >> 3) & 7u))]);
+    const unsigned ux = unitOf(x, 0), uy = unitOf(y, 1), uz = unitOf(z, 2);
+    if (!inside(ux, uy, uz)) return;
+    const std::uint32_t e = superbrick(ux, uy, uz);
+    if (e >= 2) __builtin_prefetch(&tables_[tableEntry(e, ux, uy, uz)]);
   }
   /// The unit bit of unit (ux, uy, uz) in unit coordinates (cell index >> log2): for tests.
   [[nodiscard]] bool unitSet(int ux, int uy, int uz) const noexcept;
@@ -114,14 +107,30 @@ class HitMap {
     return i - (x < static_cast<double>(i) ? 1 : 0);
   }
 
+  // The unit holding coordinate v (grid cells) along `axis`, relative to lo_ (wrapped negatives are
+  // outside).
+  [[nodiscard]] unsigned unitOf(double v, int axis) const noexcept {
+    return static_cast<unsigned>(floorExact(v * invUnit_) - lo_[static_cast<std::size_t>(axis)]);
+  }
+  [[nodiscard]] bool inside(unsigned x, unsigned y, unsigned z) const noexcept {
+    return x < dims_[0] && y < dims_[1] && z < dims_[2];
+  }
+  // The superbrick entry of unit (x, y, z) relative to lo_, inside().
+  [[nodiscard]] std::uint32_t superbrick(unsigned x, unsigned y, unsigned z) const noexcept {
+    return top_[(static_cast<std::size_t>(z >> 6) * topDims_[1] + (y >> 6)) * topDims_[0] + (x >> 6)];
+  }
+  // The position in tables_ of unit (x, y, z)'s brick entry, in the table of superbrick entry e >= 2.
+  [[nodiscard]] static std::size_t tableEntry(std::uint32_t e, unsigned x, unsigned y, unsigned z) noexcept {
+    return (static_cast<std::size_t>(e - 2) << 9) +
+           ((((z >> 3) & 7u) << 6) | (((y >> 3) & 7u) << 3) | ((x >> 3) & 7u));
+  }
+
   // The bit of unit (x, y, z) relative to lo_ (wrapped negatives are outside).
   [[nodiscard]] bool bit(unsigned x, unsigned y, unsigned z) const noexcept {
-    if (x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) return false;
-    std::uint32_t e =
-        top_[(static_cast<std::size_t>(z >> 6) * topDims_[1] + (y >> 6)) * topDims_[0] + (x >> 6)];
+    if (!inside(x, y, z)) return false;
+    std::uint32_t e = superbrick(x, y, z);
     if (e < 2) return e != 0;
-    e = tables_[(static_cast<std::size_t>(e - 2) << 9) +
-                ((((z >> 3) & 7u) << 6) | (((y >> 3) & 7u) << 3) | ((x >> 3) & 7u))];
+    e = tables_[tableEntry(e, x, y, z)];
     if (e < 2) return e != 0;
     return ((bricks_[e - 2].w[z & 7u] >> (((y & 7u) << 3) | (x & 7u))) & 1u) != 0;
   }
