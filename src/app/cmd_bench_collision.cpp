@@ -135,10 +135,10 @@ void printKinds(const std::vector<collision::PoseSample>& poses, const std::vect
 
 // The strategy's name as `bench collision` prints it.
 std::string strategyName(const collision::VoxelChecker::Strategy& st) {
-  if (!st.uprightSweep && !st.rotatedSweep) return "walk";
   std::string name = st.uprightSweep ? (st.uprightMaps ? "upright sweep" : "upright sweep, no maps") : "";
   if (st.rotatedSweep) name += name.empty() ? "rotated sweep" : " + rotated";
-  return name;
+  if (name.empty()) name = "walk";
+  return name + (st.x86v3 ? ", x86-64-v3" : ", baseline x86-64");
 }
 
 // Times the voxel checker under every strategy, in turns on the same poses (the default one's
@@ -146,8 +146,11 @@ std::string strategyName(const collision::VoxelChecker::Strategy& st) {
 bool compareStrategies(const env::Map& map, const core::BoxSize& box, const collision::VoxelChecker& voxel,
                        const std::vector<collision::PoseSample>& poses) {
   using Strategy = collision::VoxelChecker::Strategy;
-  const Strategy all[] = {{false, true, false}, {true, true, false}, {true, false, false},
-                          {false, true, true},  {true, true, true},  {true, false, true}};
+  std::vector<Strategy> all = {{false, true, false}, {true, true, false}, {true, false, false},
+                               {false, true, true},  {true, true, true},  {true, false, true}};
+  Strategy baseline = voxel.strategy();  // the default in the other code
+  baseline.x86v3 = !baseline.x86v3 && collision::x86v3Available();
+  all.push_back(baseline);
   std::vector<std::unique_ptr<collision::VoxelChecker>> own;
   std::vector<const collision::CollisionChecker*> checkers{&voxel};
   std::vector<std::string> names{strategyName(voxel.strategy()) + " (default)"};
@@ -172,7 +175,7 @@ bool compareStrategies(const env::Map& map, const core::BoxSize& box, const coll
       "timer)\n",
       poses.size(), 100.0 * static_cast<double>(timings[0].collisions) / static_cast<double>(poses.size()));
   for (std::size_t c = 0; c < checkers.size(); ++c) {
-    std::printf("%-42s %10.0f checks/s   %5.2f x the default\n", names[c].c_str(), timings[c].checksPerSecond,
+    std::printf("%-50s %10.0f checks/s   %5.2f x the default\n", names[c].c_str(), timings[c].checksPerSecond,
                 timings[c].checksPerSecond / timings[0].checksPerSecond);
     printKinds(poses, answers[0], timings[c], nullptr);
   }
@@ -255,10 +258,11 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     }
     std::printf(", root %d x %d x %d)\n", t.rootDims()[0], t.rootDims()[1], t.rootDims()[2]);
     const auto& st = voxel.strategy();
-    std::printf("                  dense bitmap: %s, probes: %s, row sweep: yaw-only %s, rotated %s\n",
-                t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
-                !st.uprightSweep ? "no" : (st.uprightMaps ? "yes (after the hit maps)" : "yes (no hit maps)"),
-                st.rotatedSweep ? "yes" : "no");
+    std::printf(
+        "                  dense bitmap: %s, probes: %s, row sweep: yaw-only %s, rotated %s; code: %s\n",
+        t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
+        !st.uprightSweep ? "no" : (st.uprightMaps ? "yes (after the hit maps)" : "yes (no hit maps)"),
+        st.rotatedSweep ? "yes" : "no", st.x86v3 ? "x86-64-v3" : "baseline x86-64");
     std::printf("clearance:        %d^3-cell blocks (%.3f m), %zu distinct tiles of 8^3 blocks, %.2f MiB\n",
                 voxel.clearBlock(), voxel.clearBlock() * t.resolution(), voxel.clearBits().tileCount(),
                 mib(voxel.clearBits().memoryBytes()));

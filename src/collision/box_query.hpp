@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "box_box_sat.hpp"
+#include "isa.hpp"
 #include "rotation.hpp"
 #include "voxbench/collision/voxel_tree.hpp"
 #include "voxbench/core/geometry.hpp"
@@ -38,8 +39,8 @@ struct Query {
 
 // The query box of `pose` (u: its centre in grid cells) for a box of half sides B (cells), with
 // invB = 1 / B (the checker computes both once).
-inline Query makeQuery(const core::Pose& pose, const double u[3], const double B[3],
-                       const double invB[3]) noexcept {
+VOXBENCH_ALWAYS_INLINE Query makeQuery(const core::Pose& pose, const double u[3], const double B[3],
+                                       const double invB[3]) noexcept {
   Query q;
   fastRotation(pose, q.R);
   for (int i = 0; i < 3; ++i) {

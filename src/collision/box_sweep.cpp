@@ -233,8 +233,8 @@ inline unsigned rowSpan(int lo, int hi, int b) noexcept {
 // a surface most bits lie outside the box's rows (geb079: 19 rows a rotated sweep hold a bit, 2 in
 // the columns). Fewer rows or bricks seldom pay for columns().
 template <typename Hit, typename Columns>
-bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, int by, int j0, int j1,
-                     Columns&& columns, Hit&& hit) {
+VOXBENCH_ALWAYS_INLINE bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, int by,
+                                            int j0, int j1, Columns&& columns, Hit&& hit) {
   unsigned rows = rowsWithBits(words, n, stride) & rowSpan(j0, j1, by);
   if (const unsigned two = rows & (rows - 1); n >= 3 && two != 0)
     rows &= rowsWithBits(words, n, stride, columns());
@@ -246,9 +246,7 @@ bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, i
   return false;
 }
 
-}  // namespace
-
-Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+VOXBENCH_ALWAYS_INLINE Sweep upright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
   const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
@@ -314,7 +312,7 @@ Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
   return bandHits(t, band, x.p0, z.p0, z.p1, exact) ? Sweep::kHit : Sweep::kFree;
 }
 
-Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
   const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
@@ -388,28 +386,50 @@ Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noe
         return bounds.cells(lo, hi) << shift;
       };
       const bool hit =
-          forRowsWithBits(layer, nbx, 8, shift, by, j0, j1, columns, [&](int j, std::uint64_t bits) {
-            // The face normals first: most rows end there.
-            double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-            axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
-            if ((bits & bounds.cells(pLo, pHi)) == 0) return false;
-            if (!edgesAdded) {
-              for (int m = 0; m < 3; ++m) {
-                addEdge(1, m);
-                addEdge(2, m);
-              }
-              edgesAdded = true;
-            }
-            axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
-            const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
-            if (touch == 0) return false;
-            if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return true;
-            return addBand(band, j, k, touch, t, x.p0, 0, -1, exact);
-          });
+          forRowsWithBits(layer, nbx, 8, shift, by, j0, j1, columns,
+                          [&](int j, std::uint64_t bits) VOXBENCH_LAMBDA_ALWAYS_INLINE {
+                            // The face normals first: most rows end there.
+                            double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
+                            axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
+                            if ((bits & bounds.cells(pLo, pHi)) == 0) return false;
+                            if (!edgesAdded) {
+                              for (int m = 0; m < 3; ++m) {
+                                addEdge(1, m);
+                                addEdge(2, m);
+                              }
+                              edgesAdded = true;
+                            }
+                            axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
+                            const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
+                            if (touch == 0) return false;
+                            if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0)
+                              return true;
+                            return addBand(band, j, k, touch, t, x.p0, 0, -1, exact);
+                          });
       if (hit) return Sweep::kHit;
     }
   }
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;
+}
+
+}  // namespace
+
+Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  return upright(t, q, exact);
+}
+
+Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  return rotated(t, q, exact);
+}
+
+VOXBENCH_X86_V3_TARGET Sweep sweepUprightX86V3(const VoxelTree& t, const Query& q,
+                                               ExactCellTest& exact) noexcept {
+  return upright(t, q, exact);
+}
+
+VOXBENCH_X86_V3_TARGET Sweep sweepRotatedX86V3(const VoxelTree& t, const Query& q,
+                                               ExactCellTest& exact) noexcept {
+  return rotated(t, q, exact);
 }
 
 }  // namespace voxbench::collision::detail

@@ -23,6 +23,7 @@
 // kSweepWidth cells along x (one row word), and rotations with an edge within 1e-6 of a grid axis (a
 // degenerate cross product), are left to the tree walk.
 #include "box_query.hpp"
+#include "isa.hpp"
 
 namespace voxbench::collision::detail {
 
@@ -35,5 +36,8 @@ inline constexpr int kSweepWidth = 57;
 [[nodiscard]] Sweep sweepUpright(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 /// Any pose's box. Needs tree.denseBitmap().
 [[nodiscard]] Sweep sweepRotated(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
+/// The same compiled for x86-64-v3 (isa.hpp): only where x86v3Supported().
+[[nodiscard]] Sweep sweepUprightX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
+[[nodiscard]] Sweep sweepRotatedX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 
 }  // namespace voxbench::collision::detail

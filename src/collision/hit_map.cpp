@@ -31,7 +31,7 @@ void dilateX(std::uint64_t* row, int lo, int hi) {
 }  // namespace
 
 HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double radius, double halfHeight,
-                     std::size_t maxBytes, std::size_t maxWork) {
+                     std::size_t maxBytes, std::size_t maxWork, Index lookup) {
   HitMap map;
   if (tree.empty() || !(radius > 0.0) || (shape == Shape::kCylinder && !(halfHeight > 0.0))) return map;
   std::array<int, 3> lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
@@ -342,6 +342,30 @@ HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double rad
     map.tables_ = std::move(tables);
     map.bricks_ = std::move(bricks);
     map.layout_ = layout;
+    map.brickDims_ = bdims;
+    // One entry per brick instead of the superbricks' tables, where that takes no more than twice
+    // their memory or at most 256 KiB: one dependent load less a lookup.
+    const std::size_t direct = layerBricks * bdims[2];
+    const bool small =
+        direct * sizeof(std::uint32_t) <=
+        std::max<std::size_t>(2 * (map.top_.size() + map.tables_.size()) * sizeof(std::uint32_t), 256 << 10);
+    const bool fitsDirect =
+        (map.top_.size() + direct) * sizeof(std::uint32_t) + map.bricks_.size() * sizeof(Brick) <= maxBytes;
+    if (lookup == Index::kDirect || (lookup == Index::kAuto && small && fitsDirect)) {
+      map.layout_.direct = true;
+      map.direct_.resize(direct);
+      for (unsigned z = 0; z < bdims[2]; ++z) {
+        for (unsigned y = 0; y < bdims[1]; ++y) {
+          for (unsigned x = 0; x < bdims[0]; ++x) {
+            const unsigned ux = x * 8, uy = y * 8, uz = z * 8;
+            std::uint32_t e = map.superbrick(ux, uy, uz);
+            if (e >= 2) e = map.tables_[tableEntry(e, ux, uy, uz)];
+            map.direct_[map.directEntry(ux, uy, uz)] = e;
+          }
+        }
+      }
+      map.tables_ = decltype(map.tables_)();
+    }
     return map;
   }
   return map;

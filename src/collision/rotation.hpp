@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "isa.hpp"
 #include "voxbench/core/geometry.hpp"
 
 namespace voxbench::collision::detail {
@@ -22,8 +23,9 @@ inline Eigen::Matrix3d fclRotation(const core::Pose& p) noexcept {
 // 5e-11 cells). No branch on the quadrant (random angles would mispredict it).
 //   - reduction: r = x - k pi/2 with pi/2 = kHalfPiHi + kHalfPiLo, kHalfPiHi of 33 bits so that
 //     k kHalfPiHi is exact for |k| < 2^20; |r| <= pi/4, error < 2e-16;
-//   - Taylor polynomials of degree 17 (sin) and 18 (cos): the first omitted terms are below 1e-19.
-inline void fastSinCos(double x, double& s, double& c) noexcept {
+//   - Taylor polynomials of degree 15 (sin) and 16 (cos): the first omitted terms are below 5e-17
+//     (pi/4)^17 / 17! and 2e-18.
+VOXBENCH_ALWAYS_INLINE void fastSinCos(double x, double& s, double& c) noexcept {
   if (!(std::abs(x) < 1e4)) {
     s = std::sin(x);
     c = std::cos(x);
@@ -34,17 +36,16 @@ inline void fastSinCos(double x, double& s, double& c) noexcept {
   const double t = x * kTwoOverPi;
   const long k = static_cast<long>(t + (t >= 0 ? 0.5 : -0.5));
   const double r = (x - static_cast<double>(k) * kHalfPiHi) - static_cast<double>(k) * kHalfPiLo;
-  const double r2 = r * r;
-  double sp = 1.0 / 355687428096000.0;  // 1/17!
-  for (double d : {-1.0 / 1307674368000.0, 1.0 / 6227020800.0, -1.0 / 39916800.0, 1.0 / 362880.0,
-                   -1.0 / 5040.0, 1.0 / 120.0, -1.0 / 6.0, 1.0}) {
-    sp = sp * r2 + d;
-  }
-  double cp = -1.0 / 6402373705728000.0;  // -1/18!
-  for (double d : {1.0 / 20922789888000.0, -1.0 / 87178291200.0, 1.0 / 479001600.0, -1.0 / 3628800.0,
-                   1.0 / 40320.0, -1.0 / 720.0, 1.0 / 24.0, -0.5, 1.0}) {
-    cp = cp * r2 + d;
-  }
+  // Estrin's scheme (pairs, then pairs of pairs): a chain of 4 multiply-adds instead of Horner's 9
+  // (the three angles' chains overlap in any case; the latency is what a query waits for).
+  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
+                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
+  constexpr double c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0, c5 = -1.0 / 3628800.0,
+                   c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0, c8 = 1.0 / 20922789888000.0;
+  const double w = r * r, w2 = w * w, w4 = w2 * w2;
+  const double sp = ((1.0 + s1 * w) + w2 * (s2 + s3 * w)) + w4 * ((s4 + s5 * w) + w2 * (s6 + s7 * w));
+  const double cp =
+      ((1.0 - 0.5 * w) + w2 * (c2 + c3 * w)) + w4 * (((c4 + c5 * w) + w2 * (c6 + c7 * w)) + w4 * c8);
   const double sr = r * sp, cr = cp;
   // Quadrant k mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). The selection by
   // multiplying with 0 or 1 and the signs by +-1 are exact.
@@ -54,7 +55,7 @@ inline void fastSinCos(double x, double& s, double& c) noexcept {
 }
 
 // The rotation of pose p from fastSinCos() (yaw-only poses skip two of them).
-inline void fastRotation(const core::Pose& p, double R[3][3]) noexcept {
+VOXBENCH_ALWAYS_INLINE void fastRotation(const core::Pose& p, double R[3][3]) noexcept {
   double sr = 0.0, cr = 1.0, sp = 0.0, cp = 1.0, sy, cy;
   if (p.roll != 0) fastSinCos(p.roll, sr, cr);
   if (p.pitch != 0) fastSinCos(p.pitch, sp, cp);

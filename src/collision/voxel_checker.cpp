@@ -10,6 +10,7 @@
 
 #include "box_query.hpp"
 #include "box_sweep.hpp"
+#include "isa.hpp"
 #include "tree_walk.hpp"
 #include "voxbench/env/map.hpp"
 
@@ -65,6 +66,10 @@ int coreLattice(const double core[3], std::array<std::array<double, 3>, 26>& out
 
 }  // namespace
 
+bool x86v3Available() noexcept {
+  return detail::x86v3Supported();
+}
+
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box) : VoxelChecker(map, box, nullptr) {}
 
 VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy& strategy)
@@ -101,6 +106,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     walkUncached_ = tree_.walkBytes() > kL2Bytes;
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
+    strategy_.x86v3 = strategy_.x86v3 && x86v3Available();
     if (!strategy_.uprightSweep) strategy_.uprightMaps = true;  // the walk reads them in any case
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
     hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
@@ -189,30 +195,23 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   return s;
 }
 
-bool VoxelChecker::centreHits(bool upright, const double u[3]) const noexcept {
+VOXBENCH_ALWAYS_INLINE bool VoxelChecker::centreHits(bool upright, const double u[3]) const noexcept {
   if (upright) return hitUpright_.contains(u[0], u[1], u[2]);
   if (ballIsCell_) return tree_.occupied(floorWide(u[0]), floorWide(u[1]), floorWide(u[2]));
   return hitBall_.contains(u[0], u[1], u[2]);
 }
 
-bool VoxelChecker::coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept {
-  if (upright) {  // R is a rotation about z: the cylinder stays upright
-    for (int i = 0; i < uprightCoreCount_; ++i) {
-      const auto& d = uprightCore_[static_cast<std::size_t>(i)];
-      if (hitUpright_.contains(u[0] + R[0][0] * d[0] + R[0][1] * d[1], u[1] + R[1][0] * d[0] + R[1][1] * d[1],
-                               u[2]))
-        return true;
-    }
-    return false;
-  }
-  if (!ballIsCell_ && hitBall_.empty()) return false;
+VOXBENCH_ALWAYS_INLINE bool VoxelChecker::coreHits(bool upright, const double u[3],
+                                                   const double R[3][3]) const noexcept {
+  // R is a rotation about z when upright: the cylinder stays upright, and the offsets (z = 0) keep
+  // u[2] bit for bit.
+  if (upright) return hitUpright_.containsAny(u, R, uprightCore_.data(), uprightCoreCount_);
+  if (!ballIsCell_) return !hitBall_.empty() && hitBall_.containsAny(u, R, ballCore_.data(), ballCoreCount_);
   for (int i = 0; i < ballCoreCount_; ++i) {
     const auto& d = ballCore_[static_cast<std::size_t>(i)];
     double p[3];
     for (int a = 0; a < 3; ++a) p[a] = u[a] + R[a][0] * d[0] + R[a][1] * d[1] + R[a][2] * d[2];
-    if (ballIsCell_ ? tree_.occupied(floorWide(p[0]), floorWide(p[1]), floorWide(p[2]))
-                    : hitBall_.contains(p[0], p[1], p[2]))
-      return true;
+    if (tree_.occupied(floorWide(p[0]), floorWide(p[1]), floorWide(p[2]))) return true;
   }
   return false;
 }
@@ -222,7 +221,8 @@ bool VoxelChecker::collides(const core::Pose& pose) const {
   return decide(pose);
 }
 
-bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
+template <bool X86V3>
+VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) const noexcept {
   if (tree_.empty()) return false;
 
   double u[3];
@@ -290,12 +290,26 @@ bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
   if (sweep) {
     detail::ExactCellTest exact(tree_, pose, box_);
     const detail::Sweep s =
-        yawOnly ? detail::sweepUpright(tree_, q, exact) : detail::sweepRotated(tree_, q, exact);
+        X86V3 ? (yawOnly ? detail::sweepUprightX86V3(tree_, q, exact)
+                         : detail::sweepRotatedX86V3(tree_, q, exact))
+              : (yawOnly ? detail::sweepUpright(tree_, q, exact) : detail::sweepRotated(tree_, q, exact));
     if (s != detail::Sweep::kUndecided) return s == detail::Sweep::kHit;
   }
 
   // 6-8. The probes and the walk (tree_walk.hpp).
   return detail::walkTree(tree_, q, pose, box_, radius, probes_, walkUncached_);
+}
+
+bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
+  return strategy_.x86v3 ? decideX86V3(pose) : decideBaseline(pose);
+}
+
+bool VoxelChecker::decideBaseline(const core::Pose& pose) const noexcept {
+  return decideWith<false>(pose);
+}
+
+VOXBENCH_X86_V3_TARGET bool VoxelChecker::decideX86V3(const core::Pose& pose) const noexcept {
+  return decideWith<true>(pose);
 }
 
 }  // namespace voxbench::collision

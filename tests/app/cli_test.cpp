@@ -155,7 +155,9 @@ TEST_F(Cli, BenchCollisionTimesEveryStrategyAndChecksThatTheyAgree) {
   const Outcome o = run("bench collision --map " + map_.string() + " --poses 4000 --strategies");
   EXPECT_EQ(o.code, 0) << o.output;
   EXPECT_NE(o.output.find("(default)"), std::string::npos) << o.output;
-  EXPECT_NE(o.output.find("\nwalk "), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("\nwalk, "), std::string::npos) << o.output;
+  // The default strategy in the baseline code too (the only code where the CPU lacks x86-64-v3).
+  EXPECT_NE(o.output.find(", baseline x86-64"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("rotated sweep"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("disagreements:    0 (between strategies)"), std::string::npos) << o.output;
 }

@@ -13,27 +13,31 @@ namespace voxbench::collision {
 namespace {
 
 // FCL against the voxel checker with its own strategy and with each strategy forced (the walk
-// only, the row sweeps after the upright hit maps, the row sweeps alone).
+// only, the row sweeps after the upright hit maps, the row sweeps alone), and with its own strategy
+// in the code for baseline x86-64 (the others take x86-64-v3's where the CPU has it).
 void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses,
                      std::uint64_t seed) {
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
   ASSERT_TRUE(map.ok()) << map.error().describe();
   const FclChecker fcl(map.value(), box);
   const VoxelChecker voxel(map.value(), box);
-  VoxelChecker::Strategy walk, sweep, sweepOnly;
+  VoxelChecker::Strategy walk, sweep, sweepOnly, baseline = voxel.strategy();
   sweep.uprightSweep = sweep.rotatedSweep = true;
   sweepOnly = sweep;
   sweepOnly.uprightMaps = false;
-  const VoxelChecker forced[3] = {
-      {map.value(), box, walk}, {map.value(), box, sweep}, {map.value(), box, sweepOnly}};
-  const char* names[4] = {"own", "walk", "sweep", "sweepOnly"};
+  baseline.x86v3 = false;
+  const VoxelChecker forced[4] = {{map.value(), box, walk},
+                                  {map.value(), box, sweep},
+                                  {map.value(), box, sweepOnly},
+                                  {map.value(), box, baseline}};
+  const char* names[5] = {"own", "walk", "sweep", "sweepOnly", "baseline"};
   std::size_t disagreements = 0, collisions = 0;
   for (const PoseSample& s : samplePoses(map.value(), box, poses, seed)) {
     const bool expected = fcl.collides(s.pose);
     collisions += expected ? 1 : 0;
-    const bool answers[4] = {voxel.collides(s.pose), forced[0].collides(s.pose), forced[1].collides(s.pose),
-                             forced[2].collides(s.pose)};
-    for (int c = 0; c < 4; ++c) {
+    const bool answers[5] = {voxel.collides(s.pose), forced[0].collides(s.pose), forced[1].collides(s.pose),
+                             forced[2].collides(s.pose), forced[3].collides(s.pose)};
+    for (int c = 0; c < 5; ++c) {
       if (answers[c] != expected && ++disagreements <= 5) {
         ADD_FAILURE() << names[c] << ": " << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y
                       << "," << s.pose.z << "," << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw
@@ -45,6 +49,8 @@ void expectAgreement(const std::string& file, const core::BoxSize& box, std::siz
   EXPECT_GT(collisions, poses / 10);  // the sample exercises both answers
   EXPECT_LT(collisions, poses);
   EXPECT_EQ(forced[2].strategy(), sweepOnly);  // the bundled maps keep the dense bitmap the sweeps need
+  EXPECT_EQ(voxel.strategy().x86v3, x86v3Available());
+  EXPECT_FALSE(forced[3].strategy().x86v3);
 }
 
 TEST(Agreement, VoxelCheckerAnswersLikeFclOnTwentyThousandForestPoses) {

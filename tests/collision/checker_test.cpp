@@ -41,7 +41,9 @@ core::Pose at(double x, double y, double z, double yaw = 0.0, double roll = 0.0,
 }
 
 // "fcl", "voxel" (its own strategy) or the voxel checker with one strategy forced: "walk" (no row
-// sweeps), "sweep" (both sweeps, after the upright hit maps) and "sweepOnly" (both, no hit maps).
+// sweeps), "sweep" (both sweeps, after the upright hit maps) and "sweepOnly" (both, no hit maps),
+// each in the code for baseline x86-64 ("walk" and "sweepOnly") or, where the CPU has it, for
+// x86-64-v3 ("voxel" and "sweep").
 class BothCheckers : public ::testing::TestWithParam<const char*> {
  protected:
   std::unique_ptr<CollisionChecker> make(const env::Map& map, core::BoxSize box) {
@@ -50,6 +52,7 @@ class BothCheckers : public ::testing::TestWithParam<const char*> {
       VoxelChecker::Strategy s;
       s.uprightSweep = s.rotatedSweep = name != "walk";
       s.uprightMaps = name != "sweepOnly";
+      s.x86v3 = s.x86v3 && name == "sweep";
       auto checker = std::make_unique<VoxelChecker>(map, box, s);
       // The test maps are small: they keep the dense bitmap (unless FCL sees no occupied cell).
       if (!checker->tree().empty()) {

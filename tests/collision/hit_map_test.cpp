@@ -107,6 +107,11 @@ TEST(HitMap, SetsExactlyTheCellsWithinTheShapeOfAnOccupiedCellAtOneCellPerUnit) 
   }
 }
 
+// The budget walks below force coarser units with the superbricks' tables (whose memory falls with
+// the unit); SparseBricksAnswerWhatTheDenseDilationAnswersInsideAndOutsideTheMap tests both indexes.
+constexpr std::size_t kWork = std::size_t{64} << 20;
+constexpr HitMap::Index kTables = HitMap::Index::kSuperbricks;
+
 TEST(HitMap, EveryPointOfASetUnitReachesAnOccupiedCellAtEveryUnitSize) {
   const env::Map map = randomMap(4);
   const VoxelTree tree = VoxelTree::build(map.tree());
@@ -117,10 +122,12 @@ TEST(HitMap, EveryPointOfASetUnitReachesAnOccupiedCellAtEveryUnitSize) {
     const ShapeCase s{base.shape, base.radius * 3, base.halfHeight * 3};
     std::size_t budget = std::size_t{1} << 30;
     for (int wanted : {1, 2, 4}) {
-      HitMap hits = HitMap::build(tree, HitMap::Bound::kCertain, s.shape, s.radius, s.halfHeight, budget);
+      HitMap hits = HitMap::build(tree, HitMap::Bound::kCertain, s.shape, s.radius, s.halfHeight, budget,
+                                  kWork, kTables);
       while (!hits.empty() && hits.cellsPerUnit() < wanted) {
         budget = hits.memoryBytes() - 1;
-        hits = HitMap::build(tree, HitMap::Bound::kCertain, s.shape, s.radius, s.halfHeight, budget);
+        hits = HitMap::build(tree, HitMap::Bound::kCertain, s.shape, s.radius, s.halfHeight, budget, kWork,
+                             kTables);
       }
       ASSERT_FALSE(hits.empty());
       ASSERT_EQ(hits.cellsPerUnit(), wanted);
@@ -191,10 +198,12 @@ TEST(HitMap, NoPointOfAClearUnitOfAPossibleMapReachesAnOccupiedCellAtEveryUnitSi
   for (const ShapeCase& s : kShapes) {
     std::size_t budget = std::size_t{1} << 30;
     for (int wanted : {1, 2, 4}) {
-      HitMap near = HitMap::build(tree, HitMap::Bound::kPossible, s.shape, s.radius, s.halfHeight, budget);
+      HitMap near = HitMap::build(tree, HitMap::Bound::kPossible, s.shape, s.radius, s.halfHeight, budget,
+                                  kWork, kTables);
       while (!near.empty() && near.cellsPerUnit() < wanted) {
         budget = near.memoryBytes() - 1;
-        near = HitMap::build(tree, HitMap::Bound::kPossible, s.shape, s.radius, s.halfHeight, budget);
+        near = HitMap::build(tree, HitMap::Bound::kPossible, s.shape, s.radius, s.halfHeight, budget, kWork,
+                             kTables);
       }
       ASSERT_FALSE(near.empty());
       ASSERT_EQ(near.cellsPerUnit(), wanted);
@@ -253,14 +262,20 @@ TEST(HitMap, SparseBricksAnswerWhatTheDenseDilationAnswersInsideAndOutsideTheMap
     HitMap::Bound bound;
     ShapeCase s;
   };
-  const Case cases[] = {{HitMap::Bound::kCertain, kShapes[0]},
-                        {HitMap::Bound::kCertain, kShapes[1]},
-                        {HitMap::Bound::kPossible, kShapes[0]},
-                        {HitMap::Bound::kPossible, kShapes[1]}};
-  for (const Case& c : cases) {
+  std::vector<std::pair<Case, HitMap::Index>> cases;
+  for (const HitMap::Index index : {HitMap::Index::kSuperbricks, HitMap::Index::kDirect}) {
+    for (const Case& c :
+         {Case{HitMap::Bound::kCertain, kShapes[0]}, Case{HitMap::Bound::kCertain, kShapes[1]},
+          Case{HitMap::Bound::kPossible, kShapes[0]}, Case{HitMap::Bound::kPossible, kShapes[1]}})
+      cases.emplace_back(c, index);
+  }
+  for (const auto& [c, index] : cases) {
+    SCOPED_TRACE(index == HitMap::Index::kDirect ? "direct table" : "superbrick tables");
     const bool certain = c.bound == HitMap::Bound::kCertain;
-    const HitMap hits = HitMap::build(tree, c.bound, c.s.shape, c.s.radius, c.s.halfHeight);
+    const HitMap hits = HitMap::build(tree, c.bound, c.s.shape, c.s.radius, c.s.halfHeight,
+                                      std::size_t{16} << 20, std::size_t{64} << 20, index);
     ASSERT_FALSE(hits.empty());
+    EXPECT_EQ(hits.layout().direct, index == HitMap::Index::kDirect);
     ASSERT_EQ(hits.cellsPerUnit(), 1);
     // The brute-force dilation on a dense grid: every occupied cell stamps the offsets k within
     // the shape (kCertain: |k| < r; kPossible: per axis max(|k| - 1, 0) apart, <= r).
@@ -297,6 +312,11 @@ TEST(HitMap, SparseBricksAnswerWhatTheDenseDilationAnswersInsideAndOutsideTheMap
           }
           const double p[3] = {x + 0.5, y + 0.5, z + 0.5};
           if (hits.contains(p[0], p[1], p[2]) != e) ++mismatches;
+          // containsAny() with one offset, rotated, lands on the same unit.
+          const double R[3][3] = {{0.0, -1.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
+          const std::array<double, 3> d{{-0.25, 0.125, 0.0}};  // R d = (-0.125, -0.25, 0)
+          const double c0[3] = {p[0] + 0.125, p[1] + 0.25, p[2]};
+          if (hits.containsAny(c0, R, &d, 1) != e) ++mismatches;
         }
       }
     }

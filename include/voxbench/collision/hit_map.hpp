@@ -27,6 +27,9 @@
 // replaces (the dilation is computed in full, brick layer by brick layer, and each brick is
 // compared with all-0 and all-1 before it is dropped), so the sparse layout answers bit for bit
 // what the dense bitmap of the same units would, and the soundness argument above is unchanged.
+// Where that takes no more than twice the tables' memory (or at most 256 KiB), a direct table of
+// one entry per brick (the same 0, 1, n >= 2) replaces the superbricks' tables: a lookup then makes
+// two dependent loads instead of three (geb079, nav2, freiburg, botanbot; not the factory map).
 // Units of the padding beyond the map's unit bounds (bricks and superbricks at the far edges) are
 // clear, and contains() answers false outside the bounds before reading any table.
 #include <array>
@@ -57,7 +60,12 @@ class HitMap {
     std::size_t clearBricks = 0, setBricks = 0, storedBricks = 0;  // bricks inside the unit bounds' bricks
     std::size_t tables = 0;                                        // superbricks with a table
     std::size_t flaggedSuperbricks = 0;  // superbricks all clear or all set (no table)
+    bool direct = false;                 // one entry per brick replaces the superbricks' tables
   };
+
+  /// How bricks are found (kAuto: the direct table where it takes no more than twice the tables'
+  /// memory or at most 256 KiB; the others for tests).
+  enum class Index { kAuto, kSuperbricks, kDirect };
 
   HitMap() = default;
 
@@ -67,7 +75,7 @@ class HitMap {
   /// than a unit) or it would only repeat the occupied cells (the shape reaches no other cell).
   [[nodiscard]] static HitMap build(const VoxelTree& tree, Bound bound, Shape shape, double radius,
                                     double halfHeight, std::size_t maxBytes = std::size_t{16} << 20,
-                                    std::size_t maxWork = std::size_t{64} << 20);
+                                    std::size_t maxWork = std::size_t{64} << 20, Index lookup = Index::kAuto);
 
   [[nodiscard]] bool empty() const noexcept { return top_.empty(); }
   /// Cells per unit side (a power of two).
@@ -79,12 +87,36 @@ class HitMap {
   [[nodiscard]] bool contains(double x, double y, double z) const noexcept {
     return bit(unitOf(x, 0), unitOf(y, 1), unitOf(z, 2));
   }
+  /// True when contains(c + R d) for one of the n offsets d (cells; R grid from body axes), tried
+  /// in order: the same bits as n calls of contains(), with the unit scale folded into c and R
+  /// (a power of two: exact).
+  [[nodiscard]] bool containsAny(const double c[3], const double R[3][3], const std::array<double, 3>* d,
+                                 int n) const noexcept {
+    double cs[3], Rs[3][3];
+    for (int a = 0; a < 3; ++a) {
+      cs[a] = c[a] * invUnit_;
+      for (int m = 0; m < 3; ++m) Rs[a][m] = R[a][m] * invUnit_;
+    }
+    for (int i = 0; i < n; ++i) {
+      const double* o = d[i].data();
+      unsigned v[3];
+      for (int a = 0; a < 3; ++a)
+        v[a] = static_cast<unsigned>(floorExact(cs[a] + Rs[a][0] * o[0] + Rs[a][1] * o[1] + Rs[a][2] * o[2]) -
+                                     lo_[static_cast<std::size_t>(a)]);
+      if (bit(v[0], v[1], v[2])) return true;
+    }
+    return false;
+  }
   /// Starts loading what contains(x, y, z) reads beyond the superbrick table (which is small enough
-  /// to stay in cache): the brick table entry. (Prefetching the brick too, once that entry is in,
-  /// gained nothing on the factory map.)
+  /// to stay in cache): the brick table entry (or the direct table's). (Prefetching the brick too, once that
+  /// entry is in, gained nothing on the factory map.)
   void prefetch(double x, double y, double z) const noexcept {
     const unsigned ux = unitOf(x, 0), uy = unitOf(y, 1), uz = unitOf(z, 2);
     if (!inside(ux, uy, uz)) return;
+    if (!direct_.empty()) {
+      __builtin_prefetch(&direct_[directEntry(ux, uy, uz)]);
+      return;
+    }
     const std::uint32_t e = superbrick(ux, uy, uz);
     if (e >= 2) __builtin_prefetch(&tables_[tableEntry(e, ux, uy, uz)]);
   }
@@ -92,7 +124,7 @@ class HitMap {
   [[nodiscard]] bool unitSet(int ux, int uy, int uz) const noexcept;
   [[nodiscard]] std::size_t memoryBytes() const noexcept {
     return top_.capacity() * sizeof(std::uint32_t) + tables_.capacity() * sizeof(std::uint32_t) +
-           bricks_.capacity() * sizeof(Brick);
+           direct_.capacity() * sizeof(std::uint32_t) + bricks_.capacity() * sizeof(Brick);
   }
   [[nodiscard]] Layout layout() const noexcept { return layout_; }
 
@@ -125,12 +157,22 @@ class HitMap {
            ((((z >> 3) & 7u) << 6) | (((y >> 3) & 7u) << 3) | ((x >> 3) & 7u));
   }
 
+  // The position in direct_ of unit (x, y, z)'s brick entry.
+  [[nodiscard]] std::size_t directEntry(unsigned x, unsigned y, unsigned z) const noexcept {
+    return (static_cast<std::size_t>(z >> 3) * brickDims_[1] + (y >> 3)) * brickDims_[0] + (x >> 3);
+  }
+
   // The bit of unit (x, y, z) relative to lo_ (wrapped negatives are outside).
   [[nodiscard]] bool bit(unsigned x, unsigned y, unsigned z) const noexcept {
     if (!inside(x, y, z)) return false;
-    std::uint32_t e = superbrick(x, y, z);
-    if (e < 2) return e != 0;
-    e = tables_[tableEntry(e, x, y, z)];
+    std::uint32_t e;
+    if (!direct_.empty()) {
+      e = direct_[directEntry(x, y, z)];
+    } else {
+      e = superbrick(x, y, z);
+      if (e < 2) return e != 0;
+      e = tables_[tableEntry(e, x, y, z)];
+    }
     if (e < 2) return e != 0;
     return ((bricks_[e - 2].w[z & 7u] >> (((y & 7u) << 3) | (x & 7u))) & 1u) != 0;
   }
@@ -140,10 +182,12 @@ class HitMap {
   double invUnit_ = 1.0;
   std::array<int, 3> lo_{};  // unit coordinate of the first unit
   std::array<unsigned, 3> dims_{};
-  std::array<unsigned, 3> topDims_{};  // superbricks per axis
-  std::vector<std::uint32_t> top_;     // per superbrick: 0 clear, 1 set, 2 + table
+  std::array<unsigned, 3> topDims_{};    // superbricks per axis
+  std::array<unsigned, 3> brickDims_{};  // bricks per axis
+  std::vector<std::uint32_t> top_;       // per superbrick: 0 clear, 1 set, 2 + table
   std::vector<std::uint32_t, core::HugePageAllocator<std::uint32_t>>
-      tables_;  // 512 per table, per brick: 0 clear, 1 set, 2 + brick
+      tables_;                         // 512 per table, per brick: 0 clear, 1 set, 2 + brick
+  std::vector<std::uint32_t> direct_;  // per brick, when tables_ is not kept: 0 clear, 1 set, 2 + brick
   std::vector<Brick, core::HugePageAllocator<Brick>> bricks_;
   Layout layout_;
 };

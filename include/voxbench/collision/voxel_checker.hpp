@@ -37,6 +37,9 @@
 
 namespace voxbench::collision {
 
+/// True when this CPU runs the query's code for x86-64-v3 (AVX2, BMI2: VoxelChecker::Strategy).
+[[nodiscard]] bool x86v3Available() noexcept;
+
 class VoxelChecker final : public CollisionChecker {
  public:
   /// The paths a query takes after the rotation-free tests. Every choice gives the same answers;
@@ -45,6 +48,9 @@ class VoxelChecker final : public CollisionChecker {
     bool uprightSweep = false;  // yaw-only poses: the row sweep (box_sweep.hpp) rather than the walk
     bool uprightMaps = true;    // yaw-only poses: the upright hit maps first (always without the sweep)
     bool rotatedSweep = false;  // other poses: the row sweep rather than the probes and the walk
+    // The query (its first steps and the row sweeps) as compiled for x86-64-v3 rather than for
+    // baseline x86-64 (geb079: 6% faster); only where the CPU has it (x86v3Available()).
+    bool x86v3 = x86v3Available();
     friend bool operator==(const Strategy&, const Strategy&) = default;
   };
 
@@ -95,8 +101,13 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] bool centreHits(bool upright, const double u[3]) const noexcept;
   // The same shape moved within the box (R: the pose's rotation, grid from body axes).
   [[nodiscard]] bool coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept;
-  // collides() without counting the check.
+  // collides() without counting the check: decideWith<strategy_.x86v3>, through one of the two
+  // functions below (the same code compiled for baseline x86-64 and for x86-64-v3).
   [[nodiscard]] bool decide(const core::Pose& pose) const noexcept;
+  template <bool X86V3>
+  [[nodiscard]] bool decideWith(const core::Pose& pose) const noexcept;
+  [[nodiscard]] bool decideBaseline(const core::Pose& pose) const noexcept;
+  [[nodiscard]] bool decideX86V3(const core::Pose& pose) const noexcept;
   // `strategy`: the one given, or nullptr for defaultStrategy().
   VoxelChecker(const env::Map& map, const core::BoxSize& box, const Strategy* strategy);
   // The strategy for this map and box (from the measurements quoted in the definition).
