@@ -372,12 +372,12 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
     const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
     if (j0 > j1) continue;
     const std::uint64_t* summary =
-        t.summaryRow(static_cast<unsigned>(j0 >> 3), static_cast<unsigned>(k >> 3));
+        t.layerSummaryRow(static_cast<unsigned>(j0 >> 3), static_cast<unsigned>(k));
     const std::uint64_t* layer = t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(j0 >> 3),
                                               static_cast<unsigned>(k >> 3)) +
                                  (k & 7);
     for (int by = j0 >> 3; by <= (j1 >> 3); ++by, summary += t.summaryWords(), layer += brickRow) {
-      // The layer's words in this brick row (unless none of its bricks holds a cell), and the rows
+      // The layer's words in this brick row (unless none of them holds a cell), and the rows
       // among them that hold a bit (most rows next to a surface hold none: they cost nothing).
       if (VoxelTree::occupiedBricks(summary, static_cast<unsigned>(bx0), nbx) == 0) continue;
       auto columns = [&] {  // by the face normals

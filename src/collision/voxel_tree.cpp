@@ -306,12 +306,19 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
     // One bit per brick that holds a cell.
     t.summaryWords_ = (t.denseBricks_[0] + 63) / 64;
     t.summary_.assign(std::size_t{t.summaryWords_} * t.denseBricks_[1] * t.denseBricks_[2], 0);
+    t.layerSummary_.assign(t.summary_.size() * 8, 0);
     for (unsigned bz = 0; bz < t.denseBricks_[2]; ++bz) {
       for (unsigned by = 0; by < t.denseBricks_[1]; ++by) {
         std::uint64_t* row = t.summary_.data() + t.summaryOffset(by, bz);
         for (unsigned bx = 0; bx < t.denseBricks_[0]; ++bx) {
           const std::uint64_t* w = t.denseBrick(bx, by, bz);
           if ((w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7]) != 0) row[bx / 64] |= 1ull << (bx % 64);
+          for (unsigned k = 0; k < 8; ++k) {
+            if (w[k] == 0) continue;
+            const std::size_t at =
+                (static_cast<std::size_t>(bz * 8 + k) * t.denseBricks_[1] + by) * t.summaryWords_;
+            t.layerSummary_[at + bx / 64] |= 1ull << (bx % 64);
+          }
         }
       }
     }
@@ -365,7 +372,7 @@ std::size_t VoxelTree::memoryBytes() const noexcept {
                       rootBits_.capacity() * sizeof(std::uint64_t) +
                       blocks_.capacity() * sizeof(std::uint64_t);
   for (const auto& n : nodes_) bytes += n.capacity() * sizeof(Node);
-  bytes += (dense_.capacity() + summary_.capacity()) * sizeof(std::uint64_t);
+  bytes += (dense_.capacity() + summary_.capacity() + layerSummary_.capacity()) * sizeof(std::uint64_t);
   for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
   // unordered_map: a bucket pointer each, and a node (next pointer + key + value, rounded) per leaf.
   bytes += coarseLeaves_.bucket_count() * sizeof(void*) + coarseLeaves_.size() * 32;

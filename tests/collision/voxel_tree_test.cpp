@@ -146,7 +146,8 @@ TEST(VoxelTree, HoldsExactlyTheOccupiedCellsWithTightBoundsAtEveryLevel) {
   }
 }
 
-// occupiedBricks() against the dense bitmap's cells, for every run of 1-8 bricks along x: on the
+// occupiedBricks() against the dense bitmap's cells (the bricks' summary and each layer's), for
+// every run of 1-8 bricks along x: on the
 // random map, and on a map 900 cells long (over 100 bricks along x: two summary words per row of
 // bricks, and runs that straddle them).
 TEST(VoxelTree, OccupiedBricksMarksTheBricksThatHoldACell) {
@@ -165,7 +166,7 @@ TEST(VoxelTree, OccupiedBricksMarksTheBricksThatHoldACell) {
     if (map == &longMap) {
       EXPECT_GT(nb[0], 64u);
     }
-    std::size_t occupiedBricks = 0, runs = 0;
+    std::size_t occupiedBricks = 0, runs = 0, layers = 0;  // layers: runs whose layer differs from the brick
     for (unsigned bz = 0; bz < nb[2]; ++bz) {
       for (unsigned by = 0; by < nb[1]; ++by) {
         std::vector<bool> holds(nb[0]);
@@ -180,12 +181,23 @@ TEST(VoxelTree, OccupiedBricksMarksTheBricksThatHoldACell) {
             for (int i = 0; i < n; ++i) want |= holds[bx + static_cast<unsigned>(i)] ? 1u << i : 0u;
             ASSERT_EQ(t.occupiedBricks(bx, n, by, bz), want) << bx << "," << by << "," << bz << " n " << n;
             ++runs;
+            // Per layer of cells.
+            for (unsigned k = bz * 8; k < bz * 8 + 8; ++k) {
+              unsigned layer = 0;
+              for (int i = 0; i < n; ++i)
+                layer |= t.denseBrick(bx + static_cast<unsigned>(i), by, bz)[k % 8] != 0 ? 1u << i : 0u;
+              ASSERT_EQ(VoxelTree::occupiedBricks(t.layerSummaryRow(by, k), bx, n), layer)
+                  << bx << "," << by << ", layer " << k << " n " << n;
+              EXPECT_EQ(layer & ~want, 0u);
+              layers += layer != want ? 1 : 0;
+            }
           }
         }
       }
     }
     EXPECT_GT(occupiedBricks, 10u);
     EXPECT_GT(runs, 1000u);
+    EXPECT_GT(layers, 100u);
   }
 }
 

@@ -191,6 +191,13 @@ class VoxelTree {
     return summary_.data() + summaryOffset(by, bz);
   }
   [[nodiscard]] unsigned summaryWords() const noexcept { return summaryWords_; }
+  /// The same per layer of cells: bit bx of layerSummaryRow(by, k) is set when layer k of brick
+  /// (bx, by, k / 8) (its word k % 8) holds a cell; the next by's is summaryWords() further. The
+  /// rotated sweep reads it for each layer (geb079: 16 bricks rows a sweep hold a cell, 4 in the
+  /// layer read).
+  [[nodiscard]] const std::uint64_t* layerSummaryRow(unsigned by, unsigned k) const noexcept {
+    return layerSummary_.data() + (static_cast<std::size_t>(k) * denseBricks_[1] + by) * summaryWords_;
+  }
   static unsigned occupiedBricks(const std::uint64_t* row, unsigned bx, int n) noexcept {
     const unsigned w = bx / 64, s = bx % 64;
     std::uint64_t v = row[w] >> s;
@@ -258,9 +265,10 @@ class VoxelTree {
   std::unordered_map<std::uint64_t, std::uint8_t> coarseLeaves_;  // lowest cell -> log2(side)
   std::uint32_t coarseSizes_ = 0;                                 // bit s: some leaf has side 2^s
   std::vector<std::uint64_t, core::HugePageAllocator<std::uint64_t>>
-      dense_;                           // bricks of 8^3 cells from denseLo_ (see denseBrick())
-  std::vector<std::uint64_t> summary_;  // one bit per brick holding a cell, x fastest (occupiedBricks())
-  unsigned summaryWords_ = 0;           // words per (by, bz) row of summary_
+      dense_;                                // bricks of 8^3 cells from denseLo_ (see denseBrick())
+  std::vector<std::uint64_t> summary_;       // one bit per brick holding a cell, x fastest (occupiedBricks())
+  std::vector<std::uint64_t> layerSummary_;  // one bit per brick and layer of cells (layerSummaryRow())
+  unsigned summaryWords_ = 0;                // words per (by, bz) row of summary_
   std::array<int, 3> denseLo_{};
   std::array<unsigned, 3> denseDims_{};    // cells covered, per axis
   std::array<unsigned, 3> denseBricks_{};  // bricks per axis
