@@ -14,7 +14,8 @@
 // of all its z layers are ORed into one first.
 //
 // The rows' bits come from the dense bitmap's 8^3-cell bricks (one cache line each), a handful per
-// query; a row of bricks none of which holds a cell (VoxelTree::occupiedBricks()) is not read, and
+// query; a row of bricks none of which holds a cell (VoxelTree::occupiedBricks()) is not read (for
+// the rotated sweep: none of whose words for the layer does, VoxelTree::layerSummaryRow()), and
 // the rotated sweep skips a layer of bricks (8 layers of cells) none of whose bricks in the box's
 // bounds holds one without visiting its layers (botanbot: 8% fewer instructions a query). Only
 // rows that hold a bit are visited: per brick row (and layer), the OR of its words gives them at

@@ -163,7 +163,8 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
       toGrid(p, u);
       const Query q = makeQuery(p, u, half_, invHalf_);
       const bool upright = p.roll == 0.0 && p.pitch == 0.0 && !hitUpright_.empty();
-      if (centreHits(upright, u) || coreHits(upright, u, q.R)) continue;  // decided before the probes
+      if (centreHits<false>(upright, u) || coreHits<false>(upright, u, q.R))
+        continue;  // decided before the probes
       ++reached;
       hits += detail::probesHit(tree_, q) ? 1 : 0;
     }
@@ -195,18 +196,21 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   return s;
 }
 
+template <bool X86V3>
 VOXBENCH_ALWAYS_INLINE bool VoxelChecker::centreHits(bool upright, const double u[3]) const noexcept {
-  if (upright) return hitUpright_.contains(u[0], u[1], u[2]);
+  if (upright) return hitUpright_.contains<X86V3>(u[0], u[1], u[2]);
   if (ballIsCell_) return tree_.occupied(floorWide(u[0]), floorWide(u[1]), floorWide(u[2]));
-  return hitBall_.contains(u[0], u[1], u[2]);
+  return hitBall_.contains<X86V3>(u[0], u[1], u[2]);
 }
 
+template <bool X86V3>
 VOXBENCH_ALWAYS_INLINE bool VoxelChecker::coreHits(bool upright, const double u[3],
                                                    const double R[3][3]) const noexcept {
   // R is a rotation about z when upright: the cylinder stays upright, and the offsets (z = 0) keep
   // u[2] bit for bit.
-  if (upright) return hitUpright_.containsAny(u, R, uprightCore_.data(), uprightCoreCount_);
-  if (!ballIsCell_) return !hitBall_.empty() && hitBall_.containsAny(u, R, ballCore_.data(), ballCoreCount_);
+  if (upright) return hitUpright_.containsAny<X86V3>(u, R, uprightCore_.data(), uprightCoreCount_);
+  if (!ballIsCell_)
+    return !hitBall_.empty() && hitBall_.containsAny<X86V3>(u, R, ballCore_.data(), ballCoreCount_);
   for (int i = 0; i < ballCoreCount_; ++i) {
     const auto& d = ballCore_[static_cast<std::size_t>(i)];
     double p[3];
@@ -238,10 +242,10 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
   const bool yawOnly = pose.roll == 0.0 && pose.pitch == 0.0;
   if (mapsUncached_) {
     if (yawOnly) {
-      hitUpright_.prefetch(u[0], u[1], u[2]);
-      nearUpright_.prefetch(u[0], u[1], u[2]);
+      hitUpright_.prefetch<X86V3>(u[0], u[1], u[2]);
+      nearUpright_.prefetch<X86V3>(u[0], u[1], u[2]);
     } else {
-      hitBall_.prefetch(u[0], u[1], u[2]);
+      hitBall_.prefetch<X86V3>(u[0], u[1], u[2]);
     }
   }
   if (!clear_.empty()) {
@@ -251,9 +255,10 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
   // 2. Rotation-free hits: the inscribed ball (or, yaw only, the upright cylinder) at the centre.
   const bool upright = yawOnly && !hitUpright_.empty();
   const bool maps = !yawOnly || strategy_.uprightMaps;
-  if (maps && centreHits(upright, u)) return true;
+  if (maps && centreHits<X86V3>(upright, u)) return true;
   // 3. Rotation-free: no occupied cell near the upright circumscribed cylinder (yaw only) is free.
-  if (yawOnly && maps && !nearUpright_.empty() && !nearUpright_.contains(u[0], u[1], u[2])) return false;
+  if (yawOnly && maps && !nearUpright_.empty() && !nearUpright_.contains<X86V3>(u[0], u[1], u[2]))
+    return false;
 
   // The sweep reads the dense bitmap's bricks around the centre: on a bitmap beyond the caches,
   // start loading them (those under the bounding sphere's bounds, at most 3 per axis) while the
@@ -284,7 +289,7 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
 
   // 4. The inscribed shape moved within the box (before the walk's first step below, no top-level
   // node reaching the bounding sphere: it decides more poses than that step's free answers).
-  if ((!yawOnly || !sweep) && coreHits(upright, u, q.R)) return true;
+  if ((!yawOnly || !sweep) && coreHits<X86V3>(upright, u, q.R)) return true;
 
   // 5. The row sweep (box_sweep.hpp), where the strategy takes it.
   if (sweep) {

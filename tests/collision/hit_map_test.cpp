@@ -138,6 +138,9 @@ TEST(HitMap, EveryPointOfASetUnitReachesAnOccupiedCellAtEveryUnitSize) {
         if (n % 4 == 0) {
           for (double& v : p) v = std::round(v * wanted) / wanted;  // unit corners and faces
         }
+        // Rounding down by floor() (the x86-64-v3 code's round instruction) lands on the same unit,
+        // on unit faces and corners too.
+        ASSERT_EQ(hits.contains<true>(p[0], p[1], p[2]), hits.contains(p[0], p[1], p[2]));
         if (!hits.contains(p[0], p[1], p[2])) continue;
         ++certain;
         ASSERT_TRUE(reaches(cells, s.shape, s.radius, s.halfHeight, p))
@@ -317,6 +320,7 @@ TEST(HitMap, SparseBricksAnswerWhatTheDenseDilationAnswersInsideAndOutsideTheMap
           const std::array<double, 3> d{{-0.25, 0.125, 0.0}};  // R d = (-0.125, -0.25, 0)
           const double c0[3] = {p[0] + 0.125, p[1] + 0.25, p[2]};
           if (hits.containsAny(c0, R, &d, 1) != e) ++mismatches;
+          if (hits.containsAny<true>(c0, R, &d, 1) != e) ++mismatches;
         }
       }
     }

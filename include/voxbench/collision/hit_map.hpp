@@ -84,12 +84,16 @@ class HitMap {
   /// The bit of the unit holding (x, y, z), in grid cells (cell i spans [i, i + 1]): kCertain, the
   /// shape centred there certainly meets an occupied cell; kPossible, it may. False outside the
   /// map and when empty(). |x|, |y|, |z| < 2^30.
+  /// kRound: the rounding down by SSE4.1's round instruction, for callers compiled for x86-64-v3
+  /// (two instructions instead of five); the same answers.
+  template <bool kRound = false>
   [[nodiscard]] bool contains(double x, double y, double z) const noexcept {
-    return bit(unitOf(x, 0), unitOf(y, 1), unitOf(z, 2));
+    return bit(unitOf<kRound>(x, 0), unitOf<kRound>(y, 1), unitOf<kRound>(z, 2));
   }
   /// True when contains(c + R d) for one of the n offsets d (cells; R grid from body axes), tried
   /// in order: the same bits as n calls of contains(), with the unit scale folded into c and R
-  /// (a power of two: exact).
+  /// (a power of two: exact). kRound as for contains().
+  template <bool kRound = false>
   [[nodiscard]] bool containsAny(const double c[3], const double R[3][3], const std::array<double, 3>* d,
                                  int n) const noexcept {
     double cs[3], Rs[3][3];
@@ -101,8 +105,9 @@ class HitMap {
       const double* o = d[i].data();
       unsigned v[3];
       for (int a = 0; a < 3; ++a)
-        v[a] = static_cast<unsigned>(floorExact(cs[a] + Rs[a][0] * o[0] + Rs[a][1] * o[1] + Rs[a][2] * o[2]) -
-                                     lo_[static_cast<std::size_t>(a)]);
+        v[a] = static_cast<unsigned>(
+            floorExact<kRound>(cs[a] + Rs[a][0] * o[0] + Rs[a][1] * o[1] + Rs[a][2] * o[2]) -
+            lo_[static_cast<std::size_t>(a)]);
       if (bit(v[0], v[1], v[2])) return true;
     }
     return false;
@@ -110,8 +115,9 @@ class HitMap {
   /// Starts loading what contains(x, y, z) reads beyond the superbrick table (which is small enough
   /// to stay in cache): the brick table entry (or the direct table's). (Prefetching the brick too, once that
   /// entry is in, gained nothing on the factory map.)
+  template <bool kRound = false>
   void prefetch(double x, double y, double z) const noexcept {
-    const unsigned ux = unitOf(x, 0), uy = unitOf(y, 1), uz = unitOf(z, 2);
+    const unsigned ux = unitOf<kRound>(x, 0), uy = unitOf<kRound>(y, 1), uz = unitOf<kRound>(z, 2);
     if (!inside(ux, uy, uz)) return;
     if (!direct_.empty()) {
       __builtin_prefetch(&direct_[directEntry(ux, uy, uz)]);
@@ -134,15 +140,22 @@ class HitMap {
   };
 
   // floor() for |x| < 2^31 without a libm call, exact (the unit of a point on a face is the upper one).
+  // kRound: by the round instruction (only in code compiled for SSE4.1: elsewhere a libm call).
+  template <bool kRound>
   static int floorExact(double x) noexcept {
-    const int i = static_cast<int>(x);
-    return i - (x < static_cast<double>(i) ? 1 : 0);
+    if constexpr (kRound) {
+      return static_cast<int>(__builtin_floor(x));
+    } else {
+      const int i = static_cast<int>(x);
+      return i - (x < static_cast<double>(i) ? 1 : 0);
+    }
   }
 
   // The unit holding coordinate v (grid cells) along `axis`, relative to lo_ (wrapped negatives are
   // outside).
+  template <bool kRound>
   [[nodiscard]] unsigned unitOf(double v, int axis) const noexcept {
-    return static_cast<unsigned>(floorExact(v * invUnit_) - lo_[static_cast<std::size_t>(axis)]);
+    return static_cast<unsigned>(floorExact<kRound>(v * invUnit_) - lo_[static_cast<std::size_t>(axis)]);
   }
   [[nodiscard]] bool inside(unsigned x, unsigned y, unsigned z) const noexcept {
     return x < dims_[0] && y < dims_[1] && z < dims_[2];

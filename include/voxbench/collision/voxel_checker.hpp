@@ -49,7 +49,7 @@ class VoxelChecker final : public CollisionChecker {
     bool uprightMaps = true;    // yaw-only poses: the upright hit maps first (always without the sweep)
     bool rotatedSweep = false;  // other poses: the row sweep rather than the probes and the walk
     // The query (its first steps and the row sweeps) as compiled for x86-64-v3 rather than for
-    // baseline x86-64 (geb079: 6% faster); only where the CPU has it (x86v3Available()).
+    // baseline x86-64 (geb079: 5% faster); only where the CPU has it (x86v3Available()).
     bool x86v3 = x86v3Available();
     friend bool operator==(const Strategy&, const Strategy&) = default;
   };
@@ -98,8 +98,11 @@ class VoxelChecker final : public CollisionChecker {
   }
   // The inscribed ball (or, for an upright pose, cylinder) at the centre u (grid cells) reaches an
   // occupied cell.
+  // X86V3: in code compiled for x86-64-v3 (decideWith()).
+  template <bool X86V3>
   [[nodiscard]] bool centreHits(bool upright, const double u[3]) const noexcept;
   // The same shape moved within the box (R: the pose's rotation, grid from body axes).
+  template <bool X86V3>
   [[nodiscard]] bool coreHits(bool upright, const double u[3], const double R[3][3]) const noexcept;
   // collides() without counting the check: decideWith<strategy_.x86v3>, through one of the two
   // functions below (the same code compiled for baseline x86-64 and for x86-64-v3).

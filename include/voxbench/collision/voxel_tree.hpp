@@ -193,7 +193,7 @@ class VoxelTree {
   [[nodiscard]] unsigned summaryWords() const noexcept { return summaryWords_; }
   /// The same per layer of cells: bit bx of layerSummaryRow(by, k) is set when layer k of brick
   /// (bx, by, k / 8) (its word k % 8) holds a cell; the next by's is summaryWords() further. The
-  /// rotated sweep reads it for each layer (geb079: 16 bricks rows a sweep hold a cell, 4 in the
+  /// rotated sweep reads it for each layer (geb079: 16 rows of bricks a sweep hold a cell, 10 in the
   /// layer read).
   [[nodiscard]] const std::uint64_t* layerSummaryRow(unsigned by, unsigned k) const noexcept {
     return layerSummary_.data() + (static_cast<std::size_t>(k) * denseBricks_[1] + by) * summaryWords_;
