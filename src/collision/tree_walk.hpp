@@ -18,5 +18,10 @@ namespace voxbench::collision::detail {
 /// the caches (VoxelTree::walkBytes()): each node's reachable children are prefetched.
 [[nodiscard]] bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose,
                             const core::BoxSize& box, double radius, bool probes, bool prefetch) noexcept;
+/// The same compiled for x86-64-v3 (isa.hpp; tree_walk.cpp includes the walk's code twice): only
+/// where x86v3Supported().
+[[nodiscard]] bool walkTreeX86V3(const VoxelTree& tree, const Query& q, const core::Pose& pose,
+                                 const core::BoxSize& box, double radius, bool probes,
+                                 bool prefetch) noexcept;
 
 }  // namespace voxbench::collision::detail

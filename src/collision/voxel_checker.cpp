@@ -302,7 +302,8 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
   }
 
   // 6-8. The probes and the walk (tree_walk.hpp).
-  return detail::walkTree(tree_, q, pose, box_, radius, probes_, walkUncached_);
+  return X86V3 ? detail::walkTreeX86V3(tree_, q, pose, box_, radius, probes_, walkUncached_)
+               : detail::walkTree(tree_, q, pose, box_, radius, probes_, walkUncached_);
 }
 
 bool VoxelChecker::decide(const core::Pose& pose) const noexcept {
