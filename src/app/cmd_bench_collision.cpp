@@ -3,7 +3,8 @@
 // on the same seeded poses in one process; prints speed, latency, disagreements, build time and
 // memory. Exits 1 on any disagreement. --voxel-only times the voxel checker alone (no FCL, no
 // agreement check): quick runs while profiling. --strategies times the voxel checker under each of
-// its strategies in turns instead of FCL, and exits 1 if two of them disagree.
+// its strategies in turns instead of FCL, and exits 1 if two of them disagree. --baseline-code runs
+// the checker's baseline x86-64 code where it would run its x86-64-v3 code.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -194,6 +195,7 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     std::size_t pillars = 20000;
     bool voxelOnly = false;
     bool strategies = false;
+    bool baselineCode = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = benchCommand(app)->add_subcommand(
@@ -215,6 +217,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--strategies", opt->strategies,
                 "Time the voxel checker under each of its strategies instead of FCL, in turns on the same "
                 "poses, and check that they agree (which one this map and box should take)");
+  cmd->add_flag("--baseline-code", opt->baselineCode,
+                "Run the voxel checker's baseline x86-64 code even where the CPU has x86-64-v3 (what a CPU "
+                "without it runs)");
   cmd->callback([opt, &exitCode] {
     exitCode = kExitFailure;
     auto box = collision::parseBoxSize(opt->box);
@@ -247,7 +252,13 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
                 size.x, size.y, size.z, s.resolution, s.occupiedLeaves, mib(s.memoryBytes));
     std::printf("box:              %.3f x %.3f x %.3f m\n", box->x, box->y, box->z);
 
-    const collision::VoxelChecker voxel(*map, box.value());
+    auto built = std::make_unique<collision::VoxelChecker>(*map, box.value());
+    if (opt->baselineCode && built->strategy().x86v3) {  // the same strategy in the other code
+      collision::VoxelChecker::Strategy st = built->strategy();
+      st.x86v3 = false;
+      built = std::make_unique<collision::VoxelChecker>(*map, box.value(), st);
+    }
+    const collision::VoxelChecker& voxel = *built;
     const auto& t = voxel.tree();
     std::printf("voxel build:      %.1f ms\n",
                 std::chrono::duration<double, std::milli>(voxel.buildTime()).count());

@@ -162,6 +162,13 @@ TEST_F(Cli, BenchCollisionTimesEveryStrategyAndChecksThatTheyAgree) {
   EXPECT_NE(o.output.find("disagreements:    0 (between strategies)"), std::string::npos) << o.output;
 }
 
+TEST_F(Cli, BenchCollisionRunsTheBaselineCodeWhenAskedAndStillAgreesWithFcl) {
+  const Outcome o = run("bench collision --map " + map_.string() + " --poses 4000 --baseline-code");
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("code: baseline x86-64"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("disagreements:    0"), std::string::npos) << o.output;
+}
+
 TEST_F(Cli, UsageErrorsExitWithCodeTwo) {
   EXPECT_EQ(run("run").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
