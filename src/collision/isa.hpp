@@ -1,7 +1,7 @@
 #pragma once
 // The query's code for x86-64-v3 (AVX2, BMI1/2, LZCNT, MOVBE, FMA): Debian builds for baseline
 // x86-64, so the hot query functions are compiled twice, once as they are and once with
-// X86_V3_TARGET, and the checker picks one per CPU (VoxelChecker::Strategy::x86v3). Both are the
+// VOXBENCH_X86_V3_TARGET, and the checker picks one per CPU (VoxelChecker::Strategy::x86v3). Both are the
 // same source: the bodies are always-inline functions that each wrapper gets a copy of (the tree
 // walk, which recurses, is instead included twice by tree_walk.cpp, the second time under
 // `#pragma GCC target`, each copy in its own namespace). Functions they call that are not inlined

@@ -1,13 +1,13 @@
 #include "tree_walk.hpp"
 
-#include "isa.hpp"
-
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+
+#include "isa.hpp"
 
 namespace voxbench::collision::detail {
 

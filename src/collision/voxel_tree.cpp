@@ -315,9 +315,7 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
           if ((w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7]) != 0) row[bx / 64] |= 1ull << (bx % 64);
           for (unsigned k = 0; k < 8; ++k) {
             if (w[k] == 0) continue;
-            const std::size_t at =
-                (static_cast<std::size_t>(bz * 8 + k) * t.denseBricks_[1] + by) * t.summaryWords_;
-            t.layerSummary_[at + bx / 64] |= 1ull << (bx % 64);
+            t.layerSummary_[t.layerSummaryOffset(by, bz * 8 + k) + bx / 64] |= 1ull << (bx % 64);
           }
         }
       }

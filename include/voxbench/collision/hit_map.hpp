@@ -29,7 +29,8 @@
 // what the dense bitmap of the same units would, and the soundness argument above is unchanged.
 // Where that takes no more than twice the tables' memory (or at most 256 KiB), a direct table of
 // one entry per brick (the same 0, 1, n >= 2) replaces the superbricks' tables: a lookup then makes
-// two dependent loads instead of three (geb079, nav2, freiburg, botanbot; not the factory map).
+// two dependent loads instead of three (the forest maps, geb079, nav2, freiburg, botanbot; not the
+// factory map).
 // Units of the padding beyond the map's unit bounds (bricks and superbricks at the far edges) are
 // clear, and contains() answers false outside the bounds before reading any table.
 #include <array>
@@ -105,9 +106,7 @@ class HitMap {
       const double* o = d[i].data();
       unsigned v[3];
       for (int a = 0; a < 3; ++a)
-        v[a] = static_cast<unsigned>(
-            floorExact<kRound>(cs[a] + Rs[a][0] * o[0] + Rs[a][1] * o[1] + Rs[a][2] * o[2]) -
-            lo_[static_cast<std::size_t>(a)]);
+        v[a] = unitAt<kRound>(cs[a] + Rs[a][0] * o[0] + Rs[a][1] * o[1] + Rs[a][2] * o[2], a);
       if (bit(v[0], v[1], v[2])) return true;
     }
     return false;
@@ -155,7 +154,12 @@ class HitMap {
   // outside).
   template <bool kRound>
   [[nodiscard]] unsigned unitOf(double v, int axis) const noexcept {
-    return static_cast<unsigned>(floorExact<kRound>(v * invUnit_) - lo_[static_cast<std::size_t>(axis)]);
+    return unitAt<kRound>(v * invUnit_, axis);
+  }
+  // The same for a coordinate already in units (v * invUnit_).
+  template <bool kRound>
+  [[nodiscard]] unsigned unitAt(double scaled, int axis) const noexcept {
+    return static_cast<unsigned>(floorExact<kRound>(scaled) - lo_[static_cast<std::size_t>(axis)]);
   }
   [[nodiscard]] bool inside(unsigned x, unsigned y, unsigned z) const noexcept {
     return x < dims_[0] && y < dims_[1] && z < dims_[2];

@@ -196,7 +196,7 @@ class VoxelTree {
   /// rotated sweep reads it for each layer (geb079: 16 rows of bricks a sweep hold a cell, 10 in the
   /// layer read).
   [[nodiscard]] const std::uint64_t* layerSummaryRow(unsigned by, unsigned k) const noexcept {
-    return layerSummary_.data() + (static_cast<std::size_t>(k) * denseBricks_[1] + by) * summaryWords_;
+    return layerSummary_.data() + layerSummaryOffset(by, k);
   }
   static unsigned occupiedBricks(const std::uint64_t* row, unsigned bx, int n) noexcept {
     const unsigned w = bx / 64, s = bx % 64;
@@ -232,6 +232,11 @@ class VoxelTree {
   // Position of the summary of bricks (*, by, bz) in summary_.
   [[nodiscard]] std::size_t summaryOffset(unsigned by, unsigned bz) const noexcept {
     return (static_cast<std::size_t>(bz) * denseBricks_[1] + by) * summaryWords_;
+  }
+  // Position of the summary of layer k of bricks (*, by, k / 8) in layerSummary_: the layout of
+  // summary_, with layers of cells in place of layers of bricks.
+  [[nodiscard]] std::size_t layerSummaryOffset(unsigned by, unsigned k) const noexcept {
+    return summaryOffset(by, k);
   }
   template <typename Fn>
   void visitBlocks(int level, std::uint32_t index, const int o[3], bool full, Fn& fn) const {
