@@ -100,7 +100,11 @@ class Walker {
  public:
   Walker(const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box,
          bool prefetch)
-      : t_(tree), q_(q), exact_(tree, pose, box), prefetch_(prefetch) {}
+      : t_(tree),
+        q_(q),
+        exact_(tree, pose, box),
+        prefetch_(prefetch),
+        thin_(2.0 * std::min(q.B[0], std::min(q.B[1], q.B[2]))) {}
 
   // Non-empty node `n` of level L >= 1 with lower corner o, already undecided.
   bool node(int level, const VoxelTree::Node& n, const int o[3]) {
@@ -124,8 +128,28 @@ class Walker {
         __builtin_prefetch(below + index);
       }
     }
-    // Every reachable child is classified before any is searched.
-    for (std::uint64_t bits = n.mask & near; bits != 0; bits &= bits - 1) {
+    // Every reachable child is classified before any is searched: where children are no wider
+    // than the box is thin, first its whole cube on the box's axes (a few additions, without
+    // branching on the outcome; freiburg: 6% faster, other maps within 1%), then its tight
+    // bounds. The cube test works in units of the child side (a power of two): the body
+    // coordinates of child 0's centre, and a cube's reach along the body axes.
+    std::uint64_t kept = n.mask & near;
+    if (cs <= thin_) {
+      tables();
+      const double inv = 1.0 / cs;
+      double base[3], reach[3];
+      for (int k = 0; k < 3; ++k) {
+        base[k] = q_.R[0][k] * ((o[0] - q_.c[0]) * inv + 0.5) + q_.R[1][k] * ((o[1] - q_.c[1]) * inv + 0.5) +
+                  q_.R[2][k] * ((o[2] - q_.c[2]) * inv + 0.5);
+        reach[k] = q_.q[k] + (q_.B[k] + kMargin) * inv;
+      }
+      kept = 0;
+      for (std::uint64_t bits = n.mask & near; bits != 0; bits &= bits - 1) {
+        const int b = std::countr_zero(bits);
+        kept |= static_cast<std::uint64_t>(!separated(base, reach, b)) << b;
+      }
+    }
+    for (std::uint64_t bits = kept; bits != 0; bits &= bits - 1) {
       const int b = std::countr_zero(bits);
       const std::uint32_t index = VoxelTree::childIndex(n, b);
       const double co[3] = {static_cast<double>(o[0] + (b & 3) * cs),
@@ -165,6 +189,30 @@ class Walker {
     return false;
   }
 
+  // True when the cube of child b, whose centre lies at `base` plus the step_ table's offsets (in
+  // units of its side), lies beyond `reach` on a body axis: separated from the box.
+  [[nodiscard]] bool separated(const double base[3], const double reach[3], int b) const noexcept {
+    const int x = b & 3, y = (b >> 2) & 3, z = b >> 4;
+    return (std::abs(base[0] + step_[0][0][x] + step_[0][1][y] + step_[0][2][z]) > reach[0]) |
+           (std::abs(base[1] + step_[1][0][x] + step_[1][1][y] + step_[1][2][z]) > reach[1]) |
+           (std::abs(base[2] + step_[2][0][x] + step_[2][1][y] + step_[2][2][z]) > reach[2]);
+  }
+
+  // The per-query tables of node() and block(), computed on first use.
+  void tables() noexcept {
+    if (tables_) return;
+    // Body-axis offsets of v cells (or children) along each grid axis, in their own units.
+    for (int k = 0; k < 3; ++k) {
+      for (int v = 0; v < 4; ++v) {
+        for (int a = 0; a < 3; ++a) step_[k][a][v] = q_.R[a][k] * v;
+      }
+      touch_[k] = q_.B[k] + q_.q[k] + kMargin;
+      in_[k] = q_.B[k] - kMargin;
+      reach_[k] = 0.5 + q_.e[k] + kMargin;
+    }
+    tables_ = true;
+  }
+
   // Starts loading the children of node n of level L >= 1.
   void prefetchChildren(int level, const VoxelTree::Node& n) const noexcept {
     if (n.first == VoxelTree::kFull) return;
@@ -201,18 +249,7 @@ class Walker {
   // branching on the outcome, then a cell whose centre is inside collides; the others that may
   // touch the box wait for FCL's test.
   bool block(std::uint64_t w, const int o[3]) {
-    if (!cellTable_) {
-      // Body-axis offsets of the cells of a block from its first cell, per grid axis and coordinate.
-      for (int k = 0; k < 3; ++k) {
-        for (int v = 0; v < 4; ++v) {
-          for (int a = 0; a < 3; ++a) step_[k][a][v] = q_.R[a][k] * v;
-        }
-        touch_[k] = q_.B[k] + q_.q[k] + kMargin;
-        in_[k] = q_.B[k] - kMargin;
-        reach_[k] = 0.5 + q_.e[k] + kMargin;
-      }
-      cellTable_ = true;
-    }
+    tables();
     const double base[3] = {o[0] + 0.5 - q_.c[0], o[1] + 0.5 - q_.c[1], o[2] + 0.5 - q_.c[2]};
     double l0[3];
     for (int k = 0; k < 3; ++k) l0[k] = q_.R[0][k] * base[0] + q_.R[1][k] * base[1] + q_.R[2][k] * base[2];
@@ -263,8 +300,9 @@ class Walker {
   const Query& q_;
   detail::ExactCellTest exact_;  // FCL's test of the cells left undecided
   bool prefetch_;                // prefetch every reachable child before classifying them
-  bool cellTable_ = false;
-  double step_[3][3][4];  // step_[k][a][v]: body coordinate k of v cells along grid axis a
+  double thin_;                  // the box's smallest side
+  bool tables_ = false;          // tables() computed
+  double step_[3][3][4];         // step_[k][a][v]: body coordinate k of v cells along grid axis a
   double touch_[3], in_[3], reach_[3];
   std::array<int, 3> cells_[256];
   int pending_ = 0;
