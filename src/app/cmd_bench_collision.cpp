@@ -138,7 +138,11 @@ void printKinds(const std::vector<collision::PoseSample>& poses, const std::vect
 std::string strategyName(const collision::VoxelChecker::Strategy& st) {
   std::string name = st.uprightSweep ? (st.uprightMaps ? "upright sweep" : "upright sweep, no maps") : "";
   if (st.rotatedSweep) name += name.empty() ? "rotated sweep" : " + rotated";
-  if (name.empty()) name = "walk";
+  if (name.empty()) {
+    name = st.columns ? (st.uprightMaps ? "columns" : "columns, no maps") : "walk";
+  } else if (st.columns) {
+    name += " + columns";
+  }
   return name + (st.x86v3 ? ", x86-64-v3" : ", baseline x86-64");
 }
 
@@ -147,8 +151,15 @@ std::string strategyName(const collision::VoxelChecker::Strategy& st) {
 bool compareStrategies(const env::Map& map, const core::BoxSize& box, const collision::VoxelChecker& voxel,
                        const std::vector<collision::PoseSample>& poses) {
   using Strategy = collision::VoxelChecker::Strategy;
-  std::vector<Strategy> all = {{false, true, false}, {true, true, false}, {true, false, false},
-                               {false, true, true},  {true, true, true},  {true, false, true}};
+  const bool v3 = collision::x86v3Available();
+  std::vector<Strategy> all = {{false, true, false},
+                               {true, true, false},
+                               {true, false, false},
+                               {false, true, true},
+                               {true, true, true},
+                               {true, false, true},
+                               {false, true, false, v3, true},
+                               {false, false, false, v3, true}};
   Strategy baseline = voxel.strategy();  // the default in the other code
   baseline.x86v3 = !baseline.x86v3 && collision::x86v3Available();
   all.push_back(baseline);
@@ -274,6 +285,14 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
         t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
         !st.uprightSweep ? "no" : (st.uprightMaps ? "yes (after the hit maps)" : "yes (no hit maps)"),
         st.rotatedSweep ? "yes" : "no", st.x86v3 ? "x86-64-v3" : "baseline x86-64");
+    if (st.columns) {
+      std::printf(
+          "cell columns:     %d x %d cells (cells far apart: %.2f a block), %.2f MiB, in place of the walk\n",
+          collision::CellColumns::kSide, collision::CellColumns::kSide,
+          static_cast<double>(t.occupiedCells()) /
+              static_cast<double>(std::max<std::size_t>(t.blockCount(), 1)),
+          mib(voxel.columns().memoryBytes()));
+    }
     std::printf("clearance:        %d^3-cell blocks (%.3f m), %zu distinct tiles of 8^3 blocks, %.2f MiB\n",
                 voxel.clearBlock(), voxel.clearBlock() * t.resolution(), voxel.clearBits().tileCount(),
                 mib(voxel.clearBits().memoryBytes()));

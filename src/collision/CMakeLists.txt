@@ -7,6 +7,7 @@ add_library(voxbench_collision STATIC
   voxel_checker.cpp
   box_sweep.cpp
   tree_walk.cpp
+  cell_columns.cpp
   pose_sampler.cpp
   synthetic_map.cpp
   pose_file.cpp)

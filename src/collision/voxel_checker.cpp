@@ -107,7 +107,12 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
     strategy_.x86v3 = strategy_.x86v3 && x86v3Available();
-    if (!strategy_.uprightSweep) strategy_.uprightMaps = true;  // the walk reads them in any case
+    if (strategy_.columns) {
+      columns_ = CellColumns::build(tree_);
+      strategy_.columns = !columns_.empty();
+    }
+    // The walk reads the upright maps in any case (coreHits()).
+    if (!strategy_.uprightSweep && !strategy_.columns) strategy_.uprightMaps = true;
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
     hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
                              kHitMapBytes);
@@ -179,6 +184,13 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
 
 VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   Strategy s;
+  // Cells far apart (fewer than 2 a block of 4^3): the columns read a few runs of cells where the
+  // walk would descend four levels to blocks of one cell each (factory map, 482k cells in as many
+  // blocks: 1.6x faster; its upright hit maps then cost more misses than they save, and 7 MiB).
+  if (static_cast<double>(tree_.occupiedCells()) < 2.0 * static_cast<double>(tree_.blockCount())) {
+    s.columns = true;
+    s.uprightMaps = false;
+  }
   if (!tree_.denseBitmap()) return s;
   // Measured with `voxbench bench collision` on the maps of ../shared/data/octomaps (README):
   //   - the upright sweep beats the walk on every map whose box it takes (up to 57 cells across);
@@ -301,7 +313,11 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
     if (s != detail::Sweep::kUndecided) return s == detail::Sweep::kHit;
   }
 
-  // 6-8. The probes and the walk (tree_walk.hpp).
+  // 6-8. The cells by column, or the probes and the walk (tree_walk.hpp).
+  if (strategy_.columns) {
+    detail::ExactCellTest exact(tree_, pose, box_);
+    return columns_.collides(q, exact);
+  }
   return X86V3 ? detail::walkTreeX86V3(tree_, q, pose, box_, radius, probes_, walkUncached_)
                : detail::walkTree(tree_, q, pose, box_, radius, probes_, walkUncached_);
 }

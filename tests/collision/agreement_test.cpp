@@ -1,8 +1,12 @@
 // Randomised agreement of the voxel checker with FCL on the bundled maps (small enough for CI).
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <random>
 #include <string>
 #include <utility>
+
+#include <octomap/OcTree.h>
 
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/collision/pose_sampler.hpp"
@@ -13,31 +17,29 @@ namespace voxbench::collision {
 namespace {
 
 // FCL against the voxel checker with its own strategy and with each strategy forced (the walk
-// only, the row sweeps after the upright hit maps, the row sweeps alone), and with its own strategy
-// in the code for baseline x86-64 (the others take x86-64-v3's where the CPU has it).
-void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses,
-                     std::uint64_t seed) {
-  auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
-  ASSERT_TRUE(map.ok()) << map.error().describe();
-  const FclChecker fcl(map.value(), box);
-  const VoxelChecker voxel(map.value(), box);
-  VoxelChecker::Strategy walk, sweep, sweepOnly, baseline = voxel.strategy();
+// only, the row sweeps after the upright hit maps, the row sweeps alone, the cells by column in
+// place of the walk), and with its own strategy in the code for baseline x86-64 (the others take
+// x86-64-v3's where the CPU has it).
+void expectAgreement(const env::Map& map, const core::BoxSize& box, std::size_t poses, std::uint64_t seed) {
+  const FclChecker fcl(map, box);
+  const VoxelChecker voxel(map, box);
+  VoxelChecker::Strategy walk, sweep, sweepOnly, columns, baseline = voxel.strategy();
   sweep.uprightSweep = sweep.rotatedSweep = true;
   sweepOnly = sweep;
   sweepOnly.uprightMaps = false;
+  columns.columns = true;
   baseline.x86v3 = false;
-  const VoxelChecker forced[4] = {{map.value(), box, walk},
-                                  {map.value(), box, sweep},
-                                  {map.value(), box, sweepOnly},
-                                  {map.value(), box, baseline}};
-  const char* names[5] = {"own", "walk", "sweep", "sweepOnly", "baseline"};
+  const VoxelChecker forced[5] = {
+      {map, box, walk}, {map, box, sweep}, {map, box, sweepOnly}, {map, box, columns}, {map, box, baseline}};
+  const char* names[6] = {"own", "walk", "sweep", "sweepOnly", "columns", "baseline"};
   std::size_t disagreements = 0, collisions = 0;
-  for (const PoseSample& s : samplePoses(map.value(), box, poses, seed)) {
+  for (const PoseSample& s : samplePoses(map, box, poses, seed)) {
     const bool expected = fcl.collides(s.pose);
     collisions += expected ? 1 : 0;
-    const bool answers[5] = {voxel.collides(s.pose), forced[0].collides(s.pose), forced[1].collides(s.pose),
-                             forced[2].collides(s.pose), forced[3].collides(s.pose)};
-    for (int c = 0; c < 5; ++c) {
+    const bool answers[6] = {voxel.collides(s.pose),     forced[0].collides(s.pose),
+                             forced[1].collides(s.pose), forced[2].collides(s.pose),
+                             forced[3].collides(s.pose), forced[4].collides(s.pose)};
+    for (int c = 0; c < 6; ++c) {
       if (answers[c] != expected && ++disagreements <= 5) {
         ADD_FAILURE() << names[c] << ": " << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y
                       << "," << s.pose.z << "," << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw
@@ -48,9 +50,18 @@ void expectAgreement(const std::string& file, const core::BoxSize& box, std::siz
   EXPECT_EQ(disagreements, 0u);
   EXPECT_GT(collisions, poses / 10);  // the sample exercises both answers
   EXPECT_LT(collisions, poses);
-  EXPECT_EQ(forced[2].strategy(), sweepOnly);  // the bundled maps keep the dense bitmap the sweeps need
+  EXPECT_EQ(forced[3].strategy(), columns);
   EXPECT_EQ(voxel.strategy().x86v3, x86v3Available());
-  EXPECT_FALSE(forced[3].strategy().x86v3);
+  EXPECT_FALSE(forced[4].strategy().x86v3);
+}
+
+void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses,
+                     std::uint64_t seed) {
+  auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
+  ASSERT_TRUE(map.ok()) << map.error().describe();
+  expectAgreement(map.value(), box, poses, seed);
+  // The bundled maps keep the dense bitmap the sweeps need.
+  EXPECT_TRUE(VoxelChecker(map.value(), box).tree().denseBitmap());
 }
 
 TEST(Agreement, VoxelCheckerAnswersLikeFclOnTwentyThousandForestPoses) {
@@ -73,6 +84,46 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclForATallMastOnTheForestMap) {
 
 TEST(Agreement, VoxelCheckerAnswersLikeFclForAThinPoleThatProbesTheForestMap) {
   expectAgreement("forest_gen_forest0.bt", {0.2, 0.2, 2.0}, 10000, 14);
+}
+
+// A sparse scan at 5 cm, as a laser scan thinned to 20 cm gives: walls, a floor and posts whose
+// cells lie 4 cells apart, at most one in a block of 4^3 (the factory map's kind). The checker
+// reads them by column; it answers as FCL does, as every other strategy does.
+TEST(Agreement, VoxelCheckerAnswersLikeFclOnASparseScanWhoseCellsItReadsByColumn) {
+  auto tree = std::make_shared<octomap::OcTree>(0.05);
+  std::mt19937_64 rng(21);
+  std::uniform_int_distribution<int> jitter(0, 3);
+  auto occupy = [&](int i, int j, int k) {  // one cell in block (i, j, k), anywhere in it
+    const octomap::point3d p(static_cast<float>((4 * i + jitter(rng) + 0.5) * 0.05),
+                             static_cast<float>((4 * j + jitter(rng) + 0.5) * 0.05),
+                             static_cast<float>((4 * k + jitter(rng) + 0.5) * 0.05));
+    tree->updateNode(p, true);
+  };
+  for (int i = 0; i < 60; ++i) {
+    for (int j = 0; j < 40; ++j) occupy(i, j, 0);  // the floor, 12 x 8 m
+    for (int k = 1; k < 12; ++k) {
+      occupy(i, 0, k);  // two walls, 2.4 m tall
+      if (i < 40) occupy(0, i, k);
+    }
+  }
+  for (int post = 0; post < 6; ++post) {
+    for (int k = 1; k < 8; ++k) occupy(10 + 8 * post, 20, k);
+  }
+  const env::Map map(tree, "sparse scan", "OcTree");
+  const core::BoxSize box{1.5, 1.5, 0.5};
+  const VoxelChecker voxel(map, box);
+  // One cell a block, but where the walls meet.
+  ASSERT_LT(static_cast<double>(voxel.tree().occupiedCells()),
+            1.01 * static_cast<double>(voxel.tree().blockCount()));
+  EXPECT_TRUE(voxel.strategy().columns);
+  EXPECT_FALSE(voxel.columns().empty());
+  // A small map: it keeps the dense bitmap, the row sweeps take the box first, and the upright hit
+  // maps stay in cache (the forced strategies below read the columns without them).
+  EXPECT_TRUE(voxel.tree().denseBitmap());
+  EXPECT_TRUE(voxel.strategy().uprightSweep);
+  EXPECT_TRUE(voxel.strategy().uprightMaps);
+  expectAgreement(map, box, 20000, 22);
+  expectAgreement(map, {3.0, 0.4, 0.4}, 10000, 23);  // a long thin box, across many columns
 }
 
 // The checker decides per map and box whether probing points inside the box pays after the

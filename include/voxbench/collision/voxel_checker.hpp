@@ -13,8 +13,10 @@
 //   4. the same shape moved within the box (the corners, edges and faces of the box shrunk by its
 //      radius) hitting, from the rotated centres, means a hit;
 //   5. where the strategy takes it (Strategy, on the dense bitmap), the row sweep (box_sweep.hpp)
-//      decides exactly, and steps 6-8 are skipped; otherwise no top-level node whose tight bounds
-//      reach the bounding sphere means free;
+//      decides exactly, and steps 6-8 are skipped; on a map whose cells lie far apart (most blocks
+//      of 4^3 hold one cell), the cells of the columns under the box (CellColumns) are classified
+//      as in step 8 instead of steps 6-8; otherwise no top-level node whose tight bounds reach the
+//      bounding sphere means free;
 //   6. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
 //      tree's dense bitmap; two points through the tree on large maps with dense blocks), where
 //      they find hits often enough after step 4 on this map to pay (probes());
@@ -30,6 +32,7 @@
 //      the margin.
 #include <chrono>
 
+#include "voxbench/collision/cell_columns.hpp"
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/collision/distance_field.hpp"
 #include "voxbench/collision/hit_map.hpp"
@@ -51,6 +54,9 @@ class VoxelChecker final : public CollisionChecker {
     // The query (its first steps, the row sweeps and the walk) as compiled for x86-64-v3 rather
     // than for baseline x86-64 (geb079: 10% faster); only where the CPU has it (x86v3Available()).
     bool x86v3 = x86v3Available();
+    // Where no sweep decides: the occupied cells by column (CellColumns) rather than the probes
+    // and the walk.
+    bool columns = false;
     friend bool operator==(const Strategy&, const Strategy&) = default;
   };
 
@@ -68,7 +74,7 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] std::string_view name() const noexcept override { return "voxel"; }
   [[nodiscard]] std::size_t memoryBytes() const noexcept override {
     return tree_.memoryBytes() + clear_.memoryBytes() + hitBall_.memoryBytes() + hitUpright_.memoryBytes() +
-           nearUpright_.memoryBytes();
+           nearUpright_.memoryBytes() + columns_.memoryBytes();
   }
 
   [[nodiscard]] const VoxelTree& tree() const noexcept { return tree_; }
@@ -83,6 +89,8 @@ class VoxelChecker final : public CollisionChecker {
   /// Free certificate for yaw-only poses: where the upright circumscribed cylinder (plus the
   /// margin) may reach an occupied cell.
   [[nodiscard]] const HitMap& nearUpright() const noexcept { return nearUpright_; }
+  /// The occupied cells by column, read in place of the walk (Strategy::columns; empty otherwise).
+  [[nodiscard]] const CellColumns& columns() const noexcept { return columns_; }
   /// True when queries probe points inside the box before walking the tree (chosen at build).
   [[nodiscard]] bool probes() const noexcept { return probes_; }
   [[nodiscard]] const Strategy& strategy() const noexcept { return strategy_; }
@@ -120,6 +128,7 @@ class VoxelChecker final : public CollisionChecker {
   ClearBits clear_;
   int clearBlock_ = 0;
   HitMap hitBall_, hitUpright_, nearUpright_;
+  CellColumns columns_;
   bool ballIsCell_ = false;  // the inscribed ball reaches no other cell: probe tree_.occupied() instead
   // Centres, in body coordinates (cells), of the inscribed ball (cylinder) translated within the
   // box: probed after the box's centre, with the rotation.

@@ -1,0 +1,45 @@
+#pragma once
+// voxbench::collision::CellColumns: the occupied cells of a map whose cells lie far apart, by
+// column, for the voxel checker's queries (VoxelChecker).
+#include <cstdint>
+#include <vector>
+
+#include "voxbench/collision/voxel_tree.hpp"
+
+namespace voxbench::collision {
+
+namespace detail {
+struct Query;
+class ExactCellTest;
+}  // namespace detail
+
+// The occupied cells of the tree by column of kSide x kSide cells, each column's cells in
+// ascending z: a query reads the columns under the box's axis-aligned bounds, only their cells in
+// its z range, and classifies each cell against the box as the walk classifies the cells of a
+// block. Where most blocks of 4^3 cells hold one cell (a sparse scan: the factory map), this reads
+// a few contiguous runs where the walk descends four levels of nodes beyond the caches.
+class CellColumns {
+ public:
+  static constexpr int kSide = 16;
+
+  CellColumns() = default;
+  static CellColumns build(const VoxelTree& tree);
+
+  [[nodiscard]] bool empty() const noexcept { return cells_.empty(); }
+  [[nodiscard]] std::size_t memoryBytes() const noexcept {
+    return (start_.size() + cells_.size()) * sizeof(std::uint32_t);
+  }
+  /// True when the query box collides with an occupied cell: a cell whose centre lies inside the
+  /// box collides; one that may touch it goes to FCL's test (`exact`), run last.
+  [[nodiscard]] bool collides(const detail::Query& q, detail::ExactCellTest& exact) const;
+
+ private:
+  int dims_[3] = {};
+  unsigned nx_ = 0, ny_ = 0;  // columns per axis
+  // First cell of column (x, y) at y nx_ + x; one entry more at the end.
+  std::vector<std::uint32_t> start_;
+  // z << 8 | y << 4 | x, the cell's coordinates within its column.
+  std::vector<std::uint32_t> cells_;
+};
+
+}  // namespace voxbench::collision

@@ -1,0 +1,132 @@
+#include "voxbench/collision/cell_columns.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <iterator>
+
+#include "box_query.hpp"
+
+namespace voxbench::collision {
+
+using detail::floorWide;
+using detail::kMargin;
+
+CellColumns CellColumns::build(const VoxelTree& tree) {
+  CellColumns c;
+  // Cell z in 24 bits and indices in 32 (far beyond the maps it suits: none is built beyond).
+  if (tree.empty() || tree.dims()[2] >= (1 << 24) || tree.occupiedCells() >= (std::size_t{1} << 32)) return c;
+  for (int a = 0; a < 3; ++a) c.dims_[a] = tree.dims()[static_cast<std::size_t>(a)];
+  c.nx_ = static_cast<unsigned>((c.dims_[0] + kSide - 1) / kSide);
+  c.ny_ = static_cast<unsigned>((c.dims_[1] + kSide - 1) / kSide);
+  const std::size_t columns = static_cast<std::size_t>(c.nx_) * c.ny_;
+  auto column = [&](int x, int y) {
+    return static_cast<std::size_t>(y / kSide) * c.nx_ + static_cast<std::size_t>(x / kSide);
+  };
+  auto forEachCell = [&](auto&& fn) {
+    tree.forEachBlock([&](int x, int y, int z, std::uint64_t w) {
+      for (; w != 0; w &= w - 1) {
+        const int b = std::countr_zero(w);
+        fn(x + (b & 3), y + ((b >> 2) & 3), z + (b >> 4));
+      }
+    });
+  };
+  c.start_.assign(columns + 1, 0);
+  forEachCell([&](int x, int y, int) { ++c.start_[column(x, y) + 1]; });
+  for (std::size_t i = 0; i < columns; ++i) c.start_[i + 1] += c.start_[i];
+  c.cells_.resize(c.start_[columns]);
+  std::vector<std::uint32_t> next(c.start_.begin(), c.start_.end() - 1);
+  forEachCell([&](int x, int y, int z) {
+    c.cells_[next[column(x, y)]++] = static_cast<std::uint32_t>(z) << 8 |
+                                     static_cast<std::uint32_t>(y % kSide) << 4 |
+                                     static_cast<std::uint32_t>(x % kSide);
+  });
+  for (std::size_t i = 0; i < columns; ++i)
+    std::sort(c.cells_.begin() + c.start_[i], c.cells_.begin() + c.start_[i + 1]);
+  return c;
+}
+
+namespace {
+
+// The i-th of [first, last] (0 <= i <= last - first) in the order mid, mid - 1, mid + 1, mid - 2,
+// mid + 2, ..., those beyond the range left out.
+int outward(int i, int mid, int first, int last) {
+  const int both = std::min(mid - first, last - mid);  // steps taken on both sides
+  if (i <= 2 * both) return i % 2 == 1 ? mid - (i + 1) / 2 : mid + i / 2;
+  const int step = i - both;  // on the longer side only
+  return mid - first > last - mid ? mid - step : mid + step;
+}
+
+}  // namespace
+
+bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact) const {
+  // Cells whose centre lies within e + 1/2 of the box's centre per axis (grown by the margin).
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(-floorWide(-(q.c[a] - q.e[a] - 1.0 - kMargin)), 0);
+    hi[a] = std::min(floorWide(q.c[a] + q.e[a] + kMargin), dims_[a] - 1);
+    if (lo[a] > hi[a]) return false;
+  }
+  double touch[3], in[3];
+  for (int k = 0; k < 3; ++k) {
+    touch[k] = q.B[k] + q.q[k] + kMargin;  // beyond: separated on body axis k
+    in[k] = q.B[k] - kMargin;              // within on every body axis: the centre is inside
+  }
+  const std::uint32_t keyLo = static_cast<std::uint32_t>(lo[2]) << 8;
+  const std::uint32_t keyHi = static_cast<std::uint32_t>(hi[2]) << 8 | 0xFFu;
+  int pending[64][3];
+  int count = 0;
+  // The columns' starts, then their first cells (and their middles, where the search begins), are
+  // all asked for before any is read (factory map: 5% faster).
+  const int cy0 = lo[1] / kSide, cy1 = hi[1] / kSide, cx0 = lo[0] / kSide, cx1 = hi[0] / kSide;
+  for (int cy = cy0; cy <= cy1; ++cy) {
+    const std::uint32_t* row = start_.data() + static_cast<std::size_t>(cy) * nx_;
+    __builtin_prefetch(row + cx0);
+    __builtin_prefetch(row + cx1 + 1);
+  }
+  for (int cy = cy0; cy <= cy1; ++cy) {
+    const std::uint32_t* row = start_.data() + static_cast<std::size_t>(cy) * nx_;
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      const std::uint32_t b = row[cx], e = row[cx + 1];
+      __builtin_prefetch(cells_.data() + b);
+      if (e - b > 16) __builtin_prefetch(cells_.data() + (b + e) / 2);
+    }
+  }
+  // Outward from the centre's column, where a hit is likeliest (factory map: 15% faster near
+  // surfaces with yaw only, 25% with any rotation, than row by row).
+  const int mx = std::clamp(floorWide(q.c[0]) / kSide, cx0, cx1), my = std::clamp(floorWide(q.c[1]) / kSide, cy0, cy1);
+  for (int iy = 0; iy <= cy1 - cy0; ++iy) {
+    const int cy = outward(iy, my, cy0, cy1);
+    for (int ix = 0; ix <= cx1 - cx0; ++ix) {
+      const int cx = outward(ix, mx, cx0, cx1);
+      const std::size_t col = static_cast<std::size_t>(cy) * nx_ + static_cast<std::size_t>(cx);
+      const std::uint32_t* end = cells_.data() + start_[col + 1];
+      const std::uint32_t* p = std::lower_bound(cells_.data() + start_[col], end, keyLo);
+      for (; p != end && *p <= keyHi; ++p) {
+        const int cell[3] = {cx * kSide + static_cast<int>(*p & 15u), cy * kSide + static_cast<int>((*p >> 4) & 15u),
+                             static_cast<int>(*p >> 8)};
+        if (cell[0] < lo[0] || cell[0] > hi[0] || cell[1] < lo[1] || cell[1] > hi[1]) continue;
+        const double d[3] = {cell[0] + 0.5 - q.c[0], cell[1] + 0.5 - q.c[1], cell[2] + 0.5 - q.c[2]};
+        bool out = false, inside = true;
+        for (int k = 0; k < 3; ++k) {
+          const double l = std::abs(q.R[0][k] * d[0] + q.R[1][k] * d[1] + q.R[2][k] * d[2]);
+          out = out | (l > touch[k]);
+          inside = inside & (l < in[k]);
+        }
+        if (out) continue;
+        if (inside) return true;
+        if (count == static_cast<int>(std::size(pending))) {
+          if (exact(cell)) return true;
+        } else {
+          std::copy(cell, cell + 3, pending[count++]);
+        }
+      }
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    if (exact(pending[i])) return true;
+  }
+  return false;
+}
+
+}  // namespace voxbench::collision
