@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "box_query.hpp"
+#include "isa.hpp"
 
 namespace voxbench::collision {
 
@@ -59,7 +60,9 @@ int outward(int i, int mid, int first, int last) {
 
 }  // namespace
 
-bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact) const {
+template <bool X86V3>
+VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesWith(const detail::Query& q,
+                                                      detail::ExactCellTest& exact) const {
   // Cells whose centre lies within e + 1/2 of the box's centre per axis (grown by the margin).
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -94,7 +97,8 @@ bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact)
   }
   // Outward from the centre's column, where a hit is likeliest (factory map: 15% faster near
   // surfaces with yaw only, 25% with any rotation, than row by row).
-  const int mx = std::clamp(floorWide(q.c[0]) / kSide, cx0, cx1), my = std::clamp(floorWide(q.c[1]) / kSide, cy0, cy1);
+  const int mx = std::clamp(floorWide(q.c[0]) / kSide, cx0, cx1),
+            my = std::clamp(floorWide(q.c[1]) / kSide, cy0, cy1);
   for (int iy = 0; iy <= cy1 - cy0; ++iy) {
     const int cy = outward(iy, my, cy0, cy1);
     for (int ix = 0; ix <= cx1 - cx0; ++ix) {
@@ -103,8 +107,8 @@ bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact)
       const std::uint32_t* end = cells_.data() + start_[col + 1];
       const std::uint32_t* p = std::lower_bound(cells_.data() + start_[col], end, keyLo);
       for (; p != end && *p <= keyHi; ++p) {
-        const int cell[3] = {cx * kSide + static_cast<int>(*p & 15u), cy * kSide + static_cast<int>((*p >> 4) & 15u),
-                             static_cast<int>(*p >> 8)};
+        const int cell[3] = {cx * kSide + static_cast<int>(*p & 15u),
+                             cy * kSide + static_cast<int>((*p >> 4) & 15u), static_cast<int>(*p >> 8)};
         if (cell[0] < lo[0] || cell[0] > hi[0] || cell[1] < lo[1] || cell[1] > hi[1]) continue;
         const double d[3] = {cell[0] + 0.5 - q.c[0], cell[1] + 0.5 - q.c[1], cell[2] + 0.5 - q.c[2]};
         bool out = false, inside = true;
@@ -127,6 +131,15 @@ bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact)
     if (exact(pending[i])) return true;
   }
   return false;
+}
+
+bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact) const {
+  return collidesWith<false>(q, exact);
+}
+
+VOXBENCH_X86_V3_TARGET bool CellColumns::collidesX86V3(const detail::Query& q,
+                                                       detail::ExactCellTest& exact) const {
+  return collidesWith<true>(q, exact);
 }
 
 }  // namespace voxbench::collision

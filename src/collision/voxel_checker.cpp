@@ -316,7 +316,7 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
   // 6-8. The cells by column, or the probes and the walk (tree_walk.hpp).
   if (strategy_.columns) {
     detail::ExactCellTest exact(tree_, pose, box_);
-    return columns_.collides(q, exact);
+    return X86V3 ? columns_.collidesX86V3(q, exact) : columns_.collides(q, exact);
   }
   return X86V3 ? detail::walkTreeX86V3(tree_, q, pose, box_, radius, probes_, walkUncached_)
                : detail::walkTree(tree_, q, pose, box_, radius, probes_, walkUncached_);

@@ -32,8 +32,14 @@ class CellColumns {
   /// True when the query box collides with an occupied cell: a cell whose centre lies inside the
   /// box collides; one that may touch it goes to FCL's test (`exact`), run last.
   [[nodiscard]] bool collides(const detail::Query& q, detail::ExactCellTest& exact) const;
+  /// The same, compiled for x86-64-v3 (only where the CPU has it: x86v3Available()).
+  [[nodiscard]] bool collidesX86V3(const detail::Query& q, detail::ExactCellTest& exact) const;
 
  private:
+  // Both copies' body.
+  template <bool X86V3>
+  [[nodiscard]] bool collidesWith(const detail::Query& q, detail::ExactCellTest& exact) const;
+
   int dims_[3] = {};
   unsigned nx_ = 0, ny_ = 0;  // columns per axis
   // First cell of column (x, y) at y nx_ + x; one entry more at the end.
