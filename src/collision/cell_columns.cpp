@@ -15,8 +15,10 @@ using detail::kMargin;
 
 CellColumns CellColumns::build(const VoxelTree& tree) {
   CellColumns c;
-  // Cell z in 24 bits and indices in 32 (far beyond the maps it suits: none is built beyond).
-  if (tree.empty() || tree.dims()[2] >= (1 << 24) || tree.occupiedCells() >= (std::size_t{1} << 32)) return c;
+  // Cell z in 32 - 2 kBits bits and indices in 32 (far beyond the maps it suits: none is built beyond).
+  if (tree.empty() || tree.dims()[2] >= (1 << (32 - 2 * kBits)) ||
+      tree.occupiedCells() >= (std::size_t{1} << 32))
+    return c;
   for (int a = 0; a < 3; ++a) c.dims_[a] = tree.dims()[static_cast<std::size_t>(a)];
   c.nx_ = static_cast<unsigned>((c.dims_[0] + kSide - 1) / kSide);
   c.ny_ = static_cast<unsigned>((c.dims_[1] + kSide - 1) / kSide);
@@ -38,8 +40,8 @@ CellColumns CellColumns::build(const VoxelTree& tree) {
   c.cells_.resize(c.start_[columns]);
   std::vector<std::uint32_t> next(c.start_.begin(), c.start_.end() - 1);
   forEachCell([&](int x, int y, int z) {
-    c.cells_[next[column(x, y)]++] = static_cast<std::uint32_t>(z) << 8 |
-                                     static_cast<std::uint32_t>(y % kSide) << 4 |
+    c.cells_[next[column(x, y)]++] = static_cast<std::uint32_t>(z) << (2 * kBits) |
+                                     static_cast<std::uint32_t>(y % kSide) << kBits |
                                      static_cast<std::uint32_t>(x % kSide);
   });
   for (std::size_t i = 0; i < columns; ++i)
@@ -75,8 +77,8 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesWith(const detail::Query& q,
     touch[k] = q.B[k] + q.q[k] + kMargin;  // beyond: separated on body axis k
     in[k] = q.B[k] - kMargin;              // within on every body axis: the centre is inside
   }
-  const std::uint32_t keyLo = static_cast<std::uint32_t>(lo[2]) << 8;
-  const std::uint32_t keyHi = static_cast<std::uint32_t>(hi[2]) << 8 | 0xFFu;
+  const std::uint32_t keyLo = static_cast<std::uint32_t>(lo[2]) << (2 * kBits);
+  const std::uint32_t keyHi = (static_cast<std::uint32_t>(hi[2] + 1) << (2 * kBits)) - 1;
   int pending[64][3];
   int count = 0;
   // The columns' starts, then their first cells (and their middles, where the search begins), are
@@ -107,8 +109,9 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesWith(const detail::Query& q,
       const std::uint32_t* end = cells_.data() + start_[col + 1];
       const std::uint32_t* p = std::lower_bound(cells_.data() + start_[col], end, keyLo);
       for (; p != end && *p <= keyHi; ++p) {
-        const int cell[3] = {cx * kSide + static_cast<int>(*p & 15u),
-                             cy * kSide + static_cast<int>((*p >> 4) & 15u), static_cast<int>(*p >> 8)};
+        const int cell[3] = {cx * kSide + static_cast<int>(*p & (kSide - 1u)),
+                             cy * kSide + static_cast<int>((*p >> kBits) & (kSide - 1u)),
+                             static_cast<int>(*p >> (2 * kBits))};
         if (cell[0] < lo[0] || cell[0] > hi[0] || cell[1] < lo[1] || cell[1] > hi[1]) continue;
         const double d[3] = {cell[0] + 0.5 - q.c[0], cell[1] + 0.5 - q.c[1], cell[2] + 0.5 - q.c[2]};
         bool out = false, inside = true;

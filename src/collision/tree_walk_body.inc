@@ -81,11 +81,18 @@ constexpr auto kAxisMask = [] {
   return t;
 }();
 
-// The children of a node with lower corner o and child side cs that the query's axis-aligned
-// bounds reach.
-inline std::uint64_t reachable(const Query& q, const int o[3], int cs) noexcept {
+// 1 / VoxelTree::side(level) (powers of two: exact), without a division.
+constexpr auto kInvSide = [] {
+  std::array<double, VoxelTree::kMaxLevels + 1> t{};
+  for (int level = 0; level <= VoxelTree::kMaxLevels; ++level)
+    t[static_cast<std::size_t>(level)] = 1.0 / VoxelTree::side(level);
+  return t;
+}();
+
+// The children of a node with lower corner o and children of side 1 / inv that the query's
+// axis-aligned bounds reach.
+inline std::uint64_t reachable(const Query& q, const int o[3], double inv) noexcept {
   std::uint64_t mask = ~0ull;
-  const double inv = 1.0 / cs;
   for (int a = 0; a < 3; ++a) {
     const double lo = (q.c[a] - q.e[a] - kMargin - o[a]) * inv, hi = (q.c[a] + q.e[a] + kMargin - o[a]) * inv;
     if (hi < 0.0 || lo >= 4.0) return 0;
@@ -117,7 +124,8 @@ class Walker {
     Undecided<Child, 64> undecided;
     const VoxelTree::Node* below = level >= 2 ? t_.nodes(level - 1) : nullptr;
     const std::uint64_t* blocks = t_.blocks();
-    const std::uint64_t near = reachable(q_, o, cs);
+    const double inv = kInvSide[static_cast<std::size_t>(level - 1)];
+    const std::uint64_t near = reachable(q_, o, inv);
     // On a tree beyond the caches, the reachable children's records (which may span many cache
     // lines) are all asked for before the classification's branches.
     for (std::uint64_t bits = prefetch_ ? n.mask & near : 0; bits != 0; bits &= bits - 1) {
@@ -136,7 +144,6 @@ class Walker {
     std::uint64_t kept = n.mask & near;
     if (cs <= thin_) {
       tables();
-      const double inv = 1.0 / cs;
       double base[3], reach[3];
       for (int k = 0; k < 3; ++k) {
         base[k] = q_.R[0][k] * ((o[0] - q_.c[0]) * inv + 0.5) + q_.R[1][k] * ((o[1] - q_.c[1]) * inv + 0.5) +
@@ -228,7 +235,8 @@ class Walker {
     const int cs = VoxelTree::side(level - 1);
     Undecided<int, 64> undecided;
     const double h[3] = {cs * 0.5, cs * 0.5, cs * 0.5};
-    for (std::uint64_t bits = reachable(q_, o, cs); bits != 0; bits &= bits - 1) {
+    for (std::uint64_t bits = reachable(q_, o, kInvSide[static_cast<std::size_t>(level - 1)]); bits != 0;
+         bits &= bits - 1) {
       const int b = std::countr_zero(bits);
       const double m[3] = {o[0] + ((b & 3) + 0.5) * cs, o[1] + (((b >> 2) & 3) + 0.5) * cs,
                            o[2] + ((b >> 4) + 0.5) * cs};

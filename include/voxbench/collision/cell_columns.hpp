@@ -20,7 +20,7 @@ class ExactCellTest;
 // a few contiguous runs where the walk descends four levels of nodes beyond the caches.
 class CellColumns {
  public:
-  static constexpr int kSide = 16;
+  static constexpr int kBits = 4, kSide = 1 << kBits;
 
   CellColumns() = default;
   static CellColumns build(const VoxelTree& tree);
@@ -44,7 +44,7 @@ class CellColumns {
   unsigned nx_ = 0, ny_ = 0;  // columns per axis
   // First cell of column (x, y) at y nx_ + x; one entry more at the end.
   std::vector<std::uint32_t> start_;
-  // z << 8 | y << 4 | x, the cell's coordinates within its column.
+  // z << 2 kBits | y << kBits | x, the cell's coordinates within its column.
   std::vector<std::uint32_t> cells_;
 };
 
