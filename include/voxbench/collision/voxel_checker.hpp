@@ -20,7 +20,8 @@
 //   6. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
 //      tree's dense bitmap; two points through the tree on large maps with dense blocks), where
 //      they find hits often enough after step 4 on this map to pay (probes());
-//   7. a depth-first walk of the VoxelTree: each reachable child's tight bounds are classified
+//   7. a depth-first walk of the VoxelTree: each reachable child's tight bounds (after its whole
+//      cube, where children are no wider than the box is thin) are classified
 //      against the oriented box on the 3 grid axes and the 3 box axes (with a 1e-6-cell margin):
 //      separated (skip), inside (collides: it holds an occupied cell) or neither (descend, after
 //      testing the child's witness cell); all children of a node are classified before any is
