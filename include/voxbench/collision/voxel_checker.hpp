@@ -52,8 +52,9 @@ class VoxelChecker final : public CollisionChecker {
     bool uprightSweep = false;  // yaw-only poses: the row sweep (box_sweep.hpp) rather than the walk
     bool uprightMaps = true;    // yaw-only poses: the upright hit maps first (always without the sweep)
     bool rotatedSweep = false;  // other poses: the row sweep rather than the probes and the walk
-    // The query (its first steps, the row sweeps and the walk) as compiled for x86-64-v3 rather
-    // than for baseline x86-64 (geb079: 10% faster); only where the CPU has it (x86v3Available()).
+    // The query (its first steps, the row sweeps, the cell columns and the walk) as compiled for
+    // x86-64-v3 rather than for baseline x86-64 (geb079: 10% faster); only where the CPU has it
+    // (x86v3Available()).
     bool x86v3 = x86v3Available();
     // Where no sweep decides: the occupied cells by column (CellColumns) rather than the probes
     // and the walk.
