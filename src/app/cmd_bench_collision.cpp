@@ -161,7 +161,7 @@ bool compareStrategies(const env::Map& map, const core::BoxSize& box, const coll
                                {false, true, false, v3, true},
                                {false, false, false, v3, true}};
   Strategy baseline = voxel.strategy();  // the default in the other code
-  baseline.x86v3 = !baseline.x86v3 && collision::x86v3Available();
+  baseline.x86v3 = !baseline.x86v3 && v3;
   all.push_back(baseline);
   std::vector<std::unique_ptr<collision::VoxelChecker>> own;
   std::vector<const collision::CollisionChecker*> checkers{&voxel};

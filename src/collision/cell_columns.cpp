@@ -62,8 +62,7 @@ int outward(int i, int mid, int first, int last) {
 
 }  // namespace
 
-template <bool X86V3>
-VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesWith(const detail::Query& q,
+VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
                                                       detail::ExactCellTest& exact) const {
   // Cells whose centre lies within e + 1/2 of the box's centre per axis (grown by the margin).
   int lo[3], hi[3];
@@ -137,12 +136,12 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesWith(const detail::Query& q,
 }
 
 bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact) const {
-  return collidesWith<false>(q, exact);
+  return collidesBody(q, exact);
 }
 
 VOXBENCH_X86_V3_TARGET bool CellColumns::collidesX86V3(const detail::Query& q,
                                                        detail::ExactCellTest& exact) const {
-  return collidesWith<true>(q, exact);
+  return collidesBody(q, exact);
 }
 
 }  // namespace voxbench::collision

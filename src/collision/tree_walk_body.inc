@@ -32,22 +32,14 @@ inline Class classify(const Query& q, const double m[3], const double h[3], doub
   return out ? Class::kOut : (inside ? Class::kIn : Class::kMaybe);
 }
 
-// The same without branching.
-inline bool centreInsideFlag(const Query& q, const double c[3]) noexcept {
+// True when the centre of cell c lies inside the query box (so the cell, if occupied, collides),
+// without branching.
+inline bool centreInside(const Query& q, const double c[3]) noexcept {
   const double d[3] = {c[0] + 0.5 - q.c[0], c[1] + 0.5 - q.c[1], c[2] + 0.5 - q.c[2]};
   bool in = true;
   for (int k = 0; k < 3; ++k)
     in = in & (std::abs(q.R[0][k] * d[0] + q.R[1][k] * d[1] + q.R[2][k] * d[2]) < q.B[k] - kMargin);
   return in;
-}
-
-// True when the centre of cell c lies inside the query box (so the cell, if occupied, collides).
-inline bool centreInside(const Query& q, const double c[3]) noexcept {
-  const double d[3] = {c[0] + 0.5 - q.c[0], c[1] + 0.5 - q.c[1], c[2] + 0.5 - q.c[2]};
-  for (int k = 0; k < 3; ++k) {
-    if (!(std::abs(q.R[0][k] * d[0] + q.R[1][k] * d[1] + q.R[2][k] * d[2]) < q.B[k] - kMargin)) return false;
-  }
-  return true;
 }
 
 // Undecided children in the order they are searched (ascending depth), by insertion.
@@ -195,7 +187,7 @@ class Walker {
             h[a] = (c.hi[a] + 1 - c.lo[a]) * 0.5;
           }
           const double rep[3] = {co[0] + c.rep[0], co[1] + c.rep[1], co[2] + c.rep[2]};
-          witness = centreInsideFlag(q_, rep);
+          witness = centreInside(q_, rep);
         }
         for (int a = 0; a < 3; ++a) m[a] += co[a];
         double depth;

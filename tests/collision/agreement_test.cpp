@@ -50,6 +50,7 @@ void expectAgreement(const env::Map& map, const core::BoxSize& box, std::size_t 
   EXPECT_EQ(disagreements, 0u);
   EXPECT_GT(collisions, poses / 10);  // the sample exercises both answers
   EXPECT_LT(collisions, poses);
+  EXPECT_EQ(forced[2].strategy(), sweepOnly);  // the maps here keep the dense bitmap the sweeps need
   EXPECT_EQ(forced[3].strategy(), columns);
   EXPECT_EQ(voxel.strategy().x86v3, x86v3Available());
   EXPECT_FALSE(forced[4].strategy().x86v3);
@@ -60,8 +61,6 @@ void expectAgreement(const std::string& file, const core::BoxSize& box, std::siz
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
   ASSERT_TRUE(map.ok()) << map.error().describe();
   expectAgreement(map.value(), box, poses, seed);
-  // The bundled maps keep the dense bitmap the sweeps need.
-  EXPECT_TRUE(VoxelChecker(map.value(), box).tree().denseBitmap());
 }
 
 TEST(Agreement, VoxelCheckerAnswersLikeFclOnTwentyThousandForestPoses) {

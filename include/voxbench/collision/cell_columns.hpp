@@ -36,9 +36,8 @@ class CellColumns {
   [[nodiscard]] bool collidesX86V3(const detail::Query& q, detail::ExactCellTest& exact) const;
 
  private:
-  // Both copies' body.
-  template <bool X86V3>
-  [[nodiscard]] bool collidesWith(const detail::Query& q, detail::ExactCellTest& exact) const;
+  // Both copies' body (always inlined: each wrapper compiles it for its own target).
+  [[nodiscard]] bool collidesBody(const detail::Query& q, detail::ExactCellTest& exact) const;
 
   int dims_[3] = {};
   unsigned nx_ = 0, ny_ = 0;  // columns per axis
