@@ -137,7 +137,8 @@ void printKinds(const std::vector<collision::PoseSample>& poses, const std::vect
 // The strategy's name as `bench collision` prints it.
 std::string strategyName(const collision::VoxelChecker::Strategy& st) {
   std::string name = st.uprightSweep ? (st.uprightMaps ? "upright sweep" : "upright sweep, no maps") : "";
-  if (st.rotatedSweep) name += name.empty() ? "rotated sweep" : " + rotated";
+  if (st.rotatedSweep)
+    name += std::string(name.empty() ? "rotated sweep" : " + rotated") + (st.flatSweep ? " (flat)" : "");
   if (name.empty()) {
     name = st.columns ? (st.uprightMaps ? "columns" : "columns, no maps") : "walk";
   } else if (st.columns) {
@@ -159,7 +160,9 @@ bool compareStrategies(const env::Map& map, const core::BoxSize& box, const coll
                                {true, true, true},
                                {true, false, true},
                                {false, true, false, v3, true},
-                               {false, false, false, v3, true}};
+                               {false, false, false, v3, true},
+                               {false, true, true, v3, false, true},
+                               {true, true, true, v3, false, true}};
   Strategy baseline = voxel.strategy();  // the default in the other code
   baseline.x86v3 = !baseline.x86v3 && v3;
   all.push_back(baseline);
@@ -284,7 +287,8 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
         "                  dense bitmap: %s, probes: %s, row sweep: yaw-only %s, rotated %s; code: %s\n",
         t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
         !st.uprightSweep ? "no" : (st.uprightMaps ? "yes (after the hit maps)" : "yes (no hit maps)"),
-        st.rotatedSweep ? "yes" : "no", st.x86v3 ? "x86-64-v3" : "baseline x86-64");
+        !st.rotatedSweep ? "no" : (st.flatSweep ? "yes (flat)" : "yes"),
+        st.x86v3 ? "x86-64-v3" : "baseline x86-64");
     if (st.columns) {
       std::printf(
           "cell columns:     %d x %d cells (cells far apart: %.2f a block), %.2f MiB, in place of the walk\n",

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <iterator>
 #include <optional>
+#include <type_traits>
 
 namespace voxbench::collision::detail {
 
@@ -16,6 +17,27 @@ inline int ceilWide(double x) noexcept {
 
 // An empty interval of cell indices (as doubles).
 constexpr double kNone = 1e9;
+
+// A layer of cells (an int: layer k) or of the flat sweep's tall cells: the cells of "layer" k
+// (fractional: their centre is at height k + 1/2) grown by g above and below, so that on an axis
+// of slope s (cells per layer) their bounds widen by g |s|.
+struct TallLayer {
+  double k, g;
+};
+inline double layerOf(int k) noexcept {
+  return k;
+}
+inline double layerOf(const TallLayer& l) noexcept {
+  return l.k;
+}
+template <typename K>
+inline double grown(double w, double slope, const K& layer) noexcept {
+  if constexpr (std::is_same_v<K, TallLayer>) {
+    return w + layer.g * std::abs(slope);
+  } else {
+    return w;
+  }
+}
 
 // The separating axes besides the grid's, in row form. On a unit axis L the cell (i, j, k) and the
 // box overlap iff |L . (cell centre - box centre)| <= reach (the box's half width along L plus the
@@ -63,45 +85,77 @@ struct Axes {
 
   // Narrows the rows [jP0, jP1] (may touch) and [jC0, jC1] (may be overlapped) of layer k; clears
   // layerC when no cell of the layer can be overlapped.
-  void narrowRows(int k, double& jP0, double& jP1, double& jC0, double& jC1, bool& layerC) const noexcept {
+  template <typename K>
+  void narrowRows(const K& k, double& jP0, double& jP1, double& jC0, double& jC1,
+                  bool& layerC) const noexcept {
+    for (int r = 0; r < nRows; ++r) {
+      const RowBound& b = rows[r];
+      if (b.perLayer) {
+        const double v = std::abs(b.Lz * layerOf(k) + b.k0);
+        if (!(v <= grown(b.rP, b.Lz, k))) jP0 = kNone;
+        if (!(v <= grown(b.rC, b.Lz, k))) layerC = false;
+        continue;
+      }
+      const double tj = b.Aj * layerOf(k) + b.Cj;
+      const double wP = grown(b.wP, b.Aj, k), wC = grown(b.wC, b.Aj, k);
+      jP0 = std::max(jP0, tj - wP);
+      jP1 = std::min(jP1, tj + wP);
+      jC0 = std::max(jC0, tj - wC);
+      jC1 = std::min(jC1, tj + wC);
+    }
+  }
+
+  // Cell (i, j, k) (within the grid axes' reach) on every axis: 0 separated, 1 touching within
+  // the margin either way, 2 overlapped by more than it (`gridC`: so it is on the grid axes).
+  [[nodiscard]] int classify(int i, int j, int k, bool gridC) const noexcept {
+    bool possible = true, certain = gridC;
     for (int r = 0; r < nRows; ++r) {
       const RowBound& b = rows[r];
       if (b.perLayer) {
         const double v = std::abs(b.Lz * k + b.k0);
-        if (!(v <= b.rP)) jP0 = kNone;
-        if (!(v <= b.rC)) layerC = false;
+        possible = possible & (v <= b.rP);
+        certain = certain & (v <= b.rC);
         continue;
       }
-      const double tj = b.Aj * k + b.Cj;
-      jP0 = std::max(jP0, tj - b.wP);
-      jP1 = std::min(jP1, tj + b.wP);
-      jC0 = std::max(jC0, tj - b.wC);
-      jC1 = std::min(jC1, tj + b.wC);
+      const double v = std::abs(j - (b.Aj * k + b.Cj));
+      possible = possible & (v <= b.wP);
+      certain = certain & (v <= b.wC);
     }
+    for (int a = 0; a < nLines; ++a) {
+      const Line& l = lines[a];
+      const double v = std::abs(i - (l.A * j + l.Bk * k + l.C));
+      possible = possible & (v <= l.wP);
+      certain = certain & (v <= l.wC);
+    }
+    return possible ? (certain ? 2 : 1) : 0;
   }
 
   // Narrows [lo, hi] to the cells that rows [ja, jb] of layer k may touch by lines [from, to): each
   // line's bounds are linear in j, so their loosest over the rows lie at the ends (every row's own
   // bounds, narrowCells(), lie within).
-  void narrowSpan(int from, int to, int ja, int jb, int k, double& lo, double& hi) const noexcept {
+  template <typename K>
+  void narrowSpan(int from, int to, int ja, int jb, const K& k, double& lo, double& hi) const noexcept {
     for (int a = from; a < to; ++a) {
       const Line& l = lines[a];
-      const double ca = l.A * ja + l.Bk * k + l.C, cb = l.A * jb + l.Bk * k + l.C;
-      lo = std::max(lo, std::min(ca, cb) - l.wP);
-      hi = std::min(hi, std::max(ca, cb) + l.wP);
+      const double ca = l.A * ja + l.Bk * layerOf(k) + l.C, cb = l.A * jb + l.Bk * layerOf(k) + l.C;
+      const double w = grown(l.wP, l.Bk, k);
+      lo = std::max(lo, std::min(ca, cb) - w);
+      hi = std::min(hi, std::max(ca, cb) + w);
     }
   }
 
   // Narrows the cells [pLo, pHi] and [cLo, cHi] of row (j, k) by lines [from, to).
-  void narrowCells(int from, int to, int j, int k, double& pLo, double& pHi, double& cLo,
+  template <typename K>
+  void narrowCells(int from, int to, int j, const K& k, double& pLo, double& pHi, double& cLo,
                    double& cHi) const noexcept {
     for (int a = from; a < to; ++a) {
       const Line& l = lines[a];
-      const double c = l.A * j + l.Bk * k + l.C;
-      pLo = std::max(pLo, c - l.wP);
-      pHi = std::min(pHi, c + l.wP);
-      cLo = std::max(cLo, c - l.wC);
-      cHi = std::min(cHi, c + l.wC);
+      const double c = l.A * j + l.Bk * layerOf(k) + l.C;
+      const double wP = grown(l.wP, l.Bk, k), wC = grown(l.wC, l.Bk, k);
+      pLo = std::max(pLo, c - wP);
+      pHi = std::min(pHi, c + wP);
+      cLo = std::max(cLo, c - wC);
+      cHi = std::min(cHi, c + wC);
     }
   }
 };
@@ -246,6 +300,93 @@ VOXBENCH_ALWAYS_INLINE bool forRowsWithBits(const std::uint64_t* words, int n, i
   return false;
 }
 
+// The rotation's axes are all clear of the grid's (the cross products e_a x v_m are not
+// degenerate): else the sweeps leave the box to the walk.
+inline bool crossable(const Query& q) noexcept {
+  for (int m = 0; m < 3; ++m) {
+    for (int a = 0; a < 3; ++a) {
+      if (!(1.0 - q.Q[a][m] * q.Q[a][m] >= 1e-12)) return false;
+    }
+    if (!(q.Q[1][m] >= 1e-12 && q.Q[2][m] >= 1e-12)) return false;
+  }
+  return true;
+}
+
+// Adds axes besides the grid's (Axes::add): the box's face normals, the cross products e_x x v_m
+// (row bounds), and e_y x v_m and e_z x v_m (lines), as asked.
+VOXBENCH_ALWAYS_INLINE void addAxes(Axes& axes, const Query& q, const double cr[3], bool faces, bool edgesX,
+                                    bool edgesYZ) noexcept {
+  // e_a x v_m (unit) and the box's half width along it, B_m1 |R[a][m2]| + B_m2 |R[a][m1]| (the
+  // other two body axes m1, m2) over the normalisation.
+  auto addEdge = [&](int a, int m) {
+    double L[3] = {0.0, 0.0, 0.0};
+    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;  // e_a x v = (.., -v[a2] at a1, v[a1] at a2, ..)
+    const double n = std::sqrt(1.0 - q.Q[a][m] * q.Q[a][m]);
+    L[a1] = -q.R[a2][m] / n;
+    L[a2] = q.R[a1][m] / n;
+    const int m1 = (m + 1) % 3, m2 = (m + 2) % 3;
+    axes.add(L, cr, (q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1]) / n, false);
+  };
+  if (faces) {
+    for (int m = 0; m < 3; ++m) {
+      const double v[3] = {q.R[0][m], q.R[1][m], q.R[2][m]};
+      axes.add(v, cr, q.B[m], true);
+    }
+  }
+  if (edgesX) {
+    for (int m = 0; m < 3; ++m) addEdge(0, m);
+  }
+  if (edgesYZ) {
+    for (int m = 0; m < 3; ++m) {
+      addEdge(1, m);
+      addEdge(2, m);
+    }
+  }
+}
+
+// The cells of row j (layer k, as narrowRows()) among `bits` (from cell x.p0) that the box may
+// touch, by the face normals and then the edge axes (added on the first row that needs them: most
+// rows end at the faces); [cLo, cHi]: the cells it may overlap by more than the margin.
+template <typename K>
+VOXBENCH_ALWAYS_INLINE std::uint64_t touched(Axes& axes, bool& edgesAdded, const Query& q,
+                                             const Bounds& bounds, int j, const K& k, std::uint64_t bits,
+                                             double& cLo, double& cHi) noexcept {
+  double pLo = bounds.x.p0, pHi = bounds.x.p1;
+  cLo = bounds.x.c0;
+  cHi = bounds.x.c1;
+  axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
+  if ((bits & bounds.cells(pLo, pHi)) == 0) return 0;
+  if (!edgesAdded) {
+    addAxes(axes, q, bounds.cr, false, false, true);
+    edgesAdded = true;
+  }
+  axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
+  return bits & bounds.cells(pLo, pHi);
+}
+
+// Calls hit(j, bits) for each row j in [j0, j1] of layer k (as narrowRows()) that holds a bit in the
+// columns the box's face normals may reach, until it returns true; true when it did. `words`: the
+// layer's words of the first brick row, `stride` apart along x and `step` from one brick row to the
+// next; `summary`: that brick row's occupancy (VoxelTree::occupiedBricks()), summaryWords() from one
+// to the next. A brick row none of whose bricks in the box's bounds holds a cell is not read.
+template <typename K, typename Hit>
+VOXBENCH_ALWAYS_INLINE bool forReachableRows(const VoxelTree& t, const Axes& axes, const Bounds& bounds,
+                                             const std::uint64_t* summary, const std::uint64_t* words,
+                                             int stride, std::size_t step, int j0, int j1, const K& k,
+                                             Hit&& hit) {
+  const int bx0 = bounds.x.p0 >> 3, nbx = (bounds.x.p1 >> 3) - bx0 + 1, shift = bounds.x.p0 & 7;
+  for (int by = j0 >> 3; by <= (j1 >> 3); ++by, summary += t.summaryWords(), words += step) {
+    if (VoxelTree::occupiedBricks(summary, static_cast<unsigned>(bx0), nbx) == 0) continue;
+    auto columns = [&] {  // by the face normals
+      double lo = bounds.x.p0, hi = bounds.x.p1;
+      axes.narrowSpan(0, axes.nFaces, std::max(j0, by * 8), std::min(j1, by * 8 + 7), k, lo, hi);
+      return bounds.cells(lo, hi) << shift;
+    };
+    if (forRowsWithBits(words, nbx, stride, shift, by, j0, j1, columns, hit)) return true;
+  }
+  return false;
+}
+
 VOXBENCH_ALWAYS_INLINE Sweep upright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -321,33 +462,12 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
   // a grid axis with a box axis (unit length). A cross product is degenerate when v_m is within
   // 1e-6 of e_a (left to the walk); e_y x v_m and e_z x v_m (lines, added when a row first needs
   // them) have L_x = v_m,z / n and -v_m,y / n; e_x x v_m has L_x == 0 (row bounds).
-  for (int m = 0; m < 3; ++m) {
-    for (int a = 0; a < 3; ++a) {
-      if (!(1.0 - q.Q[a][m] * q.Q[a][m] >= 1e-12)) return Sweep::kUndecided;
-    }
-    if (!(q.Q[1][m] >= 1e-12 && q.Q[2][m] >= 1e-12)) return Sweep::kUndecided;
-  }
+  if (!crossable(q)) return Sweep::kUndecided;
   Axes axes;
-  // e_a x v_m (unit) and the box's half width along it, B_m1 |R[a][m2]| + B_m2 |R[a][m1]| (the
-  // other two body axes m1, m2) over the normalisation.
-  auto addEdge = [&](int a, int m) {
-    double L[3] = {0.0, 0.0, 0.0};
-    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;  // e_a x v = (.., -v[a2] at a1, v[a1] at a2, ..)
-    const double n = std::sqrt(1.0 - q.Q[a][m] * q.Q[a][m]);
-    L[a1] = -q.R[a2][m] / n;
-    L[a2] = q.R[a1][m] / n;
-    const int m1 = (m + 1) % 3, m2 = (m + 2) % 3;
-    axes.add(L, bounds.cr, (q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1]) / n, false);
-  };
-  for (int m = 0; m < 3; ++m) {
-    const double v[3] = {q.R[0][m], q.R[1][m], q.R[2][m]};
-    axes.add(v, bounds.cr, q.B[m], true);
-  }
-  for (int m = 0; m < 3; ++m) addEdge(0, m);
+  addAxes(axes, q, bounds.cr, true, true, false);
   bool edgesAdded = false;
 
   const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
-  const int shift = x.p0 & 7;
   const std::size_t brickRow = std::size_t{t.denseBricks()[0]} * 8;  // words from one brick row to the next
   Band band;
   for (int k = z.p0; k <= z.p1; ++k) {
@@ -376,43 +496,94 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
     const std::uint64_t* layer = t.denseBrick(static_cast<unsigned>(bx0), static_cast<unsigned>(j0 >> 3),
                                               static_cast<unsigned>(k >> 3)) +
                                  (k & 7);
-    for (int by = j0 >> 3; by <= (j1 >> 3); ++by, summary += t.summaryWords(), layer += brickRow) {
-      // The layer's words in this brick row (unless none of them holds a cell), and the rows
-      // among them that hold a bit (most rows next to a surface hold none: they cost nothing).
-      if (VoxelTree::occupiedBricks(summary, static_cast<unsigned>(bx0), nbx) == 0) continue;
-      auto columns = [&] {  // by the face normals
-        double lo = x.p0, hi = x.p1;
-        axes.narrowSpan(0, axes.nFaces, std::max(j0, by * 8), std::min(j1, by * 8 + 7), k, lo, hi);
-        return bounds.cells(lo, hi) << shift;
-      };
-      const bool hit =
-          forRowsWithBits(layer, nbx, 8, shift, by, j0, j1, columns,
-                          [&](int j, std::uint64_t bits) VOXBENCH_LAMBDA_ALWAYS_INLINE {
-                            // The face normals first: most rows end there.
-                            double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
-                            axes.narrowCells(0, axes.nFaces, j, k, pLo, pHi, cLo, cHi);
-                            if ((bits & bounds.cells(pLo, pHi)) == 0) return false;
-                            if (!edgesAdded) {
-                              for (int m = 0; m < 3; ++m) {
-                                addEdge(1, m);
-                                addEdge(2, m);
-                              }
-                              edgesAdded = true;
-                            }
-                            axes.narrowCells(axes.nFaces, axes.nLines, j, k, pLo, pHi, cLo, cHi);
-                            const std::uint64_t touch = bits & bounds.cells(pLo, pHi);
-                            if (touch == 0) return false;
-                            if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0)
-                              return true;
-                            return addBand(band, j, k, touch, t, x.p0, 0, -1, exact);
-                          });
-      if (hit) return Sweep::kHit;
-    }
+    const bool hit = forReachableRows(
+        t, axes, bounds, summary, layer, 8, brickRow, j0, j1, k,
+        [&](int j, std::uint64_t bits) VOXBENCH_LAMBDA_ALWAYS_INLINE {
+          double cLo, cHi;
+          const std::uint64_t touch = touched(axes, edgesAdded, q, bounds, j, k, bits, cLo, cHi);
+          if (touch == 0) return false;
+          if (layerC && j >= c0j && j <= c1j && (bits & bounds.cells(cLo, cHi)) != 0) return true;
+          return addBand(band, j, k, touch, t, x.p0, 0, -1, exact);
+        });
+    if (hit) return Sweep::kHit;
   }
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;
 }
 
+// The flat sweep, for maps no higher than VoxelTree::kFlatBricks bricks: the map's layers within
+// the box's reach as one layer of tall cells, whose bits are the OR of their columns' layers
+// (VoxelTree::flatColumn()). A tall cell holds every occupied cell of its column in those layers,
+// and its separating axes are the cells' (both are axis-aligned boxes): where the box may touch no
+// tall cell, it touches no cell. The occupied cells of the tall cells it may touch are then
+// classified one by one on every axis: separated, overlapped by more than the margin (a hit), or
+// left for FCL's test, run last. nav2 (10 layers): 15% faster than the rotated sweep, which visits
+// every layer.
+VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  const Bounds bounds(t, q);
+  if (const auto e = bounds.early()) return *e;
+  if (!crossable(q)) return Sweep::kUndecided;
+  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
+  const int k0 = z.p0, k1 = std::min(z.p1, t.denseLayers() - 1);
+  if (k0 > k1) return Sweep::kFree;
+  const TallLayer tall{0.5 * (k0 + k1), 0.5 * (k1 - k0)};  // layers k0..k1 as one
+  Axes axes;
+  addAxes(axes, q, bounds.cr, true, true, false);
+  double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
+  bool layerC = false;
+  axes.narrowRows(tall, jP0, jP1, jC0, jC1, layerC);
+  const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
+  if (j0 > j1) return Sweep::kFree;
+  const int bx0 = x.p0 >> 3;
+  const auto& o = t.denseOrigin();
+  bool edgesAdded = false;
+  int pending[64][3];
+  int count = 0;
+  const bool hit = forReachableRows(
+      t, axes, bounds, t.flatSummaryRow(static_cast<unsigned>(j0 >> 3)),
+      t.flatColumn(static_cast<unsigned>(bx0), static_cast<unsigned>(j0 >> 3)), 1, t.denseBricks()[0], j0, j1,
+      tall, [&](int j, std::uint64_t bits) VOXBENCH_LAMBDA_ALWAYS_INLINE {
+        double cLo, cHi;
+        // The occupied cells of the tall cells the box may touch, on every axis.
+        for (std::uint64_t touch = touched(axes, edgesAdded, q, bounds, j, tall, bits, cLo, cHi); touch != 0;
+             touch &= touch - 1) {
+          const int i = x.p0 + std::countr_zero(touch);
+          const unsigned bit = static_cast<unsigned>(((j & 7) << 3) | (i & 7));
+          for (int k = k0; k <= k1; ++k) {
+            const std::uint64_t* w = t.denseBrick(
+                static_cast<unsigned>(i >> 3), static_cast<unsigned>(j >> 3), static_cast<unsigned>(k >> 3));
+            if (((w[k & 7] >> bit) & 1u) == 0) continue;
+            const bool gridC =
+                (i >= x.c0) & (i <= x.c1) & (j >= y.c0) & (j <= y.c1) & (k >= z.c0) & (k <= z.c1);
+            const int c = axes.classify(i, j, k, gridC);
+            if (c == 0) continue;
+            if (c == 2) return true;
+            const int cell[3] = {i + o[0], j + o[1], k + o[2]};
+            if (count == static_cast<int>(std::size(pending))) {
+              if (exact(cell)) return true;
+            } else {
+              std::copy(cell, cell + 3, pending[count++]);
+            }
+          }
+        }
+        return false;
+      });
+  if (hit) return Sweep::kHit;
+  for (int i = 0; i < count; ++i) {
+    if (exact(pending[i])) return Sweep::kHit;
+  }
+  return Sweep::kFree;
+}
+
 }  // namespace
+
+Sweep sweepFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  return flat(t, q, exact);
+}
+
+VOXBENCH_X86_V3_TARGET Sweep sweepFlatX86V3(const VoxelTree& t, const Query& q,
+                                            ExactCellTest& exact) noexcept {
+  return flat(t, q, exact);
+}
 
 Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   return upright(t, q, exact);

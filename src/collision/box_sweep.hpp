@@ -37,7 +37,11 @@ inline constexpr int kSweepWidth = 57;
 [[nodiscard]] Sweep sweepUpright(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 /// Any pose's box. Needs tree.denseBitmap().
 [[nodiscard]] Sweep sweepRotated(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
+/// Any pose's box, from the flat columns (VoxelTree::flatColumn()) and the occupied cells of the
+/// tall cells it may touch. Needs tree.flatColumns().
+[[nodiscard]] Sweep sweepFlat(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 /// The same compiled for x86-64-v3 (isa.hpp): only where x86v3Supported().
+[[nodiscard]] Sweep sweepFlatX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 [[nodiscard]] Sweep sweepUprightX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 [[nodiscard]] Sweep sweepRotatedX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 

@@ -106,6 +106,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     walkUncached_ = tree_.walkBytes() > kL2Bytes;
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
+    strategy_.flatSweep = strategy_.flatSweep && strategy_.rotatedSweep && tree_.flatColumns();
     strategy_.x86v3 = strategy_.x86v3 && x86v3Available();
     if (strategy_.columns) {
       columns_ = CellColumns::build(tree_);
@@ -206,6 +207,11 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   s.uprightSweep = across < detail::kSweepWidth;
   s.uprightMaps = !denseUncached_;
   s.rotatedSweep = 2.0 * radius_ * invRes_ <= 48.0;
+  //   - on a map no higher than two bricks (a slab: VoxelTree::flatColumns()), the flat sweep
+  //     takes its layers as one (nav2, 10 layers: 15% faster; on maps 5 to 28 bricks high, had they
+  //     kept the flat columns, it was 12-36% slower than the rotated sweep, which visits each
+  //     layer: geb079 alike).
+  s.flatSweep = s.rotatedSweep && tree_.flatColumns();
   return s;
 }
 
@@ -307,10 +313,12 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
   // 5. The row sweep (box_sweep.hpp), where the strategy takes it.
   if (sweep) {
     detail::ExactCellTest exact(tree_, pose, box_);
-    const detail::Sweep s =
-        X86V3 ? (yawOnly ? detail::sweepUprightX86V3(tree_, q, exact)
-                         : detail::sweepRotatedX86V3(tree_, q, exact))
-              : (yawOnly ? detail::sweepUpright(tree_, q, exact) : detail::sweepRotated(tree_, q, exact));
+    const detail::Sweep s = X86V3 ? (yawOnly               ? detail::sweepUprightX86V3(tree_, q, exact)
+                                     : strategy_.flatSweep ? detail::sweepFlatX86V3(tree_, q, exact)
+                                                           : detail::sweepRotatedX86V3(tree_, q, exact))
+                                  : (yawOnly               ? detail::sweepUpright(tree_, q, exact)
+                                     : strategy_.flatSweep ? detail::sweepFlat(tree_, q, exact)
+                                                           : detail::sweepRotated(tree_, q, exact));
     if (s != detail::Sweep::kUndecided) return s == detail::Sweep::kHit;
   }
 

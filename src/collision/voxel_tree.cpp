@@ -320,6 +320,21 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
         }
       }
     }
+    if (t.denseBricks_[2] <= kFlatBricks) {
+      t.flat_.assign(std::size_t{t.denseBricks_[0]} * t.denseBricks_[1], 0);
+      t.flatSummary_.assign(std::size_t{t.summaryWords_} * t.denseBricks_[1], 0);
+      for (unsigned by = 0; by < t.denseBricks_[1]; ++by) {
+        for (unsigned bx = 0; bx < t.denseBricks_[0]; ++bx) {
+          std::uint64_t any = 0;
+          for (unsigned bz = 0; bz < t.denseBricks_[2]; ++bz) {
+            const std::uint64_t* w = t.denseBrick(bx, by, bz);
+            for (unsigned k = 0; k < 8; ++k) any |= w[k];
+          }
+          t.flat_[static_cast<std::size_t>(t.flatColumn(bx, by) - t.flat_.data())] = any;
+          if (any != 0) t.flatSummary_[std::size_t{by} * t.summaryWords_ + bx / 64] |= 1ull << (bx % 64);
+        }
+      }
+    }
   } else {
     t.denseBricks_ = {};
   }
@@ -370,7 +385,9 @@ std::size_t VoxelTree::memoryBytes() const noexcept {
                       rootBits_.capacity() * sizeof(std::uint64_t) +
                       blocks_.capacity() * sizeof(std::uint64_t);
   for (const auto& n : nodes_) bytes += n.capacity() * sizeof(Node);
-  bytes += (dense_.capacity() + summary_.capacity() + layerSummary_.capacity()) * sizeof(std::uint64_t);
+  bytes += (dense_.capacity() + summary_.capacity() + layerSummary_.capacity() + flat_.capacity() +
+            flatSummary_.capacity()) *
+           sizeof(std::uint64_t);
   for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
   // unordered_map: a bucket pointer each, and a node (next pointer + key + value, rounded) per leaf.
   bytes += coarseLeaves_.bucket_count() * sizeof(void*) + coarseLeaves_.size() * 32;

@@ -18,28 +18,31 @@ namespace {
 
 // FCL against the voxel checker with its own strategy and with each strategy forced (the walk
 // only, the row sweeps after the upright hit maps, the row sweeps alone, the cells by column in
-// place of the walk), and with its own strategy in the code for baseline x86-64 (the others take
-// x86-64-v3's where the CPU has it).
+// place of the walk, the flat sweep for rotated boxes where the map is a slab), and with its own
+// strategy in the code for baseline x86-64 (the others take x86-64-v3's where the CPU has it).
 void expectAgreement(const env::Map& map, const core::BoxSize& box, std::size_t poses, std::uint64_t seed) {
   const FclChecker fcl(map, box);
   const VoxelChecker voxel(map, box);
-  VoxelChecker::Strategy walk, sweep, sweepOnly, columns, baseline = voxel.strategy();
+  VoxelChecker::Strategy walk, sweep, sweepOnly, columns, flat, baseline = voxel.strategy();
   sweep.uprightSweep = sweep.rotatedSweep = true;
   sweepOnly = sweep;
   sweepOnly.uprightMaps = false;
   columns.columns = true;
+  flat = sweep;
+  flat.flatSweep = true;
   baseline.x86v3 = false;
-  const VoxelChecker forced[5] = {
-      {map, box, walk}, {map, box, sweep}, {map, box, sweepOnly}, {map, box, columns}, {map, box, baseline}};
-  const char* names[6] = {"own", "walk", "sweep", "sweepOnly", "columns", "baseline"};
+  const VoxelChecker forced[6] = {{map, box, walk},    {map, box, sweep}, {map, box, sweepOnly},
+                                  {map, box, columns}, {map, box, flat},  {map, box, baseline}};
+  const char* names[7] = {"own", "walk", "sweep", "sweepOnly", "columns", "flat", "baseline"};
   std::size_t disagreements = 0, collisions = 0;
   for (const PoseSample& s : samplePoses(map, box, poses, seed)) {
     const bool expected = fcl.collides(s.pose);
     collisions += expected ? 1 : 0;
-    const bool answers[6] = {voxel.collides(s.pose),     forced[0].collides(s.pose),
+    const bool answers[7] = {voxel.collides(s.pose),     forced[0].collides(s.pose),
                              forced[1].collides(s.pose), forced[2].collides(s.pose),
-                             forced[3].collides(s.pose), forced[4].collides(s.pose)};
-    for (int c = 0; c < 6; ++c) {
+                             forced[3].collides(s.pose), forced[4].collides(s.pose),
+                             forced[5].collides(s.pose)};
+    for (int c = 0; c < 7; ++c) {
       if (answers[c] != expected && ++disagreements <= 5) {
         ADD_FAILURE() << names[c] << ": " << poseKindName(s.kind) << " pose " << s.pose.x << "," << s.pose.y
                       << "," << s.pose.z << "," << s.pose.roll << "," << s.pose.pitch << "," << s.pose.yaw
@@ -52,8 +55,9 @@ void expectAgreement(const env::Map& map, const core::BoxSize& box, std::size_t 
   EXPECT_LT(collisions, poses);
   EXPECT_EQ(forced[2].strategy(), sweepOnly);  // the maps here keep the dense bitmap the sweeps need
   EXPECT_EQ(forced[3].strategy(), columns);
+  EXPECT_EQ(forced[4].strategy().flatSweep, voxel.tree().flatColumns());  // only on a slab
   EXPECT_EQ(voxel.strategy().x86v3, x86v3Available());
-  EXPECT_FALSE(forced[4].strategy().x86v3);
+  EXPECT_FALSE(forced[5].strategy().x86v3);
 }
 
 void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses,
@@ -123,6 +127,55 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclOnASparseScanWhoseCellsItReadsByColumn
   EXPECT_TRUE(voxel.strategy().uprightMaps);
   expectAgreement(map, box, 20000, 22);
   expectAgreement(map, {3.0, 0.4, 0.4}, 10000, 23);  // a long thin box, across many columns
+}
+
+// A 2D scan's map at 5 cm, 10 layers high (nav2's kind): walls of every height from a few cells to
+// the whole slab, with gaps, and posts. It is no higher than two bricks, so rotated boxes take the
+// flat sweep, which classifies the cells of the tall cells a box may touch; it answers as FCL does,
+// as every other strategy does.
+TEST(Agreement, VoxelCheckerAnswersLikeFclOnASlabWhoseLayersTheFlatSweepTakesAsOne) {
+  auto tree = std::make_shared<octomap::OcTree>(0.05);
+  std::mt19937_64 rng(31);
+  std::uniform_int_distribution<int> height(3, 10), gap(0, 9);
+  auto occupy = [&](int i, int j, int k) {
+    tree->updateNode(
+        octomap::point3d(static_cast<float>((i + 0.5) * 0.05), static_cast<float>((j + 0.5) * 0.05),
+                         static_cast<float>((k + 0.5) * 0.05)),
+        true);
+  };
+  for (int i = 0; i < 160; ++i) {
+    const int h = height(rng);
+    for (int k = 0; k < h; ++k) {
+      if (gap(rng) != 0) occupy(i, 0, k);                 // a wall along x, 8 m, with holes
+      if (i < 120 && gap(rng) != 0) occupy(0, i, k);      // and one along y, 6 m
+      if (i >= 40 && i < 100) occupy(i, 60 + i / 10, k);  // a slanted one in the middle
+    }
+  }
+  for (int post = 0; post < 8; ++post) {
+    for (int k = 0; k < 10; k += 1 + post % 3) occupy(20 + 16 * post, 30 + 7 * (post % 4), k);
+  }
+  const env::Map map(tree, "slab scan", "OcTree");
+  const core::BoxSize box{1.5, 1.5, 0.5};
+  const VoxelChecker voxel(map, box);
+  ASSERT_TRUE(voxel.tree().denseBitmap());
+  EXPECT_LE(voxel.tree().denseLayers(), 16);
+  EXPECT_TRUE(voxel.tree().flatColumns());
+  EXPECT_TRUE(voxel.strategy().rotatedSweep);
+  EXPECT_TRUE(voxel.strategy().flatSweep);
+  expectAgreement(map, box, 20000, 32);
+  expectAgreement(map, {3.0, 0.4, 0.4}, 10000, 33);  // a long thin box, through the walls' holes
+  expectAgreement(map, {0.6, 0.6, 0.1}, 10000, 34);  // thinner than a layer's pair
+}
+
+// The bundled maps are taller than two bricks: they keep no flat columns.
+TEST(Agreement, TallMapsKeepNoFlatColumnsAndTheirRotatedBoxesTakeTheRotatedSweep) {
+  auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/forest_gen_forest0.bt");
+  ASSERT_TRUE(map.ok()) << map.error().describe();
+  const VoxelChecker voxel(map.value(), {1.5, 1.5, 0.5});
+  EXPECT_GT(voxel.tree().denseLayers(), 16);
+  EXPECT_FALSE(voxel.tree().flatColumns());
+  EXPECT_TRUE(voxel.strategy().rotatedSweep);
+  EXPECT_FALSE(voxel.strategy().flatSweep);
 }
 
 // The checker decides per map and box whether probing points inside the box pays after the

@@ -179,6 +179,22 @@ class VoxelTree {
     return dense_.data() + ((static_cast<std::size_t>(bz) * denseBricks_[1] + by) * denseBricks_[0] + bx) * 8;
   }
 
+  /// Maps no higher than kFlatBricks bricks (a slab, such as a 2D scan's map) also keep, per column
+  /// of bricks (bx, by), the OR of all its layers (bit 8 y + x: some layer holds that cell), which
+  /// the flat sweep reads (box_sweep.hpp), and one bit per column that holds a cell.
+  static constexpr unsigned kFlatBricks = 2;
+  [[nodiscard]] bool flatColumns() const noexcept { return !flat_.empty(); }
+  [[nodiscard]] const std::uint64_t* flatColumn(unsigned bx, unsigned by) const noexcept {
+    return flat_.data() + static_cast<std::size_t>(by) * denseBricks_[0] + bx;
+  }
+  /// For occupiedBricks(row, bx, n): bit bx of flatSummaryRow(by) is set when flatColumn(bx, by)
+  /// holds a cell; the next by's is summaryWords() further.
+  [[nodiscard]] const std::uint64_t* flatSummaryRow(unsigned by) const noexcept {
+    return flatSummary_.data() + static_cast<std::size_t>(by) * summaryWords_;
+  }
+  /// Layers of cells the dense bitmap covers (denseBricks()[2] * 8 at most).
+  [[nodiscard]] int denseLayers() const noexcept { return static_cast<int>(denseDims_[2]); }
+
   /// Bit i (i < n <= 8): dense brick (bx + i, by, bz) holds an occupied cell. The sweeps read it
   /// before a row of bricks: one bit per brick (ROSExamples: 54 KiB for a 27 MiB bitmap) stays in
   /// the caches that the bricks miss. Only with denseBitmap(); bx + n <= denseBricks()[0].
@@ -273,6 +289,8 @@ class VoxelTree {
       dense_;                                // bricks of 8^3 cells from denseLo_ (see denseBrick())
   std::vector<std::uint64_t> summary_;       // one bit per brick holding a cell, x fastest (occupiedBricks())
   std::vector<std::uint64_t> layerSummary_;  // one bit per brick and layer of cells (layerSummaryRow())
+  std::vector<std::uint64_t> flat_;          // per column of bricks, the OR of its layers (flatColumn())
+  std::vector<std::uint64_t> flatSummary_;   // one bit per column of bricks holding a cell
   unsigned summaryWords_ = 0;                // words per (by, bz) row of summary_
   std::array<int, 3> denseLo_{};
   std::array<unsigned, 3> denseDims_{};    // cells covered, per axis
