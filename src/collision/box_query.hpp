@@ -98,7 +98,7 @@ class ExactCellTest {
   const VoxelTree& t_;
   const core::Pose& pose_;
   const core::BoxSize& box_;
-  RobotBox rb_{};
+  RobotBox rb_;  // set on first use (ready_): most queries never ask, so it is not cleared either
   bool ready_ = false;
 };
 
