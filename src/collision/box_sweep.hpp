@@ -23,6 +23,11 @@
 // many do, the OR of their cells that the brick row's rows may reach. Boxes whose bounds are wider than
 // kSweepWidth cells along x (one row word), and rotations with an edge within 1e-6 of a grid axis (a
 // degenerate cross product), are left to the tree walk.
+//
+// The flat sweep, for maps no higher than two bricks, takes the layers within the box's reach as
+// one layer of tall cells (the rows' intervals of a cell grown along z: TallLayer), whose bits are
+// the OR of their columns' layers (VoxelTree::flatColumn()), and classifies the occupied cells of
+// the tall cells the box may touch one by one, on every axis.
 #include "box_query.hpp"
 #include "isa.hpp"
 

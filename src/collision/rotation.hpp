@@ -54,12 +54,55 @@ VOXBENCH_ALWAYS_INLINE void fastSinCos(double x, double& s, double& c) noexcept 
   c = (even * cr + odd * sr) * static_cast<double>(1 - ((k + 1) & 2));
 }
 
-// The rotation of pose p from fastSinCos() (yaw-only poses skip two of them).
+// fastSinCos() of three angles at once, lane by lane (GCC's vector types: one AVX register in the
+// x86-64-v3 code, two SSE2 ones in the baseline), with the same operations in the same order: the
+// same results bit for bit, in about a third of the instructions.
+VOXBENCH_ALWAYS_INLINE void fastSinCos3(const double x[3], double s[3], double c[3]) noexcept {
+  using V4 = double __attribute__((vector_size(32)));
+  using I4 = int __attribute__((vector_size(16)));
+  if (!(std::abs(x[0]) < 1e4 && std::abs(x[1]) < 1e4 && std::abs(x[2]) < 1e4)) {
+    for (int i = 0; i < 3; ++i) fastSinCos(x[i], s[i], c[i]);
+    return;
+  }
+  constexpr double kTwoOverPi = 0.6366197723675814, kHalfPiHi = 1.5707963267341256,
+                   kHalfPiLo = 6.077100506506192e-11;
+  const V4 v = {x[0], x[1], x[2], 0.0};
+  const V4 t = v * kTwoOverPi;
+  const V4 half = t >= 0.0 ? V4{0.5, 0.5, 0.5, 0.5} : V4{-0.5, -0.5, -0.5, -0.5};
+  const I4 k = __builtin_convertvector(t + half, I4);  // truncation, as the scalar cast
+  const V4 kd = __builtin_convertvector(k, V4);
+  const V4 r = (v - kd * kHalfPiHi) - kd * kHalfPiLo;
+  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
+                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
+  constexpr double c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0, c5 = -1.0 / 3628800.0,
+                   c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0, c8 = 1.0 / 20922789888000.0;
+  const V4 w = r * r, w2 = w * w, w4 = w2 * w2;
+  const V4 sp = ((1.0 + s1 * w) + w2 * (s2 + s3 * w)) + w4 * ((s4 + s5 * w) + w2 * (s6 + s7 * w));
+  const V4 cp =
+      ((1.0 - 0.5 * w) + w2 * (c2 + c3 * w)) + w4 * (((c4 + c5 * w) + w2 * (c6 + c7 * w)) + w4 * c8);
+  const V4 sr = r * sp, cr = cp;
+  const V4 odd = __builtin_convertvector(k & 1, V4), even = 1.0 - odd;
+  const V4 sinSign = __builtin_convertvector(1 - (k & 2), V4),
+           cosSign = __builtin_convertvector(1 - ((k + 1) & 2), V4);
+  const V4 sv = (even * sr + odd * cr) * sinSign, cv = (even * cr + odd * sr) * cosSign;
+  for (int i = 0; i < 3; ++i) {
+    s[i] = sv[i];
+    c[i] = cv[i];
+  }
+}
+
+// The rotation of pose p from fastSinCos() (yaw-only poses skip two of them; the others take all
+// three at once).
 VOXBENCH_ALWAYS_INLINE void fastRotation(const core::Pose& p, double R[3][3]) noexcept {
   double sr = 0.0, cr = 1.0, sp = 0.0, cp = 1.0, sy, cy;
-  if (p.roll != 0) fastSinCos(p.roll, sr, cr);
-  if (p.pitch != 0) fastSinCos(p.pitch, sp, cp);
-  fastSinCos(p.yaw, sy, cy);
+  if (p.roll == 0 && p.pitch == 0) {
+    fastSinCos(p.yaw, sy, cy);
+  } else {
+    const double x[3] = {p.roll, p.pitch, p.yaw};
+    double s[3], c[3];
+    fastSinCos3(x, s, c);
+    sr = s[0], cr = c[0], sp = s[1], cp = c[1], sy = s[2], cy = c[2];
+  }
   const auto m = core::rotationFromSinCos(sr, cr, sp, cp, sy, cy);
   for (int i = 0; i < 9; ++i) R[i / 3][i % 3] = m[static_cast<std::size_t>(i)];
 }

@@ -48,6 +48,39 @@ TEST(FastSinCos, FallsBackToLibmBeyondTenThousandRadiansAndForNaN) {
   EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
 
+// The three-lane form that full-3D poses take gives fastSinCos()'s results bit for bit, the
+// fallback beyond 1e4 radians (for all three lanes when one needs it) and NaN included.
+TEST(FastSinCos, ThreeAtOnceGiveTheSameBitsAsOneAtATime) {
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> angle(-9999.0, 9999.0), small(-M_PI, M_PI);
+  auto expectSame = [](const double x[3]) {
+    double s[3], c[3];
+    fastSinCos3(x, s, c);
+    for (int i = 0; i < 3; ++i) {
+      double s1 = 0.0, c1 = 0.0;
+      fastSinCos(x[i], s1, c1);
+      if (std::isnan(s1)) {
+        EXPECT_TRUE(std::isnan(s[i]) && std::isnan(c[i])) << x[i];
+        continue;
+      }
+      EXPECT_EQ(std::signbit(s[i]), std::signbit(s1)) << x[i];
+      EXPECT_EQ(s[i], s1) << "sin at " << x[i];
+      EXPECT_EQ(c[i], c1) << "cos at " << x[i];
+    }
+  };
+  for (int n = 0; n < 200000; ++n) {
+    const double x[3] = {small(rng), n % 3 == 0 ? angle(rng) : small(rng), small(rng)};
+    expectSame(x);
+  }
+  for (int k = -64; k <= 64; ++k) {
+    const double x[3] = {k * (M_PI / 4), k * (M_PI / 4) + 1e-9, -k * (M_PI / 4) - 1e-9};
+    expectSame(x);
+  }
+  const double edge[][3] = {
+      {0.0, -0.0, 1e-300}, {1e4, 0.5, -0.5}, {0.1, -3e7, 0.2}, {std::nan(""), 1.0, 2.0}};
+  for (const auto& x : edge) expectSame(x);
+}
+
 TEST(FastRotation, MatchesTheExactRotationOfRandomPosesToWithinTheBound) {
   std::mt19937_64 rng(18);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);

@@ -13,6 +13,8 @@
 //   boundary()         - FCL's own floating-point coordinate of every cell face.
 //   denseBrick()       - the dense bitmap of the occupied cells' bounds, in 8^3-cell bricks, when
 //                        small; occupiedBricks(): one bit per brick that holds a cell.
+//   flatColumn()       - on a map no higher than two bricks, the OR of each column of bricks'
+//                        layers, for the flat sweep.
 //
 // What counts as occupied (read from fcl/geometry/octree/octree-inl.h and
 // fcl/narrowphase/detail/traversal/octree/octree_solver-inl.h, FCL 0.7):
