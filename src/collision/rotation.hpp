@@ -18,6 +18,33 @@ inline Eigen::Matrix3d fclRotation(const core::Pose& p) noexcept {
   return Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
 }
 
+constexpr double kTwoOverPi = 0.6366197723675814, kHalfPiHi = 1.5707963267341256,
+                 kHalfPiLo = 6.077100506506192e-11;
+
+// fastSinCos() after the choice of k (T: a double, or a vector of them lane by lane): the reduced
+// angle r = x - k pi/2, its polynomials, and the quadrant k mod 4 from odd = k & 1 and the signs
+// 1 - (k & 2) and 1 - ((k + 1) & 2).
+template <typename T>
+VOXBENCH_ALWAYS_INLINE void sinCosKernel(const T& x, const T& k, const T& odd, const T& sinSign,
+                                         const T& cosSign, T& s, T& c) noexcept {
+  const T r = (x - k * kHalfPiHi) - k * kHalfPiLo;
+  // Estrin's scheme (pairs, then pairs of pairs): a chain of 4 multiply-adds instead of Horner's 9
+  // (the three angles' chains overlap in any case; the latency is what a query waits for).
+  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
+                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
+  constexpr double c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0, c5 = -1.0 / 3628800.0,
+                   c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0, c8 = 1.0 / 20922789888000.0;
+  const T w = r * r, w2 = w * w, w4 = w2 * w2;
+  const T sp = ((1.0 + s1 * w) + w2 * (s2 + s3 * w)) + w4 * ((s4 + s5 * w) + w2 * (s6 + s7 * w));
+  const T cp = ((1.0 - 0.5 * w) + w2 * (c2 + c3 * w)) + w4 * (((c4 + c5 * w) + w2 * (c6 + c7 * w)) + w4 * c8);
+  const T sr = r * sp, cr = cp;
+  // Quadrant k mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). The selection by
+  // multiplying with 0 or 1 and the signs by +-1 are exact.
+  const T even = 1.0 - odd;
+  s = (even * sr + odd * cr) * sinSign;
+  c = (even * cr + odd * sr) * cosSign;
+}
+
 // sin and cos of x, |x| < 1e4, to within 5e-16 (std::sin and std::cos beyond): the classification's
 // rotation, which needs errors far below its 1e-6-cell margin over the box (even 1e5 cells wide:
 // 5e-11 cells). No branch on the quadrant (random angles would mispredict it).
@@ -31,27 +58,11 @@ VOXBENCH_ALWAYS_INLINE void fastSinCos(double x, double& s, double& c) noexcept 
     c = std::cos(x);
     return;
   }
-  constexpr double kTwoOverPi = 0.6366197723675814, kHalfPiHi = 1.5707963267341256,
-                   kHalfPiLo = 6.077100506506192e-11;
   const double t = x * kTwoOverPi;
   const long k = static_cast<long>(t + (t >= 0 ? 0.5 : -0.5));
-  const double r = (x - static_cast<double>(k) * kHalfPiHi) - static_cast<double>(k) * kHalfPiLo;
-  // Estrin's scheme (pairs, then pairs of pairs): a chain of 4 multiply-adds instead of Horner's 9
-  // (the three angles' chains overlap in any case; the latency is what a query waits for).
-  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
-                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
-  constexpr double c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0, c5 = -1.0 / 3628800.0,
-                   c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0, c8 = 1.0 / 20922789888000.0;
-  const double w = r * r, w2 = w * w, w4 = w2 * w2;
-  const double sp = ((1.0 + s1 * w) + w2 * (s2 + s3 * w)) + w4 * ((s4 + s5 * w) + w2 * (s6 + s7 * w));
-  const double cp =
-      ((1.0 - 0.5 * w) + w2 * (c2 + c3 * w)) + w4 * (((c4 + c5 * w) + w2 * (c6 + c7 * w)) + w4 * c8);
-  const double sr = r * sp, cr = cp;
-  // Quadrant k mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr). The selection by
-  // multiplying with 0 or 1 and the signs by +-1 are exact.
-  const double odd = static_cast<double>(k & 1), even = 1.0 - odd;
-  s = (even * sr + odd * cr) * static_cast<double>(1 - (k & 2));
-  c = (even * cr + odd * sr) * static_cast<double>(1 - ((k + 1) & 2));
+  const double kd = static_cast<double>(k);
+  sinCosKernel(x, kd, static_cast<double>(k & 1), static_cast<double>(1 - (k & 2)),
+               static_cast<double>(1 - ((k + 1) & 2)), s, c);
 }
 
 // fastSinCos() of three angles at once, lane by lane (GCC's vector types: one AVX register in the
@@ -64,27 +75,14 @@ VOXBENCH_ALWAYS_INLINE void fastSinCos3(const double x[3], double s[3], double c
     for (int i = 0; i < 3; ++i) fastSinCos(x[i], s[i], c[i]);
     return;
   }
-  constexpr double kTwoOverPi = 0.6366197723675814, kHalfPiHi = 1.5707963267341256,
-                   kHalfPiLo = 6.077100506506192e-11;
   const V4 v = {x[0], x[1], x[2], 0.0};
   const V4 t = v * kTwoOverPi;
   const V4 half = t >= 0.0 ? V4{0.5, 0.5, 0.5, 0.5} : V4{-0.5, -0.5, -0.5, -0.5};
   const I4 k = __builtin_convertvector(t + half, I4);  // truncation, as the scalar cast
-  const V4 kd = __builtin_convertvector(k, V4);
-  const V4 r = (v - kd * kHalfPiHi) - kd * kHalfPiLo;
-  constexpr double s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
-                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0;
-  constexpr double c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0, c5 = -1.0 / 3628800.0,
-                   c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0, c8 = 1.0 / 20922789888000.0;
-  const V4 w = r * r, w2 = w * w, w4 = w2 * w2;
-  const V4 sp = ((1.0 + s1 * w) + w2 * (s2 + s3 * w)) + w4 * ((s4 + s5 * w) + w2 * (s6 + s7 * w));
-  const V4 cp =
-      ((1.0 - 0.5 * w) + w2 * (c2 + c3 * w)) + w4 * (((c4 + c5 * w) + w2 * (c6 + c7 * w)) + w4 * c8);
-  const V4 sr = r * sp, cr = cp;
-  const V4 odd = __builtin_convertvector(k & 1, V4), even = 1.0 - odd;
-  const V4 sinSign = __builtin_convertvector(1 - (k & 2), V4),
-           cosSign = __builtin_convertvector(1 - ((k + 1) & 2), V4);
-  const V4 sv = (even * sr + odd * cr) * sinSign, cv = (even * cr + odd * sr) * cosSign;
+  V4 sv, cv;
+  sinCosKernel<V4>(v, __builtin_convertvector(k, V4), __builtin_convertvector(k & 1, V4),
+                   __builtin_convertvector(1 - (k & 2), V4), __builtin_convertvector(1 - ((k + 1) & 2), V4),
+                   sv, cv);
   for (int i = 0; i < 3; ++i) {
     s[i] = sv[i];
     c[i] = cv[i];
