@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "box_box_sat.hpp"
@@ -100,6 +101,30 @@ class ExactCellTest {
   const core::BoxSize& box_;
   RobotBox rb_;  // set on first use (ready_): most queries never ask, so it is not cleared either
   bool ready_ = false;
+};
+
+// Cells left for FCL's test (ExactCellTest), kept until the cheaper tests have seen every cell a hit
+// could come from sooner; beyond N, each further cell is tested at once.
+template <int N>
+class DeferredCells {
+ public:
+  // Keeps `cell`; true when the list is full and the cell, tested at once, collides.
+  bool add(const int cell[3], ExactCellTest& exact) {
+    if (count_ == N) return exact(cell);
+    cells_[count_++] = {cell[0], cell[1], cell[2]};
+    return false;
+  }
+  // FCL's test on every cell kept: true at the first that collides.
+  bool anyHit(ExactCellTest& exact) const {
+    for (int i = 0; i < count_; ++i) {
+      if (exact(cells_[i].data())) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::array<int, 3> cells_[N];  // not cleared: only the first count_ are read
+  int count_ = 0;
 };
 
 }  // namespace voxbench::collision::detail

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
-#include <iterator>
 #include <optional>
 #include <type_traits>
 
@@ -536,8 +535,7 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
   const int bx0 = x.p0 >> 3;
   const auto& o = t.denseOrigin();
   bool edgesAdded = false;
-  int pending[64][3];
-  int count = 0;
+  DeferredCells<64> deferred;
   const bool hit = forReachableRows(
       t, axes, bounds, t.flatSummaryRow(static_cast<unsigned>(j0 >> 3)),
       t.flatColumn(static_cast<unsigned>(bx0), static_cast<unsigned>(j0 >> 3)), 1, t.denseBricks()[0], j0, j1,
@@ -558,20 +556,12 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
             if (c == 0) continue;
             if (c == 2) return true;
             const int cell[3] = {i + o[0], j + o[1], k + o[2]};
-            if (count == static_cast<int>(std::size(pending))) {
-              if (exact(cell)) return true;
-            } else {
-              std::copy(cell, cell + 3, pending[count++]);
-            }
+            if (deferred.add(cell, exact)) return true;
           }
         }
         return false;
       });
-  if (hit) return Sweep::kHit;
-  for (int i = 0; i < count; ++i) {
-    if (exact(pending[i])) return Sweep::kHit;
-  }
-  return Sweep::kFree;
+  return hit || deferred.anyHit(exact) ? Sweep::kHit : Sweep::kFree;
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <iterator>
 
 #include "box_query.hpp"
 #include "isa.hpp"
@@ -78,8 +77,7 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
   }
   const std::uint32_t keyLo = static_cast<std::uint32_t>(lo[2]) << (2 * kBits);
   const std::uint32_t keyHi = (static_cast<std::uint32_t>(hi[2] + 1) << (2 * kBits)) - 1;
-  int pending[64][3];
-  int count = 0;
+  detail::DeferredCells<64> deferred;
   // The columns' starts, then their first cells (and their middles, where the search begins), are
   // all asked for before any is read (factory map: 5% faster).
   const int cy0 = lo[1] / kSide, cy1 = hi[1] / kSide, cx0 = lo[0] / kSide, cx1 = hi[0] / kSide;
@@ -121,18 +119,11 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
         }
         if (out) continue;
         if (inside) return true;
-        if (count == static_cast<int>(std::size(pending))) {
-          if (exact(cell)) return true;
-        } else {
-          std::copy(cell, cell + 3, pending[count++]);
-        }
+        if (deferred.add(cell, exact)) return true;
       }
     }
   }
-  for (int i = 0; i < count; ++i) {
-    if (exact(pending[i])) return true;
-  }
-  return false;
+  return deferred.anyHit(exact);
 }
 
 bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact) const {

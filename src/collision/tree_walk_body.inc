@@ -306,22 +306,13 @@ class Walker {
     for (; maybe != 0; maybe &= maybe - 1) {
       const int b = std::countr_zero(maybe);
       const int cell[3] = {o[0] + (b & 3), o[1] + ((b >> 2) & 3), o[2] + (b >> 4)};
-      if (pending_ == static_cast<int>(std::size(cells_))) {
-        if (exact_(cell)) return true;
-      } else {
-        cells_[pending_++] = {cell[0], cell[1], cell[2]};
-      }
+      if (deferred_.add(cell, exact_)) return true;
     }
     return false;
   }
 
   // FCL's test on every cell left undecided.
-  bool finish() {
-    for (int p = 0; p < pending_; ++p) {
-      if (exact_(cells_[p].data())) return true;
-    }
-    return false;
-  }
+  bool finish() { return deferred_.anyHit(exact_); }
 
  private:
   const VoxelTree& t_;
@@ -332,8 +323,7 @@ class Walker {
   bool tables_ = false;          // tables() computed
   double step_[3][3][4];         // step_[k][a][v]: body coordinate k of v cells along grid axis a
   double touch_[3], in_[3], reach_[3];
-  std::array<int, 3> cells_[256];
-  int pending_ = 0;
+  DeferredCells<256> deferred_;  // the cells left for exact_
 };
 
 }  // namespace
