@@ -307,31 +307,29 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
     t.summaryWords_ = (t.denseBricks_[0] + 63) / 64;
     t.summary_.assign(std::size_t{t.summaryWords_} * t.denseBricks_[1] * t.denseBricks_[2], 0);
     t.layerSummary_.assign(t.summary_.size() * 8, 0);
+    // A slab's flat columns (the OR of each column of bricks' layers) and their summary bits, from
+    // the same pass.
+    const bool flat = t.denseBricks_[2] <= kFlatBricks;
+    if (flat) {
+      t.flat_.assign(std::size_t{t.denseBricks_[0]} * t.denseBricks_[1], 0);
+      t.flatSummary_.assign(std::size_t{t.summaryWords_} * t.denseBricks_[1], 0);
+    }
     for (unsigned bz = 0; bz < t.denseBricks_[2]; ++bz) {
       for (unsigned by = 0; by < t.denseBricks_[1]; ++by) {
         std::uint64_t* row = t.summary_.data() + t.summaryOffset(by, bz);
         for (unsigned bx = 0; bx < t.denseBricks_[0]; ++bx) {
           const std::uint64_t* w = t.denseBrick(bx, by, bz);
-          if ((w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7]) != 0) row[bx / 64] |= 1ull << (bx % 64);
+          const std::uint64_t any = w[0] | w[1] | w[2] | w[3] | w[4] | w[5] | w[6] | w[7];
+          if (any == 0) continue;
+          row[bx / 64] |= 1ull << (bx % 64);
           for (unsigned k = 0; k < 8; ++k) {
             if (w[k] == 0) continue;
             t.layerSummary_[t.layerSummaryOffset(by, bz * 8 + k) + bx / 64] |= 1ull << (bx % 64);
           }
-        }
-      }
-    }
-    if (t.denseBricks_[2] <= kFlatBricks) {
-      t.flat_.assign(std::size_t{t.denseBricks_[0]} * t.denseBricks_[1], 0);
-      t.flatSummary_.assign(std::size_t{t.summaryWords_} * t.denseBricks_[1], 0);
-      for (unsigned by = 0; by < t.denseBricks_[1]; ++by) {
-        for (unsigned bx = 0; bx < t.denseBricks_[0]; ++bx) {
-          std::uint64_t any = 0;
-          for (unsigned bz = 0; bz < t.denseBricks_[2]; ++bz) {
-            const std::uint64_t* w = t.denseBrick(bx, by, bz);
-            for (unsigned k = 0; k < 8; ++k) any |= w[k];
+          if (flat) {
+            t.flat_[static_cast<std::size_t>(t.flatColumn(bx, by) - t.flat_.data())] |= any;
+            t.flatSummary_[std::size_t{by} * t.summaryWords_ + bx / 64] |= 1ull << (bx % 64);
           }
-          t.flat_[static_cast<std::size_t>(t.flatColumn(bx, by) - t.flat_.data())] = any;
-          if (any != 0) t.flatSummary_[std::size_t{by} * t.summaryWords_ + bx / 64] |= 1ull << (bx % 64);
         }
       }
     }
