@@ -70,10 +70,38 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
     hi[a] = std::min(floorWide(q.c[a] + q.e[a] + kMargin), dims_[a] - 1);
     if (lo[a] > hi[a]) return false;
   }
-  double touch[3], in[3];
+  // Each cell on the separating axes of two boxes: the grid's, the box's, and (when the box is
+  // tilted) their nine edge pairs'. Beyond an axis's reach grown by the margin: separated; within
+  // every axis's reach shrunk by it: overlapped (the cells in between go to FCL's test).
+  double touch[3], overlap[3], gridTouch[3], gridOverlap[3];
   for (int k = 0; k < 3; ++k) {
-    touch[k] = q.B[k] + q.q[k] + kMargin;  // beyond: separated on body axis k
-    in[k] = q.B[k] - kMargin;              // within on every body axis: the centre is inside
+    touch[k] = q.B[k] + q.q[k] + kMargin;
+    overlap[k] = q.B[k] + q.q[k] - kMargin;
+    gridTouch[k] = q.e[k] + 0.5 + kMargin;
+    gridOverlap[k] = q.e[k] + 0.5 - kMargin;
+  }
+  // An upright box's edge axes are the grid's and its own again, or degenerate (FCL pads their
+  // reach, so they never separate it where those do not).
+  const bool upright = q.R[0][2] == 0.0 && q.R[1][2] == 0.0 && q.R[2][0] == 0.0 && q.R[2][1] == 0.0;
+  // Edge axis e_a x v_m, unnormalized (length n): d . axis = d[a2] R[a1][m] - d[a1] R[a2][m].
+  double edgeR1[9], edgeR2[9], edgeTouch[9], edgeOverlap[9];
+  // False when an edge axis is so short that FCL's padding of its reach (10 machine epsilons a
+  // term) could exceed the margin: no cell is then taken as overlapped.
+  bool certain = true;
+  if (!upright) {
+    for (int a = 0; a < 3; ++a) {
+      const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
+      for (int m = 0; m < 3; ++m) {
+        const int i = 3 * a + m, m1 = (m + 1) % 3, m2 = (m + 2) % 3;
+        const double n = std::sqrt(q.R[a1][m] * q.R[a1][m] + q.R[a2][m] * q.R[a2][m]);
+        const double reach = 0.5 * (q.Q[a1][m] + q.Q[a2][m]) + q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1];
+        edgeR1[i] = q.R[a1][m];
+        edgeR2[i] = q.R[a2][m];
+        edgeTouch[i] = reach + kMargin * n;
+        edgeOverlap[i] = reach - kMargin * n;
+        certain = certain && n >= 1e-3;
+      }
+    }
   }
   const std::uint32_t keyLo = static_cast<std::uint32_t>(lo[2]) << (2 * kBits);
   const std::uint32_t keyHi = (static_cast<std::uint32_t>(hi[2] + 1) << (2 * kBits)) - 1;
@@ -111,14 +139,27 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
                              static_cast<int>(*p >> (2 * kBits))};
         if (cell[0] < lo[0] || cell[0] > hi[0] || cell[1] < lo[1] || cell[1] > hi[1]) continue;
         const double d[3] = {cell[0] + 0.5 - q.c[0], cell[1] + 0.5 - q.c[1], cell[2] + 0.5 - q.c[2]};
-        bool out = false, inside = true;
+        bool out = false, in = certain;
         for (int k = 0; k < 3; ++k) {
           const double l = std::abs(q.R[0][k] * d[0] + q.R[1][k] * d[1] + q.R[2][k] * d[2]);
-          out = out | (l > touch[k]);
-          inside = inside & (l < in[k]);
+          const double g = std::abs(d[k]);
+          out = out | (l > touch[k]) | (g > gridTouch[k]);
+          in = in & (l < overlap[k]) & (g < gridOverlap[k]);
         }
         if (out) continue;
-        if (inside) return true;
+        if (!upright) {
+          for (int a = 0; a < 3; ++a) {
+            const double da1 = d[(a + 1) % 3], da2 = d[(a + 2) % 3];
+            for (int m = 0; m < 3; ++m) {
+              const int i = 3 * a + m;
+              const double l = std::abs(da2 * edgeR1[i] - da1 * edgeR2[i]);
+              out = out | (l > edgeTouch[i]);
+              in = in & (l < edgeOverlap[i]);
+            }
+          }
+          if (out) continue;
+        }
+        if (in) return true;
         if (deferred.add(cell, exact)) return true;
       }
     }
