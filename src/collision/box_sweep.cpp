@@ -320,11 +320,11 @@ VOXBENCH_ALWAYS_INLINE void addAxes(Axes& axes, const Query& q, const double cr[
   auto addEdge = [&](int a, int m) {
     double L[3] = {0.0, 0.0, 0.0};
     const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;  // e_a x v = (.., -v[a2] at a1, v[a1] at a2, ..)
-    const double n = std::sqrt(1.0 - q.Q[a][m] * q.Q[a][m]);
-    L[a1] = -q.R[a2][m] / n;
-    L[a2] = q.R[a1][m] / n;
+    const double inv = 1.0 / std::sqrt(1.0 - q.Q[a][m] * q.Q[a][m]);
+    L[a1] = -q.R[a2][m] * inv;
+    L[a2] = q.R[a1][m] * inv;
     const int m1 = (m + 1) % 3, m2 = (m + 2) % 3;
-    axes.add(L, cr, (q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1]) / n, false);
+    axes.add(L, cr, (q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1]) * inv, false);
   };
   if (faces) {
     for (int m = 0; m < 3; ++m) {
