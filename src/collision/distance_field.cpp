@@ -215,10 +215,17 @@ ClearBits::ClearBits(const DistanceField& field, double clearance) {
   }
   tileIds_.resize(field.tileIds_.size());
   for (std::size_t i = 0; i < tileIds_.size(); ++i) tileIds_[i] = remap[field.tileIds_[i]];
+  allClear_.assign((tileIds_.size() + 63) / 64, 0);
+  Tile clear;
+  clear.fill(~std::uint64_t{0});
+  for (std::size_t i = 0; i < tileIds_.size(); ++i) {
+    if (tiles_[tileIds_[i]] == clear) allClear_[i / 64] |= std::uint64_t{1} << (i % 64);
+  }
 }
 
 std::size_t ClearBits::memoryBytes() const noexcept {
-  return sizeof(*this) + tileIds_.capacity() * sizeof(std::uint32_t) + tiles_.capacity() * sizeof(Tile);
+  return sizeof(*this) + tileIds_.capacity() * sizeof(std::uint32_t) + tiles_.capacity() * sizeof(Tile) +
+         allClear_.capacity() * sizeof(std::uint64_t);
 }
 
 std::size_t DistanceField::memoryBytes() const noexcept {

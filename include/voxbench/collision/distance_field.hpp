@@ -105,6 +105,7 @@ class ClearBits {
     std::size_t tile;
     unsigned l[3];
     if (!grid_.locate(bx, by, bz, tile, l)) return beyond_;
+    if (((allClear_[tile / 64] >> (tile % 64)) & 1u) != 0) return true;
     return ((tiles_[tileIds_[tile]][l[2]] >> (l[1] * kTile + l[0])) & 1u) != 0;
   }
   /// Tiles stored (the shared all-clear and all-blocked ones included).
@@ -118,6 +119,9 @@ class ClearBits {
   TileGrid grid_;                                 // the field's
   std::vector<std::uint32_t> tileIds_;
   std::vector<Tile> tiles_;  // tiles_[0]: the saturated one
+  // One bit per tile of the table: every block of it clear. A query in empty space (most uniform
+  // poses on a large map) reads this small table alone.
+  std::vector<std::uint64_t> allClear_;
 };
 
 }  // namespace voxbench::collision
