@@ -187,7 +187,7 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   Strategy s;
   // Cells far apart (fewer than 2 a block of 4^3): the columns read a few runs of cells where the
   // walk would descend four levels to blocks of one cell each (factory map, 482k cells in as many
-  // blocks: 21x FCL's speed with the walk, 46x with the columns; its upright hit maps then cost more
+  // blocks: 21x FCL's speed with the walk, 50x with the columns; its upright hit maps then cost more
   // misses than they save, and 7 MiB).
   if (static_cast<double>(tree_.occupiedCells()) < 2.0 * static_cast<double>(tree_.blockCount())) {
     s.columns = true;

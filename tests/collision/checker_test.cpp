@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 #include <string>
 
 #include "voxbench/collision/checker.hpp"
@@ -211,6 +212,47 @@ TEST_P(BothCheckers, OccupiedLeafUnderAnUncertainInnerNodeIsIgnoredAsFclDoes) {
   const env::Map map(tree, "test", "OcTree");
   auto checker = make(map, {1.0, 1.0, 1.0});
   EXPECT_FALSE(checker->collides(at(0.25, 0.25, 0.25)));
+}
+
+// Tilted boxes all around one cell, most of them within a few centimetres of touching it: each
+// separating axis, the nine edge pairs' included, decides some of them, and every checker must
+// answer as FCL does (a cell taken as overlapped 0.5 mm too early on an edge axis fails here).
+TEST_P(BothCheckers, TiltedBoxesAroundOneCellAnswerAsFclDoes) {
+  const env::Map map = singleCell();
+  const core::BoxSize box{1.0, 0.6, 0.3};
+  auto checker = make(map, box);
+  auto fcl = makeChecker("fcl", map, box);
+  ASSERT_TRUE(fcl.ok());
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), unit(-1.0, 1.0);
+  int hits = 0, disagreements = 0;
+  for (int n = 0; n < 20000; ++n) {
+    // A centre on a random direction from the cell's centre, at a distance around which the box
+    // just touches it for that rotation (found by bisection on FCL's answer), moved by up to 2 cm.
+    core::Pose p = at(0.0, 0.0, 0.0, angle(rng), angle(rng), angle(rng) / 2);
+    double d[3] = {unit(rng), unit(rng), unit(rng)};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (len < 1e-3) continue;
+    auto place = [&](double r) {
+      p.x = 0.25 + r * d[0] / len;
+      p.y = 0.25 + r * d[1] / len;
+      p.z = 0.25 + r * d[2] / len;
+    };
+    double lo = 0.0, hi = 1.5;
+    for (int i = 0; i < 30; ++i) {
+      place(0.5 * (lo + hi));
+      (fcl.value()->collides(p) ? lo : hi) = 0.5 * (lo + hi);
+    }
+    place(lo + 0.02 * unit(rng));
+    const bool expected = fcl.value()->collides(p);
+    hits += expected ? 1 : 0;
+    if (checker->collides(p) != expected && ++disagreements <= 5)
+      ADD_FAILURE() << "pose " << p.x << " " << p.y << " " << p.z << " rpy " << p.roll << " " << p.pitch
+                    << " " << p.yaw << ": fcl says " << expected;
+  }
+  EXPECT_EQ(disagreements, 0);
+  EXPECT_GT(hits, 5000);
+  EXPECT_LT(hits, 15000);
 }
 
 INSTANTIATE_TEST_SUITE_P(Checkers, BothCheckers,

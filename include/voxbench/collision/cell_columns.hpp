@@ -15,9 +15,9 @@ class ExactCellTest;
 
 // The occupied cells of the tree by column of kSide x kSide cells, each column's cells in
 // ascending z: a query reads the columns under the box's axis-aligned bounds, only their cells in
-// its z range, and classifies each cell against the box as the walk classifies the cells of a
-// block. Where most blocks of 4^3 cells hold one cell (a sparse scan: the factory map), this reads
-// a few contiguous runs where the walk descends four levels of nodes beyond the caches.
+// its z range, and classifies each cell against the box on the separating axes of two boxes.
+// Where most blocks of 4^3 cells hold one cell (a sparse scan: the factory map), this reads a few
+// contiguous runs where the walk descends four levels of nodes beyond the caches.
 class CellColumns {
  public:
   static constexpr int kBits = 4, kSide = 1 << kBits;
@@ -29,8 +29,9 @@ class CellColumns {
   [[nodiscard]] std::size_t memoryBytes() const noexcept {
     return (start_.size() + cells_.size()) * sizeof(std::uint32_t);
   }
-  /// True when the query box collides with an occupied cell: a cell whose centre lies inside the
-  /// box collides; one that may touch it goes to FCL's test (`exact`), run last.
+  /// True when the query box collides with an occupied cell: a cell that overlaps the box by more
+  /// than the margin on every separating axis collides; one that may touch it goes to FCL's test
+  /// (`exact`), run last.
   [[nodiscard]] bool collides(const detail::Query& q, detail::ExactCellTest& exact) const;
   /// The same, compiled for x86-64-v3 (only where the CPU has it: x86v3Available()).
   [[nodiscard]] bool collidesX86V3(const detail::Query& q, detail::ExactCellTest& exact) const;
