@@ -140,7 +140,8 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
         const int cell[3] = {cx * kSide + static_cast<int>(*p & (kSide - 1u)),
                              cy * kSide + static_cast<int>((*p >> kBits) & (kSide - 1u)),
                              static_cast<int>(*p >> (2 * kBits))};
-        if (cell[0] < lo[0] || cell[0] > hi[0] || cell[1] < lo[1] || cell[1] > hi[1]) continue;
+        // A column's cells beyond the bounds along x or y are out on the grid axes below: no
+        // branch of their own (factory map: 0.97 of the time).
         const double d[3] = {cell[0] + 0.5 - q.c[0], cell[1] + 0.5 - q.c[1], cell[2] + 0.5 - q.c[2]};
         bool out = false, in = certain;
         for (int k = 0; k < 3; ++k) {
