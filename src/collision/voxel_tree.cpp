@@ -327,7 +327,7 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
             t.layerSummary_[t.layerSummaryOffset(by, bz * 8 + k) + bx / 64] |= 1ull << (bx % 64);
           }
           if (flat) {
-            t.flat_[static_cast<std::size_t>(t.flatColumn(bx, by) - t.flat_.data())] |= any;
+            t.flat_[std::size_t{by} * t.denseBricks_[0] + bx] |= any;
             t.flatSummary_[std::size_t{by} * t.summaryWords_ + bx / 64] |= 1ull << (bx % 64);
           }
         }

@@ -13,10 +13,11 @@
 //   4. the same shape moved within the box (the corners, edges and faces of the box shrunk by its
 //      radius) hitting, from the rotated centres, means a hit;
 //   5. where the strategy takes it (Strategy, on the dense bitmap), the row sweep (box_sweep.hpp;
-//      on a slab map, its flat form for rotated boxes) decides exactly, and steps 6-8 are skipped; on a map
-//      whose cells lie far apart (most blocks of 4^3 hold one cell), the cells of the columns under the box
-//      (CellColumns) are classified as in step 8 instead of steps 6-8; otherwise no top-level node whose
-//      tight bounds reach the bounding sphere means free;
+//      on a slab map, its flat form for rotated boxes) decides exactly, and steps 6-8 are skipped;
+//      on a map whose cells lie far apart (most blocks of 4^3 hold one cell), the cells of the
+//      columns under the box (CellColumns) are classified on every separating axis instead of
+//      steps 6-8; otherwise no top-level node whose tight bounds reach the bounding sphere means
+//      free;
 //   6. probes: points inside the box whose cell is occupied mean a hit (a 3 x 3 x 3 lattice on the
 //      tree's dense bitmap; two points through the tree on large maps with dense blocks), where
 //      they find hits often enough after step 4 on this map to pay (probes());
