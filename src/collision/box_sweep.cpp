@@ -536,6 +536,8 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
   const auto& o = t.denseOrigin();
   bool edgesAdded = false;
   DeferredCells<64> deferred;
+  const int kb = k0 >> 3;  // the first layer of bricks
+  const auto kLayers = static_cast<std::uint32_t>(bitRange(k0 - kb * 8, k1 - kb * 8));
   const bool hit = forReachableRows(
       t, axes, bounds, t.flatSummaryRow(static_cast<unsigned>(j0 >> 3)),
       t.flatColumn(static_cast<unsigned>(bx0), static_cast<unsigned>(j0 >> 3)), 1, t.denseBricks()[0], j0, j1,
@@ -546,10 +548,19 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
              touch &= touch - 1) {
           const int i = x.p0 + std::countr_zero(touch);
           const unsigned bit = static_cast<unsigned>(((j & 7) << 3) | (i & 7));
-          for (int k = k0; k <= k1; ++k) {
-            const std::uint64_t* w = t.denseBrick(
-                static_cast<unsigned>(i >> 3), static_cast<unsigned>(j >> 3), static_cast<unsigned>(k >> 3));
-            if (((w[k & 7] >> bit) & 1u) == 0) continue;
+          // The occupied layers of the tall cell's column, bit k - 8 kb: bit `bit` of each word of
+          // its one or two bricks, where the layers were tested one by one (nav2: 74% of the columns hold one
+          // to three cells, 2.9 on average; 2.5% faster).
+          std::uint32_t layers = 0;
+          for (int bz = kb; bz <= (k1 >> 3); ++bz) {
+            const std::uint64_t* w = t.denseBrick(static_cast<unsigned>(i >> 3),
+                                                  static_cast<unsigned>(j >> 3), static_cast<unsigned>(bz));
+            std::uint32_t m = 0;
+            for (int l = 0; l < 8; ++l) m |= static_cast<std::uint32_t>((w[l] >> bit) & 1u) << l;
+            layers |= m << ((bz - kb) * 8);
+          }
+          for (layers &= kLayers; layers != 0; layers &= layers - 1) {
+            const int k = kb * 8 + std::countr_zero(layers);
             const bool gridC =
                 (i >= x.c0) & (i <= x.c1) & (j >= y.c0) & (j <= y.c1) & (k >= z.c0) & (k <= z.c1);
             const int c = axes.classify(i, j, k, gridC);

@@ -31,13 +31,15 @@ constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
 // A dense bitmap larger than this is beyond the caches: hit map lookups next to it miss (see
 // defaultStrategy()).
 constexpr std::size_t kCachedBytes = std::size_t{8} << 20;
-// A core's L2 cache. Beyond it, prefetches pay for their instructions:
-//   - the tree's nodes and blocks (walkBytes()): the walk prefetches each node's reachable children
-//     (factory map, 6.7 MiB: 5% faster; freiburg, 0.4 MiB: 2% slower, so not there);
-//   - the whole checker (memoryBytes()): the hit maps' brick tables are prefetched before the
-//     clearance bit is read (factory 9%, freiburg 6%, botanbot 4% faster; forest0, 0.4 MiB: 4%
-//     slower, so not there).
+// A core's L2 cache. Beyond it, the walk prefetches each node's reachable children, which pays for
+// its instructions where the tree's nodes and blocks (walkBytes()) exceed it (factory map, 6.7 MiB:
+// 5% faster; freiburg, 0.4 MiB: 2% slower, so not there).
 constexpr std::size_t kL2Bytes = std::size_t{1} << 20;
+// Beyond this much memory (memoryBytes()), the hit maps' brick tables are prefetched before the
+// clearance bit is read: factory 9% (10 MiB), freiburg 6% (7.3 MiB) and botanbot 4% (5.1 MiB)
+// faster; no faster on big_forest0 (2.8 MiB) and geb079 (1.9 MiB); nav2 (1.05 MiB) 2% and forest0
+// (0.4 MiB) 4% slower.
+constexpr std::size_t kMapsPrefetchBytes = std::size_t{4} << 20;
 
 // Up to 26 centres of a shape inscribed in a box whose half sides exceed the shape's by `core`
 // (cells, per body axis): the corners, edge and face midpoints of the core, the centre left out
@@ -176,8 +178,8 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     }
     probes_ = reached > 0 && static_cast<double>(hits) >= 0.3 * static_cast<double>(reached);
   }
-  mapsUncached_ =
-      memoryBytes() > kL2Bytes && !(hitBall_.empty() && hitUpright_.empty() && nearUpright_.empty());
+  mapsUncached_ = memoryBytes() > kMapsPrefetchBytes &&
+                  !(hitBall_.empty() && hitUpright_.empty() && nearUpright_.empty());
   reachLo_ = -radius_ * invRes_ - 1.0;
   for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);

@@ -150,7 +150,7 @@ class VoxelChecker final : public CollisionChecker {
   bool probes_ = false;                     // probe inside the box before walking (chosen per map and box)
   Strategy strategy_;
   bool walkUncached_ = false;   // the tree's nodes and blocks are beyond a core's L2: the walk prefetches
-  bool mapsUncached_ = false;   // so is the whole checker: queries prefetch the hit maps
+  bool mapsUncached_ = false;   // the whole checker is well beyond L2: queries prefetch the hit maps
   bool denseUncached_ = false;  // the dense bitmap is beyond the caches (> 8 MiB): no upright maps, prefetch
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
