@@ -303,7 +303,8 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     auto hitMap = [](const collision::HitMap& h) {
       return h.empty() ? std::string("none")
                        : std::to_string(h.cellsPerUnit()) + "-cell units, " +
-                             std::to_string(mib(h.memoryBytes())).substr(0, 4) + " MiB";
+                             std::to_string(mib(h.memoryBytes())).substr(0, 4) + " MiB" +
+                             (h.layout().dense ? " (every brick)" : "");
     };
     std::printf("hit maps:         inscribed ball: %s; upright cylinder: %s; circumscribed upright: %s\n",
                 hitMap(voxel.hitBall()).c_str(), hitMap(voxel.hitUpright()).c_str(),

@@ -5,6 +5,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 
 #include "voxbench/collision/voxel_tree.hpp"
 
@@ -31,7 +32,7 @@ void dilateX(std::uint64_t* row, int lo, int hi) {
 }  // namespace
 
 HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double radius, double halfHeight,
-                     std::size_t maxBytes, std::size_t maxWork, Index lookup) {
+                     std::size_t maxBytes, std::size_t maxWork, Index lookup, std::size_t maxDenseBytes) {
   HitMap map;
   if (tree.empty() || !(radius > 0.0) || (shape == Shape::kCylinder && !(halfHeight > 0.0))) return map;
   std::array<int, 3> lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
@@ -365,6 +366,32 @@ HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double rad
         }
       }
       map.tables_ = decltype(map.tables_)();
+    }
+    // Every brick, where they take at most maxDenseBytes: one load a lookup.
+    if (lookup == Index::kDense || (lookup == Index::kAuto && direct * sizeof(Brick) <= maxDenseBytes)) {
+      map.layout_.dense = true;
+      map.layout_.direct = false;
+      map.dense_.resize(direct);
+      for (unsigned z = 0; z < bdims[2]; ++z) {
+        for (unsigned y = 0; y < bdims[1]; ++y) {
+          for (unsigned x = 0; x < bdims[0]; ++x) {
+            const unsigned ux = x * 8, uy = y * 8, uz = z * 8;
+            std::uint32_t e;
+            if (!map.direct_.empty()) {
+              e = map.direct_[map.directEntry(ux, uy, uz)];
+            } else {
+              e = map.superbrick(ux, uy, uz);
+              if (e >= 2) e = map.tables_[tableEntry(e, ux, uy, uz)];
+            }
+            Brick& b = map.dense_[map.directEntry(ux, uy, uz)];
+            if (e == 1) std::fill(std::begin(b.w), std::end(b.w), ~std::uint64_t{0});
+            if (e >= 2) b = map.bricks_[e - 2];
+          }
+        }
+      }
+      map.direct_ = decltype(map.direct_)();
+      map.tables_ = decltype(map.tables_)();
+      map.bricks_ = decltype(map.bricks_)();
     }
     return map;
   }

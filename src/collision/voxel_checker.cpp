@@ -28,6 +28,15 @@ using detail::Query;
 // factory map (375 x 427 m at 0.05 m, 28 MiB for the ball and the cylinder) take 23% fewer
 // instructions a query but are 8% slower (their lookups miss the caches).
 constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
+constexpr std::size_t kHitMapWork = std::size_t{64} << 20;  // HitMap::build()'s default
+// The ball map keeps every brick (one load a lookup instead of two: HitMap's "Layout") where they
+// take at most this much: a full-3D query reads it up to 9 times (the centre and its core lattice).
+// `bench collision --voxel-only` against the table, in turns in one process: forest0 and geb079
+// 0.93 of the time, big_forest0 0.95, nav2 0.94-0.96, freiburg 0.98. botanbot, whose ball map
+// would grow from 0.4 to 3.7 MiB, gained nothing in alternate runs and keeps the table. The upright
+// maps, read at most twice a yaw-only query, keep theirs: stored whole too, freiburg's yaw-only
+// poses took 1.13 of the time, nav2's 1.02, forest0's and big_forest0's 0.95.
+constexpr std::size_t kDenseBallBytes = std::size_t{2} << 20;
 // A dense bitmap larger than this is beyond the caches: hit map lookups next to it miss (see
 // defaultStrategy()).
 constexpr std::size_t kCachedBytes = std::size_t{8} << 20;
@@ -118,7 +127,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     if (!strategy_.uprightSweep && !strategy_.columns) strategy_.uprightMaps = true;
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
     hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
-                             kHitMapBytes);
+                             kHitMapBytes, kHitMapWork, HitMap::Index::kAuto, kDenseBallBytes);
     // The upright maps, unless yaw-only poses go from the clearance field straight to the sweep
     // (which takes every box the strategy gives it).
     if (strategy_.uprightMaps) {

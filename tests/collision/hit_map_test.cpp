@@ -254,7 +254,7 @@ env::Map brickMap() {
   return env::Map(std::move(tree), "bricks", "OcTree");
 }
 
-TEST(HitMap, SparseBricksAnswerWhatTheDenseDilationAnswersInsideAndOutsideTheMap) {
+TEST(HitMap, EveryLayoutAnswersWhatTheDenseDilationAnswersInsideAndOutsideTheMap) {
   const env::Map map = brickMap();
   const VoxelTree tree = VoxelTree::build(map.tree());
   const auto cells = occupiedCells(tree);
@@ -266,19 +266,23 @@ TEST(HitMap, SparseBricksAnswerWhatTheDenseDilationAnswersInsideAndOutsideTheMap
     ShapeCase s;
   };
   std::vector<std::pair<Case, HitMap::Index>> cases;
-  for (const HitMap::Index index : {HitMap::Index::kSuperbricks, HitMap::Index::kDirect}) {
+  for (const HitMap::Index index :
+       {HitMap::Index::kSuperbricks, HitMap::Index::kDirect, HitMap::Index::kDense}) {
     for (const Case& c :
          {Case{HitMap::Bound::kCertain, kShapes[0]}, Case{HitMap::Bound::kCertain, kShapes[1]},
           Case{HitMap::Bound::kPossible, kShapes[0]}, Case{HitMap::Bound::kPossible, kShapes[1]}})
       cases.emplace_back(c, index);
   }
   for (const auto& [c, index] : cases) {
-    SCOPED_TRACE(index == HitMap::Index::kDirect ? "direct table" : "superbrick tables");
+    SCOPED_TRACE(index == HitMap::Index::kDirect  ? "direct table"
+                 : index == HitMap::Index::kDense ? "every brick"
+                                                  : "superbrick tables");
     const bool certain = c.bound == HitMap::Bound::kCertain;
     const HitMap hits = HitMap::build(tree, c.bound, c.s.shape, c.s.radius, c.s.halfHeight,
                                       std::size_t{16} << 20, std::size_t{64} << 20, index);
     ASSERT_FALSE(hits.empty());
     EXPECT_EQ(hits.layout().direct, index == HitMap::Index::kDirect);
+    EXPECT_EQ(hits.layout().dense, index == HitMap::Index::kDense);
     ASSERT_EQ(hits.cellsPerUnit(), 1);
     // The brute-force dilation on a dense grid: every occupied cell stamps the offsets k within
     // the shape (kCertain: |k| < r; kPossible: per axis max(|k| - 1, 0) apart, <= r).

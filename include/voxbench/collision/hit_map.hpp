@@ -30,7 +30,11 @@
 // Where that takes no more than twice the tables' memory (or at most 256 KiB), a direct table of
 // one entry per brick (the same 0, 1, n >= 2) replaces the superbricks' tables: a lookup then makes
 // two dependent loads instead of three (the forest maps, geb079, nav2, freiburg, botanbot; not the
-// factory map).
+// factory map). Where every brick, all clear and all set ones included, takes at most the bytes the
+// caller allows (build()'s maxDenseBytes), all of them are stored instead, in place of the table and
+// the bricks: a lookup then makes one load, and reads one line (the brick's word) where the table's
+// line and the brick's were two, at the cost of more memory (nav2's ball map: 0.13 -> 0.50 MiB;
+// `bench collision`'s ratio 4-7% higher on the forest maps, botanbot, geb079 and nav2).
 // Units of the padding beyond the map's unit bounds (bricks and superbricks at the far edges) are
 // clear, and contains() answers false outside the bounds before reading any table.
 #include <array>
@@ -62,11 +66,13 @@ class HitMap {
     std::size_t tables = 0;                                        // superbricks with a table
     std::size_t flaggedSuperbricks = 0;  // superbricks all clear or all set (no table)
     bool direct = false;                 // one entry per brick replaces the superbricks' tables
+    bool dense = false;                  // every brick stored (no table, no flags)
   };
 
-  /// How bricks are found (kAuto: the direct table where it takes no more than twice the tables'
-  /// memory or at most 256 KiB; the others for tests).
-  enum class Index { kAuto, kSuperbricks, kDirect };
+  /// How bricks are found (kAuto: every brick where they take at most build()'s maxDenseBytes,
+  /// else the direct table where it takes no more than twice the tables' memory or at most 256 KiB;
+  /// the others for tests).
+  enum class Index { kAuto, kSuperbricks, kDirect, kDense };
 
   HitMap() = default;
 
@@ -74,9 +80,11 @@ class HitMap {
   /// most `maxBytes` and whose build does at most `maxWork` word operations. Empty when the tree is
   /// empty, or no unit size fits, or (kCertain) no unit size shows any hit (the shape is smaller
   /// than a unit) or it would only repeat the occupied cells (the shape reaches no other cell).
+  /// `maxDenseBytes`: kAuto stores every brick where they take at most this (see "Layout").
   [[nodiscard]] static HitMap build(const VoxelTree& tree, Bound bound, Shape shape, double radius,
                                     double halfHeight, std::size_t maxBytes = std::size_t{16} << 20,
-                                    std::size_t maxWork = std::size_t{64} << 20, Index lookup = Index::kAuto);
+                                    std::size_t maxWork = std::size_t{64} << 20, Index lookup = Index::kAuto,
+                                    std::size_t maxDenseBytes = 0);
 
   [[nodiscard]] bool empty() const noexcept { return top_.empty(); }
   /// Cells per unit side (a power of two).
@@ -118,6 +126,10 @@ class HitMap {
   void prefetch(double x, double y, double z) const noexcept {
     const unsigned ux = unitOf<kRound>(x, 0), uy = unitOf<kRound>(y, 1), uz = unitOf<kRound>(z, 2);
     if (!inside(ux, uy, uz)) return;
+    if (!dense_.empty()) {
+      __builtin_prefetch(&dense_[directEntry(ux, uy, uz)].w[uz & 7u]);
+      return;
+    }
     if (!direct_.empty()) {
       __builtin_prefetch(&direct_[directEntry(ux, uy, uz)]);
       return;
@@ -129,7 +141,8 @@ class HitMap {
   [[nodiscard]] bool unitSet(int ux, int uy, int uz) const noexcept;
   [[nodiscard]] std::size_t memoryBytes() const noexcept {
     return top_.capacity() * sizeof(std::uint32_t) + tables_.capacity() * sizeof(std::uint32_t) +
-           direct_.capacity() * sizeof(std::uint32_t) + bricks_.capacity() * sizeof(Brick);
+           direct_.capacity() * sizeof(std::uint32_t) + bricks_.capacity() * sizeof(Brick) +
+           dense_.capacity() * sizeof(Brick);
   }
   [[nodiscard]] Layout layout() const noexcept { return layout_; }
 
@@ -182,6 +195,8 @@ class HitMap {
   // The bit of unit (x, y, z) relative to lo_ (wrapped negatives are outside).
   [[nodiscard]] bool bit(unsigned x, unsigned y, unsigned z) const noexcept {
     if (!inside(x, y, z)) return false;
+    if (!dense_.empty())
+      return ((dense_[directEntry(x, y, z)].w[z & 7u] >> (((y & 7u) << 3) | (x & 7u))) & 1u) != 0;
     std::uint32_t e;
     if (!direct_.empty()) {
       e = direct_[directEntry(x, y, z)];
@@ -206,6 +221,7 @@ class HitMap {
       tables_;                         // 512 per table, per brick: 0 clear, 1 set, 2 + brick
   std::vector<std::uint32_t> direct_;  // per brick, when tables_ is not kept: 0 clear, 1 set, 2 + brick
   std::vector<Brick, core::HugePageAllocator<Brick>> bricks_;
+  std::vector<Brick, core::HugePageAllocator<Brick>> dense_;  // every brick, in directEntry() order
   Layout layout_;
 };
 
