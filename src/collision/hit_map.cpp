@@ -344,9 +344,36 @@ HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double rad
     map.bricks_ = std::move(bricks);
     map.layout_ = layout;
     map.brickDims_ = bdims;
+    // Brick (ux, uy, uz)'s entry in the superbricks' tables (0 clear, 1 set, 2 + brick), and every
+    // brick in turn (by its first unit).
+    auto entryOf = [&map](unsigned ux, unsigned uy, unsigned uz) {
+      const std::uint32_t e = map.superbrick(ux, uy, uz);
+      return e >= 2 ? map.tables_[tableEntry(e, ux, uy, uz)] : e;
+    };
+    auto forEachBrick = [&bdims](auto&& fn) {
+      for (unsigned z = 0; z < bdims[2]; ++z) {
+        for (unsigned y = 0; y < bdims[1]; ++y) {
+          for (unsigned x = 0; x < bdims[0]; ++x) fn(x * 8, y * 8, z * 8);
+        }
+      }
+    };
+    const std::size_t direct = layerBricks * bdims[2];
+    // Every brick, where they take at most maxDenseBytes: one load a lookup.
+    if (lookup == Index::kDense || (lookup == Index::kAuto && direct * sizeof(Brick) <= maxDenseBytes)) {
+      map.layout_.dense = true;
+      map.dense_.resize(direct);
+      forEachBrick([&](unsigned ux, unsigned uy, unsigned uz) {
+        const std::uint32_t e = entryOf(ux, uy, uz);
+        Brick& b = map.dense_[map.directEntry(ux, uy, uz)];
+        if (e == 1) std::fill(std::begin(b.w), std::end(b.w), ~std::uint64_t{0});
+        if (e >= 2) b = map.bricks_[e - 2];
+      });
+      map.tables_ = decltype(map.tables_)();
+      map.bricks_ = decltype(map.bricks_)();
+      return map;
+    }
     // One entry per brick instead of the superbricks' tables, where that takes no more than twice
     // their memory or at most 256 KiB: one dependent load less a lookup.
-    const std::size_t direct = layerBricks * bdims[2];
     const bool small =
         direct * sizeof(std::uint32_t) <=
         std::max<std::size_t>(2 * (map.top_.size() + map.tables_.size()) * sizeof(std::uint32_t), 256 << 10);
@@ -355,43 +382,10 @@ HitMap HitMap::build(const VoxelTree& tree, Bound bound, Shape shape, double rad
     if (lookup == Index::kDirect || (lookup == Index::kAuto && small && fitsDirect)) {
       map.layout_.direct = true;
       map.direct_.resize(direct);
-      for (unsigned z = 0; z < bdims[2]; ++z) {
-        for (unsigned y = 0; y < bdims[1]; ++y) {
-          for (unsigned x = 0; x < bdims[0]; ++x) {
-            const unsigned ux = x * 8, uy = y * 8, uz = z * 8;
-            std::uint32_t e = map.superbrick(ux, uy, uz);
-            if (e >= 2) e = map.tables_[tableEntry(e, ux, uy, uz)];
-            map.direct_[map.directEntry(ux, uy, uz)] = e;
-          }
-        }
-      }
+      forEachBrick([&](unsigned ux, unsigned uy, unsigned uz) {
+        map.direct_[map.directEntry(ux, uy, uz)] = entryOf(ux, uy, uz);
+      });
       map.tables_ = decltype(map.tables_)();
-    }
-    // Every brick, where they take at most maxDenseBytes: one load a lookup.
-    if (lookup == Index::kDense || (lookup == Index::kAuto && direct * sizeof(Brick) <= maxDenseBytes)) {
-      map.layout_.dense = true;
-      map.layout_.direct = false;
-      map.dense_.resize(direct);
-      for (unsigned z = 0; z < bdims[2]; ++z) {
-        for (unsigned y = 0; y < bdims[1]; ++y) {
-          for (unsigned x = 0; x < bdims[0]; ++x) {
-            const unsigned ux = x * 8, uy = y * 8, uz = z * 8;
-            std::uint32_t e;
-            if (!map.direct_.empty()) {
-              e = map.direct_[map.directEntry(ux, uy, uz)];
-            } else {
-              e = map.superbrick(ux, uy, uz);
-              if (e >= 2) e = map.tables_[tableEntry(e, ux, uy, uz)];
-            }
-            Brick& b = map.dense_[map.directEntry(ux, uy, uz)];
-            if (e == 1) std::fill(std::begin(b.w), std::end(b.w), ~std::uint64_t{0});
-            if (e >= 2) b = map.bricks_[e - 2];
-          }
-        }
-      }
-      map.direct_ = decltype(map.direct_)();
-      map.tables_ = decltype(map.tables_)();
-      map.bricks_ = decltype(map.bricks_)();
     }
     return map;
   }

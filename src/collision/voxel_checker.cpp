@@ -45,9 +45,9 @@ constexpr std::size_t kCachedBytes = std::size_t{8} << 20;
 // 5% faster; freiburg, 0.4 MiB: 2% slower, so not there).
 constexpr std::size_t kL2Bytes = std::size_t{1} << 20;
 // Beyond this much memory (memoryBytes()), the hit maps' brick tables are prefetched before the
-// clearance bit is read: factory 9% (10 MiB), freiburg 6% (7.3 MiB) and botanbot 4% (5.1 MiB)
-// faster; no faster on big_forest0 (2.8 MiB) and geb079 (1.9 MiB); nav2 (1.05 MiB) 2% and forest0
-// (0.4 MiB) 4% slower.
+// clearance bit is read: freiburg 6% (7.3 MiB) and botanbot 4% (5.1 MiB) faster, the factory map
+// 9% (10 MiB) when it kept hit maps; no faster on big_forest0 (2.8 MiB) and geb079 (1.9 MiB); nav2
+// (1.05 MiB) 2% and forest0 (0.4 MiB) 4% slower (sizes before the ball map kept every brick).
 constexpr std::size_t kMapsPrefetchBytes = std::size_t{4} << 20;
 
 // Up to 26 centres of a shape inscribed in a box whose half sides exceed the shape's by `core`
