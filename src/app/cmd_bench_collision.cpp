@@ -136,7 +136,10 @@ void printKinds(const std::vector<collision::PoseSample>& poses, const std::vect
 
 // The strategy's name as `bench collision` prints it.
 std::string strategyName(const collision::VoxelChecker::Strategy& st) {
-  std::string name = st.uprightSweep ? (st.uprightMaps ? "upright sweep" : "upright sweep, no maps") : "";
+  std::string name = st.uprightSweep
+                         ? (std::string(st.flatUpright ? "upright sweep (flat)" : "upright sweep") +
+                            (st.uprightMaps ? "" : ", no maps"))
+                         : "";
   if (st.rotatedSweep)
     name += std::string(name.empty() ? "rotated sweep" : " + rotated") + (st.flatSweep ? " (flat)" : "");
   if (name.empty()) {
@@ -286,7 +289,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     std::printf(
         "                  dense bitmap: %s, probes: %s, row sweep: yaw-only %s, rotated %s; code: %s\n",
         t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
-        !st.uprightSweep ? "no" : (st.uprightMaps ? "yes (after the hit maps)" : "yes (no hit maps)"),
+        !st.uprightSweep ? "no"
+        : st.uprightMaps ? (st.flatUpright ? "yes (flat, after the hit maps)" : "yes (after the hit maps)")
+                         : (st.flatUpright ? "yes (flat, no hit maps)" : "yes (no hit maps)"),
         !st.rotatedSweep ? "no" : (st.flatSweep ? "yes (flat)" : "yes"),
         st.x86v3 ? "x86-64-v3" : "baseline x86-64");
     if (st.columns) {

@@ -509,6 +509,24 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;
 }
 
+// The occupied layers of the column of cells (i, j) (dense-relative) in the bricks of layers kb to
+// k1 >> 3 (at most VoxelTree::kFlatBricks), bit k - 8 kb: bit 8 (j % 8) + i % 8 of each word of its
+// one or two bricks. The flat sweeps read it for the cells a box may touch, where they tested the
+// layers one by one before (nav2: 74% of the columns hold one to three cells, 2.9 on average; 2.5%
+// faster).
+inline std::uint32_t columnLayers(const VoxelTree& t, int i, int j, int kb, int k1) noexcept {
+  const unsigned bit = static_cast<unsigned>(((j & 7) << 3) | (i & 7));
+  std::uint32_t layers = 0;
+  for (int bz = kb; bz <= (k1 >> 3); ++bz) {
+    const std::uint64_t* w =
+        t.denseBrick(static_cast<unsigned>(i >> 3), static_cast<unsigned>(j >> 3), static_cast<unsigned>(bz));
+    std::uint32_t m = 0;
+    for (int l = 0; l < 8; ++l) m |= static_cast<std::uint32_t>((w[l] >> bit) & 1u) << l;
+    layers |= m << ((bz - kb) * 8);
+  }
+  return layers;
+}
+
 // The flat sweep, for maps no higher than VoxelTree::kFlatBricks bricks: the map's layers within
 // the box's reach as one layer of tall cells, whose bits are the OR of their columns' layers
 // (VoxelTree::flatColumn()). A tall cell holds every occupied cell of its column in those layers,
@@ -547,19 +565,8 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
         for (std::uint64_t touch = touched(axes, edgesAdded, q, bounds, j, tall, bits, cLo, cHi); touch != 0;
              touch &= touch - 1) {
           const int i = x.p0 + std::countr_zero(touch);
-          const unsigned bit = static_cast<unsigned>(((j & 7) << 3) | (i & 7));
-          // The occupied layers of the tall cell's column, bit k - 8 kb: bit `bit` of each word of
-          // its one or two bricks, where the layers were tested one by one (nav2: 74% of the columns hold one
-          // to three cells, 2.9 on average; 2.5% faster).
-          std::uint32_t layers = 0;
-          for (int bz = kb; bz <= (k1 >> 3); ++bz) {
-            const std::uint64_t* w = t.denseBrick(static_cast<unsigned>(i >> 3),
-                                                  static_cast<unsigned>(j >> 3), static_cast<unsigned>(bz));
-            std::uint32_t m = 0;
-            for (int l = 0; l < 8; ++l) m |= static_cast<std::uint32_t>((w[l] >> bit) & 1u) << l;
-            layers |= m << ((bz - kb) * 8);
-          }
-          for (layers &= kLayers; layers != 0; layers &= layers - 1) {
+          for (std::uint32_t layers = columnLayers(t, i, j, kb, k1) & kLayers; layers != 0;
+               layers &= layers - 1) {
             const int k = kb * 8 + std::countr_zero(layers);
             const bool gridC =
                 (i >= x.c0) & (i <= x.c1) & (j >= y.c0) & (j <= y.c1) & (k >= z.c0) & (k <= z.c1);
@@ -567,6 +574,58 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
             if (c == 0) continue;
             if (c == 2) return true;
             const int cell[3] = {i + o[0], j + o[1], k + o[2]};
+            if (deferred.add(cell, exact)) return true;
+          }
+        }
+        return false;
+      });
+  return hit || deferred.anyHit(exact) ? Sweep::kHit : Sweep::kFree;
+}
+
+// The upright sweep on a map no higher than VoxelTree::kFlatBricks bricks: the rows' words come from
+// the flat columns (all layers ORed: one word per column of bricks, where the upright sweep reads
+// the bricks of every layer of bricks the box reaches), and each column the footprint may touch is
+// then placed by its occupied layers (columnLayers()). The box is a prism, so a cell is overlapped
+// by more than the margin where its column is on the footprint's axes and its layer is within the
+// box's z range shrunk by it: a hit; the cells of the columns it may touch in the layers it may
+// touch are otherwise left for FCL's test (within the margin of touching on one of those axes).
+VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  const Bounds bounds(t, q);
+  if (const auto e = bounds.early()) return *e;
+  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
+  const int k0 = z.p0, k1 = std::min(z.p1, t.denseLayers() - 1);
+  if (k0 > k1) return Sweep::kFree;
+  Axes axes;
+  for (int m = 0; m < 2; ++m) {
+    const double L[3] = {q.R[0][m], q.R[1][m], 0.0};
+    axes.add(L, bounds.cr, q.B[m], true);
+  }
+  double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
+  bool layersC = true;
+  axes.narrowRows(0, jP0, jP1, jC0, jC1, layersC);
+  const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
+  const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
+  if (j0 > j1) return Sweep::kFree;
+  const int kb = k0 >> 3;  // the first layer of bricks
+  const auto possible = static_cast<std::uint32_t>(bitRange(k0 - kb * 8, k1 - kb * 8));
+  const auto certain =
+      layersC ? static_cast<std::uint32_t>(bitRange(std::max(z.c0, k0) - kb * 8, std::min(z.c1, k1) - kb * 8))
+              : 0u;
+  const auto& o = t.denseOrigin();
+  DeferredCells<64> deferred;
+  const bool hit = forReachableRows(
+      t, axes, bounds, t.flatSummaryRow(static_cast<unsigned>(j0 >> 3)),
+      t.flatColumn(static_cast<unsigned>(x.p0 >> 3), static_cast<unsigned>(j0 >> 3)), 1, t.denseBricks()[0],
+      j0, j1, 0, [&](int j, std::uint64_t bits) VOXBENCH_LAMBDA_ALWAYS_INLINE {
+        double pLo = x.p0, pHi = x.p1, cLo = x.c0, cHi = x.c1;
+        axes.narrowCells(0, axes.nLines, j, 0, pLo, pHi, cLo, cHi);
+        const std::uint64_t overlapped = j >= c0j && j <= c1j ? bounds.cells(cLo, cHi) : 0;
+        for (std::uint64_t touch = bits & bounds.cells(pLo, pHi); touch != 0; touch &= touch - 1) {
+          const int b = std::countr_zero(touch), i = x.p0 + b;
+          const std::uint32_t layers = columnLayers(t, i, j, kb, k1);
+          if (((overlapped >> b) & 1u) != 0 && (layers & certain) != 0) return true;
+          for (std::uint32_t m = layers & possible; m != 0; m &= m - 1) {
+            const int cell[3] = {i + o[0], j + o[1], kb * 8 + std::countr_zero(m) + o[2]};
             if (deferred.add(cell, exact)) return true;
           }
         }
@@ -588,6 +647,15 @@ VOXBENCH_X86_V3_TARGET Sweep sweepFlatX86V3(const VoxelTree& t, const Query& q,
 
 Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   return upright(t, q, exact);
+}
+
+Sweep sweepUprightFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
+  return uprightFlat(t, q, exact);
+}
+
+VOXBENCH_X86_V3_TARGET Sweep sweepUprightFlatX86V3(const VoxelTree& t, const Query& q,
+                                                   ExactCellTest& exact) noexcept {
+  return uprightFlat(t, q, exact);
 }
 
 Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {

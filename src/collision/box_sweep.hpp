@@ -27,7 +27,9 @@
 // The flat sweep, for maps no higher than two bricks, takes the layers within the box's reach as
 // one layer of tall cells (the rows' intervals of a cell grown along z: TallLayer), whose bits are
 // the OR of their columns' layers (VoxelTree::flatColumn()), and classifies the occupied cells of
-// the tall cells the box may touch one by one, on every axis.
+// the tall cells the box may touch one by one, on every axis. Its upright form reads the same
+// words for a yaw-only box, and places each column its footprint may touch by the column's
+// occupied layers against the box's z range.
 #include "box_query.hpp"
 #include "isa.hpp"
 
@@ -45,7 +47,12 @@ inline constexpr int kSweepWidth = 57;
 /// Any pose's box, from the flat columns (VoxelTree::flatColumn()) and the occupied cells of the
 /// tall cells it may touch. Needs tree.flatColumns().
 [[nodiscard]] Sweep sweepFlat(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
+/// A yaw-only pose's box, from the flat columns and the occupied layers of the columns it may touch.
+/// Needs tree.flatColumns().
+[[nodiscard]] Sweep sweepUprightFlat(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 /// The same compiled for x86-64-v3 (isa.hpp): only where x86v3Supported().
+[[nodiscard]] Sweep sweepUprightFlatX86V3(const VoxelTree& tree, const Query& q,
+                                          ExactCellTest& exact) noexcept;
 [[nodiscard]] Sweep sweepFlatX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 [[nodiscard]] Sweep sweepUprightX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;
 [[nodiscard]] Sweep sweepRotatedX86V3(const VoxelTree& tree, const Query& q, ExactCellTest& exact) noexcept;

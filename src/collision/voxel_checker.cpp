@@ -118,6 +118,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     strategy_ = strategy != nullptr ? *strategy : defaultStrategy();
     if (!tree_.denseBitmap()) strategy_.uprightSweep = strategy_.rotatedSweep = false;
     strategy_.flatSweep = strategy_.flatSweep && strategy_.rotatedSweep && tree_.flatColumns();
+    strategy_.flatUpright = strategy_.flatUpright && strategy_.uprightSweep && tree_.flatColumns();
     strategy_.x86v3 = strategy_.x86v3 && x86v3Available();
     if (strategy_.columns) {
       columns_ = CellColumns::build(tree_);
@@ -223,6 +224,9 @@ VoxelChecker::Strategy VoxelChecker::defaultStrategy() const noexcept {
   //     kept the flat columns, it was 12-36% slower than the rotated sweep, which visits each
   //     layer: geb079 alike).
   s.flatSweep = s.rotatedSweep && tree_.flatColumns();
+  //   - and so does the upright sweep (nav2: 2.3% faster; yaw-only poses, 0.88 of the time on
+  //     uniform ones): one word per column of bricks instead of a brick per layer of bricks.
+  s.flatUpright = s.uprightSweep && tree_.flatColumns();
   return s;
 }
 
@@ -324,12 +328,15 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::decideWith(const core::Pose& pose) con
   // 5. The row sweep (box_sweep.hpp), where the strategy takes it.
   if (sweep) {
     detail::ExactCellTest exact(tree_, pose, box_);
-    const detail::Sweep s = X86V3 ? (yawOnly               ? detail::sweepUprightX86V3(tree_, q, exact)
-                                     : strategy_.flatSweep ? detail::sweepFlatX86V3(tree_, q, exact)
-                                                           : detail::sweepRotatedX86V3(tree_, q, exact))
-                                  : (yawOnly               ? detail::sweepUpright(tree_, q, exact)
-                                     : strategy_.flatSweep ? detail::sweepFlat(tree_, q, exact)
-                                                           : detail::sweepRotated(tree_, q, exact));
+    const detail::Sweep s =
+        X86V3 ? (yawOnly ? (strategy_.flatUpright ? detail::sweepUprightFlatX86V3(tree_, q, exact)
+                                                  : detail::sweepUprightX86V3(tree_, q, exact))
+                 : strategy_.flatSweep ? detail::sweepFlatX86V3(tree_, q, exact)
+                                       : detail::sweepRotatedX86V3(tree_, q, exact))
+              : (yawOnly               ? (strategy_.flatUpright ? detail::sweepUprightFlat(tree_, q, exact)
+                                                                : detail::sweepUpright(tree_, q, exact))
+                 : strategy_.flatSweep ? detail::sweepFlat(tree_, q, exact)
+                                       : detail::sweepRotated(tree_, q, exact));
     if (s != detail::Sweep::kUndecided) return s == detail::Sweep::kHit;
   }
 

@@ -16,10 +16,11 @@
 namespace voxbench::collision {
 namespace {
 
-// FCL against the voxel checker with its own strategy and with each strategy forced (the walk
-// only, the row sweeps after the upright hit maps, the row sweeps alone, the cells by column in
-// place of the walk, the flat sweep for rotated boxes where the map is a slab), and with its own
-// strategy in the code for baseline x86-64 (the others take x86-64-v3's where the CPU has it).
+// FCL against the voxel checker with its own strategy (on a slab, the flat forms of both sweeps)
+// and with each strategy forced (the walk only, the row sweeps after the upright hit maps, the row
+// sweeps alone, the cells by column in place of the walk, the flat sweep for rotated boxes where
+// the map is a slab, with the upright sweep in its usual form), and with its own strategy in the
+// code for baseline x86-64 (the others take x86-64-v3's where the CPU has it).
 void expectAgreement(const env::Map& map, const core::BoxSize& box, std::size_t poses, std::uint64_t seed) {
   const FclChecker fcl(map, box);
   const VoxelChecker voxel(map, box);
@@ -162,6 +163,7 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclOnASlabWhoseLayersTheFlatSweepTakesAsO
   EXPECT_TRUE(voxel.tree().flatColumns());
   EXPECT_TRUE(voxel.strategy().rotatedSweep);
   EXPECT_TRUE(voxel.strategy().flatSweep);
+  EXPECT_TRUE(voxel.strategy().flatUpright);
   expectAgreement(map, box, 20000, 32);
   expectAgreement(map, {3.0, 0.4, 0.4}, 10000, 33);  // a long thin box, through the walls' holes
   expectAgreement(map, {0.6, 0.6, 0.1}, 10000, 34);  // thinner than a layer's pair
@@ -176,6 +178,7 @@ TEST(Agreement, TallMapsKeepNoFlatColumnsAndTheirRotatedBoxesTakeTheRotatedSweep
   EXPECT_FALSE(voxel.tree().flatColumns());
   EXPECT_TRUE(voxel.strategy().rotatedSweep);
   EXPECT_FALSE(voxel.strategy().flatSweep);
+  EXPECT_FALSE(voxel.strategy().flatUpright);
 }
 
 // The checker decides per map and box whether probing points inside the box pays after the

@@ -44,7 +44,7 @@ core::Pose at(double x, double y, double z, double yaw = 0.0, double roll = 0.0,
 // "fcl", "voxel" (its own strategy) or the voxel checker with one strategy forced: "walk" (no row
 // sweeps), "sweep" (both sweeps, after the upright hit maps), "sweepOnly" (both, no hit maps) and
 // "columns" (the cells by column in place of the walk, no upright hit maps) and "flat" (both
-// sweeps, the flat one for rotated boxes where the map is no higher than two bricks), each in the
+// sweeps in their flat forms where the map is no higher than two bricks), each in the
 // code for baseline x86-64 ("walk" and "sweepOnly") or, where the CPU has it, for x86-64-v3
 // ("voxel", "sweep", "columns" and "flat").
 class BothCheckers : public ::testing::TestWithParam<const char*> {
@@ -56,13 +56,14 @@ class BothCheckers : public ::testing::TestWithParam<const char*> {
       s.uprightSweep = s.rotatedSweep = name == "sweep" || name == "sweepOnly" || name == "flat";
       s.uprightMaps = name != "sweepOnly" && name != "columns";
       s.columns = name == "columns";
-      s.flatSweep = name == "flat";
+      s.flatSweep = s.flatUpright = name == "flat";
       s.x86v3 = s.x86v3 && (name == "sweep" || name == "flat");
       auto checker = std::make_unique<VoxelChecker>(map, box, s);
       // The test maps are small: they keep the dense bitmap (unless FCL sees no occupied cell), and
       // the flat columns where they are no higher than two bricks.
       if (!checker->tree().empty()) {
         s.flatSweep = s.flatSweep && checker->tree().flatColumns();
+        s.flatUpright = s.flatUpright && checker->tree().flatColumns();
         EXPECT_EQ(checker->strategy(), s);
       }
       return checker;

@@ -63,6 +63,9 @@ class VoxelChecker final : public CollisionChecker {
     // Other poses, on a map no higher than two bricks (VoxelTree::flatColumns()): the flat sweep
     // (box_sweep.hpp, all layers as one) in place of the rotated sweep; only with rotatedSweep.
     bool flatSweep = false;
+    // Yaw-only poses, on such a map: the upright sweep's flat form (box_sweep.hpp: the flat columns
+    // and each column's occupied layers); only with uprightSweep.
+    bool flatUpright = false;
     friend bool operator==(const Strategy&, const Strategy&) = default;
   };
 
