@@ -386,23 +386,35 @@ VOXBENCH_ALWAYS_INLINE bool forReachableRows(const VoxelTree& t, const Axes& axe
   return false;
 }
 
+// An upright box's footprint: its two horizontal axes (the box's x and y axes: they bound the rows
+// of every layer alike), the rows [j0, j1] it may touch and [c0j, c1j] it may overlap by more than
+// the margin, and layersC, cleared where no layer can be overlapped (given as the z range's).
+struct Footprint {
+  Axes axes;
+  int j0, j1, c0j, c1j;
+  bool layersC;
+  Footprint(const Query& q, const Bounds& bounds, bool layers) noexcept : layersC(layers) {
+    for (int m = 0; m < 2; ++m) {
+      const double L[3] = {q.R[0][m], q.R[1][m], 0.0};
+      axes.add(L, bounds.cr, q.B[m], true);
+    }
+    double jP0 = bounds.y.p0, jP1 = bounds.y.p1, jC0 = bounds.y.c0, jC1 = bounds.y.c1;
+    axes.narrowRows(0, jP0, jP1, jC0, jC1, layersC);
+    j0 = ceilWide(std::max(jP0, -1.0));
+    j1 = floorWide(std::min(jP1, 1e8));
+    c0j = ceilWide(std::max(jC0, -1.0));
+    c1j = floorWide(std::min(jC1, 1e8));
+  }
+};
+
 VOXBENCH_ALWAYS_INLINE Sweep upright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
-  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
-
-  // The footprint's two axes (the box's x and y axes, horizontal: they bound the rows of every
-  // layer alike).
-  Axes axes;
-  for (int m = 0; m < 2; ++m) {
-    const double L[3] = {q.R[0][m], q.R[1][m], 0.0};
-    axes.add(L, bounds.cr, q.B[m], true);
-  }
-  double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
-  bool layersC = z.c0 <= z.c1;
-  axes.narrowRows(0, jP0, jP1, jC0, jC1, layersC);
-  const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
-  const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
+  const Range &x = bounds.x, &z = bounds.z;
+  const Footprint f(q, bounds, z.c0 <= z.c1);
+  const Axes& axes = f.axes;
+  const int j0 = f.j0, j1 = f.j1, c0j = f.c0j, c1j = f.c1j;
+  const bool layersC = f.layersC;
 
   const int bx0 = x.p0 >> 3, nbx = (x.p1 >> 3) - bx0 + 1;
   const int shift = x.p0 & 7;
@@ -592,25 +604,19 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
 VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
-  const Range &x = bounds.x, &y = bounds.y, &z = bounds.z;
+  const Range &x = bounds.x, &z = bounds.z;
   const int k0 = z.p0, k1 = std::min(z.p1, t.denseLayers() - 1);
   if (k0 > k1) return Sweep::kFree;
-  Axes axes;
-  for (int m = 0; m < 2; ++m) {
-    const double L[3] = {q.R[0][m], q.R[1][m], 0.0};
-    axes.add(L, bounds.cr, q.B[m], true);
-  }
-  double jP0 = y.p0, jP1 = y.p1, jC0 = y.c0, jC1 = y.c1;
-  bool layersC = true;
-  axes.narrowRows(0, jP0, jP1, jC0, jC1, layersC);
-  const int j0 = ceilWide(std::max(jP0, -1.0)), j1 = floorWide(std::min(jP1, 1e8));
-  const int c0j = ceilWide(std::max(jC0, -1.0)), c1j = floorWide(std::min(jC1, 1e8));
+  const Footprint f(q, bounds, true);
+  const Axes& axes = f.axes;
+  const int j0 = f.j0, j1 = f.j1, c0j = f.c0j, c1j = f.c1j;
   if (j0 > j1) return Sweep::kFree;
   const int kb = k0 >> 3;  // the first layer of bricks
   const auto possible = static_cast<std::uint32_t>(bitRange(k0 - kb * 8, k1 - kb * 8));
   const auto certain =
-      layersC ? static_cast<std::uint32_t>(bitRange(std::max(z.c0, k0) - kb * 8, std::min(z.c1, k1) - kb * 8))
-              : 0u;
+      f.layersC
+          ? static_cast<std::uint32_t>(bitRange(std::max(z.c0, k0) - kb * 8, std::min(z.c1, k1) - kb * 8))
+          : 0u;
   const auto& o = t.denseOrigin();
   DeferredCells<64> deferred;
   const bool hit = forReachableRows(

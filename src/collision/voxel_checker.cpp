@@ -28,7 +28,6 @@ using detail::Query;
 // factory map (375 x 427 m at 0.05 m, 28 MiB for the ball and the cylinder) take 23% fewer
 // instructions a query but are 8% slower (their lookups miss the caches).
 constexpr std::size_t kHitMapBytes = std::size_t{8} << 20;
-constexpr std::size_t kHitMapWork = std::size_t{64} << 20;  // HitMap::build()'s default
 // The ball map keeps every brick (one load a lookup instead of two: HitMap's "Layout") where they
 // take at most this much: a full-3D query reads it up to 9 times (the centre and its core lattice).
 // `bench collision --voxel-only` against the table, in turns in one process: forest0 and geb079
@@ -128,7 +127,7 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     if (!strategy_.uprightSweep && !strategy_.columns) strategy_.uprightMaps = true;
     const double ball = std::min(B[0], std::min(B[1], B[2])), disc = std::min(B[0], B[1]);
     hitBall_ = HitMap::build(tree_, HitMap::Bound::kCertain, HitMap::Shape::kBall, ball - kMargin, 0.0,
-                             kHitMapBytes, kHitMapWork, HitMap::Index::kAuto, kDenseBallBytes);
+                             kHitMapBytes, HitMap::kDefaultWork, HitMap::Index::kAuto, kDenseBallBytes);
     // The upright maps, unless yaw-only poses go from the clearance field straight to the sweep
     // (which takes every box the strategy gives it).
     if (strategy_.uprightMaps) {

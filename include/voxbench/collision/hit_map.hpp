@@ -34,7 +34,7 @@
 // caller allows (build()'s maxDenseBytes), all of them are stored instead, in place of the table and
 // the bricks: a lookup then makes one load, and reads one line (the brick's word) where the table's
 // line and the brick's were two, at the cost of more memory (nav2's ball map: 0.13 -> 0.50 MiB;
-// `bench collision`'s ratio 4-7% higher on the forest maps, botanbot, geb079 and nav2).
+// the voxel checker keeps its ball map so where that takes at most 2 MiB: VoxelChecker).
 // Units of the padding beyond the map's unit bounds (bricks and superbricks at the far edges) are
 // clear, and contains() answers false outside the bounds before reading any table.
 #include <array>
@@ -76,6 +76,9 @@ class HitMap {
 
   HitMap() = default;
 
+  /// build()'s default bound on its work (word operations).
+  static constexpr std::size_t kDefaultWork = std::size_t{64} << 20;
+
   /// The map of `shape` (sizes in cells) over `tree`, with the smallest unit whose tables take at
   /// most `maxBytes` and whose build does at most `maxWork` word operations. Empty when the tree is
   /// empty, or no unit size fits, or (kCertain) no unit size shows any hit (the shape is smaller
@@ -83,7 +86,7 @@ class HitMap {
   /// `maxDenseBytes`: kAuto stores every brick where they take at most this (see "Layout").
   [[nodiscard]] static HitMap build(const VoxelTree& tree, Bound bound, Shape shape, double radius,
                                     double halfHeight, std::size_t maxBytes = std::size_t{16} << 20,
-                                    std::size_t maxWork = std::size_t{64} << 20, Index lookup = Index::kAuto,
+                                    std::size_t maxWork = kDefaultWork, Index lookup = Index::kAuto,
                                     std::size_t maxDenseBytes = 0);
 
   [[nodiscard]] bool empty() const noexcept { return top_.empty(); }
