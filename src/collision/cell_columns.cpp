@@ -36,7 +36,9 @@ CellColumns CellColumns::build(const VoxelTree& tree) {
   c.start_.assign(columns + 1, 0);
   forEachCell([&](int x, int y, int) { ++c.start_[column(x, y) + 1]; });
   for (std::size_t i = 0; i < columns; ++i) c.start_[i + 1] += c.start_[i];
-  c.cells_.resize(c.start_[columns]);
+  // kPrefetch entries more at the end: a column's first two cache lines are prefetched (collides())
+  // without asking where it ends.
+  c.cells_.resize(c.start_[columns] + kPrefetch);
   std::vector<std::uint32_t> next(c.start_.begin(), c.start_.end() - 1);
   forEachCell([&](int x, int y, int z) {
     c.cells_[next[column(x, y)]++] = static_cast<std::uint32_t>(z) << (2 * kBits) |
@@ -83,23 +85,25 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
   // An upright box's edge axes are the grid's and its own again, or degenerate (FCL pads their
   // reach, so they never separate it where those do not).
   const bool upright = q.R[0][2] == 0.0 && q.R[1][2] == 0.0 && q.R[2][0] == 0.0 && q.R[2][1] == 0.0;
-  // Edge axis e_a x v_m, unnormalized (length n): d . axis = d[a2] R[a1][m] - d[a1] R[a2][m].
+  // Edge axis e_a x v_m, unnormalized (length n <= 1): d . axis = d[a2] R[a1][m] - d[a1] R[a2][m].
+  // Its reach is grown and shrunk by the margin itself, not by n times it: at least the margin
+  // along the unit axis, with no square root (9 a query; factory map: 0.99 of the time).
   double edgeR1[9], edgeR2[9], edgeTouch[9], edgeOverlap[9];
-  // False when an edge axis is so short that FCL's padding of its reach (10 machine epsilons a
-  // term) could exceed the margin: no cell is then taken as overlapped.
+  // False when an edge axis is so short (n < 1e-3) that FCL's padding of its reach (10 machine
+  // epsilons a term) could exceed the margin: no cell is then taken as overlapped.
   bool certain = true;
   if (!upright) {
     for (int a = 0; a < 3; ++a) {
       const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
       for (int m = 0; m < 3; ++m) {
         const int i = 3 * a + m, m1 = (m + 1) % 3, m2 = (m + 2) % 3;
-        const double n = std::sqrt(q.R[a1][m] * q.R[a1][m] + q.R[a2][m] * q.R[a2][m]);
+        const double n2 = q.R[a1][m] * q.R[a1][m] + q.R[a2][m] * q.R[a2][m];
         const double reach = 0.5 * (q.Q[a1][m] + q.Q[a2][m]) + q.B[m1] * q.Q[a][m2] + q.B[m2] * q.Q[a][m1];
         edgeR1[i] = q.R[a1][m];
         edgeR2[i] = q.R[a2][m];
-        edgeTouch[i] = reach + kMargin * n;
-        edgeOverlap[i] = reach - kMargin * n;
-        certain = certain && n >= 1e-3;
+        edgeTouch[i] = reach + kMargin;
+        edgeOverlap[i] = reach - kMargin;
+        certain = certain && n2 >= 1e-6;
       }
     }
   }
@@ -107,7 +111,9 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
   const std::uint32_t keyHi = (static_cast<std::uint32_t>(hi[2] + 1) << (2 * kBits)) - 1;
   detail::DeferredCells<64> deferred;
   // The columns' starts, then their cells' first two cache lines, are all asked for before any is
-  // read (factory map: 5% faster).
+  // read (factory map: 5% faster). The second line whatever the column's size: a branch on that
+  // size waits for the next column's start to load, and mispredicts (factory map, in turns in one
+  // process: 0.90 of the time taken with the branch).
   const int cy0 = lo[1] / kSide, cy1 = hi[1] / kSide, cx0 = lo[0] / kSide, cx1 = hi[0] / kSide;
   for (int cy = cy0; cy <= cy1; ++cy) {
     const std::uint32_t* row = start_.data() + static_cast<std::size_t>(cy) * nx_;
@@ -117,9 +123,9 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
   for (int cy = cy0; cy <= cy1; ++cy) {
     const std::uint32_t* row = start_.data() + static_cast<std::size_t>(cy) * nx_;
     for (int cx = cx0; cx <= cx1; ++cx) {
-      const std::uint32_t b = row[cx], e = row[cx + 1];
-      __builtin_prefetch(cells_.data() + b);
-      if (e - b > 16) __builtin_prefetch(cells_.data() + b + 16);
+      const std::uint32_t* cells = cells_.data() + row[cx];
+      __builtin_prefetch(cells);
+      __builtin_prefetch(cells + kPrefetch);
     }
   }
   // Outward from the centre's column, where a hit is likeliest (factory map: 15% faster near

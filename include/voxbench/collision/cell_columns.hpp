@@ -40,6 +40,9 @@ class CellColumns {
   // Both copies' body (always inlined: each wrapper compiles it for its own target).
   [[nodiscard]] bool collidesBody(const detail::Query& q, detail::ExactCellTest& exact) const;
 
+  // A cache line of cells (the array ends with as many more entries).
+  static constexpr std::uint32_t kPrefetch = 64 / sizeof(std::uint32_t);
+
   int dims_[3] = {};
   unsigned nx_ = 0, ny_ = 0;  // columns per axis
   // First cell of column (x, y) at y nx_ + x; one entry more at the end.
