@@ -522,21 +522,13 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
 }
 
 // The occupied layers of the column of cells (i, j) (dense-relative) in the bricks of layers kb to
-// k1 >> 3 (at most VoxelTree::kFlatBricks), bit k - 8 kb: bit 8 (j % 8) + i % 8 of each word of its
-// one or two bricks. The flat sweeps read it for the cells a box may touch, where they tested the
-// layers one by one before (nav2: 74% of the columns hold one to three cells, 2.9 on average; 2.5%
-// faster).
+// k1 >> 3 (at most VoxelTree::kFlatBricks), bit k - 8 kb, from VoxelTree::flatLayers(). The flat
+// sweeps read it for the cells a box may touch, where they tested the layers one by one before
+// (nav2: 74% of the columns hold one to three cells, 2.9 on average; 2.5% faster). One load where
+// the bricks' eight words each gave one bit (nav2: 0.973-0.976 of the time, in turns in one process).
 inline std::uint32_t columnLayers(const VoxelTree& t, int i, int j, int kb, int k1) noexcept {
-  const unsigned bit = static_cast<unsigned>(((j & 7) << 3) | (i & 7));
-  std::uint32_t layers = 0;
-  for (int bz = kb; bz <= (k1 >> 3); ++bz) {
-    const std::uint64_t* w =
-        t.denseBrick(static_cast<unsigned>(i >> 3), static_cast<unsigned>(j >> 3), static_cast<unsigned>(bz));
-    std::uint32_t m = 0;
-    for (int l = 0; l < 8; ++l) m |= static_cast<std::uint32_t>((w[l] >> bit) & 1u) << l;
-    layers |= m << ((bz - kb) * 8);
-  }
-  return layers;
+  const int bits = 8 * ((k1 >> 3) - kb + 1);  // at most 16
+  return (t.flatLayers(static_cast<unsigned>(i), static_cast<unsigned>(j)) >> (8 * kb)) & ((1u << bits) - 1u);
 }
 
 // The flat sweep, for maps no higher than VoxelTree::kFlatBricks bricks: the map's layers within

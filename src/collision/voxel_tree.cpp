@@ -333,6 +333,29 @@ VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
         }
       }
     }
+    if (flat) {
+      // The columns' layers, by column of bricks that holds a cell (block 0: the others').
+      static_assert(kFlatBricks * 8 <= 16, "a column's layers in 16 bits");
+      t.flatLayerBlocks_.assign(t.flat_.size(), 0);
+      t.flatLayers_.assign(64, 0);
+      for (unsigned by = 0; by < t.denseBricks_[1]; ++by) {
+        for (unsigned bx = 0; bx < t.denseBricks_[0]; ++bx) {
+          const std::size_t column = std::size_t{by} * t.denseBricks_[0] + bx;
+          if (t.flat_[column] == 0) continue;
+          const std::size_t first = t.flatLayers_.size();
+          t.flatLayerBlocks_[column] = static_cast<std::uint32_t>(first / 64);
+          t.flatLayers_.resize(first + 64, 0);
+          for (unsigned bz = 0; bz < t.denseBricks_[2]; ++bz) {
+            const std::uint64_t* w = t.denseBrick(bx, by, bz);
+            for (unsigned k = 0; k < 8; ++k) {
+              for (std::uint64_t bits = w[k]; bits != 0; bits &= bits - 1)
+                t.flatLayers_[first + static_cast<std::size_t>(std::countr_zero(bits))] |=
+                    static_cast<std::uint16_t>(1u << (bz * 8 + k));
+            }
+          }
+        }
+      }
+    }
   } else {
     t.denseBricks_ = {};
   }
@@ -386,6 +409,8 @@ std::size_t VoxelTree::memoryBytes() const noexcept {
   bytes += (dense_.capacity() + summary_.capacity() + layerSummary_.capacity() + flat_.capacity() +
             flatSummary_.capacity()) *
            sizeof(std::uint64_t);
+  bytes +=
+      flatLayerBlocks_.capacity() * sizeof(std::uint32_t) + flatLayers_.capacity() * sizeof(std::uint16_t);
   for (const auto& b : boundaries_) bytes += b.capacity() * sizeof(double);
   // unordered_map: a bucket pointer each, and a node (next pointer + key + value, rounded) per leaf.
   bytes += coarseLeaves_.bucket_count() * sizeof(void*) + coarseLeaves_.size() * 32;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -199,6 +200,46 @@ TEST(VoxelTree, OccupiedBricksMarksTheBricksThatHoldACell) {
     EXPECT_GT(runs, 1000u);
     EXPECT_GT(layers, 100u);
   }
+}
+
+TEST(VoxelTree, FlatLayersHoldEveryColumnsOccupiedLayersOnASlab) {
+  // 15 layers (two bricks): random cells, and a solid block whose columns hold many layers each.
+  auto slab = std::make_shared<octomap::OcTree>(kRes);
+  std::set<Cell> cells;
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> xy(0, 69), z(0, 14);
+  for (int n = 0; n < 900; ++n) cells.insert({xy(rng), xy(rng), z(rng)});
+  for (int i = 30; i < 36; ++i) {
+    for (int j = 40; j < 43; ++j) {
+      for (int k = 3; k < 13; ++k) cells.insert({i, j, k});
+    }
+  }
+  cells.insert({0, 0, 0});
+  cells.insert({69, 69, 14});
+  for (const Cell& c : cells) occupy(*slab, c[0], c[1], c[2]);
+  slab->updateInnerOccupancy();
+  const env::Map map(slab, "slab", "OcTree");
+  const VoxelTree t = VoxelTree::build(map.tree());
+  ASSERT_TRUE(t.flatColumns());
+  ASSERT_EQ(t.denseLayers(), 15);
+  // Each column's layers from the cells themselves.
+  const unsigned nx = t.denseBricks()[0] * 8, ny = t.denseBricks()[1] * 8;  // the bricks' columns
+  std::vector<std::uint32_t> want(std::size_t{nx} * ny, 0);
+  for (const Cell& c : cells) {
+    const Cell u = toTree(t, *slab, c);
+    const int i = u[0] - t.denseOrigin()[0], j = u[1] - t.denseOrigin()[1], k = u[2] - t.denseOrigin()[2];
+    ASSERT_TRUE(i >= 0 && j >= 0 && k >= 0 && k < 15);
+    want[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)] |= 1u << k;
+  }
+  std::size_t tall = 0;
+  for (unsigned j = 0; j < ny; ++j) {
+    for (unsigned i = 0; i < nx; ++i) {
+      const std::uint32_t w = want[std::size_t{j} * nx + i];
+      ASSERT_EQ(t.flatLayers(i, j), w) << "column " << i << "," << j;
+      tall += std::popcount(w) >= 10 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(tall, 18u);  // the block's 6 x 3 columns
 }
 
 TEST(VoxelTree, CoarseLeafReturnsThePrunedCubeOfItsCells) {

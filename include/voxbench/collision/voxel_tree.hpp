@@ -14,7 +14,8 @@
 //   denseBrick()       - the dense bitmap of the occupied cells' bounds, in 8^3-cell bricks, when
 //                        small; occupiedBricks(): one bit per brick that holds a cell.
 //   flatColumn()       - on a map no higher than two bricks, the OR of each column of bricks'
-//                        layers, for the flat sweep.
+//                        layers, for the flat sweep;
+//   flatLayers()       - and each column of cells' occupied layers, for the same.
 //
 // What counts as occupied (read from fcl/geometry/octree/octree-inl.h and
 // fcl/narrowphase/detail/traversal/octree/octree_solver-inl.h, FCL 0.7):
@@ -189,6 +190,13 @@ class VoxelTree {
   [[nodiscard]] const std::uint64_t* flatColumn(unsigned bx, unsigned by) const noexcept {
     return flat_.data() + static_cast<std::size_t>(by) * denseBricks_[0] + bx;
   }
+  /// On such a map, the occupied layers of the column of cells (i, j) (dense-relative, inside the
+  /// bitmap): bit k for cell (i, j, k). One load, where the bricks' words hold them one by one.
+  [[nodiscard]] std::uint32_t flatLayers(unsigned i, unsigned j) const noexcept {
+    const std::uint32_t block =
+        flatLayerBlocks_[static_cast<std::size_t>(j >> 3) * denseBricks_[0] + (i >> 3)];
+    return flatLayers_[std::size_t{block} * 64 + (((j & 7u) << 3) | (i & 7u))];
+  }
   /// For occupiedBricks(row, bx, n): bit bx of flatSummaryRow(by) is set when flatColumn(bx, by)
   /// holds a cell; the next by's is summaryWords() further.
   [[nodiscard]] const std::uint64_t* flatSummaryRow(unsigned by) const noexcept {
@@ -293,7 +301,11 @@ class VoxelTree {
   std::vector<std::uint64_t> layerSummary_;  // one bit per brick and layer of cells (layerSummaryRow())
   std::vector<std::uint64_t> flat_;          // per column of bricks, the OR of its layers (flatColumn())
   std::vector<std::uint64_t> flatSummary_;   // one bit per column of bricks holding a cell
-  unsigned summaryWords_ = 0;                // words per (by, bz) row of summary_
+  // flatLayers(): per column of bricks, its block of 64 columns' layers in flatLayers_ (block 0,
+  // all clear, for the columns of bricks that hold no cell).
+  std::vector<std::uint32_t> flatLayerBlocks_;
+  std::vector<std::uint16_t> flatLayers_;
+  unsigned summaryWords_ = 0;  // words per (by, bz) row of summary_
   std::array<int, 3> denseLo_{};
   std::array<unsigned, 3> denseDims_{};    // cells covered, per axis
   std::array<unsigned, 3> denseBricks_{};  // bricks per axis
