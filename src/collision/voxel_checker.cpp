@@ -146,6 +146,18 @@ VoxelChecker::VoxelChecker(const env::Map& map, const core::BoxSize& box, const 
     const double uprightCore[3] = {B[0] - disc, B[1] - disc, 0.0};
     ballCoreCount_ = coreLattice(ballCore, ballCore_);
     uprightCoreCount_ = coreLattice(uprightCore, uprightCore_);
+    // A yaw-only box that the walk takes (no upright sweep) also asks the ball map at the core
+    // points whose ball reaches more than a cell beyond the upright cylinder: a square box's
+    // corners, which no cylinder inside it reaches (freiburg, whose box is too wide for the sweeps:
+    // 0.976 of the time, in turns in one process; the yaw-only hits left to the walk took 2,100-2,300
+    // TSC ticks each, twice a full-3D pose's).
+    if (!hitBall_.empty() && !hitUpright_.empty()) {
+      for (int i = 0; i < ballCoreCount_; ++i) {
+        const auto& d = ballCore_[static_cast<std::size_t>(i)];
+        if (std::sqrt(d[0] * d[0] + d[1] * d[1]) + ball > disc + 1.0 && d[2] == 0.0)
+          uprightBallCore_[static_cast<std::size_t>(uprightBallCoreCount_++)] = d;
+      }
+    }
   }
   // Probes cost a few bit tests (or tree walks) on every query that gets that far, and save a walk
   // when they find a hit: they are used where they find one on at least 30% of the poses that the
@@ -241,7 +253,10 @@ VOXBENCH_ALWAYS_INLINE bool VoxelChecker::coreHits(bool upright, const double u[
                                                    const double R[3][3]) const noexcept {
   // R is a rotation about z when upright: the cylinder stays upright, and the offsets (z = 0) keep
   // u[2] bit for bit.
-  if (upright) return hitUpright_.containsAny<X86V3>(u, R, uprightCore_.data(), uprightCoreCount_);
+  if (upright)
+    return hitUpright_.containsAny<X86V3>(u, R, uprightCore_.data(), uprightCoreCount_) ||
+           (uprightBallCoreCount_ > 0 &&
+            hitBall_.containsAny<X86V3>(u, R, uprightBallCore_.data(), uprightBallCoreCount_));
   if (!ballIsCell_)
     return !hitBall_.empty() && hitBall_.containsAny<X86V3>(u, R, ballCore_.data(), ballCoreCount_);
   for (int i = 0; i < ballCoreCount_; ++i) {

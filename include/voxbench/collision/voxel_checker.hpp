@@ -140,9 +140,10 @@ class VoxelChecker final : public CollisionChecker {
   CellColumns columns_;
   bool ballIsCell_ = false;  // the inscribed ball reaches no other cell: probe tree_.occupied() instead
   // Centres, in body coordinates (cells), of the inscribed ball (cylinder) translated within the
-  // box: probed after the box's centre, with the rotation.
-  std::array<std::array<double, 3>, 26> ballCore_{}, uprightCore_{};
-  int ballCoreCount_ = 0, uprightCoreCount_ = 0;
+  // box: probed after the box's centre, with the rotation; uprightBallCore_: those of the ball's
+  // that reach beyond the cylinder, probed for yaw-only boxes too.
+  std::array<std::array<double, 3>, 26> ballCore_{}, uprightCore_{}, uprightBallCore_{};
+  int ballCoreCount_ = 0, uprightCoreCount_ = 0, uprightBallCoreCount_ = 0;
   double radius_ = 0.0;                     // half the box diagonal, m
   double slack_ = 0.0;                      // clearance margin against rounding, m
   double invRes_ = 0.0;                     // cells per metre
