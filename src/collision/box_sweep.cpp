@@ -521,16 +521,6 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
   return bandHits(t, band, x.p0, 0, -1, exact) ? Sweep::kHit : Sweep::kFree;
 }
 
-// The occupied layers of the column of cells (i, j) (dense-relative) in the bricks of layers kb to
-// k1 >> 3 (at most VoxelTree::kFlatBricks), bit k - 8 kb, from VoxelTree::flatLayers(). The flat
-// sweeps read it for the cells a box may touch, where they tested the layers one by one before
-// (nav2: 74% of the columns hold one to three cells, 2.9 on average; 2.5% faster). One load where
-// the bricks' eight words each gave one bit (nav2: 0.973-0.976 of the time, in turns in one process).
-inline std::uint32_t columnLayers(const VoxelTree& t, int i, int j, int kb, int k1) noexcept {
-  const int bits = 8 * ((k1 >> 3) - kb + 1);  // at most 16
-  return (t.flatLayers(static_cast<unsigned>(i), static_cast<unsigned>(j)) >> (8 * kb)) & ((1u << bits) - 1u);
-}
-
 // The flat sweep, for maps no higher than VoxelTree::kFlatBricks bricks: the map's layers within
 // the box's reach as one layer of tall cells, whose bits are the OR of their columns' layers
 // (VoxelTree::flatColumn()). A tall cell holds every occupied cell of its column in those layers,
@@ -558,8 +548,7 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
   const auto& o = t.denseOrigin();
   bool edgesAdded = false;
   DeferredCells<64> deferred;
-  const int kb = k0 >> 3;  // the first layer of bricks
-  const auto kLayers = static_cast<std::uint32_t>(bitRange(k0 - kb * 8, k1 - kb * 8));
+  const auto kLayers = static_cast<std::uint32_t>(bitRange(k0, k1));  // of VoxelTree::flatLayers()
   const bool hit = forReachableRows(
       t, axes, bounds, t.flatSummaryRow(static_cast<unsigned>(j0 >> 3)),
       t.flatColumn(static_cast<unsigned>(bx0), static_cast<unsigned>(j0 >> 3)), 1, t.denseBricks()[0], j0, j1,
@@ -569,9 +558,14 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
         for (std::uint64_t touch = touched(axes, edgesAdded, q, bounds, j, tall, bits, cLo, cHi); touch != 0;
              touch &= touch - 1) {
           const int i = x.p0 + std::countr_zero(touch);
-          for (std::uint32_t layers = columnLayers(t, i, j, kb, k1) & kLayers; layers != 0;
-               layers &= layers - 1) {
-            const int k = kb * 8 + std::countr_zero(layers);
+          // Its occupied layers in one load (VoxelTree::flatLayers(); nav2: 0.973-0.976 of the time
+          // taken when each of its bricks' eight words gave a bit), so that only its occupied cells
+          // are visited (nav2: 74% of the columns hold one to three cells, 2.9 on average; 2.5%
+          // faster than testing each layer).
+          for (std::uint32_t layers =
+                   t.flatLayers(static_cast<unsigned>(i), static_cast<unsigned>(j)) & kLayers;
+               layers != 0; layers &= layers - 1) {
+            const int k = std::countr_zero(layers);
             const bool gridC =
                 (i >= x.c0) & (i <= x.c1) & (j >= y.c0) & (j <= y.c1) & (k >= z.c0) & (k <= z.c1);
             const int c = axes.classify(i, j, k, gridC);
@@ -589,7 +583,7 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
 // The upright sweep on a map no higher than VoxelTree::kFlatBricks bricks: the rows' words come from
 // the flat columns (all layers ORed: one word per column of bricks, where the upright sweep reads
 // the bricks of every layer of bricks the box reaches), and each column the footprint may touch is
-// then placed by its occupied layers (columnLayers()). The box is a prism, so a cell is overlapped
+// then placed by its occupied layers (VoxelTree::flatLayers()). The box is a prism, so a cell is overlapped
 // by more than the margin where its column is on the footprint's axes and its layer is within the
 // box's z range shrunk by it: a hit; the cells of the columns it may touch in the layers it may
 // touch are otherwise left for FCL's test (within the margin of touching on one of those axes).
@@ -603,12 +597,10 @@ VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, Exa
   const Axes& axes = f.axes;
   const int j0 = f.j0, j1 = f.j1, c0j = f.c0j, c1j = f.c1j;
   if (j0 > j1) return Sweep::kFree;
-  const int kb = k0 >> 3;  // the first layer of bricks
-  const auto possible = static_cast<std::uint32_t>(bitRange(k0 - kb * 8, k1 - kb * 8));
+  // Layers of VoxelTree::flatLayers() the box may touch, and overlap by more than the margin.
+  const auto possible = static_cast<std::uint32_t>(bitRange(k0, k1));
   const auto certain =
-      f.layersC
-          ? static_cast<std::uint32_t>(bitRange(std::max(z.c0, k0) - kb * 8, std::min(z.c1, k1) - kb * 8))
-          : 0u;
+      f.layersC ? static_cast<std::uint32_t>(bitRange(std::max(z.c0, k0), std::min(z.c1, k1))) : 0u;
   const auto& o = t.denseOrigin();
   DeferredCells<64> deferred;
   const bool hit = forReachableRows(
@@ -620,10 +612,10 @@ VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, Exa
         const std::uint64_t overlapped = j >= c0j && j <= c1j ? bounds.cells(cLo, cHi) : 0;
         for (std::uint64_t touch = bits & bounds.cells(pLo, pHi); touch != 0; touch &= touch - 1) {
           const int b = std::countr_zero(touch), i = x.p0 + b;
-          const std::uint32_t layers = columnLayers(t, i, j, kb, k1);
+          const std::uint32_t layers = t.flatLayers(static_cast<unsigned>(i), static_cast<unsigned>(j));
           if (((overlapped >> b) & 1u) != 0 && (layers & certain) != 0) return true;
           for (std::uint32_t m = layers & possible; m != 0; m &= m - 1) {
-            const int cell[3] = {i + o[0], j + o[1], kb * 8 + std::countr_zero(m) + o[2]};
+            const int cell[3] = {i + o[0], j + o[1], std::countr_zero(m) + o[2]};
             if (deferred.add(cell, exact)) return true;
           }
         }
