@@ -17,9 +17,9 @@
 
 #include "command.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
-#include "voxbench/collision/pose_file.hpp"
-#include "voxbench/collision/pose_sampler.hpp"
-#include "voxbench/collision/synthetic_map.hpp"
+#include "voxbench/collision/tools/pose_file.hpp"
+#include "voxbench/collision/tools/pose_sampler.hpp"
+#include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
 #include "voxbench/env/map.hpp"
 

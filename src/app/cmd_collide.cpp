@@ -5,7 +5,7 @@
 
 #include "command.hpp"
 #include "voxbench/collision/checker.hpp"
-#include "voxbench/collision/pose_file.hpp"
+#include "voxbench/collision/tools/pose_file.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::app {

@@ -8,10 +8,10 @@
 
 #include <octomap/OcTree.h>
 
-#include "box_query.hpp"
-#include "box_sweep.hpp"
-#include "isa.hpp"
-#include "tree_walk.hpp"
+#include "voxel/box_query.hpp"
+#include "voxel/box_sweep.hpp"
+#include "voxel/isa.hpp"
+#include "voxel/tree_walk.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {

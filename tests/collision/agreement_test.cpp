@@ -9,7 +9,7 @@
 #include <octomap/OcTree.h>
 
 #include "voxbench/collision/fcl_checker.hpp"
-#include "voxbench/collision/pose_sampler.hpp"
+#include "voxbench/collision/tools/pose_sampler.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
 #include "voxbench/env/map.hpp"
 

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "voxbench/collision/checker.hpp"
-#include "voxbench/collision/synthetic_map.hpp"
+#include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {

@@ -9,12 +9,12 @@
 #include <random>
 #include <vector>
 
-#include "voxbench/collision/distance_field.hpp"
+#include "voxel/distance_field.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
-#include "voxbench/collision/pose_sampler.hpp"
-#include "voxbench/collision/synthetic_map.hpp"
+#include "voxbench/collision/tools/pose_sampler.hpp"
+#include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {

@@ -12,9 +12,9 @@
 #include <random>
 #include <vector>
 
-#include "voxbench/collision/hit_map.hpp"
-#include "voxbench/collision/synthetic_map.hpp"
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel/hit_map.hpp"
+#include "voxbench/collision/tools/synthetic_map.hpp"
+#include "voxel/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "voxbench/collision/pose_file.hpp"
+#include "voxbench/collision/tools/pose_file.hpp"
 
 namespace voxbench::collision {
 namespace {

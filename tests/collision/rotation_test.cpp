@@ -1,11 +1,11 @@
-// The voxel checker's fast rotation (src/collision/rotation.hpp) against libm: the classification
+// The voxel checker's fast rotation (src/collision/voxel/rotation.hpp) against libm: the classification
 // margin (1e-6 cells) relies on its error bound.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "rotation.hpp"
+#include "voxel/rotation.hpp"
 
 namespace voxbench::collision::detail {
 namespace {

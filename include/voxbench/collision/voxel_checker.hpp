@@ -34,11 +34,11 @@
 //      the margin.
 #include <chrono>
 
-#include "voxbench/collision/cell_columns.hpp"
+#include "voxel/cell_columns.hpp"
 #include "voxbench/collision/checker.hpp"
-#include "voxbench/collision/distance_field.hpp"
-#include "voxbench/collision/hit_map.hpp"
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel/distance_field.hpp"
+#include "voxel/hit_map.hpp"
+#include "voxel/voxel_tree.hpp"
 
 namespace voxbench::collision {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel_tree.hpp"
 
 namespace voxbench::collision {
 

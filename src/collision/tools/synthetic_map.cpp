@@ -1,4 +1,4 @@
-#include "voxbench/collision/synthetic_map.hpp"
+#include "voxbench/collision/tools/synthetic_map.hpp"
 
 #include <octomap/OcTree.h>
 

@@ -1,10 +1,10 @@
-#include "voxbench/collision/distance_field.hpp"
+#include "distance_field.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel_tree.hpp"
 
 namespace voxbench::collision {
 

@@ -1,4 +1,4 @@
-#include "voxbench/collision/cell_columns.hpp"
+#include "cell_columns.hpp"
 
 #include <algorithm>
 #include <bit>

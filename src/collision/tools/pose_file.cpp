@@ -1,4 +1,4 @@
-#include "voxbench/collision/pose_file.hpp"
+#include "voxbench/collision/tools/pose_file.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "voxbench/collision/pose_sampler.hpp"
+#include "voxbench/collision/tools/pose_sampler.hpp"
 
 #include <octomap/OcTree.h>
 

@@ -1,4 +1,4 @@
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel_tree.hpp"
 
 #include <octomap/OcTree.h>
 

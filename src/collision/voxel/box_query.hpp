@@ -12,7 +12,7 @@
 #include "box_box_sat.hpp"
 #include "isa.hpp"
 #include "rotation.hpp"
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel_tree.hpp"
 #include "voxbench/core/geometry.hpp"
 
 namespace voxbench::collision::detail {

@@ -1,4 +1,4 @@
-#include "voxbench/collision/hit_map.hpp"
+#include "hit_map.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <iterator>
 
-#include "voxbench/collision/voxel_tree.hpp"
+#include "voxel_tree.hpp"
 
 namespace voxbench::collision {
 
