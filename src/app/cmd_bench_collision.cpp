@@ -135,40 +135,89 @@ void printKinds(const std::vector<collision::PoseSample>& poses, const std::vect
 }
 
 // The strategy's name as `bench collision` prints it.
-std::string strategyName(const collision::VoxelChecker::Strategy& st) {
-  std::string name = st.uprightSweep
-                         ? (std::string(st.flatUpright ? "upright sweep (flat)" : "upright sweep") +
-                            (st.uprightMaps ? "" : ", no maps"))
+std::string strategyName(const collision::VoxelStrategy& st) {
+  using collision::Fallback, collision::RotatedPath, collision::UprightMaps, collision::YawOnlyPath;
+  const bool maps = st.uprightMaps == UprightMaps::kAsked, columns = st.fallback == Fallback::kColumns;
+  std::string name = st.yawOnly != YawOnlyPath::kWalk
+                         ? (std::string(st.yawOnly == YawOnlyPath::kFlatSweep ? "upright sweep (flat)"
+                                                                              : "upright sweep") +
+                            (maps ? "" : ", no maps"))
                          : "";
-  if (st.rotatedSweep)
-    name += std::string(name.empty() ? "rotated sweep" : " + rotated") + (st.flatSweep ? " (flat)" : "");
+  if (st.rotated != RotatedPath::kWalk)
+    name += std::string(name.empty() ? "rotated sweep" : " + rotated") +
+            (st.rotated == RotatedPath::kFlatSweep ? " (flat)" : "");
   if (name.empty()) {
-    name = st.columns ? (st.uprightMaps ? "columns" : "columns, no maps") : "walk";
-  } else if (st.columns) {
+    name = columns ? (maps ? "columns" : "columns, no maps") : "walk";
+  } else if (columns) {
     name += " + columns";
   }
-  return name + (st.x86v3 ? ", x86-64-v3" : ", baseline x86-64");
+  return name + (st.code == collision::Code::kX86V3 ? ", x86-64-v3" : ", baseline x86-64");
+}
+
+// What the voxel checker built and chose (`memory`: its memoryBytes()).
+void printVoxelReport(const collision::VoxelCheckerReport& r, std::size_t memory) {
+  using collision::RotatedPath, collision::YawOnlyPath;
+  std::printf("voxel build:      %.1f ms\n", std::chrono::duration<double, std::milli>(r.buildTime).count());
+  std::printf("voxel memory:     %.2f MiB (%zu occupied cells, %zu blocks of 4^3", mib(memory), r.occupiedCells,
+              r.blocks);
+  for (std::size_t level = 0; level < r.nodes.size(); ++level) {
+    std::printf(", %zu nodes of %d^3", r.nodes[level], r.nodeSides[level]);
+  }
+  std::printf(", root %d x %d x %d)\n", r.rootDims[0], r.rootDims[1], r.rootDims[2]);
+  const auto& st = r.strategy;
+  const bool maps = st.uprightMaps == collision::UprightMaps::kAsked;
+  const bool flatUpright = st.yawOnly == YawOnlyPath::kFlatSweep;
+  std::printf(
+      "                  dense bitmap: %s, probes: %s, row sweep: yaw-only %s, rotated %s; code: %s\n",
+      r.denseBitmap ? "yes" : "no (too large)", r.probes ? "yes" : "no",
+      st.yawOnly == YawOnlyPath::kWalk
+          ? "no"
+          : (maps ? (flatUpright ? "yes (flat, after the hit maps)" : "yes (after the hit maps)")
+                  : (flatUpright ? "yes (flat, no hit maps)" : "yes (no hit maps)")),
+      st.rotated == RotatedPath::kWalk ? "no" : (st.rotated == RotatedPath::kFlatSweep ? "yes (flat)" : "yes"),
+      st.code == collision::Code::kX86V3 ? "x86-64-v3" : "baseline x86-64");
+  if (st.fallback == collision::Fallback::kColumns) {
+    std::printf(
+        "cell columns:     %d x %d cells (cells far apart: %.2f a block), %.2f MiB, in place of the walk\n",
+        r.columnSide, r.columnSide,
+        static_cast<double>(r.occupiedCells) / static_cast<double>(std::max<std::size_t>(r.blocks, 1)),
+        mib(r.columnsBytes));
+  }
+  std::printf(
+      "clearance:        %d^3-cell blocks (%.3f m), %zu distinct tiles of 8^3 blocks, %.2f MiB (field %.2f MiB)\n",
+      r.clearBlock, r.clearBlock * r.resolution, r.clearTiles, mib(r.clearBitsBytes), mib(r.distanceFieldBytes));
+  auto hitMap = [](const collision::VoxelCheckerReport::HitMapReport& h) {
+    return !h.present ? std::string("none")
+                      : std::to_string(h.cellsPerUnit) + "-cell units, " +
+                            std::to_string(mib(h.bytes)).substr(0, 4) + " MiB" +
+                            (h.everyBrick ? " (every brick)" : "");
+  };
+  std::printf("hit maps:         inscribed ball: %s; upright cylinder: %s; circumscribed upright: %s\n",
+              hitMap(r.ball).c_str(), hitMap(r.upright).c_str(), hitMap(r.nearUpright).c_str());
 }
 
 // Times the voxel checker under every strategy, in turns on the same poses (the default one's
 // checker is `voxel`); false when two of them disagree on a pose.
 bool compareStrategies(const env::Map& map, const core::BoxSize& box, const collision::VoxelChecker& voxel,
                        const std::vector<collision::PoseSample>& poses) {
-  using Strategy = collision::VoxelChecker::Strategy;
-  const bool v3 = collision::x86v3Available();
-  std::vector<Strategy> all = {{false, true, false},
-                               {true, true, false},
-                               {true, false, false},
-                               {false, true, true},
-                               {true, true, true},
-                               {true, false, true},
-                               {false, true, false, v3, true},
-                               {false, false, false, v3, true},
-                               {false, true, true, v3, false, true},
-                               {true, true, true, v3, false, true}};
-  Strategy baseline = voxel.strategy();  // the default in the other code
-  baseline.x86v3 = !baseline.x86v3 && v3;
-  all.push_back(baseline);
+  using collision::Fallback, collision::RotatedPath, collision::UprightMaps, collision::YawOnlyPath;
+  using Strategy = collision::VoxelStrategy;
+  constexpr auto kSkipped = UprightMaps::kSkipped;
+  std::vector<Strategy> all = {
+      {},  // the walk
+      {.yawOnly = YawOnlyPath::kSweep},
+      {.yawOnly = YawOnlyPath::kSweep, .uprightMaps = kSkipped},
+      {.rotated = RotatedPath::kSweep},
+      {.yawOnly = YawOnlyPath::kSweep, .rotated = RotatedPath::kSweep},
+      {.yawOnly = YawOnlyPath::kSweep, .rotated = RotatedPath::kSweep, .uprightMaps = kSkipped},
+      {.fallback = Fallback::kColumns},
+      {.fallback = Fallback::kColumns, .uprightMaps = kSkipped},
+      {.rotated = RotatedPath::kFlatSweep},
+      {.yawOnly = YawOnlyPath::kSweep, .rotated = RotatedPath::kFlatSweep},
+  };
+  Strategy other = voxel.strategy();  // the default in the other code
+  other.code = other.code == collision::Code::kX86V3 ? collision::Code::kBaseline : collision::Code::kX86V3;
+  all.push_back(other);
   std::vector<std::unique_ptr<collision::VoxelChecker>> own;
   std::vector<const collision::CollisionChecker*> checkers{&voxel};
   std::vector<std::string> names{strategyName(voxel.strategy()) + " (default)"};
@@ -270,50 +319,13 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
     std::printf("box:              %.3f x %.3f x %.3f m\n", box->x, box->y, box->z);
 
     auto built = std::make_unique<collision::VoxelChecker>(*map, box.value());
-    if (opt->baselineCode && built->strategy().x86v3) {  // the same strategy in the other code
-      collision::VoxelChecker::Strategy st = built->strategy();
-      st.x86v3 = false;
+    if (opt->baselineCode && built->strategy().code == collision::Code::kX86V3) {  // the same, other code
+      collision::VoxelStrategy st = built->strategy();
+      st.code = collision::Code::kBaseline;
       built = std::make_unique<collision::VoxelChecker>(*map, box.value(), st);
     }
     const collision::VoxelChecker& voxel = *built;
-    const auto& t = voxel.tree();
-    std::printf("voxel build:      %.1f ms\n",
-                std::chrono::duration<double, std::milli>(voxel.buildTime()).count());
-    std::printf("voxel memory:     %.2f MiB (%zu occupied cells, %zu blocks of 4^3", mib(voxel.memoryBytes()),
-                t.occupiedCells(), t.blockCount());
-    for (int level = 1; level <= t.top(); ++level) {
-      std::printf(", %zu nodes of %d^3", t.nodeCount(level), collision::VoxelTree::side(level));
-    }
-    std::printf(", root %d x %d x %d)\n", t.rootDims()[0], t.rootDims()[1], t.rootDims()[2]);
-    const auto& st = voxel.strategy();
-    std::printf(
-        "                  dense bitmap: %s, probes: %s, row sweep: yaw-only %s, rotated %s; code: %s\n",
-        t.denseBitmap() ? "yes" : "no (too large)", voxel.probes() ? "yes" : "no",
-        !st.uprightSweep ? "no"
-        : st.uprightMaps ? (st.flatUpright ? "yes (flat, after the hit maps)" : "yes (after the hit maps)")
-                         : (st.flatUpright ? "yes (flat, no hit maps)" : "yes (no hit maps)"),
-        !st.rotatedSweep ? "no" : (st.flatSweep ? "yes (flat)" : "yes"),
-        st.x86v3 ? "x86-64-v3" : "baseline x86-64");
-    if (st.columns) {
-      std::printf(
-          "cell columns:     %d x %d cells (cells far apart: %.2f a block), %.2f MiB, in place of the walk\n",
-          collision::CellColumns::kSide, collision::CellColumns::kSide,
-          static_cast<double>(t.occupiedCells()) /
-              static_cast<double>(std::max<std::size_t>(t.blockCount(), 1)),
-          mib(voxel.columns().memoryBytes()));
-    }
-    std::printf("clearance:        %d^3-cell blocks (%.3f m), %zu distinct tiles of 8^3 blocks, %.2f MiB\n",
-                voxel.clearBlock(), voxel.clearBlock() * t.resolution(), voxel.clearBits().tileCount(),
-                mib(voxel.clearBits().memoryBytes()));
-    auto hitMap = [](const collision::HitMap& h) {
-      return h.empty() ? std::string("none")
-                       : std::to_string(h.cellsPerUnit()) + "-cell units, " +
-                             std::to_string(mib(h.memoryBytes())).substr(0, 4) + " MiB" +
-                             (h.layout().dense ? " (every brick)" : "");
-    };
-    std::printf("hit maps:         inscribed ball: %s; upright cylinder: %s; circumscribed upright: %s\n",
-                hitMap(voxel.hitBall()).c_str(), hitMap(voxel.hitUpright()).c_str(),
-                hitMap(voxel.nearUpright()).c_str());
+    printVoxelReport(voxel.report(), voxel.memoryBytes());
     std::fflush(stdout);
     if (opt->poses == 0) {
       exitCode = kExitOk;

@@ -4,6 +4,7 @@ add_library(voxbench_collision STATIC
   factory.cpp
   fcl_checker.cpp
   voxel_checker.cpp
+  voxel/engine.cpp
   voxel/voxel_tree.cpp
   voxel/distance_field.cpp
   voxel/hit_map.cpp
@@ -11,7 +12,7 @@ add_library(voxbench_collision STATIC
   voxel/tree_walk.cpp
   voxel/cell_columns.cpp)
 target_include_directories(voxbench_collision PUBLIC ${PROJECT_SOURCE_DIR}/include
-                           PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # TEMPORARY until VoxelChecker hides its internals
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(voxbench_collision PUBLIC cxx_std_20)
 # No fused multiply-adds where the x86-64-v3 code could use them: FCL's box-box test must round as
 # FCL does (voxel/isa.hpp).

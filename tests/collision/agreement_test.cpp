@@ -24,14 +24,18 @@ namespace {
 void expectAgreement(const env::Map& map, const core::BoxSize& box, std::size_t poses, std::uint64_t seed) {
   const FclChecker fcl(map, box);
   const VoxelChecker voxel(map, box);
-  VoxelChecker::Strategy walk, sweep, sweepOnly, columns, flat, baseline = voxel.strategy();
-  sweep.uprightSweep = sweep.rotatedSweep = true;
-  sweepOnly = sweep;
-  sweepOnly.uprightMaps = false;
-  columns.columns = true;
-  flat = sweep;
-  flat.flatSweep = true;
-  baseline.x86v3 = false;
+  // Code::kX86V3 is what a checker runs where the CPU has it.
+  const Code code = x86v3Available() ? Code::kX86V3 : Code::kBaseline;
+  const VoxelStrategy walk{.code = code};
+  const VoxelStrategy sweep{.yawOnly = YawOnlyPath::kSweep, .rotated = RotatedPath::kSweep, .code = code};
+  const VoxelStrategy sweepOnly{.yawOnly = YawOnlyPath::kSweep,
+                                .rotated = RotatedPath::kSweep,
+                                .uprightMaps = UprightMaps::kSkipped,
+                                .code = code};
+  const VoxelStrategy columns{.fallback = Fallback::kColumns, .code = code};
+  const VoxelStrategy flat{.yawOnly = YawOnlyPath::kSweep, .rotated = RotatedPath::kFlatSweep, .code = code};
+  VoxelStrategy baseline = voxel.strategy();
+  baseline.code = Code::kBaseline;
   const VoxelChecker forced[6] = {{map, box, walk},    {map, box, sweep}, {map, box, sweepOnly},
                                   {map, box, columns}, {map, box, flat},  {map, box, baseline}};
   const char* names[7] = {"own", "walk", "sweep", "sweepOnly", "columns", "flat", "baseline"};
@@ -56,9 +60,9 @@ void expectAgreement(const env::Map& map, const core::BoxSize& box, std::size_t 
   EXPECT_LT(collisions, poses);
   EXPECT_EQ(forced[2].strategy(), sweepOnly);  // the maps here keep the dense bitmap the sweeps need
   EXPECT_EQ(forced[3].strategy(), columns);
-  EXPECT_EQ(forced[4].strategy().flatSweep, voxel.tree().flatColumns());  // only on a slab
-  EXPECT_EQ(voxel.strategy().x86v3, x86v3Available());
-  EXPECT_FALSE(forced[5].strategy().x86v3);
+  EXPECT_EQ(forced[4].strategy().rotated == RotatedPath::kFlatSweep, voxel.report().flatColumns);  // a slab's
+  EXPECT_EQ(voxel.strategy().code, code);
+  EXPECT_EQ(forced[5].strategy().code, Code::kBaseline);
 }
 
 void expectAgreement(const std::string& file, const core::BoxSize& box, std::size_t poses,
@@ -116,16 +120,16 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclOnASparseScanWhoseCellsItReadsByColumn
   const env::Map map(tree, "sparse scan", "OcTree");
   const core::BoxSize box{1.5, 1.5, 0.5};
   const VoxelChecker voxel(map, box);
+  const VoxelCheckerReport r = voxel.report();
   // One cell a block, but where the walls meet.
-  ASSERT_LT(static_cast<double>(voxel.tree().occupiedCells()),
-            1.01 * static_cast<double>(voxel.tree().blockCount()));
-  EXPECT_TRUE(voxel.strategy().columns);
-  EXPECT_FALSE(voxel.columns().empty());
+  ASSERT_LT(static_cast<double>(r.occupiedCells), 1.01 * static_cast<double>(r.blocks));
+  EXPECT_EQ(voxel.strategy().fallback, Fallback::kColumns);
+  EXPECT_GT(r.columnsBytes, 0u);
   // A small map: it keeps the dense bitmap, the row sweeps take the box first, and the upright hit
   // maps stay in cache (the forced strategies below read the columns without them).
-  EXPECT_TRUE(voxel.tree().denseBitmap());
-  EXPECT_TRUE(voxel.strategy().uprightSweep);
-  EXPECT_TRUE(voxel.strategy().uprightMaps);
+  EXPECT_TRUE(r.denseBitmap);
+  EXPECT_EQ(voxel.strategy().yawOnly, YawOnlyPath::kSweep);
+  EXPECT_EQ(voxel.strategy().uprightMaps, UprightMaps::kAsked);
   expectAgreement(map, box, 20000, 22);
   expectAgreement(map, {3.0, 0.4, 0.4}, 10000, 23);  // a long thin box, across many columns
 }
@@ -158,12 +162,12 @@ TEST(Agreement, VoxelCheckerAnswersLikeFclOnASlabWhoseLayersTheFlatSweepTakesAsO
   const env::Map map(tree, "slab scan", "OcTree");
   const core::BoxSize box{1.5, 1.5, 0.5};
   const VoxelChecker voxel(map, box);
-  ASSERT_TRUE(voxel.tree().denseBitmap());
-  EXPECT_LE(voxel.tree().denseLayers(), 16);
-  EXPECT_TRUE(voxel.tree().flatColumns());
-  EXPECT_TRUE(voxel.strategy().rotatedSweep);
-  EXPECT_TRUE(voxel.strategy().flatSweep);
-  EXPECT_TRUE(voxel.strategy().flatUpright);
+  const VoxelCheckerReport r = voxel.report();
+  ASSERT_TRUE(r.denseBitmap);
+  EXPECT_LE(r.denseLayers, 16);
+  EXPECT_TRUE(r.flatColumns);
+  EXPECT_EQ(voxel.strategy().rotated, RotatedPath::kFlatSweep);
+  EXPECT_EQ(voxel.strategy().yawOnly, YawOnlyPath::kFlatSweep);
   expectAgreement(map, box, 20000, 32);
   expectAgreement(map, {3.0, 0.4, 0.4}, 10000, 33);  // a long thin box, through the walls' holes
   expectAgreement(map, {0.6, 0.6, 0.1}, 10000, 34);  // thinner than a layer's pair
@@ -174,11 +178,10 @@ TEST(Agreement, TallMapsKeepNoFlatColumnsAndTheirRotatedBoxesTakeTheRotatedSweep
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/forest_gen_forest0.bt");
   ASSERT_TRUE(map.ok()) << map.error().describe();
   const VoxelChecker voxel(map.value(), {1.5, 1.5, 0.5});
-  EXPECT_GT(voxel.tree().denseLayers(), 16);
-  EXPECT_FALSE(voxel.tree().flatColumns());
-  EXPECT_TRUE(voxel.strategy().rotatedSweep);
-  EXPECT_FALSE(voxel.strategy().flatSweep);
-  EXPECT_FALSE(voxel.strategy().flatUpright);
+  EXPECT_GT(voxel.report().denseLayers, 16);
+  EXPECT_FALSE(voxel.report().flatColumns);
+  EXPECT_EQ(voxel.strategy().rotated, RotatedPath::kSweep);
+  EXPECT_EQ(voxel.strategy().yawOnly, YawOnlyPath::kSweep);
 }
 
 // The checker decides per map and box whether probing points inside the box pays after the
@@ -191,10 +194,10 @@ TEST(Agreement, TheProbeChoiceIsMadeTheSameWayEveryTimeAndDiffersBetweenTheBundl
     auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/" + file);
     ASSERT_TRUE(map.ok()) << map.error().describe();
     const VoxelChecker a(map.value(), pole), b(map.value(), pole);
-    EXPECT_EQ(a.probes(), b.probes()) << file;
-    EXPECT_EQ(a.probes(), expected) << file;
+    EXPECT_EQ(a.report().probes, b.report().probes) << file;
+    EXPECT_EQ(a.report().probes, expected) << file;
     // The default box's inscribed ball and cylinder decide nearly every hit the probes would find.
-    EXPECT_FALSE(VoxelChecker(map.value(), {1.5, 1.5, 0.5}).probes()) << file;
+    EXPECT_FALSE(VoxelChecker(map.value(), {1.5, 1.5, 0.5}).report().probes) << file;
   }
 }
 
@@ -205,17 +208,17 @@ TEST(Agreement, TheRowSweepsAreChosenFromTheBoxSizeInCells) {
   auto map = env::loadMap(std::string(VOXBENCH_ASSETS_DIR) + "/maps/forest_gen_forest0.bt");
   ASSERT_TRUE(map.ok()) << map.error().describe();
   const VoxelChecker robot(map.value(), {1.5, 1.5, 0.5}), big(map.value(), {6.0, 6.0, 1.0});
-  EXPECT_TRUE(robot.strategy().uprightSweep);
-  EXPECT_TRUE(robot.strategy().uprightMaps);  // a small map: its hit maps stay in cache
-  EXPECT_TRUE(robot.strategy().rotatedSweep);
+  EXPECT_EQ(robot.strategy().yawOnly, YawOnlyPath::kSweep);
+  EXPECT_EQ(robot.strategy().uprightMaps, UprightMaps::kAsked);  // a small map: its hit maps stay in cache
+  EXPECT_EQ(robot.strategy().rotated, RotatedPath::kSweep);
   // 30 x 30 x 5 cells: a bounding diameter of 42.7 cells, within the rotated sweep's 48; 35 x 35 x 5
   // cells (49.8) is beyond it, but the upright sweep still takes it (51.5 cells across < 57).
   const VoxelChecker mid(map.value(), {3.0, 3.0, 0.5}), wide(map.value(), {3.5, 3.5, 0.5});
-  EXPECT_TRUE(mid.strategy().rotatedSweep);
-  EXPECT_TRUE(wide.strategy().uprightSweep);
-  EXPECT_FALSE(wide.strategy().rotatedSweep);
-  EXPECT_FALSE(big.strategy().uprightSweep);
-  EXPECT_FALSE(big.strategy().rotatedSweep);
+  EXPECT_EQ(mid.strategy().rotated, RotatedPath::kSweep);
+  EXPECT_EQ(wide.strategy().yawOnly, YawOnlyPath::kSweep);
+  EXPECT_EQ(wide.strategy().rotated, RotatedPath::kWalk);
+  EXPECT_EQ(big.strategy().yawOnly, YawOnlyPath::kWalk);
+  EXPECT_EQ(big.strategy().rotated, RotatedPath::kWalk);
 }
 
 }  // namespace

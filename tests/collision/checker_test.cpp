@@ -11,6 +11,7 @@
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
+#include "voxel/engine.hpp"
 #include "voxel/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
@@ -52,18 +53,20 @@ class BothCheckers : public ::testing::TestWithParam<const char*> {
   std::unique_ptr<CollisionChecker> make(const env::Map& map, core::BoxSize box) {
     const std::string name = GetParam();
     if (name == "walk" || name == "sweep" || name == "sweepOnly" || name == "columns" || name == "flat") {
-      VoxelChecker::Strategy s;
-      s.uprightSweep = s.rotatedSweep = name == "sweep" || name == "sweepOnly" || name == "flat";
-      s.uprightMaps = name != "sweepOnly" && name != "columns";
-      s.columns = name == "columns";
-      s.flatSweep = s.flatUpright = name == "flat";
-      s.x86v3 = s.x86v3 && (name == "sweep" || name == "flat");
+      const bool sweeps = name == "sweep" || name == "sweepOnly" || name == "flat";
+      VoxelStrategy s;
+      s.yawOnly = name == "flat" ? YawOnlyPath::kFlatSweep : sweeps ? YawOnlyPath::kSweep : YawOnlyPath::kWalk;
+      s.rotated = name == "flat" ? RotatedPath::kFlatSweep : sweeps ? RotatedPath::kSweep : RotatedPath::kWalk;
+      s.uprightMaps = name != "sweepOnly" && name != "columns" ? UprightMaps::kAsked : UprightMaps::kSkipped;
+      s.fallback = name == "columns" ? Fallback::kColumns : Fallback::kWalk;
+      s.code = (name == "sweep" || name == "flat") && x86v3Available() ? Code::kX86V3 : Code::kBaseline;
       auto checker = std::make_unique<VoxelChecker>(map, box, s);
       // The test maps are small: they keep the dense bitmap (unless FCL sees no occupied cell), and
       // the flat columns where they are no higher than two bricks.
-      if (!checker->tree().empty()) {
-        s.flatSweep = s.flatSweep && checker->tree().flatColumns();
-        s.flatUpright = s.flatUpright && checker->tree().flatColumns();
+      const VoxelCheckerReport r = checker->report();
+      if (r.occupiedCells > 0) {
+        if (!r.flatColumns && s.yawOnly == YawOnlyPath::kFlatSweep) s.yawOnly = YawOnlyPath::kSweep;
+        if (!r.flatColumns && s.rotated == RotatedPath::kFlatSweep) s.rotated = RotatedPath::kSweep;
         EXPECT_EQ(checker->strategy(), s);
       }
       return checker;
@@ -276,7 +279,7 @@ TEST(VoxelChecker, StoresAPrunedLeafAsItsCellsAndReportsItsMemory) {
   auto tree = emptyTree();
   setLeaf(*tree, cellKey(*tree, 0, 0, 0), tree->getTreeDepth() - 2, tree->getClampingThresMaxLog());
   const env::Map map = toMap(tree);
-  const VoxelChecker checker(map, {1.0, 1.0, 1.0});
+  const detail::VoxelEngine checker(map, {1.0, 1.0, 1.0});
   EXPECT_EQ(checker.tree().occupiedCells(), 64u);
   EXPECT_TRUE(checker.tree().occupied(3, 3, 3));
   EXPECT_FALSE(checker.tree().occupied(4, 3, 3));

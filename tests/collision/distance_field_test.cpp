@@ -14,6 +14,7 @@
 #include "voxbench/collision/tools/pose_sampler.hpp"
 #include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
+#include "voxel/engine.hpp"
 #include "voxel/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
@@ -157,7 +158,7 @@ TEST(DistanceField, APoseJustBeyondTheBoundIsFreeForFcl) {
   const env::Map map(tree, "one", "OcTree");
   const core::BoxSize box{1.5, 1.5, 0.5};
   const FclChecker fcl(map, box);
-  const VoxelChecker voxel(map, box);
+  const detail::VoxelEngine voxel(map, box);
   const ClearBits& bits = voxel.clearBits();
   ASSERT_FALSE(bits.empty());
   const double radius = 0.5 * std::sqrt(1.5 * 1.5 * 2 + 0.25);
@@ -193,7 +194,7 @@ TEST_P(BundledMap, FreeAnswersFromTheBoundAgreeWithFcl) {
   ASSERT_TRUE(map.ok()) << map.error().describe();
   const core::BoxSize box{1.5, 1.5, 0.5};
   const FclChecker fcl(map.value(), box);
-  const VoxelChecker voxel(map.value(), box);
+  const detail::VoxelEngine voxel(map.value(), box);
   const ClearBits& bits = voxel.clearBits();
   const VoxelTree& g = voxel.tree();
   const double k = voxel.clearBlock();

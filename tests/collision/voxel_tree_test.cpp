@@ -15,6 +15,7 @@
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
+#include "voxel/engine.hpp"
 #include "voxel/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
 
@@ -346,7 +347,7 @@ TEST(VoxelTree, CheckerAgreesWithFclForABoxReachingHundredsOfTopLevelNodes) {
   const env::Map map(std::move(tree), "lattice", "OcTree");
   const core::BoxSize box{150.0, 0.5, 0.5};  // its bounding sphere holds ~100 of the leaves
   const FclChecker fcl(map, box);
-  const VoxelChecker voxel(map, box);
+  const detail::VoxelEngine voxel(map, box);
   const VoxelTree& t = voxel.tree();
   ASSERT_EQ(VoxelTree::side(t.top()), 256);
   ASSERT_EQ(t.rootDims()[0] * t.rootDims()[1] * t.rootDims()[2], 343);

@@ -1,11 +1,7 @@
 #pragma once
-// voxbench::collision: one interface for "does the robot box at this pose hit the map?".
-//
-// Index:
-//   CollisionChecker - the interface; implementations must be thread-safe for concurrent const
-//                      queries (CForest and APS plan in several threads).
-//   CheckerKind      - "fcl" (reference) or "voxel" (fast, exact).
-//   makeChecker()    - builds the checker a config names.
+// voxbench::collision: one interface for "does the robot box at this pose hit the map?", and the
+// factory of its two implementations: "fcl" (the reference, fcl_checker.hpp) and "voxel" (fast,
+// with the same answers, voxel_checker.hpp; docs/collision.md).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -38,6 +34,10 @@ class CollisionChecker {
   [[nodiscard]] virtual std::string_view name() const noexcept = 0;
   /// Bytes owned by the checker beyond the map itself.
   [[nodiscard]] virtual std::size_t memoryBytes() const noexcept { return 0; }
+
+  /// A lower bound, in metres, on the distance from the box's bounding sphere at `pose`'s centre to
+  /// the nearest occupied cell (0 when unknown or touching). Thread-safe; allocation-free.
+  [[nodiscard]] virtual double clearance(const core::Pose& pose) const noexcept { (void)pose; return 0.0; }
 
   /// Checks made so far by all threads (relaxed counter).
   [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.total(); }

@@ -407,6 +407,7 @@ struct Footprint {
   }
 };
 
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep upright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -464,6 +465,7 @@ VOXBENCH_ALWAYS_INLINE Sweep upright(const VoxelTree& t, const Query& q, ExactCe
   return bandHits(t, band, x.p0, z.p0, z.p1, exact) ? Sweep::kHit : Sweep::kFree;
 }
 
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -529,6 +531,7 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
 // classified one by one on every axis: separated, overlapped by more than the margin (a hit), or
 // left for FCL's test, run last. nav2 (10 layers): 15% faster than the rotated sweep, which visits
 // every layer.
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -587,6 +590,7 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
 // by more than the margin where its column is on the footprint's axes and its layer is within the
 // box's z range shrunk by it: a hit; the cells of the columns it may touch in the layers it may
 // touch are otherwise left for FCL's test (within the margin of touching on one of those axes).
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -626,40 +630,11 @@ VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, Exa
 
 }  // namespace
 
-Sweep sweepFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return flat(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepFlatX86V3(const VoxelTree& t, const Query& q,
-                                            ExactCellTest& exact) noexcept {
-  return flat(t, q, exact);
-}
-
-Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return upright(t, q, exact);
-}
-
-Sweep sweepUprightFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return uprightFlat(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepUprightFlatX86V3(const VoxelTree& t, const Query& q,
-                                                   ExactCellTest& exact) noexcept {
-  return uprightFlat(t, q, exact);
-}
-
-Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return rotated(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepUprightX86V3(const VoxelTree& t, const Query& q,
-                                               ExactCellTest& exact) noexcept {
-  return upright(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepRotatedX86V3(const VoxelTree& t, const Query& q,
-                                               ExactCellTest& exact) noexcept {
-  return rotated(t, q, exact);
-}
+#define VOXBENCH_SWEEP_PARAMS (const VoxelTree& t, const Query& q, ExactCellTest& exact)
+VOXBENCH_ISA_COPIES(Sweep, sweepUpright, upright, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+VOXBENCH_ISA_COPIES(Sweep, sweepRotated, rotated, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+VOXBENCH_ISA_COPIES(Sweep, sweepFlat, flat, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+VOXBENCH_ISA_COPIES(Sweep, sweepUprightFlat, uprightFlat, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+#undef VOXBENCH_SWEEP_PARAMS
 
 }  // namespace voxbench::collision::detail

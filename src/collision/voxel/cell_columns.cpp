@@ -63,8 +63,9 @@ int outward(int i, int mid, int first, int last) {
 
 }  // namespace
 
+template <detail::Isa>
 VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
-                                                      detail::ExactCellTest& exact) const {
+                                                      detail::ExactCellTest& exact) const noexcept {
   // Cells whose centre lies within e + 1/2 of the box's centre per axis (grown by the margin).
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -177,13 +178,7 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
   return deferred.anyHit(exact);
 }
 
-bool CellColumns::collides(const detail::Query& q, detail::ExactCellTest& exact) const {
-  return collidesBody(q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET bool CellColumns::collidesX86V3(const detail::Query& q,
-                                                       detail::ExactCellTest& exact) const {
-  return collidesBody(q, exact);
-}
+VOXBENCH_ISA_COPIES(bool, CellColumns::collides, CellColumns::collidesBody,
+                    (const detail::Query& q, detail::ExactCellTest& exact) const, (q, exact))
 
 }  // namespace voxbench::collision

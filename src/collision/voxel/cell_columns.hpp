@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "isa.hpp"
 #include "voxel_tree.hpp"
 
 namespace voxbench::collision {
@@ -31,14 +32,13 @@ class CellColumns {
   }
   /// True when the query box collides with an occupied cell: a cell that overlaps the box by more
   /// than the margin on every separating axis collides; one that may touch it goes to FCL's test
-  /// (`exact`), run last.
-  [[nodiscard]] bool collides(const detail::Query& q, detail::ExactCellTest& exact) const;
-  /// The same, compiled for x86-64-v3 (only where the CPU has it: x86v3Available()).
-  [[nodiscard]] bool collidesX86V3(const detail::Query& q, detail::ExactCellTest& exact) const;
+  /// (`exact`), run last. In the code of instruction set I (isa.hpp).
+  template <detail::Isa I>
+  [[nodiscard]] bool collides(const detail::Query& q, detail::ExactCellTest& exact) const noexcept;
 
  private:
-  // Both copies' body (always inlined: each wrapper compiles it for its own target).
-  [[nodiscard]] bool collidesBody(const detail::Query& q, detail::ExactCellTest& exact) const;
+  template <detail::Isa I>
+  [[nodiscard]] bool collidesBody(const detail::Query& q, detail::ExactCellTest& exact) const noexcept;
 
   // A cache line of cells (the array ends with as many more entries).
   static constexpr std::uint32_t kPrefetch = 64 / sizeof(std::uint32_t);
@@ -50,5 +50,7 @@ class CellColumns {
   // z << 2 kBits | y << kBits | x, the cell's coordinates within its column.
   std::vector<std::uint32_t> cells_;
 };
+
+VOXBENCH_ISA_DECLARE(bool, CellColumns::collides, (const detail::Query& q, detail::ExactCellTest& exact) const)
 
 }  // namespace voxbench::collision

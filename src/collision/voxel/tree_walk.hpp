@@ -15,13 +15,13 @@ namespace voxbench::collision::detail {
 /// The exact answer for `pose` (q: its query box; radius: the box's bounding radius in cells): no
 /// top-level node whose tight bounds reach the bounding sphere is free; then the probes (where
 /// `probes`), then the walk and FCL's test. `prefetch`: the tree's nodes and blocks are beyond
-/// the caches (VoxelTree::walkBytes()): each node's reachable children are prefetched.
+/// the caches (VoxelTree::walkBytes()): each node's reachable children are prefetched. In the code
+/// of instruction set I (isa.hpp).
+template <Isa I>
 [[nodiscard]] bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose,
                             const core::BoxSize& box, double radius, bool probes, bool prefetch) noexcept;
-/// The same compiled for x86-64-v3 (isa.hpp; tree_walk.cpp includes the walk's code twice): only
-/// where x86v3Supported().
-[[nodiscard]] bool walkTreeX86V3(const VoxelTree& tree, const Query& q, const core::Pose& pose,
-                                 const core::BoxSize& box, double radius, bool probes,
-                                 bool prefetch) noexcept;
+VOXBENCH_ISA_DECLARE(bool, walkTree,
+                     (const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box,
+                      double radius, bool probes, bool prefetch))
 
 }  // namespace voxbench::collision::detail
