@@ -150,9 +150,15 @@ class HitMap {
   [[nodiscard]] Layout layout() const noexcept { return layout_; }
 
  private:
+  class Builder;  // one unit size's attempt (hit_map.cpp)
+
   struct alignas(64) Brick {
     std::uint64_t w[8];  // w[z]: bit 8 y + x
   };
+
+  // Replaces the superbricks' tables by every brick or by one entry per brick, where `lookup` asks
+  // for it or (kAuto) the sizes allow it (see "Layout").
+  void chooseIndex(Index lookup, std::size_t maxDenseBytes, std::size_t maxBytes);
 
   // floor() for |x| < 2^31 without a libm call, exact (the unit of a point on a face is the upper one).
   // kRound: by the round instruction (only in code compiled for SSE4.1: elsewhere a libm call).

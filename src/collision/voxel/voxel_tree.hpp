@@ -242,6 +242,8 @@ class VoxelTree {
   [[nodiscard]] std::size_t memoryBytes() const noexcept;
 
  private:
+  class Builder;  // build()'s phases (voxel_tree.cpp)
+
   static constexpr std::size_t kOutside = ~std::size_t{0};
   // Position of root node (x, y, z) in root_, or kOutside.
   [[nodiscard]] std::size_t rootIndex(int x, int y, int z) const noexcept {
