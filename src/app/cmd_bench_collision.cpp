@@ -138,11 +138,11 @@ void printKinds(const std::vector<collision::PoseSample>& poses, const std::vect
 std::string strategyName(const collision::VoxelStrategy& st) {
   using collision::Fallback, collision::RotatedPath, collision::UprightMaps, collision::YawOnlyPath;
   const bool maps = st.uprightMaps == UprightMaps::kAsked, columns = st.fallback == Fallback::kColumns;
-  std::string name = st.yawOnly != YawOnlyPath::kWalk
-                         ? (std::string(st.yawOnly == YawOnlyPath::kFlatSweep ? "upright sweep (flat)"
-                                                                              : "upright sweep") +
-                            (maps ? "" : ", no maps"))
-                         : "";
+  std::string name =
+      st.yawOnly != YawOnlyPath::kWalk
+          ? (std::string(st.yawOnly == YawOnlyPath::kFlatSweep ? "upright sweep (flat)" : "upright sweep") +
+             (maps ? "" : ", no maps"))
+          : "";
   if (st.rotated != RotatedPath::kWalk)
     name += std::string(name.empty() ? "rotated sweep" : " + rotated") +
             (st.rotated == RotatedPath::kFlatSweep ? " (flat)" : "");
@@ -158,8 +158,8 @@ std::string strategyName(const collision::VoxelStrategy& st) {
 void printVoxelReport(const collision::VoxelCheckerReport& r, std::size_t memory) {
   using collision::RotatedPath, collision::YawOnlyPath;
   std::printf("voxel build:      %.1f ms\n", std::chrono::duration<double, std::milli>(r.buildTime).count());
-  std::printf("voxel memory:     %.2f MiB (%zu occupied cells, %zu blocks of 4^3", mib(memory), r.occupiedCells,
-              r.blocks);
+  std::printf("voxel memory:     %.2f MiB (%zu occupied cells, %zu blocks of 4^3", mib(memory),
+              r.occupiedCells, r.blocks);
   for (std::size_t level = 0; level < r.nodes.size(); ++level) {
     std::printf(", %zu nodes of %d^3", r.nodes[level], r.nodeSides[level]);
   }
@@ -174,7 +174,8 @@ void printVoxelReport(const collision::VoxelCheckerReport& r, std::size_t memory
           ? "no"
           : (maps ? (flatUpright ? "yes (flat, after the hit maps)" : "yes (after the hit maps)")
                   : (flatUpright ? "yes (flat, no hit maps)" : "yes (no hit maps)")),
-      st.rotated == RotatedPath::kWalk ? "no" : (st.rotated == RotatedPath::kFlatSweep ? "yes (flat)" : "yes"),
+      st.rotated == RotatedPath::kWalk ? "no"
+                                       : (st.rotated == RotatedPath::kFlatSweep ? "yes (flat)" : "yes"),
       st.code == collision::Code::kX86V3 ? "x86-64-v3" : "baseline x86-64");
   if (st.fallback == collision::Fallback::kColumns) {
     std::printf(
@@ -184,8 +185,10 @@ void printVoxelReport(const collision::VoxelCheckerReport& r, std::size_t memory
         mib(r.columnsBytes));
   }
   std::printf(
-      "clearance:        %d^3-cell blocks (%.3f m), %zu distinct tiles of 8^3 blocks, %.2f MiB (field %.2f MiB)\n",
-      r.clearBlock, r.clearBlock * r.resolution, r.clearTiles, mib(r.clearBitsBytes), mib(r.distanceFieldBytes));
+      "clearance:        %d^3-cell blocks (%.3f m), %zu distinct tiles of 8^3 blocks, %.2f MiB (field %.2f "
+      "MiB)\n",
+      r.clearBlock, r.clearBlock * r.resolution, r.clearTiles, mib(r.clearBitsBytes),
+      mib(r.distanceFieldBytes));
   auto hitMap = [](const collision::VoxelCheckerReport::HitMapReport& h) {
     return !h.present ? std::string("none")
                       : std::to_string(h.cellsPerUnit) + "-cell units, " +

@@ -11,9 +11,9 @@
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
+#include "voxbench/env/map.hpp"
 #include "voxel/engine.hpp"
 #include "voxel/voxel_tree.hpp"
-#include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {
 namespace {
@@ -55,8 +55,12 @@ class BothCheckers : public ::testing::TestWithParam<const char*> {
     if (name == "walk" || name == "sweep" || name == "sweepOnly" || name == "columns" || name == "flat") {
       const bool sweeps = name == "sweep" || name == "sweepOnly" || name == "flat";
       VoxelStrategy s;
-      s.yawOnly = name == "flat" ? YawOnlyPath::kFlatSweep : sweeps ? YawOnlyPath::kSweep : YawOnlyPath::kWalk;
-      s.rotated = name == "flat" ? RotatedPath::kFlatSweep : sweeps ? RotatedPath::kSweep : RotatedPath::kWalk;
+      s.yawOnly = name == "flat" ? YawOnlyPath::kFlatSweep
+                  : sweeps       ? YawOnlyPath::kSweep
+                                 : YawOnlyPath::kWalk;
+      s.rotated = name == "flat" ? RotatedPath::kFlatSweep
+                  : sweeps       ? RotatedPath::kSweep
+                                 : RotatedPath::kWalk;
       s.uprightMaps = name != "sweepOnly" && name != "columns" ? UprightMaps::kAsked : UprightMaps::kSkipped;
       s.fallback = name == "columns" ? Fallback::kColumns : Fallback::kWalk;
       s.code = (name == "sweep" || name == "flat") && x86v3Available() ? Code::kX86V3 : Code::kBaseline;

@@ -39,9 +39,9 @@ TEST(Clearance, IsALowerBoundOnTheDistanceFromTheBoundingSphereToTheNearestOccup
   std::mt19937_64 rng(41);
   std::uniform_real_distribution<double> x(0.0, 20.0), z(0.0, 4.0), angle(-M_PI, M_PI);
   for (int i = 0; i < 250; ++i) {
-    tree->updateNode(octomap::point3d(static_cast<float>(x(rng)), static_cast<float>(x(rng)),
-                                      static_cast<float>(z(rng))),
-                     true);
+    tree->updateNode(
+        octomap::point3d(static_cast<float>(x(rng)), static_cast<float>(x(rng)), static_cast<float>(z(rng))),
+        true);
   }
   for (int c = 0; c < 4; ++c) {
     const double cx = x(rng), cy = x(rng);

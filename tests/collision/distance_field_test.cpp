@@ -9,14 +9,14 @@
 #include <random>
 #include <vector>
 
-#include "voxel/distance_field.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/collision/tools/pose_sampler.hpp"
 #include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
+#include "voxbench/env/map.hpp"
+#include "voxel/distance_field.hpp"
 #include "voxel/engine.hpp"
 #include "voxel/voxel_tree.hpp"
-#include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {
 namespace {

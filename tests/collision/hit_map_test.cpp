@@ -12,10 +12,10 @@
 #include <random>
 #include <vector>
 
-#include "voxel/hit_map.hpp"
 #include "voxbench/collision/tools/synthetic_map.hpp"
-#include "voxel/voxel_tree.hpp"
 #include "voxbench/env/map.hpp"
+#include "voxel/hit_map.hpp"
+#include "voxel/voxel_tree.hpp"
 
 namespace voxbench::collision {
 namespace {

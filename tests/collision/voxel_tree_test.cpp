@@ -15,9 +15,9 @@
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/collision/tools/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
+#include "voxbench/env/map.hpp"
 #include "voxel/engine.hpp"
 #include "voxel/voxel_tree.hpp"
-#include "voxbench/env/map.hpp"
 
 namespace voxbench::collision {
 namespace {

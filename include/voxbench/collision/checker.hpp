@@ -37,7 +37,10 @@ class CollisionChecker {
 
   /// A lower bound, in metres, on the distance from the box's bounding sphere at `pose`'s centre to
   /// the nearest occupied cell (0 when unknown or touching). Thread-safe; allocation-free.
-  [[nodiscard]] virtual double clearance(const core::Pose& pose) const noexcept { (void)pose; return 0.0; }
+  [[nodiscard]] virtual double clearance(const core::Pose& pose) const noexcept {
+    (void)pose;
+    return 0.0;
+  }
 
   /// Checks made so far by all threads (relaxed counter).
   [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.total(); }

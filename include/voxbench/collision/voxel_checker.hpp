@@ -61,7 +61,8 @@ struct VoxelStrategy {
   /// False for the one combination that is not a strategy: yaw-only poses that would go to the
   /// walk without the upright hit maps (the walk's core test reads them).
   [[nodiscard]] constexpr bool valid() const noexcept {
-    return uprightMaps == UprightMaps::kAsked || yawOnly != YawOnlyPath::kWalk || fallback == Fallback::kColumns;
+    return uprightMaps == UprightMaps::kAsked || yawOnly != YawOnlyPath::kWalk ||
+           fallback == Fallback::kColumns;
   }
   friend bool operator==(const VoxelStrategy&, const VoxelStrategy&) = default;
 };
@@ -78,18 +79,18 @@ struct VoxelCheckerReport {
   // The tree.
   double resolution = 0.0;  // metres per cell
   std::size_t occupiedCells = 0, blocks = 0;
-  std::vector<std::size_t> nodes;       // nodes per level, level 1 first
-  std::vector<int> nodeSides;           // their side, in cells
-  std::array<int, 3> rootDims{};        // the root table's nodes per axis
-  bool denseBitmap = false;             // the dense bitmap of the cells' bounds is kept
-  bool flatColumns = false;             // the map is no higher than two bricks (the flat sweeps)
-  int denseLayers = 0;                  // the dense bitmap's layers of cells
+  std::vector<std::size_t> nodes;  // nodes per level, level 1 first
+  std::vector<int> nodeSides;      // their side, in cells
+  std::array<int, 3> rootDims{};   // the root table's nodes per axis
+  bool denseBitmap = false;        // the dense bitmap of the cells' bounds is kept
+  bool flatColumns = false;        // the map is no higher than two bricks (the flat sweeps)
+  int denseLayers = 0;             // the dense bitmap's layers of cells
   // The rest of the query.
   VoxelStrategy strategy;
-  bool probes = false;     // points inside the box are probed before the walk
-  int clearBlock = 0;      // cells per clearance block side (0: no clearance field)
+  bool probes = false;  // points inside the box are probed before the walk
+  int clearBlock = 0;   // cells per clearance block side (0: no clearance field)
   std::size_t clearTiles = 0;
-  int columnSide = 0;      // cells per cell column side (0: no cell columns)
+  int columnSide = 0;  // cells per cell column side (0: no cell columns)
   HitMapReport ball, upright, nearUpright;
   // Bytes per structure (memoryBytes() is their sum).
   std::size_t treeBytes = 0, clearBitsBytes = 0, distanceFieldBytes = 0, columnsBytes = 0;

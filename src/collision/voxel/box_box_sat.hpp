@@ -5,7 +5,6 @@
 //   - the 6 face axes separate only when |t| - r > 0 exactly: boxes whose faces touch collide;
 //   - the 9 edge-edge axes pad |R| by max(max half side, 1) * 10 * epsilon, so edge contacts
 //     within that pad collide too.
-// Internal to the collision module.
 #include <algorithm>
 #include <cmath>
 #include <limits>

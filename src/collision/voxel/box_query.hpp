@@ -1,8 +1,7 @@
 #pragma once
-// The voxel checker's query: the oriented box in grid units, and FCL's own test of one cell against
-// it. Internal to the collision module (voxel_checker.cpp, box_sweep.cpp).
-//
-// Grid units: cell (i, j, k) spans [i, i + 1] x [j, j + 1] x [k, k + 1].
+// The voxel checker's query box in grid units (cell (i, j, k) spans [i, i + 1] x [j, j + 1] x
+// [k, k + 1]), FCL's own test of one cell against it, and the cells deferred to that test
+// (docs/collision.md, "Exactness").
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -12,8 +11,8 @@
 #include "box_box_sat.hpp"
 #include "isa.hpp"
 #include "rotation.hpp"
-#include "voxel_tree.hpp"
 #include "voxbench/core/geometry.hpp"
+#include "voxel_tree.hpp"
 
 namespace voxbench::collision::detail {
 

@@ -283,8 +283,7 @@ inline unsigned rowSpan(int lo, int hi, int b) noexcept {
 // from cell `shift` of the first) are not all clear, until it returns true; true when it did.
 // Where 2 rows or more hold a bit in a row of 3 bricks or more, only those with a bit in
 // columns() (as in rowsWithBits(): the cells the brick row's rows may touch) are visited: next to
-// a surface most bits lie outside the box's rows (geb079: 19 rows a rotated sweep hold a bit, 2 in
-// the columns). Fewer rows or bricks seldom pay for columns().
+// a surface most bits lie outside the box's rows. Fewer rows or bricks seldom pay for columns().
 template <typename Hit, typename Columns>
 VOXBENCH_ALWAYS_INLINE bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, int by,
                                             int j0, int j1, Columns&& columns, Hit&& hit) {
@@ -529,8 +528,7 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
 // and its separating axes are the cells' (both are axis-aligned boxes): where the box may touch no
 // tall cell, it touches no cell. The occupied cells of the tall cells it may touch are then
 // classified one by one on every axis: separated, overlapped by more than the margin (a hit), or
-// left for FCL's test, run last. nav2 (10 layers): 15% faster than the rotated sweep, which visits
-// every layer.
+// left for FCL's test, run last.
 template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
@@ -561,10 +559,8 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
         for (std::uint64_t touch = touched(axes, edgesAdded, q, bounds, j, tall, bits, cLo, cHi); touch != 0;
              touch &= touch - 1) {
           const int i = x.p0 + std::countr_zero(touch);
-          // Its occupied layers in one load (VoxelTree::flatLayers(); nav2: 0.973-0.976 of the time
-          // taken when each of its bricks' eight words gave a bit), so that only its occupied cells
-          // are visited (nav2: 74% of the columns hold one to three cells, 2.9 on average; 2.5%
-          // faster than testing each layer).
+          // Its occupied layers in one load (VoxelTree::flatLayers()), so that only its occupied
+          // cells are visited.
           for (std::uint32_t layers =
                    t.flatLayers(static_cast<unsigned>(i), static_cast<unsigned>(j)) & kLayers;
                layers != 0; layers &= layers - 1) {

@@ -88,7 +88,7 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
   const bool upright = q.R[0][2] == 0.0 && q.R[1][2] == 0.0 && q.R[2][0] == 0.0 && q.R[2][1] == 0.0;
   // Edge axis e_a x v_m, unnormalized (length n <= 1): d . axis = d[a2] R[a1][m] - d[a1] R[a2][m].
   // Its reach is grown and shrunk by the margin itself, not by n times it: at least the margin
-  // along the unit axis, with no square root (9 a query; factory map: 0.99 of the time).
+  // along the unit axis, with no square root.
   double edgeR1[9], edgeR2[9], edgeTouch[9], edgeOverlap[9];
   // False when an edge axis is so short (n < 1e-3) that FCL's padding of its reach (10 machine
   // epsilons a term) could exceed the margin: no cell is then taken as overlapped.
@@ -112,9 +112,8 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
   const std::uint32_t keyHi = (static_cast<std::uint32_t>(hi[2] + 1) << (2 * kBits)) - 1;
   detail::DeferredCells<64> deferred;
   // The columns' starts, then their cells' first two cache lines, are all asked for before any is
-  // read (factory map: 5% faster). The second line whatever the column's size: a branch on that
-  // size waits for the next column's start to load, and mispredicts (factory map, in turns in one
-  // process: 0.90 of the time taken with the branch).
+  // read. The second line whatever the column's size: a branch on that size would wait for the
+  // next column's start to load, and mispredict.
   const int cy0 = lo[1] / kSide, cy1 = hi[1] / kSide, cx0 = lo[0] / kSide, cx1 = hi[0] / kSide;
   for (int cy = cy0; cy <= cy1; ++cy) {
     const std::uint32_t* row = start_.data() + static_cast<std::size_t>(cy) * nx_;
@@ -129,8 +128,7 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
       __builtin_prefetch(cells + kPrefetch);
     }
   }
-  // Outward from the centre's column, where a hit is likeliest (factory map: 15% faster near
-  // surfaces with yaw only, 25% with any rotation, than row by row).
+  // Outward from the centre's column, where a hit is likeliest.
   const int mx = std::clamp(floorWide(q.c[0]) / kSide, cx0, cx1),
             my = std::clamp(floorWide(q.c[1]) / kSide, cy0, cy1);
   for (int iy = 0; iy <= cy1 - cy0; ++iy) {
@@ -140,7 +138,7 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
       const std::size_t col = static_cast<std::size_t>(cy) * nx_ + static_cast<std::size_t>(cx);
       const std::uint32_t* end = cells_.data() + start_[col + 1];
       // A column holds a few dozen cells: read in order, they beat a binary search's dependent
-      // loads (factory map: 0.86-0.95 of the time).
+      // loads.
       const std::uint32_t* p = cells_.data() + start_[col];
       while (p != end && *p < keyLo) ++p;
       for (; p != end && *p <= keyHi; ++p) {
@@ -148,7 +146,7 @@ VOXBENCH_ALWAYS_INLINE bool CellColumns::collidesBody(const detail::Query& q,
                              cy * kSide + static_cast<int>((*p >> kBits) & (kSide - 1u)),
                              static_cast<int>(*p >> (2 * kBits))};
         // A column's cells beyond the bounds along x or y are out on the grid axes below: no
-        // branch of their own (factory map: 0.97 of the time).
+        // branch of their own.
         const double d[3] = {cell[0] + 0.5 - q.c[0], cell[1] + 0.5 - q.c[1], cell[2] + 0.5 - q.c[2]};
         bool out = false, in = certain;
         for (int k = 0; k < 3; ++k) {

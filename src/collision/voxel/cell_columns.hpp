@@ -1,6 +1,6 @@
 #pragma once
 // voxbench::collision::CellColumns: the occupied cells of a map whose cells lie far apart, by
-// column, for the voxel checker's queries (VoxelChecker).
+// column, read in place of the tree walk (docs/collision.md, "CellColumns").
 #include <cstdint>
 #include <vector>
 
@@ -51,6 +51,7 @@ class CellColumns {
   std::vector<std::uint32_t> cells_;
 };
 
-VOXBENCH_ISA_DECLARE(bool, CellColumns::collides, (const detail::Query& q, detail::ExactCellTest& exact) const)
+VOXBENCH_ISA_DECLARE(bool, CellColumns::collides,
+                     (const detail::Query& q, detail::ExactCellTest& exact) const)
 
 }  // namespace voxbench::collision

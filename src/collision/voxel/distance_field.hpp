@@ -1,20 +1,7 @@
 #pragma once
 // voxbench::collision::DistanceField: a conservative clearance map over blocks of k^3 cells of a
-// VoxelTree, for quick "free" answers.
-//
-// Index:
-//   DistanceField::build() - stamps, from every occupied block, the block-to-block gap distance
-//                            (sqrt(sum max(|d|-1, 0)^2) blocks: no point of one block is closer
-//                            to any point of the other) into sparse 8^3-block tiles.
-//   lowerBound()           - metres: no occupied cell is closer than this to any point of the block.
-//   ClearBits              - the field against one clearance, one bit per block: what a query's
-//                            first test reads, in an eighth of the tiles' bytes and fewer tiles
-//                            (nav2: 1.3 -> 0.18 MiB, within the caches the field's reads missed).
-//
-// Values are uint8 counts of unit() metres, rounded down (a true lower bound, also after
-// floating-point rounding); 255 means "at least saturation()". Blocks far from every occupied block
-// have no tile and read 255. Block coordinates are grid cell indices divided by k (floor), so any
-// point of the grid's frame, inside the grid or not, has a block.
+// VoxelTree (uint8 counts of unit() metres, rounded down: true lower bounds), and ClearBits, the same
+// against one clearance, one bit per block (docs/collision.md, "DistanceField and ClearBits").
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -59,7 +59,8 @@ VoxelEngine::VoxelEngine(const env::Map& map, const core::BoxSize& box, const Vo
     : box_(box) {
   const auto start = std::chrono::steady_clock::now();
   const double diagonal = std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
-  tree_ = VoxelTree::build(map.tree(), static_cast<int>(std::min(diagonal / map.tree().getResolution(), 256.0)));
+  tree_ =
+      VoxelTree::build(map.tree(), static_cast<int>(std::min(diagonal / map.tree().getResolution(), 256.0)));
   radius_ = 0.5 * diagonal;
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   invRes_ = 1.0 / tree_.resolution();
@@ -73,8 +74,8 @@ VoxelEngine::VoxelEngine(const env::Map& map, const core::BoxSize& box, const Vo
   buildHitMaps();
   chooseProbes();
   const std::size_t queryBytes = memoryBytes() - field_.memoryBytes();  // what queries read
-  mapsUncached_ = queryBytes > kMapsPrefetchBytes &&
-                  !(hitBall_.empty() && hitUpright_.empty() && nearUpright_.empty());
+  mapsUncached_ =
+      queryBytes > kMapsPrefetchBytes && !(hitBall_.empty() && hitUpright_.empty() && nearUpright_.empty());
   reachLo_ = -radius_ * invRes_ - 1.0;
   for (std::size_t a = 0; a < 3; ++a) reachHi_[a] = tree_.dims()[a] + radius_ * invRes_ + 1.0;
   buildTime_ = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start);
@@ -367,8 +368,8 @@ VOXBENCH_ALWAYS_INLINE bool VoxelEngine::decideBody(const core::Pose& pose) cons
   // 5. The row sweep (box_sweep.hpp), where the strategy takes it.
   if (sweep) {
     ExactCellTest exact(tree_, pose, box_);
-    const Sweep s = yawOnly ? (paths_.flatUpright ? sweepUprightFlat<I>(tree_, q, exact)
-                                                  : sweepUpright<I>(tree_, q, exact))
+    const Sweep s = yawOnly            ? (paths_.flatUpright ? sweepUprightFlat<I>(tree_, q, exact)
+                                                             : sweepUpright<I>(tree_, q, exact))
                     : paths_.flatSweep ? sweepFlat<I>(tree_, q, exact)
                                        : sweepRotated<I>(tree_, q, exact);
     if (s != Sweep::kUndecided) return s == Sweep::kHit;
@@ -382,6 +383,7 @@ VOXBENCH_ALWAYS_INLINE bool VoxelEngine::decideBody(const core::Pose& pose) cons
   return walkTree<I>(tree_, q, pose, box_, radius, probes_, walkUncached_);
 }
 
-VOXBENCH_ISA_COPIES(bool, VoxelEngine::decide, VoxelEngine::decideBody, (const core::Pose& pose) const, (pose))
+VOXBENCH_ISA_COPIES(bool, VoxelEngine::decide, VoxelEngine::decideBody, (const core::Pose& pose) const,
+                    (pose))
 
 }  // namespace voxbench::collision::detail

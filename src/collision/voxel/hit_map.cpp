@@ -78,7 +78,8 @@ bool makeStamp(HitMap::Bound bound, HitMap::Shape shape, double radius, double h
   // worse. A stamp of one cell is the occupancy itself (VoxelTree::occupied() answers that).
   if (certain && stamp.rows.empty()) return false;
   if (certain && log2 == 0 && stamp.rows.size() == 1 && stamp.rows[0].w == 0) return false;
-  std::sort(stamp.rows.begin(), stamp.rows.end(), [](const StampRow& a, const StampRow& b) { return a.w < b.w; });
+  std::sort(stamp.rows.begin(), stamp.rows.end(),
+            [](const StampRow& a, const StampRow& b) { return a.w < b.w; });
   return true;
 }
 
@@ -325,7 +326,8 @@ class HitMap::Builder {
         } else {
           ++layout_.storedBricks;
           bricks_.push_back(b);
-          layer[static_cast<std::size_t>(by) * bdims_[0] + bx] = static_cast<std::uint32_t>(bricks_.size() + 1);
+          layer[static_cast<std::size_t>(by) * bdims_[0] + bx] =
+              static_cast<std::uint32_t>(bricks_.size() + 1);
         }
       }
     }
@@ -381,15 +383,15 @@ class HitMap::Builder {
   const VoxelTree& tree_;
   const Stamp& stamp_;
   int log2_;
-  std::array<int, 3> ulo_{};  // unit coordinate of the first unit
+  std::array<int, 3> ulo_{};                            // unit coordinate of the first unit
   std::array<unsigned, 3> dims_{}, bdims_{}, tdims_{};  // units, bricks and superbricks per axis
   std::size_t words_ = 0, topCount_ = 0, srcLayers_ = 0, layerWords_ = 0, layerBricks_ = 0;
   int ext_ = 0;  // words a row's range grows by in the dilation along x
   std::vector<std::size_t> zStart_;
   std::vector<std::uint32_t> units_;
-  std::vector<std::uint64_t> src_, out_;   // a layer's source rows and dilated rows
+  std::vector<std::uint64_t> src_, out_;            // a layer's source rows and dilated rows
   std::vector<int> srcLo_, srcHi_, outLo_, outHi_;  // their ranges of words
-  std::vector<std::size_t> rows_;          // the non-empty source rows of the layer
+  std::vector<std::size_t> rows_;                   // the non-empty source rows of the layer
   std::vector<std::uint64_t> any_;
   std::vector<std::uint32_t> index_;  // one layer of superbricks
   std::vector<std::uint32_t> top_;
@@ -452,14 +454,17 @@ void HitMap::chooseIndex(Index lookup, std::size_t maxDenseBytes, std::size_t ma
   }
   // One entry per brick instead of the superbricks' tables, where that takes no more than twice
   // their memory or at most 256 KiB: one dependent load less a lookup.
-  const bool small = direct * sizeof(std::uint32_t) <=
-                     std::max<std::size_t>(2 * (top_.size() + tables_.size()) * sizeof(std::uint32_t), 256 << 10);
+  const bool small =
+      direct * sizeof(std::uint32_t) <=
+      std::max<std::size_t>(2 * (top_.size() + tables_.size()) * sizeof(std::uint32_t), 256 << 10);
   const bool fitsDirect =
       (top_.size() + direct) * sizeof(std::uint32_t) + bricks_.size() * sizeof(Brick) <= maxBytes;
   if (lookup == Index::kDirect || (lookup == Index::kAuto && small && fitsDirect)) {
     layout_.direct = true;
     direct_.resize(direct);
-    forEachBrick([&](unsigned ux, unsigned uy, unsigned uz) { direct_[directEntry(ux, uy, uz)] = entryOf(ux, uy, uz); });
+    forEachBrick([&](unsigned ux, unsigned uy, unsigned uz) {
+      direct_[directEntry(ux, uy, uz)] = entryOf(ux, uy, uz);
+    });
     tables_ = decltype(tables_)();
   }
 }

@@ -1,42 +1,8 @@
 #pragma once
 // voxbench::collision::HitMap: the points from which a ball, or an upright cylinder, centred there
-// certainly (or possibly) reaches into an occupied cell of a VoxelTree: rotation-free "hit" and
-// "free" certificates for the voxel checker, finer than DistanceField's.
-//
-// Index:
-//   HitMap::build() - dilates the occupied units (g^3 cells, g a power of two) by the stamp of unit
-//                     offsets k for which the shape reaches a cell of the unit k away whatever
-//                     (kCertain) or for some (kPossible) positions of the centre in its unit and of
-//                     the cell in its unit (per axis the two lie at most g (|k| + 1) - 1 and at
-//                     least g max(|k| - 1, 0) cells apart), bit-parallel on one layer of bricks at a
-//                     time, and keeps the result sparse (see "Layout").
-//   contains()      - the bit of the unit holding a point (grid cells).
-//
-// kCertain: a set bit means that for every point p of the unit's closed box some occupied cell's
-// closed box meets the open shape centred at p. The voxel checker builds it for its box's inscribed
-// shapes less a margin, so a hit it shows is a real overlap that FCL reports too.
-// kPossible: a clear bit means that for no point p of the unit's closed box does an occupied cell's
-// closed box meet the closed shape centred at p. Built for the box's circumscribed shape plus a
-// margin, a clear bit is a real gap that FCL sees too.
-//
-// Layout: the units form bricks of 8^3 (512 bits, one 64-byte line: word z, bit 8 y + x) and
-// bricks form superbricks of 8^3 bricks (64^3 units). A top table holds one entry per superbrick
-// and a superbrick's table one entry per brick: 0 all clear, 1 all set, n >= 2 the (n - 2)th table
-// (or brick). Only bricks that are neither all clear nor all set are stored, and only superbricks
-// that are neither wholly clear nor wholly set have a table. A flag stands for exactly the bits it
-// replaces (the dilation is computed in full, brick layer by brick layer, and each brick is
-// compared with all-0 and all-1 before it is dropped), so the sparse layout answers bit for bit
-// what the dense bitmap of the same units would, and the soundness argument above is unchanged.
-// Where that takes no more than twice the tables' memory (or at most 256 KiB), a direct table of
-// one entry per brick (the same 0, 1, n >= 2) replaces the superbricks' tables: a lookup then makes
-// two dependent loads instead of three (the forest maps, geb079, nav2, freiburg, botanbot; not the
-// factory map). Where every brick, all clear and all set ones included, takes at most the bytes the
-// caller allows (build()'s maxDenseBytes), all of them are stored instead, in place of the table and
-// the bricks: a lookup then makes one load, and reads one line (the brick's word) where the table's
-// line and the brick's were two, at the cost of more memory (nav2's ball map: 0.13 -> 0.50 MiB;
-// the voxel checker keeps its ball map so where that takes at most 2 MiB: VoxelChecker).
-// Units of the padding beyond the map's unit bounds (bricks and superbricks at the far edges) are
-// clear, and contains() answers false outside the bounds before reading any table.
+// certainly (kCertain) or possibly (kPossible) reaches an occupied cell of a VoxelTree, in units of
+// g^3 cells: the voxel checker's rotation-free hit and free certificates (docs/collision.md,
+// "HitMap"). Its sparse layout answers bit for bit what the dense bitmap of the same units would.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -123,8 +89,7 @@ class HitMap {
     return false;
   }
   /// Starts loading what contains(x, y, z) reads beyond the superbrick table (which is small enough
-  /// to stay in cache): the brick table entry (or the direct table's). (Prefetching the brick too, once that
-  /// entry is in, gained nothing on the factory map.)
+  /// to stay in cache): the brick table entry (or the direct table's, or the brick itself).
   template <bool kRound = false>
   void prefetch(double x, double y, double z) const noexcept {
     const unsigned ux = unitOf<kRound>(x, 0), uy = unitOf<kRound>(y, 1), uz = unitOf<kRound>(z, 2);

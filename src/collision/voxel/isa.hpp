@@ -41,20 +41,20 @@ inline bool x86v3Supported() noexcept {
 /// Declares both copies of `template <Isa I> RET NAME PARAMS noexcept`, after the template's own
 /// declaration (for a member function, at namespace scope after its class). PARAMS is the
 /// parenthesised parameter list, with a member function's trailing `const` if it has one.
-#define VOXBENCH_ISA_DECLARE(RET, NAME, PARAMS)                                                 \
-  template <>                                                                                    \
-  RET NAME<::voxbench::collision::detail::Isa::kBaseline> PARAMS noexcept;                       \
-  template <>                                                                                    \
+#define VOXBENCH_ISA_DECLARE(RET, NAME, PARAMS)                            \
+  template <>                                                              \
+  RET NAME<::voxbench::collision::detail::Isa::kBaseline> PARAMS noexcept; \
+  template <>                                                              \
   VOXBENCH_X86_V3_TARGET RET NAME<::voxbench::collision::detail::Isa::kX86V3> PARAMS noexcept;
 
 /// Defines both copies declared by VOXBENCH_ISA_DECLARE, each returning BODY<I> ARGS, where BODY is
 /// the always-inline template that holds the code.
 #define VOXBENCH_ISA_COPIES(RET, NAME, BODY, PARAMS, ARGS)                                      \
-  template <>                                                                                    \
-  RET NAME<::voxbench::collision::detail::Isa::kBaseline> PARAMS noexcept {                      \
-    return BODY<::voxbench::collision::detail::Isa::kBaseline> ARGS;                             \
-  }                                                                                              \
-  template <>                                                                                    \
+  template <>                                                                                   \
+  RET NAME<::voxbench::collision::detail::Isa::kBaseline> PARAMS noexcept {                     \
+    return BODY<::voxbench::collision::detail::Isa::kBaseline> ARGS;                            \
+  }                                                                                             \
+  template <>                                                                                   \
   VOXBENCH_X86_V3_TARGET RET NAME<::voxbench::collision::detail::Isa::kX86V3> PARAMS noexcept { \
     return BODY<::voxbench::collision::detail::Isa::kX86V3> ARGS;                               \
   }

@@ -1,6 +1,6 @@
 #pragma once
 // The voxel checker's two rotations of a pose, R = Rz(yaw) Ry(pitch) Rx(roll), R[a][m] = grid axis
-// a, body axis m. Internal to the collision module.
+// a, body axis m:
 //   fclRotation()  - bit for bit what FclChecker hands to FCL (for FCL's own box-box test);
 //   fastRotation() - from fastSinCos(), to within ~1e-15: for classifications that keep a margin.
 #include <Eigen/Geometry>

@@ -18,8 +18,8 @@ enum class Class { kOut, kIn, kMaybe };
 // `depth` is how far the box reaches past the query box's faces relative to their half widths
 // (<= 1 inside): undecided boxes with the smaller value are searched first.
 // The same as two flags (kOut: out; kIn: inside and not out), without branching.
-VOXBENCH_ALWAYS_INLINE void classifyFlags(const Query& q, const double m[3], const double h[3], double& depth, bool& out,
-                          bool& inside) noexcept {
+VOXBENCH_ALWAYS_INLINE void classifyFlags(const Query& q, const double m[3], const double h[3], double& depth,
+                                          bool& out, bool& inside) noexcept {
   const double d0 = m[0] - q.c[0], d1 = m[1] - q.c[1], d2 = m[2] - q.c[2];
   out = (std::abs(d0) > h[0] + q.e[0] + kMargin) | (std::abs(d1) > h[1] + q.e[1] + kMargin) |
         (std::abs(d2) > h[2] + q.e[2] + kMargin);
@@ -33,7 +33,8 @@ VOXBENCH_ALWAYS_INLINE void classifyFlags(const Query& q, const double m[3], con
     depth = std::max(depth, (l + r) * q.invB[k]);
   }
 }
-VOXBENCH_ALWAYS_INLINE Class classify(const Query& q, const double m[3], const double h[3], double& depth) noexcept {
+VOXBENCH_ALWAYS_INLINE Class classify(const Query& q, const double m[3], const double h[3],
+                                      double& depth) noexcept {
   bool out, inside;
   classifyFlags(q, m, h, depth, out, inside);
   return out ? Class::kOut : (inside ? Class::kIn : Class::kMaybe);
@@ -156,9 +157,8 @@ class Walker {
     }
     // Every reachable child is classified before any is searched: where children are no wider
     // than the box is thin, first its whole cube on the box's axes (a few additions, without
-    // branching on the outcome; freiburg: 6% faster, other maps within 1%), then its tight
-    // bounds. The cube test works in units of the child side (a power of two): the body
-    // coordinates of child 0's centre, and a cube's reach along the body axes.
+    // branching on the outcome), then its tight bounds. The cube test works in units of the child side (a
+    // power of two): the body coordinates of child 0's centre, and a cube's reach along the body axes.
     std::uint64_t kept = n.mask & near;
     if (cs <= thin_) {
       tables();
@@ -174,9 +174,9 @@ class Walker {
         kept |= static_cast<std::uint64_t>(!separated(base, reach, b)) << b;
       }
     }
-    // Then the kept children's tight bounds and witness cells, without branching on the outcome
-    // (freiburg: 3% faster; other maps within 1%): a hit when a child lies inside the box or its
-    // witness cell's centre does, the others searched in order of depth.
+    // Then the kept children's tight bounds and witness cells, without branching on the outcome: a
+    // hit when a child lies inside the box or its witness cell's centre does, the others searched
+    // in order of depth.
     {
       std::uint64_t hit = 0, maybe = 0;
       double depthOf[64];
@@ -229,7 +229,8 @@ class Walker {
 
   // True when the cube of child b, whose centre lies at `base` plus the step_ table's offsets (in
   // units of its side), lies beyond `reach` on a body axis: separated from the box.
-  [[nodiscard]] VOXBENCH_ALWAYS_INLINE bool separated(const double base[3], const double reach[3], int b) const noexcept {
+  [[nodiscard]] VOXBENCH_ALWAYS_INLINE bool separated(const double base[3], const double reach[3],
+                                                      int b) const noexcept {
     const int x = b & 3, y = (b >> 2) & 3, z = b >> 4;
     return (std::abs(base[0] + step_[0][0][x] + step_[0][1][y] + step_[0][2][z]) > reach[0]) |
            (std::abs(base[1] + step_[1][0][x] + step_[1][1][y] + step_[1][2][z]) > reach[1]) |
@@ -343,8 +344,8 @@ class Walker {
 
 VOXBENCH_ISA_DECLARE(bool, Walker::node, (int level, const VoxelTree::Node& n, const int o[3]))
 VOXBENCH_ISA_DECLARE(bool, Walker::fullNode, (int level, const int o[3]))
-VOXBENCH_ISA_COPIES(bool, Walker::node, Walker::nodeBody, (int level, const VoxelTree::Node& n, const int o[3]),
-                    (level, n, o))
+VOXBENCH_ISA_COPIES(bool, Walker::node, Walker::nodeBody,
+                    (int level, const VoxelTree::Node& n, const int o[3]), (level, n, o))
 VOXBENCH_ISA_COPIES(bool, Walker::fullNode, Walker::fullNodeBody, (int level, const int o[3]), (level, o))
 
 }  // namespace
@@ -375,7 +376,8 @@ VOXBENCH_ALWAYS_INLINE bool probeLattice(const VoxelTree& tree, const Query& q) 
 
 template <Isa I>
 VOXBENCH_ALWAYS_INLINE bool walk(const VoxelTree& tree, const Query& q, const core::Pose& pose,
-                                 const core::BoxSize& box, double radius, bool probes, bool prefetch) noexcept {
+                                 const core::BoxSize& box, double radius, bool probes,
+                                 bool prefetch) noexcept {
   const int top = tree.top(), ts = VoxelTree::side(top);
   const double invTs = 1.0 / ts;  // a power of two
   int r0[3], r1[3];

@@ -1,8 +1,7 @@
 #pragma once
-// The voxel checker's exact fallback, steps 6-8 of VoxelChecker (voxel_checker.hpp): probes inside
-// the box and a depth-first walk of the VoxelTree, each child's tight bounds classified against the
-// oriented box with the margin, and FCL's own test on the cells left undecided. Internal to the
-// collision module.
+// The voxel checker's fallback where no sweep decides: the probes inside the box and a depth-first
+// walk of the VoxelTree, with FCL's own test on the cells left undecided (docs/collision.md, "The
+// query", steps 6-8).
 #include "box_query.hpp"
 
 namespace voxbench::collision::detail {

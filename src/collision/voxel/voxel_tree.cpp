@@ -116,9 +116,10 @@ class VoxelTree::Builder {
   // Level 0 words and full nodes, keyed by node coordinates, from the leaves.
   void stampLeaves() {
     for (const Leaf& l : leaves_) {
-      const int c[3] = {l.key[0] - t_.keyOrigin_[0], l.key[1] - t_.keyOrigin_[1], l.key[2] - t_.keyOrigin_[2]};
+      const int c[3] = {l.key[0] - t_.keyOrigin_[0], l.key[1] - t_.keyOrigin_[1],
+                        l.key[2] - t_.keyOrigin_[2]};
       t_.occupiedCells_ += static_cast<std::size_t>(l.size) * static_cast<std::size_t>(l.size) *
-                          static_cast<std::size_t>(l.size);
+                           static_cast<std::size_t>(l.size);
       if (l.size > 1) {
         const int log2 = std::countr_zero(static_cast<unsigned>(l.size));
         t_.coarseLeaves_.emplace(packCell(c[0], c[1], c[2]), static_cast<std::uint8_t>(log2));
@@ -275,8 +276,8 @@ class VoxelTree::Builder {
   void buildRoot() {
     const auto& tops = ordered_[static_cast<std::size_t>(t_.top_)];
     t_.root_.assign(static_cast<std::size_t>(t_.rootDims_[0]) * static_cast<std::size_t>(t_.rootDims_[1]) *
-                       static_cast<std::size_t>(t_.rootDims_[2]),
-                   0u);
+                        static_cast<std::size_t>(t_.rootDims_[2]),
+                    0u);
     t_.rootBits_.assign((t_.root_.size() + 63) / 64, 0);
     for (std::size_t i = 0; i < tops.size(); ++i) {
       const auto c = unpack(tops[i]);

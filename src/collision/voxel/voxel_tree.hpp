@@ -1,33 +1,8 @@
 #pragma once
 // voxbench::collision::VoxelTree: the occupied cells of an OctoMap exactly as FCL's fcl::OcTree
-// sees them, in a compact 64-ary tree built for box queries that touch few cache lines.
-//
-// Index:
-//   VoxelTree::build() - walks the octree the way FCL's box-vs-OcTree traversal does.
-//   Blocks             - level 0: one 64-bit word per 4x4x4 cells (bit = x + 4 y + 16 z).
-//   Node               - levels 1..top(): 4x4x4 children (16^3, 64^3, 256^3 cells), a mask of the
-//                        non-empty ones stored contiguously, the tight bounds of the occupied
-//                        cells below and one of them as a representative (a quick witness);
-//                        "full" nodes (every cell occupied) keep no children.
-//   root()             - a dense table over the top level's nodes.
-//   boundary()         - FCL's own floating-point coordinate of every cell face.
-//   denseBrick()       - the dense bitmap of the occupied cells' bounds, in 8^3-cell bricks, when
-//                        small; occupiedBricks(): one bit per brick that holds a cell.
-//   flatColumn()       - on a map no higher than two bricks, the OR of each column of bricks'
-//                        layers, for the flat sweep;
-//   flatLayers()       - and each column of cells' occupied layers, for the same.
-//
-// What counts as occupied (read from fcl/geometry/octree/octree-inl.h and
-// fcl/narrowphase/detail/traversal/octree/octree_solver-inl.h, FCL 0.7):
-//   - a leaf is occupied when its log-odds >= the tree's occupancy threshold (log-odds);
-//   - an inner node is descended only when it is itself occupied (>= threshold): FCL prunes free
-//     and uncertain inner nodes without looking at their children;
-//   - a pruned (coarse) leaf is one big cube: its cells are all occupied here, and coarseLeaf()
-//     returns the cube, which FCL tests as one box;
-//   - a cell's faces are FCL's: the root box [-2^d r/2, 2^d r/2] halved recursively with
-//     (min + max) * 0.5, so the separating-axis test sees bit-identical voxel boxes.
-// Cell (0, 0, 0) is octree key keyOrigin(), a multiple of the top level's side, so that every node
-// and every pruned leaf are aligned with each other.
+// sees them (occupied leaves under occupied inner nodes, pruned leaves as one cube, FCL's own cell
+// faces), in a 64-ary tree built for box queries that touch few cache lines, with a dense bitmap
+// and a slab's flat columns beside it (docs/collision.md, "VoxelTree").
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -206,8 +181,8 @@ class VoxelTree {
   [[nodiscard]] int denseLayers() const noexcept { return static_cast<int>(denseDims_[2]); }
 
   /// Bit i (i < n <= 8): dense brick (bx + i, by, bz) holds an occupied cell. The sweeps read it
-  /// before a row of bricks: one bit per brick (ROSExamples: 54 KiB for a 27 MiB bitmap) stays in
-  /// the caches that the bricks miss. Only with denseBitmap(); bx + n <= denseBricks()[0].
+  /// before a row of bricks: one bit per brick stays in the caches that the bricks miss. Only with
+  /// denseBitmap(); bx + n <= denseBricks()[0].
   [[nodiscard]] unsigned occupiedBricks(unsigned bx, int n, unsigned by, unsigned bz) const noexcept {
     return occupiedBricks(summaryRow(by, bz), bx, n);
   }
@@ -219,8 +194,7 @@ class VoxelTree {
   [[nodiscard]] unsigned summaryWords() const noexcept { return summaryWords_; }
   /// The same per layer of cells: bit bx of layerSummaryRow(by, k) is set when layer k of brick
   /// (bx, by, k / 8) (its word k % 8) holds a cell; the next by's is summaryWords() further. The
-  /// rotated sweep reads it for each layer (geb079: 16 rows of bricks a sweep hold a cell, 10 in the
-  /// layer read).
+  /// rotated sweep reads it for each layer.
   [[nodiscard]] const std::uint64_t* layerSummaryRow(unsigned by, unsigned k) const noexcept {
     return layerSummary_.data() + layerSummaryOffset(by, k);
   }
