@@ -2,7 +2,8 @@ add_executable(voxbench main.cpp cmd_info.cpp cmd_run.cpp cmd_export.cpp
   cmd_collide.cpp cmd_bench_collision.cpp cmd_bench_planning.cpp cmd_rerun.cpp cmd_bench_isolation.cpp)
 target_link_libraries(voxbench PRIVATE voxbench_bench voxbench_collision voxbench_env CLI11::CLI11 voxbench_warnings)
 if(TARGET voxbench_render)
-  target_sources(voxbench PRIVATE cmd_render.cpp cmd_bench_render.cpp cmd_scene.cpp cmd_replay.cpp cmd_figures.cpp)
+  target_sources(voxbench PRIVATE cmd_render.cpp cmd_bench_render.cpp cmd_scene.cpp cmd_replay.cpp cmd_figures.cpp
+                 trial_source.cpp)
   target_link_libraries(voxbench PRIVATE voxbench_render voxbench_ui voxbench_plot)
   target_compile_definitions(voxbench PRIVATE VOXBENCH_WITH_RENDER)
 endif()

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "command.hpp"
+#include "trial_source.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/plot/charts.hpp"
 #include "voxbench/plot/figure_data.hpp"

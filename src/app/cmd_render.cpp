@@ -206,31 +206,31 @@ core::Status runRender(const RenderArgs& a) {
     return core::Error{"--fit-to must be map, problem, paths or auto (got '" + a.fitTo + "')"};
   }
 
-  render::Camera camera;
-  const double sceneRadius = 0.5 * std::sqrt(std::pow(sceneBox.size().x, 2) + std::pow(sceneBox.size().y, 2) +
-                                             std::pow(sceneBox.size().z, 2));
+  render::Framing framing;
+  framing.fit = fitBox;
+  framing.scene = sceneBox;
+  framing.aspect = aspect;
+  core::Vec3 target{};
   if (a.camera == "top") {
-    camera = render::topDownCamera(fitBox, aspect);
-    camera.eye.z = std::max(camera.eye.z, sceneBox.max.z + 1.0);
-    camera.farPlane = camera.eye.z - sceneBox.min.z + 1.0;
+    framing.mode = render::Framing::Mode::kTop;
   } else if (a.camera == "orbit" || a.camera == "fit") {
-    render::OrbitView view = render::fitOrbit(fitBox, aspect, a.yaw, a.pitch, a.fov);
+    framing.yawDeg = a.yaw;
+    framing.pitchDeg = a.pitch;
+    framing.fovYDeg = a.fov;
     if (!a.target.empty()) {
       auto t = parseVec3(a.target, "--target");
       if (!t) return t.error();
-      view.target = *t;
+      target = *t;
+      framing.target = &target;
     }
     if (!std::isnan(a.distance)) {
       if (!(a.distance > 0)) return core::Error{"--distance must be positive"};
-      view.distance = a.distance;
+      framing.distance = a.distance;
     }
-    const glm::dvec3 tgt(view.target.x, view.target.y, view.target.z);
-    const glm::dvec3 c((sceneBox.min.x + sceneBox.max.x) / 2, (sceneBox.min.y + sceneBox.max.y) / 2,
-                       (sceneBox.min.z + sceneBox.max.z) / 2);
-    camera = render::orbitCamera(view, sceneRadius + glm::length(tgt - c));
   } else {
     return core::Error{"--camera must be orbit, top or fit (got '" + a.camera + "')"};
   }
+  const render::Camera camera = render::frameCamera(framing);
   if (map->occupiedAt({camera.eye.x, camera.eye.y, camera.eye.z}) &&
       (std::isnan(a.cutZ) || camera.eye.z <= a.cutZ)) {
     return core::Error{"the camera eye (" + formatVec(camera.eye) +

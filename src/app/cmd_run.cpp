@@ -13,10 +13,6 @@
 namespace voxbench::app {
 namespace fs = std::filesystem;
 
-void printError(const std::string& message) {
-  std::fprintf(stderr, "error: %s\n", message.c_str());
-}
-
 namespace {
 
 struct RunArgs {

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "command.hpp"
+#include "trial_source.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/render/context.hpp"
 #include "voxbench/render/renderer.hpp"

@@ -4,16 +4,8 @@
 // Library code returns Results; only this layer prints messages and chooses exit codes.
 #include <CLI/CLI.hpp>
 
-#ifdef VOXBENCH_WITH_RENDER
-#include <filesystem>
-#include <map>
+#include <cstdio>
 #include <string>
-#include <utility>
-#include <vector>
-
-#include "voxbench/bench/records.hpp"
-#include "voxbench/ui/explorer.hpp"
-#endif
 
 namespace voxbench::app {
 
@@ -30,7 +22,9 @@ inline CLI::App* benchCommand(CLI::App& app) {
 }
 
 /// Prints `message` as "error: ..." on stderr.
-void printError(const std::string& message);
+inline void printError(const std::string& message) {
+  std::fprintf(stderr, "error: %s\n", message.c_str());
+}
 
 void addInfoCommand(CLI::App& app, int& exitCode);
 /// `render` and `bench render` (only when built with VOXBENCH_BUILD_RENDER, VOXBENCH_WITH_RENDER).
@@ -42,17 +36,6 @@ void addSceneCommand(CLI::App& app, int& exitCode);
 void addReplayCommand(CLI::App& app, int& exitCode);
 void addFiguresCommand(CLI::App& app, int& exitCode);
 
-/// A results database read as plain data for the render side (cmd_replay.cpp).
-struct TrialSource {
-  ui::TrialData data;                                             // problems, runs, paths
-  std::filesystem::path mapPath;                                  // --map or vb_meta.map
-  std::vector<bench::RunRecord> runs;                             // every run, as stored
-  std::map<std::string, double> timeLimits;                       // per space, s
-  std::map<std::pair<std::string, int>, double> groundTruthCost;  // (space, problem) -> OMPL length
-};
-/// Reads `db` (read-only); `mapOverride` replaces vb_meta.map when non-empty.
-[[nodiscard]] core::Result<TrialSource> loadTrialData(const std::filesystem::path& db,
-                                                      const std::filesystem::path& mapOverride);
 #endif
 void addRunCommand(CLI::App& app, int& exitCode);
 /// `rerun DB ...`: one stored trial again from its seed (cmd_rerun.cpp).

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 
 #include <ompl/config.h>
@@ -22,6 +24,8 @@
 namespace voxbench::bench {
 using config::SpaceType;
 using core::Error;
+using core::Result;
+using core::Status;
 
 namespace {
 
@@ -256,221 +260,294 @@ core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConf
   return out;
 }
 
+namespace {
+
+// The phases of runExperiment(), over the state they share: the database's meta check, the
+// planners' rows, then per space and problem the problem (stored or generated) and its runs.
+class ExperimentRunner {
+ public:
+  ExperimentRunner(const config::BenchmarkConfig& config, const env::Map& map,
+                   const collision::CollisionChecker& checker, ResultStore& store,
+                   const ExperimentOptions& options)
+      : config_(config),
+        map_(map),
+        checker_(checker),
+        store_(store),
+        options_(options),
+        resolved_(config::toYaml(config)),
+        perProblem_(config.solvability.time + config.groundTruth.time),
+        perRun_(config.plannerTimeout),
+        totalRuns_(static_cast<int>(config.stateSpaces.size()) * config.epochs * config.batchSize *
+                   static_cast<int>(config.selectedPlanners.size())) {}
+
+  Status checkAndRecordMeta();
+  Status registerPlanners();
+  // The progress bar over the whole budget (problems and runs, in seconds).
+  void startProgress();
+  Status runSpace(SpaceType space);
+  Result<ExperimentSummary> finish(std::chrono::steady_clock::time_point t0);
+
+ private:
+  [[nodiscard]] ExperimentRow experimentRow(const std::string& spaceName) const;
+  // The problem `index` of `space`: sampled until the solvability check solves a candidate, with
+  // the better of that path and the ground-truth run's as its ground truth.
+  Result<Problem> generateProblem(SpaceType space, int index);
+  // The runs of one problem that the database does not hold yet.
+  Status runProblem(SpaceType space, std::int64_t experimentId, const Problem& problem);
+  [[nodiscard]] TrialSpec trialSpec(SpaceType space, const core::Pose& start, const core::Pose& goal,
+                                    int problemIndex) const;
+
+  const config::BenchmarkConfig& config_;
+  const env::Map& map_;
+  const collision::CollisionChecker& checker_;
+  ResultStore& store_;
+  const ExperimentOptions& options_;
+  const std::string resolved_;        // the resolved config, stored with the results
+  const double perProblem_, perRun_;  // budget in seconds, for the progress bar's ETA
+  const int totalRuns_;
+  std::optional<core::Progress> progress_;
+  std::map<std::string, std::int64_t> plannerIds_;
+  ExperimentSummary summary_;
+  int runOrdinal_ = 0;
+};
+
+// Reproducibility: the resolved config goes with the results; a resumed run must match it.
+Status ExperimentRunner::checkAndRecordMeta() {
+  auto stored = store_.meta("config_yaml");
+  if (!stored) return stored.error();
+  if (stored.value() && *stored.value() != resolved_) {
+    return Error{store_.path().string() + ": this database was started with a different configuration; " +
+                 "resume it with the same config (see its vb_meta.config_yaml) or write to a new --out"};
+  }
+  if (!options_.resume) {
+    auto count = store_.runCount();
+    if (!count) return count.error();
+    if (count.value() > 0) {
+      return Error{store_.path().string() + ": the database already holds " + std::to_string(count.value()) +
+                   " runs; pass --resume to continue it, --force to start over, or choose another --out"};
+    }
+  }
+  if (stored.value()) return {};
+  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
+           {"config_yaml", resolved_},
+           {"voxbench_version", VOXBENCH_VERSION},
+           {"ompl_version", omplVersion()},
+           {"hostname", hostName()},
+           {"cpuinfo", cpuInfo()},
+           {"started", nowIso()},
+           {"map", map_.source().string()},
+           {"collision_checker", std::string(checker_.name())},
+           {"isolation", config_.isolation == config::Isolation::Process ? "process" : "none"}}) {
+    if (auto s = store_.setMeta(k, v); !s) return s.error();
+  }
+  return {};
+}
+
+Status ExperimentRunner::registerPlanners() {
+  core::Result<PlannerSettings> settings = options_.plannerSettings
+                                               ? core::Result<PlannerSettings>(*options_.plannerSettings)
+                                               : resolvePlannerSettings(config_, map_, checker_);
+  if (!settings) return settings.error();
+  for (const std::string& name : config_.selectedPlanners) {
+    std::string text;
+    for (const auto& [k, v] : settings.value()[name]) text += k + " = " + v + "\n";
+    auto id = store_.ensurePlanner(name, text);
+    if (!id) return id.error();
+    plannerIds_[name] = id.value();
+  }
+  return {};
+}
+
+void ExperimentRunner::startProgress() {
+  const auto nPlanners = static_cast<double>(config_.selectedPlanners.size());
+  progress_.emplace(options_.progress, static_cast<double>(config_.stateSpaces.size()) * config_.epochs *
+                                           (perProblem_ + config_.batchSize * nPlanners * perRun_));
+}
+
+ExperimentRow ExperimentRunner::experimentRow(const std::string& spaceName) const {
+  ExperimentRow row;
+  row.name = spaceName;
+  row.timeLimit = config_.plannerTimeout;
+  row.memoryLimit = config_.maxMemoryMb;
+  row.runCount = config_.epochs * config_.batchSize;
+  row.version = "OMPL " + omplVersion();
+  row.hostname = hostName();
+  row.cpuinfo = cpuInfo();
+  row.date = nowIso();
+  row.seed = std::to_string(config_.seed);
+  row.setup = resolved_;
+  return row;
+}
+
+TrialSpec ExperimentRunner::trialSpec(SpaceType space, const core::Pose& start, const core::Pose& goal,
+                                      int problemIndex) const {
+  TrialSpec spec;
+  spec.config = &config_;
+  spec.checker = &checker_;
+  spec.mapResolution = map_.resolution();
+  spec.space = space;
+  spec.start = start;
+  spec.goal = goal;
+  spec.problemIndex = problemIndex;
+  return spec;
+}
+
+Status ExperimentRunner::runSpace(SpaceType space) {
+  const std::string spaceStr(config::spaceName(space));
+  auto expId = store_.ensureExperiment(experimentRow(spaceStr));
+  if (!expId) return expId.error();
+  const auto expStart = std::chrono::steady_clock::now();
+  for (int pi = 0; pi < config_.epochs; ++pi) {
+    auto found = store_.findProblem(spaceStr, pi);
+    if (!found) return found.error();
+    Problem problem;
+    if (found.value()) {
+      problem = *found.value();
+      progress_->advance(perProblem_);
+    } else {
+      auto made = generateProblem(space, pi);
+      if (!made) return made.error();
+      problem = std::move(made.value());
+      if (auto id = store_.insertProblem(expId.value(), problem); !id) return id.error();
+      ++summary_.problemsGenerated;
+      progress_->advance(perProblem_);
+      progress_->message(spaceStr + " problem " + std::to_string(pi) + ": ground truth " +
+                         std::to_string(problem.gtMetricLength) + " m after " +
+                         std::to_string(problem.attempts) + " candidate(s)");
+    }
+    if (auto s = runProblem(space, expId.value(), problem); !s) return s;
+    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - expStart).count();
+    if (auto s = store_.setExperimentTotalTime(expId.value(), spent); !s) return s.error();
+  }
+  return {};
+}
+
+Result<Problem> ExperimentRunner::generateProblem(SpaceType space, int pi) {
+  const std::string spaceStr(config::spaceName(space));
+  const std::uint64_t pseed = problemSeed(config_, space, pi);
+  std::mt19937_64 rng(pseed);
+  std::string lastReason;
+  for (int attempt = 0; attempt < config_.maxProblemAttempts; ++attempt) {
+    progress_->setLabel(spaceStr + " problem " + std::to_string(pi + 1) + "/" +
+                        std::to_string(config_.epochs) + ": candidate " + std::to_string(attempt + 1) +
+                        " (solvability, ground truth)");
+    auto cand = sampleCandidate(config_, checker_, space, rng);
+    if (!cand) return Error{spaceStr + " problem " + std::to_string(pi) + ": " + cand.error().message};
+    TrialSpec spec = trialSpec(space, cand->first, cand->second, pi);
+    spec.runIndex = -1;
+    spec.planner = config_.solvability.planner;
+    spec.timeLimit = config_.solvability.time;
+    spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 1}) & kSeedMask;
+    const RunRecord solv = executeTrial(spec);
+    if (solv.status != RunStatus::ExactSolution) {
+      lastReason = "solvability check (" + spec.planner + ", " + std::to_string(spec.timeLimit) +
+                   " s) found no exact solution: " + std::string(statusName(solv.status)) +
+                   (solv.failure.empty() ? "" : " (" + solv.failure + ")");
+      if (auto s = store_.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
+      continue;
+    }
+    spec.planner = config_.groundTruth.planner;
+    spec.timeLimit = config_.groundTruth.time;
+    spec.runIndex = -2;
+    spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2}) & kSeedMask;
+    const RunRecord gt = executeTrial(spec);
+    // The better of the two exact solutions is the ground truth.
+    const RunRecord& best =
+        gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength ? gt : solv;
+    if (gt.status != RunStatus::ExactSolution) {
+      lastReason = "ground truth (" + spec.planner + ") ended with " + std::string(statusName(gt.status)) +
+                   (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
+                   "; the solvability path serves instead";
+      if (auto s = store_.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
+    }
+    Problem problem;
+    problem.space = spaceStr;
+    problem.index = pi;
+    problem.seed = pseed;
+    problem.start = cand->first;
+    problem.goal = cand->second;
+    problem.attempts = attempt + 1;
+    problem.gtPlanner = &best == &gt ? config_.groundTruth.planner : config_.solvability.planner;
+    problem.gtTime = &best == &gt ? config_.groundTruth.time : config_.solvability.time;
+    problem.gtStatus = best.status;
+    problem.gtLength = best.length;
+    problem.gtMetricLength = best.metricLength;
+    problem.gtSmoothness = best.smoothness;
+    problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
+    return problem;
+  }
+  return Error{spaceStr + " problem " + std::to_string(pi) + ": no solvable start/goal pair in " +
+               std::to_string(config_.maxProblemAttempts) +
+               " attempts (max_problem_attempts); last: " + lastReason};
+}
+
+Status ExperimentRunner::runProblem(SpaceType space, std::int64_t experimentId, const Problem& problem) {
+  const std::string spaceStr(config::spaceName(space));
+  const int pi = problem.index;
+  for (int ri = 0; ri < config_.batchSize; ++ri) {
+    for (const std::string& planner : config_.selectedPlanners) {
+      ++runOrdinal_;
+      const std::int64_t pid = plannerIds_[planner];
+      auto has = store_.hasRun(experimentId, pid, pi, ri);
+      if (!has) return has.error();
+      if (has.value()) {
+        ++summary_.runsSkipped;
+        progress_->advance(perRun_);
+        continue;
+      }
+      TrialSpec spec = trialSpec(space, problem.start, problem.goal, pi);
+      spec.planner = planner;
+      spec.timeLimit = config_.plannerTimeout;
+      spec.runIndex = ri;
+      spec.seed = runSeed(config_, space, pi, planner, ri);
+      spec.groundTruthMetres = problem.gtMetricLength;
+      progress_->setLabel("run " + std::to_string(runOrdinal_) + "/" + std::to_string(totalRuns_) + ": " +
+                          spaceStr + " problem " + std::to_string(pi + 1) + "/" +
+                          std::to_string(config_.epochs) + " run " + std::to_string(ri + 1) + "/" +
+                          std::to_string(config_.batchSize) + " " + planner);
+      const RunRecord rec = executeTrial(spec);
+      if (auto id = store_.insertRun(experimentId, pid, problem.id, rec); !id) return id.error();
+      ++summary_.runsDone;
+      if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort ||
+          rec.status == RunStatus::OutOfMemory) {
+        progress_->message("warning: " + runLabel(rec) + ": " + std::string(statusName(rec.status)) + " (" +
+                           rec.failure + "); recorded, continuing");
+      }
+      progress_->advance(perRun_);
+    }
+  }
+  return {};
+}
+
+// The summary covers every run in the database, including those of earlier (resumed) sessions.
+Result<ExperimentSummary> ExperimentRunner::finish(std::chrono::steady_clock::time_point t0) {
+  progress_->finish();
+  auto all = store_.runs();
+  if (!all) return all.error();
+  summary_.bySpace.clear();
+  for (const StoredRun& r : all.value()) tally(summary_.bySpace[r.record.space][r.record.planner], r.record);
+  summary_.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary_;
+}
+
+}  // namespace
+
 core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& config, const env::Map& map,
                                               const collision::CollisionChecker& checker, ResultStore& store,
                                               const ExperimentOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  ExperimentSummary summary;
-
-  // Reproducibility: the resolved config goes with the results; a resumed run must match it.
-  const std::string resolved = config::toYaml(config);
-  auto stored = store.meta("config_yaml");
-  if (!stored) return stored.error();
-  if (stored.value() && *stored.value() != resolved) {
-    return Error{store.path().string() + ": this database was started with a different configuration; " +
-                 "resume it with the same config (see its vb_meta.config_yaml) or write to a new --out"};
-  }
-  if (!options.resume) {
-    auto count = store.runCount();
-    if (!count) return count.error();
-    if (count.value() > 0) {
-      return Error{store.path().string() + ": the database already holds " + std::to_string(count.value()) +
-                   " runs; pass --resume to continue it, --force to start over, or choose another --out"};
-    }
-  }
-  if (!stored.value()) {
-    for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
-             {"config_yaml", resolved},
-             {"voxbench_version", VOXBENCH_VERSION},
-             {"ompl_version", omplVersion()},
-             {"hostname", hostName()},
-             {"cpuinfo", cpuInfo()},
-             {"started", nowIso()},
-             {"map", map.source().string()},
-             {"collision_checker", std::string(checker.name())},
-             {"isolation", config.isolation == config::Isolation::Process ? "process" : "none"}}) {
-      if (auto s = store.setMeta(k, v); !s) return s.error();
-    }
-  }
-
+  ExperimentRunner runner(config, map, checker, store, options);
+  if (auto s = runner.checkAndRecordMeta(); !s) return s.error();
   if (config.isolation == config::Isolation::None) {
     seedOmpl(config.seed);  // once per process, before any RNG: in-process runs depend on their order
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   }
-  core::Result<PlannerSettings> settings = options.plannerSettings
-                                               ? core::Result<PlannerSettings>(*options.plannerSettings)
-                                               : resolvePlannerSettings(config, map, checker);
-  if (!settings) return settings.error();
-  std::map<std::string, std::int64_t> plannerIds;
-  for (const std::string& name : config.selectedPlanners) {
-    std::string text;
-    for (const auto& [k, v] : settings.value()[name]) text += k + " = " + v + "\n";
-    auto id = store.ensurePlanner(name, text);
-    if (!id) return id.error();
-    plannerIds[name] = id.value();
-  }
-
-  // The work, in seconds of budget, for the progress bar's ETA.
-  const auto nPlanners = static_cast<double>(config.selectedPlanners.size());
-  const double perProblem = config.solvability.time + config.groundTruth.time;
-  const double perRun = config.plannerTimeout;
-  const double total = static_cast<double>(config.stateSpaces.size()) * config.epochs *
-                       (perProblem + config.batchSize * nPlanners * perRun);
-  core::Progress progress(options.progress, total);
-  const int totalRuns = static_cast<int>(config.stateSpaces.size()) * config.epochs * config.batchSize *
-                        static_cast<int>(config.selectedPlanners.size());
-  int runOrdinal = 0;
-
+  if (auto s = runner.registerPlanners(); !s) return s.error();
+  runner.startProgress();
   for (SpaceType space : config.stateSpaces) {
-    const std::string spaceStr(config::spaceName(space));
-    ExperimentRow row;
-    row.name = spaceStr;
-    row.timeLimit = config.plannerTimeout;
-    row.memoryLimit = config.maxMemoryMb;
-    row.runCount = config.epochs * config.batchSize;
-    row.version = "OMPL " + omplVersion();
-    row.hostname = hostName();
-    row.cpuinfo = cpuInfo();
-    row.date = nowIso();
-    row.seed = std::to_string(config.seed);
-    row.setup = resolved;
-    auto expId = store.ensureExperiment(row);
-    if (!expId) return expId.error();
-    const auto expStart = std::chrono::steady_clock::now();
-
-    for (int pi = 0; pi < config.epochs; ++pi) {
-      auto found = store.findProblem(spaceStr, pi);
-      if (!found) return found.error();
-      Problem problem;
-      if (found.value()) {
-        problem = *found.value();
-        progress.advance(perProblem);
-      } else {
-        // Generate: sample, check solvability, compute the ground truth.
-        const std::uint64_t pseed = problemSeed(config, space, pi);
-        std::mt19937_64 rng(pseed);
-        bool accepted = false;
-        std::string lastReason;
-        for (int attempt = 0; attempt < config.maxProblemAttempts && !accepted; ++attempt) {
-          progress.setLabel(spaceStr + " problem " + std::to_string(pi + 1) + "/" +
-                            std::to_string(config.epochs) + ": candidate " + std::to_string(attempt + 1) +
-                            " (solvability, ground truth)");
-          auto cand = sampleCandidate(config, checker, space, rng);
-          if (!cand) return Error{spaceStr + " problem " + std::to_string(pi) + ": " + cand.error().message};
-          TrialSpec spec;
-          spec.config = &config;
-          spec.checker = &checker;
-          spec.mapResolution = map.resolution();
-          spec.space = space;
-          spec.start = cand->first;
-          spec.goal = cand->second;
-          spec.problemIndex = pi;
-          spec.runIndex = -1;
-          spec.planner = config.solvability.planner;
-          spec.timeLimit = config.solvability.time;
-          spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 1}) & kSeedMask;
-          const RunRecord solv = executeTrial(spec);
-          if (solv.status != RunStatus::ExactSolution) {
-            lastReason = "solvability check (" + spec.planner + ", " + std::to_string(spec.timeLimit) +
-                         " s) found no exact solution: " + std::string(statusName(solv.status)) +
-                         (solv.failure.empty() ? "" : " (" + solv.failure + ")");
-            if (auto s = store.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
-            continue;
-          }
-          spec.planner = config.groundTruth.planner;
-          spec.timeLimit = config.groundTruth.time;
-          spec.runIndex = -2;
-          spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2}) & kSeedMask;
-          const RunRecord gt = executeTrial(spec);
-          // The better of the two exact solutions is the ground truth.
-          const RunRecord& best =
-              gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength ? gt : solv;
-          if (gt.status != RunStatus::ExactSolution) {
-            lastReason =
-                "ground truth (" + spec.planner + ") ended with " + std::string(statusName(gt.status)) +
-                (gt.failure.empty() ? "" : " (" + gt.failure + ")") + "; the solvability path serves instead";
-            if (auto s = store.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
-          }
-          problem = Problem{};
-          problem.space = spaceStr;
-          problem.index = pi;
-          problem.seed = pseed;
-          problem.start = cand->first;
-          problem.goal = cand->second;
-          problem.attempts = attempt + 1;
-          problem.gtPlanner = &best == &gt ? config.groundTruth.planner : config.solvability.planner;
-          problem.gtTime = &best == &gt ? config.groundTruth.time : config.solvability.time;
-          problem.gtStatus = best.status;
-          problem.gtLength = best.length;
-          problem.gtMetricLength = best.metricLength;
-          problem.gtSmoothness = best.smoothness;
-          problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
-          accepted = true;
-        }
-        if (!accepted) {
-          return Error{spaceStr + " problem " + std::to_string(pi) + ": no solvable start/goal pair in " +
-                       std::to_string(config.maxProblemAttempts) +
-                       " attempts (max_problem_attempts); last: " + lastReason};
-        }
-        if (auto id = store.insertProblem(expId.value(), problem); !id) return id.error();
-        ++summary.problemsGenerated;
-        progress.advance(perProblem);
-        progress.message(spaceStr + " problem " + std::to_string(pi) + ": ground truth " +
-                         std::to_string(problem.gtMetricLength) + " m after " +
-                         std::to_string(problem.attempts) + " candidate(s)");
-      }
-
-      for (int ri = 0; ri < config.batchSize; ++ri) {
-        for (const std::string& planner : config.selectedPlanners) {
-          ++runOrdinal;
-          const std::int64_t pid = plannerIds[planner];
-          auto has = store.hasRun(expId.value(), pid, pi, ri);
-          if (!has) return has.error();
-          if (has.value()) {
-            ++summary.runsSkipped;
-            progress.advance(perRun);
-            continue;
-          }
-          TrialSpec spec;
-          spec.config = &config;
-          spec.checker = &checker;
-          spec.mapResolution = map.resolution();
-          spec.space = space;
-          spec.planner = planner;
-          spec.timeLimit = config.plannerTimeout;
-          spec.start = problem.start;
-          spec.goal = problem.goal;
-          spec.problemIndex = pi;
-          spec.runIndex = ri;
-          spec.seed = runSeed(config, space, pi, planner, ri);
-          spec.groundTruthMetres = problem.gtMetricLength;
-          progress.setLabel("run " + std::to_string(runOrdinal) + "/" + std::to_string(totalRuns) + ": " +
-                            spaceStr + " problem " + std::to_string(pi + 1) + "/" +
-                            std::to_string(config.epochs) + " run " + std::to_string(ri + 1) + "/" +
-                            std::to_string(config.batchSize) + " " + planner);
-          const RunRecord rec = executeTrial(spec);
-          if (auto id = store.insertRun(expId.value(), pid, problem.id, rec); !id) return id.error();
-          ++summary.runsDone;
-          if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort ||
-              rec.status == RunStatus::OutOfMemory) {
-            progress.message("warning: " + runLabel(rec) + ": " + std::string(statusName(rec.status)) + " (" +
-                             rec.failure + "); recorded, continuing");
-          }
-          progress.advance(perRun);
-        }
-      }
-      const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - expStart).count();
-      if (auto s = store.setExperimentTotalTime(expId.value(), spent); !s) return s.error();
-    }
+    if (auto s = runner.runSpace(space); !s) return s.error();
   }
-  progress.finish();
-  // The summary covers every run in the database, including those of earlier (resumed) sessions.
-  auto all = store.runs();
-  if (!all) return all.error();
-  summary.bySpace.clear();
-  for (const StoredRun& r : all.value()) tally(summary.bySpace[r.record.space][r.record.planner], r.record);
-  summary.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return summary;
+  return runner.finish(t0);
 }
 
 std::string formatSummary(const ExperimentSummary& summary) {

@@ -76,18 +76,92 @@ CREATE TABLE IF NOT EXISTS progress
   (runid INTEGER, time REAL, best_cost REAL, PRIMARY KEY (runid, time),
    FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
 CREATE TABLE IF NOT EXISTS vb_meta (key TEXT PRIMARY KEY, value TEXT);
-CREATE TABLE IF NOT EXISTS vb_problems
-  (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER REFERENCES experiments(id),
-   space TEXT NOT NULL, idx INTEGER NOT NULL, seed INTEGER, attempts INTEGER,
-   start_x REAL, start_y REAL, start_z REAL, start_roll REAL, start_pitch REAL, start_yaw REAL,
-   goal_x REAL, goal_y REAL, goal_z REAL, goal_roll REAL, goal_pitch REAL, goal_yaw REAL,
-   gt_planner TEXT, gt_time REAL, gt_status INTEGER, gt_length REAL, gt_metres REAL,
-   gt_smoothness REAL, gt_path TEXT, UNIQUE (space, idx));
 CREATE TABLE IF NOT EXISTS vb_paths
   (runid INTEGER PRIMARY KEY REFERENCES runs(id) ON DELETE CASCADE, states TEXT, interpolated TEXT);
 CREATE TABLE IF NOT EXISTS vb_rejected
   (id INTEGER PRIMARY KEY AUTOINCREMENT, space TEXT, idx INTEGER, attempt INTEGER, reason TEXT);
 )SQL";
+
+// vb_problems' columns after id and experimentid, in table order: the schema, the insert and the
+// select are all made from this one list.
+struct ProblemColumn {
+  std::string name, type;
+  void (*bind)(Stmt&, int, const Problem&);
+  void (*read)(Stmt&, int, Problem&);
+};
+
+template <core::Pose Problem::*P, double core::Pose::*M>
+ProblemColumn poseColumn(const char* name) {
+  return {name, "REAL", [](Stmt& q, int i, const Problem& p) { q.bind(i, (p.*P).*M); },
+          [](Stmt& q, int c, Problem& p) { (p.*P).*M = q.real(c); }};
+}
+
+const std::vector<ProblemColumn>& problemColumns() {
+  static const std::vector<ProblemColumn> kColumns = {
+      {"space", "TEXT NOT NULL", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.space); },
+       [](Stmt& q, int c, Problem& p) { p.space = q.text(c); }},
+      {"idx", "INTEGER NOT NULL", [](Stmt& q, int i, const Problem& p) { q.bindInt(i, p.index); },
+       [](Stmt& q, int c, Problem& p) { p.index = static_cast<int>(q.integer(c)); }},
+      {"seed", "INTEGER",
+       [](Stmt& q, int i, const Problem& p) { q.bindInt(i, static_cast<std::int64_t>(p.seed)); },
+       [](Stmt& q, int c, Problem& p) { p.seed = static_cast<std::uint64_t>(q.integer(c)); }},
+      {"attempts", "INTEGER", [](Stmt& q, int i, const Problem& p) { q.bindInt(i, p.attempts); },
+       [](Stmt& q, int c, Problem& p) { p.attempts = static_cast<int>(q.integer(c)); }},
+      poseColumn<&Problem::start, &core::Pose::x>("start_x"),
+      poseColumn<&Problem::start, &core::Pose::y>("start_y"),
+      poseColumn<&Problem::start, &core::Pose::z>("start_z"),
+      poseColumn<&Problem::start, &core::Pose::roll>("start_roll"),
+      poseColumn<&Problem::start, &core::Pose::pitch>("start_pitch"),
+      poseColumn<&Problem::start, &core::Pose::yaw>("start_yaw"),
+      poseColumn<&Problem::goal, &core::Pose::x>("goal_x"),
+      poseColumn<&Problem::goal, &core::Pose::y>("goal_y"),
+      poseColumn<&Problem::goal, &core::Pose::z>("goal_z"),
+      poseColumn<&Problem::goal, &core::Pose::roll>("goal_roll"),
+      poseColumn<&Problem::goal, &core::Pose::pitch>("goal_pitch"),
+      poseColumn<&Problem::goal, &core::Pose::yaw>("goal_yaw"),
+      {"gt_planner", "TEXT", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtPlanner); },
+       [](Stmt& q, int c, Problem& p) { p.gtPlanner = q.text(c); }},
+      {"gt_time", "REAL", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtTime); },
+       [](Stmt& q, int c, Problem& p) { p.gtTime = q.real(c); }},
+      {"gt_status", "INTEGER",
+       [](Stmt& q, int i, const Problem& p) { q.bindInt(i, static_cast<int>(p.gtStatus)); },
+       [](Stmt& q, int c, Problem& p) { p.gtStatus = static_cast<RunStatus>(q.integer(c)); }},
+      {"gt_length", "REAL", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtLength); },
+       [](Stmt& q, int c, Problem& p) { p.gtLength = q.real(c); }},
+      {"gt_metres", "REAL", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtMetricLength); },
+       [](Stmt& q, int c, Problem& p) { p.gtMetricLength = q.real(c); }},
+      {"gt_smoothness", "REAL", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtSmoothness); },
+       [](Stmt& q, int c, Problem& p) { p.gtSmoothness = q.real(c); }},
+      {"gt_path", "TEXT", [](Stmt& q, int i, const Problem& p) { q.bind(i, posesToJson(p.gtPath)); },
+       [](Stmt& q, int c, Problem& p) {
+         auto path = posesFromJson(q.text(c));
+         if (path) p.gtPath = std::move(path.value());
+       }},
+  };
+  return kColumns;
+}
+
+std::string problemsTableSql() {
+  std::string sql =
+      "CREATE TABLE IF NOT EXISTS vb_problems (id INTEGER PRIMARY KEY AUTOINCREMENT, "
+      "experimentid INTEGER REFERENCES experiments(id)";
+  for (const ProblemColumn& c : problemColumns()) sql += ", " + c.name + " " + c.type;
+  return sql + ", UNIQUE (space, idx));";
+}
+
+std::string problemSelectSql() {
+  std::string sql = "SELECT id";
+  for (const ProblemColumn& c : problemColumns()) sql += ", " + c.name;
+  return sql + " FROM vb_problems";
+}
+
+Problem readProblem(Stmt& q) {
+  Problem p;
+  p.id = q.integer(0);
+  int c = 1;
+  for (const ProblemColumn& col : problemColumns()) col.read(q, c++, p);
+  return p;
+}
 
 std::string runsTableSql() {
   std::string sql =
@@ -180,7 +254,7 @@ core::Result<ResultStore> ResultStore::openReadOnly(const std::filesystem::path&
 }
 
 core::Status ResultStore::createSchema() {
-  if (auto s = exec(std::string("BEGIN;") + kSchema + runsTableSql()); !s) {
+  if (auto s = exec(std::string("BEGIN;") + kSchema + problemsTableSql() + runsTableSql()); !s) {
     (void)exec("ROLLBACK;");
     return core::Error{path_.string() + ": cannot create the results schema: " + s.error().message};
   }
@@ -270,32 +344,15 @@ core::Result<std::int64_t> ResultStore::ensurePlanner(const std::string& name, c
 }
 
 core::Result<std::int64_t> ResultStore::insertProblem(std::int64_t experimentId, Problem& p) {
-  Stmt q(db_,
-         "INSERT INTO vb_problems (experimentid, space, idx, seed, attempts, start_x, start_y, start_z, "
-         "start_roll, start_pitch, start_yaw, goal_x, goal_y, goal_z, goal_roll, goal_pitch, goal_yaw, "
-         "gt_planner, gt_time, gt_status, gt_length, gt_metres, gt_smoothness, gt_path) "
-         "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
-  int i = 1;
-  q.bindInt(i++, experimentId);
-  q.bind(i++, p.space);
-  q.bindInt(i++, p.index);
-  q.bindInt(i++, static_cast<std::int64_t>(p.seed));
-  q.bindInt(i++, p.attempts);
-  for (const core::Pose* pose : {&p.start, &p.goal}) {
-    q.bind(i++, pose->x);
-    q.bind(i++, pose->y);
-    q.bind(i++, pose->z);
-    q.bind(i++, pose->roll);
-    q.bind(i++, pose->pitch);
-    q.bind(i++, pose->yaw);
+  std::string names = "experimentid", values = "?";
+  for (const ProblemColumn& c : problemColumns()) {
+    names += ", " + c.name;
+    values += ",?";
   }
-  q.bind(i++, p.gtPlanner);
-  q.bind(i++, p.gtTime);
-  q.bindInt(i++, static_cast<int>(p.gtStatus));
-  q.bind(i++, p.gtLength);
-  q.bind(i++, p.gtMetricLength);
-  q.bind(i++, p.gtSmoothness);
-  q.bind(i++, posesToJson(p.gtPath));
+  Stmt q(db_, "INSERT INTO vb_problems (" + names + ") VALUES (" + values + ")");
+  q.bindInt(1, experimentId);
+  int i = 2;
+  for (const ProblemColumn& c : problemColumns()) c.bind(q, i++, p);
   if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write vb_problems");
   p.id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
   return p.id;
@@ -396,42 +453,8 @@ core::Result<std::vector<PlannerRow>> ResultStore::planners() {
   return out;
 }
 
-namespace {
-constexpr const char* kProblemSelect =
-    "SELECT id, space, idx, seed, attempts, start_x, start_y, start_z, start_roll, start_pitch, start_yaw, "
-    "goal_x, goal_y, goal_z, goal_roll, goal_pitch, goal_yaw, gt_planner, gt_time, gt_status, gt_length, "
-    "gt_metres, gt_smoothness, gt_path FROM vb_problems";
-
-Problem readProblem(Stmt& q) {
-  Problem p;
-  int c = 0;
-  p.id = q.integer(c++);
-  p.space = q.text(c++);
-  p.index = static_cast<int>(q.integer(c++));
-  p.seed = static_cast<std::uint64_t>(q.integer(c++));
-  p.attempts = static_cast<int>(q.integer(c++));
-  for (core::Pose* pose : {&p.start, &p.goal}) {
-    pose->x = q.real(c++);
-    pose->y = q.real(c++);
-    pose->z = q.real(c++);
-    pose->roll = q.real(c++);
-    pose->pitch = q.real(c++);
-    pose->yaw = q.real(c++);
-  }
-  p.gtPlanner = q.text(c++);
-  p.gtTime = q.real(c++);
-  p.gtStatus = static_cast<RunStatus>(q.integer(c++));
-  p.gtLength = q.real(c++);
-  p.gtMetricLength = q.real(c++);
-  p.gtSmoothness = q.real(c++);
-  auto path = posesFromJson(q.text(c++));
-  if (path) p.gtPath = std::move(path.value());
-  return p;
-}
-}  // namespace
-
 core::Result<std::optional<Problem>> ResultStore::findProblem(const std::string& space, int index) {
-  Stmt q(db_, std::string(kProblemSelect) + " WHERE space = ? AND idx = ?");
+  Stmt q(db_, problemSelectSql() + " WHERE space = ? AND idx = ?");
   if (!q.ok()) return sqlError("cannot read vb_problems");
   q.bind(1, space);
   q.bindInt(2, index);
@@ -440,7 +463,7 @@ core::Result<std::optional<Problem>> ResultStore::findProblem(const std::string&
 }
 
 core::Result<std::vector<Problem>> ResultStore::problems() {
-  Stmt q(db_, std::string(kProblemSelect) + " ORDER BY id");
+  Stmt q(db_, problemSelectSql() + " ORDER BY id");
   if (!q.ok()) return sqlError("cannot read vb_problems");
   std::vector<Problem> out;
   while (q.step() == SQLITE_ROW) out.push_back(readProblem(q));

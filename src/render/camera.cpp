@@ -112,6 +112,24 @@ Camera topDownCamera(const core::Aabb& box, double aspect, double margin) {
   return cam;
 }
 
+Camera frameCamera(const Framing& f) {
+  if (f.mode == Framing::Mode::kTop) {
+    Camera camera = topDownCamera(f.fit, f.aspect);
+    camera.eye.z = std::max(camera.eye.z, f.scene.max.z + 1.0);
+    camera.farPlane = camera.eye.z - f.scene.min.z + 1.0;
+    return camera;
+  }
+  OrbitView view = fitOrbit(f.fit, f.aspect, f.yawDeg, f.pitchDeg, f.fovYDeg);
+  if (f.target != nullptr) view.target = *f.target;
+  if (f.distance > 0) view.distance = f.distance;
+  const core::Vec3 size = f.scene.size();
+  const double sceneRadius = 0.5 * std::sqrt(std::pow(size.x, 2) + std::pow(size.y, 2) + std::pow(size.z, 2));
+  const glm::dvec3 target(view.target.x, view.target.y, view.target.z);
+  const glm::dvec3 centre((f.scene.min.x + f.scene.max.x) / 2, (f.scene.min.y + f.scene.max.y) / 2,
+                          (f.scene.min.z + f.scene.max.z) / 2);
+  return orbitCamera(view, sceneRadius + glm::length(target - centre));
+}
+
 core::Aabb boundsOfPoints(std::span<const core::Vec3> points, double pad) {
   if (points.empty()) return {{-pad, -pad, -pad}, {pad, pad, pad}};
   constexpr double kInf = std::numeric_limits<double>::infinity();

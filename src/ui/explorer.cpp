@@ -139,8 +139,7 @@ core::Result<std::vector<const TrialRun*>> Explorer::selectedRuns() const {
     for (const auto& r : data_.runs) {
       if (r.planner != planner || r.space != (*problem)->space || r.problem != (*problem)->index) continue;
       existing.insert(r.run);
-      if (runIndex >= 0 ? r.run == runIndex : (r.status == 6 && (!chosen || r.run < chosen->run)))
-        chosen = &r;
+      if (runIndex >= 0 ? r.run == runIndex : (r.exact && (!chosen || r.run < chosen->run))) chosen = &r;
     }
     if (chosen) out.push_back(chosen);
   }
@@ -221,10 +220,10 @@ core::Result<render::Image> Explorer::render(int width, int height) {
       for (const TrialRun* r : runs) {
         char label[160];
         if (r->length > 0) {
-          std::snprintf(label, sizeof label, "%s%s  %.1f m", r->planner.c_str(),
-                        r->status == 6 ? "" : " (approx.)", r->length);
+          std::snprintf(label, sizeof label, "%s%s  %.1f m", r->planner.c_str(), r->exact ? "" : " (approx.)",
+                        r->length);
         } else {
-          std::snprintf(label, sizeof label, "%s%s", r->planner.c_str(), r->status == 6 ? "" : " (approx.)");
+          std::snprintf(label, sizeof label, "%s%s", r->planner.c_str(), r->exact ? "" : " (approx.)");
         }
         addPath(r->path, label, plannerColor(plannerIndex(data_, r->planner)));
       }
@@ -252,26 +251,17 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   const core::Aabb problemBox =
       focus.empty() ? mapBox : render::boundsOfPoints(focus, std::max(2.0 * boxPad, 1.0));
   const std::string& mode = w.getEnum("View/Camera/Mode");
-  const double sceneRadius = 0.5 * std::sqrt(std::pow(sceneBox.size().x, 2) + std::pow(sceneBox.size().y, 2) +
-                                             std::pow(sceneBox.size().z, 2));
   // With a legend at the top right, frame the scene in the left 70% of the image.
   const bool showLegend = w.getBool("Layers/Legend") && !legend.empty() && !w.getBool("Layers/UI");
-  const double fitAspect = showLegend ? aspect * 0.7 : aspect;
-  render::Camera camera;
-  if (mode == "top") {
-    camera = render::topDownCamera(sceneBox, fitAspect);
-    camera.eye.z = std::max(camera.eye.z, sceneBox.max.z + 1.0);
-    camera.farPlane = camera.eye.z - sceneBox.min.z + 1.0;
-  } else {
-    render::OrbitView view =
-        render::fitOrbit(mode == "fit" ? problemBox : mapBox, fitAspect, w.getFloat("View/Camera/Yaw"),
-                         w.getFloat("View/Camera/Pitch"), 40.0);
-    if (w.getFloat("View/Camera/Distance") > 0) view.distance = w.getFloat("View/Camera/Distance");
-    const glm::dvec3 target(view.target.x, view.target.y, view.target.z);
-    const glm::dvec3 centre((sceneBox.min.x + sceneBox.max.x) / 2, (sceneBox.min.y + sceneBox.max.y) / 2,
-                            (sceneBox.min.z + sceneBox.max.z) / 2);
-    camera = render::orbitCamera(view, sceneRadius + glm::length(target - centre));
-  }
+  render::Framing framing;
+  framing.mode = mode == "top" ? render::Framing::Mode::kTop : render::Framing::Mode::kOrbit;
+  framing.fit = mode == "top" ? sceneBox : mode == "fit" ? problemBox : mapBox;
+  framing.scene = sceneBox;
+  framing.aspect = showLegend ? aspect * 0.7 : aspect;
+  framing.yawDeg = w.getFloat("View/Camera/Yaw");
+  framing.pitchDeg = w.getFloat("View/Camera/Pitch");
+  framing.distance = w.getFloat("View/Camera/Distance");
+  render::Camera camera = render::frameCamera(framing);
   if (showLegend) {
     const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
     const glm::dvec3 right = glm::normalize(glm::cross(forward, camera.up));

@@ -19,6 +19,8 @@
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bench/export.hpp"
 #include "voxbench/bench/isolate.hpp"
+#include "voxbench/bench/records.hpp"
+#include "voxbench/bench/run_columns.hpp"
 #include "voxbench/bench/store.hpp"
 #include "voxbench/bench/trial.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
@@ -241,6 +243,95 @@ TEST_F(BenchTest, ARunRecordRoundTripsThroughTheStore) {
   ASSERT_TRUE(found.ok() && found.value());
   EXPECT_EQ(found.value()->goal, p.goal);
   EXPECT_EQ(found.value()->gtPath.size(), 2u);
+}
+
+TEST_F(BenchTest, TheChildsWireFormatAndTheStoreKeepTheSameFieldsOfARunAndAProblem) {
+  auto store = bench::ResultStore::open(*dir_ / "fields.db");
+  ASSERT_TRUE(store.ok()) << store.error().describe();
+  bench::ExperimentRow e;
+  e.name = "REEDS";
+  auto exp = store->ensureExperiment(e);
+  auto pid = store->ensurePlanner("BITstar", "");
+  ASSERT_TRUE(exp.ok() && pid.ok());
+  bench::Problem p;
+  p.space = "REEDS";
+  p.index = 3;
+  p.seed = 77;
+  p.attempts = 2;
+  p.start = {1, 2, 3, 0.1, 0.2, 0.3};
+  p.goal = {4, 5, 6, 0.4, 0.5, 0.6};
+  p.gtPlanner = "RRTstar";
+  p.gtTime = 30;
+  p.gtStatus = RunStatus::ExactSolution;
+  p.gtLength = 12.5;
+  p.gtMetricLength = 11.5;
+  p.gtSmoothness = 0.125;
+  p.gtPath = {p.start, p.goal};
+  ASSERT_TRUE(store->insertProblem(exp.value(), p).ok());
+  const bench::Problem q = store->findProblem("REEDS", 3).value().value();
+  EXPECT_EQ(q.id, p.id);
+  EXPECT_EQ(q.seed, p.seed);
+  EXPECT_EQ(q.attempts, p.attempts);
+  EXPECT_EQ(q.start, p.start);
+  EXPECT_EQ(q.goal, p.goal);
+  EXPECT_EQ(q.gtPlanner, p.gtPlanner);
+  EXPECT_EQ(q.gtTime, p.gtTime);
+  EXPECT_EQ(q.gtStatus, p.gtStatus);
+  EXPECT_EQ(q.gtLength, p.gtLength);
+  EXPECT_EQ(q.gtMetricLength, p.gtMetricLength);
+  EXPECT_EQ(q.gtSmoothness, p.gtSmoothness);
+  EXPECT_EQ(q.gtPath, p.gtPath);
+
+  bench::RunRecord r;
+  r.planner = "BITstar";
+  r.space = "REEDS";
+  r.problemIndex = 3;
+  r.runIndex = 4;
+  r.seed = 0xfedcba987654321ull;
+  r.status = RunStatus::ApproximateSolution;
+  r.solved = true;
+  r.time = 1.25;
+  r.wallTime = 1.5;
+  r.memoryMb = 3.5;
+  r.length = 9.75;
+  r.smoothness = 0.5;
+  r.metricLength = 9.5;
+  r.interpolatedLength = 9.875;
+  r.interpolatedSmoothness = 0.25;
+  r.interpolatedMetricLength = 9.625;
+  r.normalizedLength = std::nan("");
+  r.goalDistance = 0.75;
+  r.timeToFirstSolution = 0.125;
+  r.bestCost = 9.75;
+  r.pathStates = 5;
+  r.interpolatedStates = 40;
+  r.graphStates = 500;
+  r.graphMotions = 900;
+  r.iterations = 1234;
+  r.collisionChecks = 123456789;
+  r.failure = "none";
+  r.progress = {{0.5, 10.0}, {1.0, 9.75}};
+  r.path = {p.start, p.goal};
+  r.interpolatedPath = {p.start, p.start, p.goal};
+  ASSERT_TRUE(store->insertRun(exp.value(), pid.value(), p.id, r).ok());
+  const bench::RunRecord stored = store->runs().value().front().record;
+  const bench::RunRecord wire = bench::runFromJson(bench::toJson(r)).value();
+  for (const bench::RunRecord* back : {&stored, &wire}) {
+    SCOPED_TRACE(back == &stored ? "store" : "wire");
+    for (const bench::RunColumn& c : bench::runColumns()) {
+      EXPECT_EQ(c.value(*back), c.value(r)) << c.omplName;
+    }
+    EXPECT_EQ(back->planner, r.planner);
+    EXPECT_EQ(back->space, r.space);
+    EXPECT_EQ(back->seed, r.seed);
+    EXPECT_EQ(back->failure, r.failure);
+    EXPECT_FALSE(back->exact);
+    ASSERT_EQ(back->progress.size(), 2u);
+    EXPECT_EQ(back->progress[0].time, 0.5);
+    EXPECT_EQ(back->progress[1].bestCost, 9.75);
+    EXPECT_EQ(back->path, r.path);
+    EXPECT_EQ(back->interpolatedPath, r.interpolatedPath);
+  }
 }
 
 TEST_F(BenchTest, TheExperimentFillsTheDatabaseAndResumeAddsNothingTwice) {

@@ -242,7 +242,9 @@ TEST_P(EveryPlannerSolves, ATrivialProblem) {
   spec.mapResolution = map_->resolution();
   spec.space = space;
   spec.planner = planner;
-  spec.timeLimit = planner == "SPARS" || planner == "SPARStwo" || planner == "FMT" ? 2.0 : 0.4;
+  // FMT* stops when its batch of samples is searched: a generous limit costs no time, and a loaded
+  // machine cannot turn its answer into a timeout.
+  spec.timeLimit = planner == "FMT" ? 10.0 : planner == "SPARS" || planner == "SPARStwo" ? 2.0 : 0.4;
   spec.start = {-6, -6, 1.0, 0, 0, 0};
   spec.goal = {-3, -1, 1.0, 0, 0, 0};
   spec.groundTruthMetres = std::hypot(3.0, 5.0);

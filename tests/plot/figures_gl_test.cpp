@@ -1,7 +1,7 @@
 // Snapshot tests (label gl) of every figure type, a replay frame and a scene script, made by
 // the `voxbench` binary from the fixed results database tests/data/small.db; and the figure
 // CSVs checked against direct SQL on that database. Regenerate the golden files with:
-//   VOXBENCH_UPDATE_GOLDEN=1 ctest --test-dir build/<dir> -R 'FiguresGl|ReplayGl|SceneGl'
+//   ./scripts/update-golden
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <unistd.h>
@@ -67,7 +67,7 @@ void expectGolden(const fs::path& actualPath, const std::string& goldenName) {
   auto actual = voxbench::render::readPng(actualPath);
   auto expected = voxbench::render::readPng(golden);
   ASSERT_TRUE(actual) << actual.error().describe();
-  ASSERT_TRUE(expected) << expected.error().describe() << " (regenerate with VOXBENCH_UPDATE_GOLDEN=1)";
+  ASSERT_TRUE(expected) << expected.error().describe() << " (regenerate with ./scripts/update-golden)";
   const voxbench::render::CompareOptions options{40, 0.002, 1.0};
   const auto result = voxbench::render::compareImages(*actual, *expected, options);
   if (!result.passed) {

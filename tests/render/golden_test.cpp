@@ -1,5 +1,5 @@
 // Golden-image snapshot tests (label gl). Regenerate with:
-//   VOXBENCH_UPDATE_GOLDEN=1 ctest --test-dir build/render -L gl
+//   ./scripts/update-golden
 // Each scene is described in tests/golden/README.md.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -109,9 +109,8 @@ void expectMatchesGolden(const Image& actual, const std::string& name) {
     return;
   }
   auto expected = readPng(golden);
-  ASSERT_TRUE(expected)
-      << expected.error().describe()
-      << "\n(create it with VOXBENCH_UPDATE_GOLDEN=1 ctest -L gl; see tests/golden/README.md)";
+  ASSERT_TRUE(expected) << expected.error().describe()
+                        << "\n(create it with ./scripts/update-golden; see tests/golden/README.md)";
   const CompareOptions options = goldenThresholds();
   const CompareResult r = compareImages(actual, *expected, options);
   if (!r.passed) {

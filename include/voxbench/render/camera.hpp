@@ -9,6 +9,8 @@
 //   fitOrbit()      - the OrbitView at given yaw/pitch/fov whose frustum just contains a box.
 //   topDownCamera() - orthographic, looking straight down at a box, x right and y up.
 //   boundsOfPoints()- the Aabb of points (for fitting to a problem or paths).
+//   Framing / frameCamera() - the one framing rule of `render` and the explorer: a top-down or
+//                     orbit camera that frames a box and keeps a whole scene within its planes.
 //   checkCamera()   - errors when nothing of a box is in view or the eye sits inside it badly.
 //
 // All functions are pure and thread-safe. Angles in degrees, distances in metres.
@@ -67,6 +69,22 @@ struct OrbitView {
 
 /// The smallest Aabb containing both boxes.
 [[nodiscard]] core::Aabb merge(const core::Aabb& a, const core::Aabb& b);
+
+/// What a view frames. `fit` is the box the view is fitted to; `scene` is everything drawn (the
+/// near/far planes and the top view's height keep it all). Yaw, pitch and fov as in OrbitView.
+struct Framing {
+  enum class Mode { kOrbit, kTop };
+  Mode mode = Mode::kOrbit;
+  core::Aabb fit{}, scene{};
+  double aspect = 1.0;
+  double yawDeg = -60.0, pitchDeg = 35.0, fovYDeg = 40.0;
+  const core::Vec3* target = nullptr;  // orbit: look here instead of at the fit box's centre
+  double distance = 0.0;               // orbit: this distance instead of the fitted one (0 = fitted)
+};
+
+/// The camera of `framing`: topDownCamera() of the fit box with its eye above the scene, or
+/// fitOrbit() with the overrides, its planes sized to the scene as seen from the target.
+[[nodiscard]] Camera frameCamera(const Framing& framing);
 
 /// Errors when `box` is entirely outside the view frustum ("looking at nothing") or the
 /// camera is degenerate (eye == target, up parallel to the view direction).

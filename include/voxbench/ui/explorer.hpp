@@ -48,11 +48,13 @@ struct TrialProblem {
   std::vector<core::Pose> groundTruth;
 };
 
-/// A stored run's outcome and path. `status` is the runs.status value (6 = exact).
+/// A stored run's outcome and path. `status` is the runs.status value; `exact` is true when the
+/// run found an exact solution (an approximate one is drawn and labelled as such).
 struct TrialRun {
   std::string planner, space;
   int problem = 0, run = 0;
   int status = 0;
+  bool exact = false;
   double length = 0.0;  // metres (0 when unsolved)
   std::vector<core::Pose> path;
 };
