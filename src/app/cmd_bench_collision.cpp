@@ -189,7 +189,7 @@ void printVoxelReport(const collision::VoxelCheckerReport& r, std::size_t memory
       "MiB)\n",
       r.clearBlock, r.clearBlock * r.resolution, r.clearTiles, mib(r.clearBitsBytes),
       mib(r.distanceFieldBytes));
-  auto hitMap = [](const collision::VoxelCheckerReport::HitMapReport& h) {
+  auto hitMap = [](const collision::VoxelCheckerReport::MapReport& h) {
     return !h.present ? std::string("none")
                       : std::to_string(h.cellsPerUnit) + "-cell units, " +
                             std::to_string(mib(h.bytes)).substr(0, 4) + " MiB" +

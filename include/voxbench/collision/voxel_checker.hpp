@@ -70,7 +70,8 @@ struct VoxelStrategy {
 /// What `voxbench bench collision` prints about a voxel checker: its structures, their memory and
 /// the strategy it chose (names as in docs/collision.md).
 struct VoxelCheckerReport {
-  struct HitMapReport {
+  // One of the hit maps (the ball's, the upright cylinder's, the circumscribed cylinder's).
+  struct MapReport {
     bool present = false;
     int cellsPerUnit = 0;
     std::size_t bytes = 0;
@@ -91,7 +92,7 @@ struct VoxelCheckerReport {
   int clearBlock = 0;   // cells per clearance block side (0: no clearance field)
   std::size_t clearTiles = 0;
   int columnSide = 0;  // cells per cell column side (0: no cell columns)
-  HitMapReport ball, upright, nearUpright;
+  MapReport ball, upright, nearUpright;
   // Bytes per structure (memoryBytes() is their sum).
   std::size_t treeBytes = 0, clearBitsBytes = 0, distanceFieldBytes = 0, columnsBytes = 0;
   std::chrono::nanoseconds buildTime{};

@@ -252,7 +252,7 @@ VoxelCheckerReport VoxelEngine::report() const {
   r.clearTiles = clear_.tileCount();
   r.columnSide = columns_.empty() ? 0 : CellColumns::kSide;
   auto hitMap = [](const HitMap& h) {
-    VoxelCheckerReport::HitMapReport m;
+    VoxelCheckerReport::MapReport m;
     m.present = !h.empty();
     m.cellsPerUnit = h.empty() ? 0 : h.cellsPerUnit();
     m.bytes = h.memoryBytes();
