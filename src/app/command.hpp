@@ -27,6 +27,8 @@ inline void printError(const std::string& message) {
 }
 
 void addInfoCommand(CLI::App& app, int& exitCode);
+/// `world --seed S --size WxH --resolution R --out FILE.bt`: a procedural outdoor world (cmd_world.cpp).
+void addWorldCommand(CLI::App& app, int& exitCode);
 /// `render` and `bench render` (only when built with VOXBENCH_BUILD_RENDER, VOXBENCH_WITH_RENDER).
 void addRenderCommand(CLI::App& app, int& exitCode);
 void addBenchRenderCommand(CLI::App& bench, int& exitCode);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   voxbench::app::addExportCommand(app, exitCode);
   voxbench::app::addRerunCommand(app, exitCode);
   voxbench::app::addInfoCommand(app, exitCode);
+  voxbench::app::addWorldCommand(app, exitCode);
   voxbench::app::addCollideCommand(app, exitCode);
   voxbench::app::addBenchCollisionCommand(app, exitCode);
   voxbench::app::addBenchPlanningCommand(app, exitCode);
