@@ -10,6 +10,7 @@
 #include "voxbench/config/config.hpp"
 #include "voxbench/config/planner_names.hpp"
 #include "voxbench/env/map.hpp"
+#include "voxbench/planning/terrain.hpp"
 
 namespace voxbench::app {
 namespace {
@@ -96,10 +97,20 @@ int rerun(const RerunArgs& a) {
     printError(checker.error().describe());
     return kExitFailure;
   }
+  std::unique_ptr<planning::TerrainModel> terrain;
+  if (cfg->groundModel == config::GroundModel::Terrain) {
+    auto made = planning::makeTerrain(map.value(), cfg.value());
+    if (!made) {
+      printError(made.error().describe());
+      return kExitFailure;
+    }
+    terrain = std::move(made.value());
+  }
   bench::TrialSpec spec;
   spec.config = &cfg.value();
   spec.checker = checker.value().get();
   spec.mapResolution = map->resolution();
+  spec.terrain = terrain.get();
   spec.space = *space;
   spec.planner = *planner;
   spec.timeLimit = cfg->plannerTimeout;

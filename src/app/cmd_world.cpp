@@ -66,7 +66,7 @@ int runWorld(const WorldOptions& o) {
     std::ostringstream m;
     m << "a world of " << spec.sizeX << " x " << spec.sizeY << " m at " << spec.resolution
       << " m needs about " << mib(static_cast<double>(est.treeBytes)) << " of OcTree (" << est.occupiedCells
-      << " occupied cells x " << env::kBytesPerOccupiedLeaf << " bytes), more than the "
+      << " occupied cells x " << env::kBytesPerOccupiedLeaf << " bytes resident), more than the "
       << (o.maxMemoryMb > 0 ? "--max-memory of " : "memory available, ") << mib(limit)
       << "; choose a smaller --size or a coarser --resolution";
     printError(m.str());

@@ -20,6 +20,7 @@
 #include "voxbench/core/seed.hpp"
 #include "voxbench/planning/planners.hpp"
 #include "voxbench/planning/space.hpp"
+#include "voxbench/planning/terrain.hpp"
 
 namespace voxbench::bench {
 using config::SpaceType;
@@ -38,7 +39,8 @@ bool inBounds(const config::Bounds& b, const core::Pose& p, bool planar) {
 
 core::Result<core::Pose> samplePose(const config::BenchmarkConfig& config,
                                     const collision::CollisionChecker& checker, SpaceType space,
-                                    std::mt19937_64& rng, const char* which, const core::Pose* awayFrom) {
+                                    std::mt19937_64& rng, const char* which, const core::Pose* awayFrom,
+                                    const planning::TerrainModel* terrain) {
   const config::Bounds& b = config.bounds;
   std::uniform_real_distribution<double> ux(b.minx, b.maxx), uy(b.miny, b.maxy), uz(b.minz, b.maxz),
       uyaw(b.minyaw, b.maxyaw);
@@ -50,7 +52,20 @@ core::Result<core::Pose> samplePose(const config::BenchmarkConfig& config,
     p.y = uy(rng);
     p.z = planar ? config.robotZ : uz(rng);
     p.yaw = uyaw(rng);
-    if (!inBounds(b, p, planar) || checker.collides(p)) continue;
+    if (terrain && planar) {
+      const planning::GroundPose g = terrain->place(p.x, p.y, p.yaw);
+      if (!inBounds(b, p, planar) || g.verdict != planning::GroundVerdict::Ok || checker.collides(g.pose)) continue;
+      p = g.pose;
+    } else if (terrain) {
+      const auto ground = terrain->elevation().heightAt(p.x, p.y);
+      if (!ground) continue;
+      p.z = *ground + config.robotBody.z / 2 +
+            std::uniform_real_distribution<double>(0.0, config.terrain.groundBand)(rng);
+      if (!inBounds(b, p, planar) || terrain->judge(p) != planning::GroundVerdict::Ok || checker.collides(p))
+        continue;
+    } else if (!inBounds(b, p, planar) || checker.collides(p)) {
+      continue;
+    }
     ++valid;
     if (awayFrom) {
       const double d =
@@ -64,7 +79,8 @@ core::Result<core::Pose> samplePose(const config::BenchmarkConfig& config,
   why << "no valid " << which << " found in " << config.maxSampleAttempts << " samples";
   if (valid == 0) {
     why << ": every sample collided; the bounds may lie inside obstacles"
-        << (planar ? " or robot_z may put the box into the ground" : "");
+        << (terrain ? " or the ground may be too steep, stepped or missing there (terrain:)"
+                    : (planar ? " or robot_z may put the box into the ground" : ""));
   } else {
     why << ": " << valid << " were collision-free but none was at least " << config.minStartGoalDistance
         << " m (min_euclidean_dist_start_to_goal) from the start";
@@ -212,10 +228,11 @@ std::uint64_t runSeed(const config::BenchmarkConfig& config, SpaceType space, in
 
 core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(const config::BenchmarkConfig& config,
                                                                 const collision::CollisionChecker& checker,
-                                                                SpaceType space, std::mt19937_64& rng) {
-  auto start = samplePose(config, checker, space, rng, "start", nullptr);
+                                                                SpaceType space, std::mt19937_64& rng,
+                                                                const planning::TerrainModel* terrain) {
+  auto start = samplePose(config, checker, space, rng, "start", nullptr, terrain);
   if (!start) return start.error();
-  auto goal = samplePose(config, checker, space, rng, "goal", &start.value());
+  auto goal = samplePose(config, checker, space, rng, "goal", &start.value(), terrain);
   if (!goal) return goal.error();
   return std::make_pair(start.value(), goal.value());
 }
@@ -268,10 +285,11 @@ class ExperimentRunner {
  public:
   ExperimentRunner(const config::BenchmarkConfig& config, const env::Map& map,
                    const collision::CollisionChecker& checker, ResultStore& store,
-                   const ExperimentOptions& options)
+                   const ExperimentOptions& options, const planning::TerrainModel* terrain)
       : config_(config),
         map_(map),
         checker_(checker),
+        terrain_(terrain),
         store_(store),
         options_(options),
         resolved_(config::toYaml(config)),
@@ -300,6 +318,7 @@ class ExperimentRunner {
   const config::BenchmarkConfig& config_;
   const env::Map& map_;
   const collision::CollisionChecker& checker_;
+  const planning::TerrainModel* terrain_;  // ground_model: terrain, else null
   ResultStore& store_;
   const ExperimentOptions& options_;
   const std::string resolved_;        // the resolved config, stored with the results
@@ -385,6 +404,7 @@ TrialSpec ExperimentRunner::trialSpec(SpaceType space, const core::Pose& start, 
   spec.config = &config_;
   spec.checker = &checker_;
   spec.mapResolution = map_.resolution();
+  spec.terrain = terrain_;
   spec.space = space;
   spec.start = start;
   spec.goal = goal;
@@ -431,7 +451,7 @@ Result<Problem> ExperimentRunner::generateProblem(SpaceType space, int pi) {
     progress_->setLabel(spaceStr + " problem " + std::to_string(pi + 1) + "/" +
                         std::to_string(config_.epochs) + ": candidate " + std::to_string(attempt + 1) +
                         " (solvability, ground truth)");
-    auto cand = sampleCandidate(config_, checker_, space, rng);
+    auto cand = sampleCandidate(config_, checker_, space, rng, terrain_);
     if (!cand) return Error{spaceStr + " problem " + std::to_string(pi) + ": " + cand.error().message};
     TrialSpec spec = trialSpec(space, cand->first, cand->second, pi);
     spec.runIndex = -1;
@@ -536,7 +556,13 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
                                               const collision::CollisionChecker& checker, ResultStore& store,
                                               const ExperimentOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  ExperimentRunner runner(config, map, checker, store, options);
+  std::unique_ptr<planning::TerrainModel> terrain;
+  if (config.groundModel == config::GroundModel::Terrain) {
+    auto made = planning::makeTerrain(map, config);
+    if (!made) return made.error();
+    terrain = std::move(made.value());
+  }
+  ExperimentRunner runner(config, map, checker, store, options, terrain.get());
   if (auto s = runner.checkAndRecordMeta(); !s) return s.error();
   if (config.isolation == config::Isolation::None) {
     seedOmpl(config.seed);  // once per process, before any RNG: in-process runs depend on their order

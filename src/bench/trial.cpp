@@ -97,7 +97,7 @@ RunRecord runTrial(const TrialSpec& spec) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunRecord rec = emptyRecord(spec);
 
-  auto ctx = planning::makeContext(spec.space, *spec.config, *spec.checker, spec.mapResolution);
+  auto ctx = planning::makeContext(spec.space, *spec.config, *spec.checker, spec.mapResolution, spec.terrain);
   auto pdef = std::make_shared<ob::ProblemDefinition>(ctx->si);
   ob::ScopedState<> start(ctx->space), goal(ctx->space);
   planning::setPose(*ctx, spec.start, start.get());

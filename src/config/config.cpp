@@ -56,7 +56,9 @@ const std::vector<std::string_view> kTopLevelKeys = {"planner_timeout",
                                                      "isolation",
                                                      "isolation_grace",
                                                      "max_problem_attempts",
-                                                     "max_sample_attempts"};
+                                                     "max_sample_attempts",
+                                                     "ground_model",
+                                                     "terrain"};
 
 // The paper's ROS-only keys: accepted so its listing loads unchanged, otherwise ignored.
 constexpr std::array<std::string_view, 3> kIgnoredKeys = {"octomap_topic", "visualize_a_sample_benchmark",
@@ -170,6 +172,10 @@ class ConfigReader {
     number(top, "isolation_grace", c.killGrace, nonNegative, kNonNegativeSeconds);
     integer(top, "max_problem_attempts", c.maxProblemAttempts, 1, kIntAtLeastOne);
     integer(top, "max_sample_attempts", c.maxSampleAttempts, 1, kIntAtLeastOne);
+    choice(top, "ground_model", {"fixed_z", "terrain"}, [&](const std::string& v) {
+      c.groundModel = v == "terrain" ? GroundModel::Terrain : GroundModel::FixedZ;
+    });
+    readTerrain(top, c);
 
     top.finish(kTopLevelKeys, false);
   }
@@ -393,6 +399,23 @@ class ConfigReader {
     }
     m.finish(names, true);
     if (ok) c.robotBody = body;
+  }
+
+  void readTerrain(MapReader& top, BenchmarkConfig& c) {
+    auto e = top.take("terrain");
+    if (!e) return;
+    const std::vector<std::string_view> names = {"clearance", "max_slope", "max_step", "ground_band"};
+    if (!e->value.IsMap()) {
+      detail::reportExpected(diag_, *e, "a map with clearance, max_slope (degrees), max_step, ground_band (m)");
+      return;
+    }
+    MapReader m(e->value, e->path, e->line, diag_);
+    number(m, "clearance", c.terrain.clearance, positive, kPositiveMetres);
+    number(m, "max_slope", c.terrain.maxSlope, [](double v) { return v > 0.0 && v < 90.0; },
+           "a number of degrees in (0, 90)");
+    number(m, "max_step", c.terrain.maxStep, positive, kPositiveMetres);
+    number(m, "ground_band", c.terrain.groundBand, positive, kPositiveMetres);
+    m.finish(names, true);
   }
 
   void plannerTime(MapReader& top, std::string_view key, PlannerTime& out) {
@@ -627,6 +650,14 @@ std::string toYaml(const BenchmarkConfig& c) {
   emitNumber(out, "isolation_grace", c.killGrace);
   out << YAML::Key << "max_problem_attempts" << YAML::Value << c.maxProblemAttempts;
   out << YAML::Key << "max_sample_attempts" << YAML::Value << c.maxSampleAttempts;
+  out << YAML::Key << "ground_model" << YAML::Value
+      << std::string(c.groundModel == GroundModel::Terrain ? "terrain" : "fixed_z");
+  out << YAML::Key << "terrain" << YAML::Value << YAML::BeginMap;
+  emitNumber(out, "clearance", c.terrain.clearance);
+  emitNumber(out, "max_slope", c.terrain.maxSlope);
+  emitNumber(out, "max_step", c.terrain.maxStep);
+  emitNumber(out, "ground_band", c.terrain.groundBand);
+  out << YAML::EndMap;
   out << YAML::EndMap;
   assert(out.good());
   return std::string(out.c_str()) + "\n";

@@ -333,18 +333,20 @@ WorldEstimate estimateWorld(const WorldSpec& spec) {
   const auto nx = static_cast<std::size_t>(std::ceil(spec.sizeX / res));
   const auto ny = static_cast<std::size_t>(std::ceil(spec.sizeY / res));
   e.columns = nx * ny;
-  // Each column holds its top cell and fills down to its lowest neighbour: about the ground's
-  // gradient in cells. The noise's steepest octave bounds it; the ramps add their slope.
+  // Each column holds its top cell and fills down to its lowest neighbour: about half the
+  // ground's gradient in cells on average (the noise's octaves each add to it).
   const double gradient = spec.hillAmplitude * 2.0 * M_PI / spec.hillWavelength * 2.0;
-  const double ground = static_cast<double>(e.columns) * (1.0 + std::min(4.0, gradient + 0.25));
+  const double ground = static_cast<double>(e.columns) * (1.05 + 0.5 * gradient);
   const double areaHa = spec.sizeX * spec.sizeY / kHectare;
-  // Solid volume of each kind's largest object (m^3), in cells.
+  // Each kind's mean solid volume (m^3; a ramp: the area of its side walls, m^2), with a quarter
+  // to spare.
   const auto& d = spec.density;
-  const double objects =
-      areaHa * (d.houses * (2 * (12 + 12) * 5 * 0.3 + 12 * 12 * 0.3) + d.lamps * (0.04 * 6 + 0.3) +
-                d.plants * (8 * 34 * 4.0 / 3.0 * M_PI * 0.064) +
-                d.trees * (4.0 / 3.0 * M_PI * 15.6 + 0.3 * 4.75) + d.ramps * 0.0);
-  e.occupiedCells = static_cast<std::size_t>(ground + objects / (res * res * res));
+  const double volume = d.houses * (36 * 4 * 0.3 + 81 * 0.3) + d.lamps * (0.04 * 5 + 0.07) +
+                        d.plants * (6.5 * 26 * 4.0 / 3.0 * M_PI * 0.036) +
+                        d.trees * (4.0 / 3.0 * M_PI * 7.1 + 0.3);
+  const double walls = d.ramps * 30.0;
+  const double objects = 1.25 * areaHa * (volume / (res * res * res) + walls / (res * res));
+  e.occupiedCells = static_cast<std::size_t>(ground + objects);
   e.treeBytes = static_cast<std::size_t>(static_cast<double>(e.occupiedCells) * kBytesPerOccupiedLeaf);
   return e;
 }

@@ -4,13 +4,15 @@
 #include <limits>
 
 #include "voxbench/planning/space.hpp"
+#include "voxbench/planning/terrain.hpp"
 
 namespace voxbench::planning {
 
 double metricLength(const PlanningContext& ctx, const ompl::geometric::PathGeometric& path) {
   double sum = 0.0;
   for (std::size_t i = 1; i < path.getStateCount(); ++i)
-    sum += metricDistance(ctx, path.getState(i - 1), path.getState(i));
+    sum += ctx.terrain ? groundDistance(ctx, path.getState(i - 1), path.getState(i))
+                       : metricDistance(ctx, path.getState(i - 1), path.getState(i));
   return sum;
 }
 

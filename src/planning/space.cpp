@@ -7,6 +7,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 
+#include "voxbench/planning/terrain.hpp"
 #include "voxbench/planning/validity.hpp"
 
 namespace voxbench::planning {
@@ -14,12 +15,12 @@ namespace ob = ompl::base;
 using config::SpaceType;
 
 std::uint64_t PlanningContext::checks() const noexcept {
-  return validity ? validity->checks() : 0;
+  return (validity ? validity->checks() : 0) + (terrainValidity ? terrainValidity->checks() : 0);
 }
 
 std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::BenchmarkConfig& config,
                                              const collision::CollisionChecker& checker,
-                                             double mapResolution) {
+                                             double mapResolution, const TerrainModel* terrain) {
   auto ctx = std::make_unique<PlanningContext>();
   ctx->type = type;
   ctx->robotZ = config.robotZ;
@@ -56,8 +57,14 @@ std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::Bench
   }
 
   ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
-  ctx->validity = std::make_shared<BoxValidityChecker>(ctx->si, *ctx, checker);
-  ctx->si->setStateValidityChecker(ctx->validity);
+  if (terrain) {
+    ctx->terrain = terrain;
+    ctx->terrainValidity = std::make_shared<TerrainValidityChecker>(ctx->si, *ctx, *terrain, checker);
+    ctx->si->setStateValidityChecker(ctx->terrainValidity);
+  } else {
+    ctx->validity = std::make_shared<BoxValidityChecker>(ctx->si, *ctx, checker);
+    ctx->si->setStateValidityChecker(ctx->validity);
+  }
   const core::BoxSize box = checker.box();
   const double radius = type == SpaceType::SE3
                             ? 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z)
@@ -79,6 +86,10 @@ core::Pose poseOf(const PlanningContext& ctx, const ob::State* state) {
     return {s->getX(), s->getY(), s->getZ(), rpy[0], rpy[1], rpy[2]};
   }
   const auto* s = state->as<ob::SE2StateSpace::StateType>();
+  if (ctx.terrain) {
+    const GroundPose g = ctx.terrain->place(s->getX(), s->getY(), s->getYaw());
+    if (g.verdict != GroundVerdict::NoGround) return g.pose;
+  }
   return {s->getX(), s->getY(), ctx.robotZ, 0.0, 0.0, s->getYaw()};
 }
 

@@ -1,1 +1,1 @@
-voxbench_add_test(test_planning SOURCES planning_test.cpp LIBS voxbench_bench voxbench_planning voxbench_ompl)
+voxbench_add_test(test_planning SOURCES planning_test.cpp terrain_test.cpp LIBS voxbench_bench voxbench_planning voxbench_ompl)

@@ -29,9 +29,11 @@ namespace voxbench::bench {
 /// min_euclidean_dist_start_to_goal apart. Planar spaces put the box centre at robot_z; SE3
 /// samples z within the bounds; orientations are yaw-only. Deterministic for a given `rng`.
 /// Fails with a message that says which pose could not be sampled and why it may be.
+/// With `terrain`, planar poses stand on the ground (TerrainModel::place()) and SE3 poses sample
+/// their underside's height within ground_band of the ground.
 [[nodiscard]] core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(
     const config::BenchmarkConfig& config, const collision::CollisionChecker& checker,
-    config::SpaceType space, std::mt19937_64& rng);
+    config::SpaceType space, std::mt19937_64& rng, const planning::TerrainModel* terrain = nullptr);
 
 /// Runs one trial the way the config says (`isolation: process`: in a child seeded with
 /// spec.seed, under the time and memory limits) and returns its record; a crashed, hung or

@@ -8,6 +8,10 @@
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/config/config.hpp"
 
+namespace voxbench::planning {
+class TerrainModel;
+}
+
 namespace voxbench::bench {
 
 /// What to run. Pointers are borrowed for the duration of runTrial().
@@ -15,6 +19,7 @@ struct TrialSpec {
   const config::BenchmarkConfig* config = nullptr;
   const collision::CollisionChecker* checker = nullptr;
   double mapResolution = 0.1;
+  const planning::TerrainModel* terrain = nullptr;  // ground_model: terrain (borrowed), else null
   config::SpaceType space = config::SpaceType::SE2;
   std::string planner;     // canonical name
   double timeLimit = 1.0;  // s

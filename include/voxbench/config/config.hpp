@@ -55,6 +55,18 @@ struct ParamOverride {
   friend bool operator==(const ParamOverride&, const ParamOverride&) = default;
 };
 
+/// Where a planar state's box stands: at robot_z (the paper's) or on the map's ground.
+enum class GroundModel { FixedZ, Terrain };
+
+/// The terrain ground model's limits (`terrain:` in YAML). Every value is positive.
+struct TerrainSettings {
+  double clearance = 0.1;   // m between the ground and the box's underside
+  double maxSlope = 20.0;   // degrees: the steepest ground the box stands on (and SE3's tilt)
+  double maxStep = 0.25;    // m: the highest step between neighbouring columns under the box
+  double groundBand = 0.5;  // m: SE3 keeps the box's underside this close to the ground
+  friend bool operator==(const TerrainSettings&, const TerrainSettings&) = default;
+};
+
 /// How each run is isolated from the benchmark process.
 enum class Isolation { Process, None };
 
@@ -92,6 +104,8 @@ struct BenchmarkConfig {
   double killGrace = 5.0;                    // isolation_grace, s beyond the time budget
   int maxProblemAttempts = 200;              // max_problem_attempts: candidate pairs per problem
   int maxSampleAttempts = 10000;             // max_sample_attempts: samples per valid pose
+  GroundModel groundModel = GroundModel::FixedZ;  // ground_model: fixed_z | terrain
+  TerrainSettings terrain{};                      // terrain: {clearance, max_slope, max_step, ground_band}
 
   /// Every field, provenance included; see sameSettings() for the comparison without it.
   friend bool operator==(const BenchmarkConfig&, const BenchmarkConfig&) = default;

@@ -59,12 +59,13 @@ struct WorldObject {
 struct WorldEstimate {
   std::size_t columns = 0;        // ground columns (cells in x times cells in y)
   std::size_t occupiedCells = 0;  // upper estimate of occupied leaves before pruning
-  std::size_t treeBytes = 0;      // occupiedCells x kBytesPerOccupiedLeaf
+  std::size_t treeBytes = 0;      // occupiedCells x kBytesPerOccupiedLeaf: the tree's resident bytes
 };
 
-/// OcTree bytes per occupied leaf (tree.memoryUsage() / occupied leaves), measured on generated
-/// worlds of 40 x 40 m to 200 x 100 m at 0.2 m (the surface of leaves, the inner nodes above).
-inline constexpr double kBytesPerOccupiedLeaf = 48.0;
+/// Resident bytes per occupied cell of a generated world: its nodes, the inner nodes above them
+/// and the allocator's overhead on each (OcTree::memoryUsage() counts about 60% of it). Measured
+/// as `voxbench world`'s peak RSS per cell written on a 1000 x 1000 m world at 0.2 m.
+inline constexpr double kBytesPerOccupiedLeaf = 70.0;
 
 /// A generated world: the tree (occupied leaves only, at the clamping maximum, inner nodes
 /// updated and pruned) and what was placed in it.

@@ -17,6 +17,8 @@
 namespace voxbench::planning {
 
 class BoxValidityChecker;
+class TerrainModel;
+class TerrainValidityChecker;
 
 /// One state space ready for planning. Owns the OMPL objects (shared_ptr, as OMPL wants).
 /// Not copyable; the checker it uses is borrowed and must outlive it.
@@ -27,19 +29,25 @@ struct PlanningContext {
   ompl::base::StateSpacePtr space;
   ompl::base::SpaceInformationPtr si;
   std::shared_ptr<BoxValidityChecker> validity;
+  /// `ground_model: terrain`: the borrowed model and the validity checker through it (else null).
+  const TerrainModel* terrain = nullptr;
+  std::shared_ptr<TerrainValidityChecker> terrainValidity;
 
   /// Collision checks made through this context so far (validity + motion checks).
   [[nodiscard]] std::uint64_t checks() const noexcept;
 };
 
 /// Builds the space `type` bounded by the config, with validity and motion checking through
-/// `checker`. `mapResolution` is the default motion-check resolution (m).
+/// `checker`. `mapResolution` is the default motion-check resolution (m). With `terrain` (borrowed;
+/// given when the config's ground_model is terrain), states stand on the ground (terrain.hpp).
 [[nodiscard]] std::unique_ptr<PlanningContext> makeContext(config::SpaceType type,
                                                            const config::BenchmarkConfig& config,
                                                            const collision::CollisionChecker& checker,
-                                                           double mapResolution);
+                                                           double mapResolution,
+                                                           const TerrainModel* terrain = nullptr);
 
-/// The box-centre pose of an OMPL state of `ctx`'s space (planar: z = robotZ, roll = pitch = 0).
+/// The box-centre pose of an OMPL state of `ctx`'s space (planar: z = robotZ, roll = pitch = 0;
+/// with a terrain model, the pose on the ground, or z = robotZ where there is none).
 [[nodiscard]] core::Pose poseOf(const PlanningContext& ctx, const ompl::base::State* state);
 
 /// Writes `pose` into `state` (planar spaces take x, y, yaw; SE3 takes all six).
