@@ -9,6 +9,7 @@
 #include <ompl/util/Console.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 
 #include "voxbench/collision/fcl_checker.hpp"
@@ -213,6 +214,23 @@ TEST_F(RampWorld, FixedZFindsNoPathAndTerrainClimbsTheRamp) {
   EXPECT_GT(steepest, 8 * kDeg) << "and tilted on the ramps";
   // Lengths are along the ground: longer than the flat distance by the climb.
   EXPECT_GT(planning::metricLength(*ctx, path), planning::metricLength(*flat, path) + 0.05);
+}
+
+TEST(TerrainConfig, ThePaperWorldConfigsLoadWithGroundUnderTheirBounds) {
+  for (const char* name : {"se2", "se3", "dubins", "reeds"}) {
+    const auto path = std::filesystem::path(VOXBENCH_SOURCE_DIR) / "configs" /
+                      ("paper_world_" + std::string(name) + ".yaml");
+    auto c = config::loadConfig(path);
+    ASSERT_TRUE(c.ok()) << c.error().describe();
+    EXPECT_EQ(c->groundModel, config::GroundModel::Terrain) << name;
+    EXPECT_DOUBLE_EQ(c->minStartGoalDistance, 85.0) << name;
+    EXPECT_DOUBLE_EQ(c->bounds.maxx - c->bounds.minx, 196.0) << name;
+    auto map = env::loadMap(c->octomapFile);
+    ASSERT_TRUE(map.ok()) << map.error().describe();
+    auto terrain = planning::makeTerrain(map.value(), c.value());
+    ASSERT_TRUE(terrain.ok()) << terrain.error().describe();
+    EXPECT_EQ(terrain.value()->elevation().holes(), 0u) << name;
+  }
 }
 
 TEST(TerrainConfig, GroundModelAndTerrainKeysParseAndRoundTrip) {
