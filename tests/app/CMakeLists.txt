@@ -7,3 +7,7 @@ add_dependencies(test_readme voxbench)
 if(TARGET voxbench_render)
   target_compile_definitions(test_readme PRIVATE VOXBENCH_WITH_RENDER)
 endif()
+
+# scripts/bench-report against the real `bench collision` (400 poses) and a fake binary.
+voxbench_add_test(test_bench_report SOURCES bench_report_test.cpp LIBS voxbench_octomap)
+add_dependencies(test_bench_report voxbench)
