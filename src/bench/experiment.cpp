@@ -54,7 +54,8 @@ core::Result<core::Pose> samplePose(const config::BenchmarkConfig& config,
     p.yaw = uyaw(rng);
     if (terrain && planar) {
       const planning::GroundPose g = terrain->place(p.x, p.y, p.yaw);
-      if (!inBounds(b, p, planar) || g.verdict != planning::GroundVerdict::Ok || checker.collides(g.pose)) continue;
+      if (!inBounds(b, p, planar) || g.verdict != planning::GroundVerdict::Ok || checker.collides(g.pose))
+        continue;
       p = g.pose;
     } else if (terrain) {
       const auto ground = terrain->elevation().heightAt(p.x, p.y);

@@ -91,6 +91,9 @@ bool positive(double v) {
 bool nonNegative(double v) {
   return v >= 0.0;
 }
+bool belowRightAngle(double degrees) {
+  return degrees > 0.0 && degrees < 90.0;
+}
 bool anyNumber(double /*v*/) {
   return true;
 }
@@ -406,13 +409,13 @@ class ConfigReader {
     if (!e) return;
     const std::vector<std::string_view> names = {"clearance", "max_slope", "max_step", "ground_band"};
     if (!e->value.IsMap()) {
-      detail::reportExpected(diag_, *e, "a map with clearance, max_slope (degrees), max_step, ground_band (m)");
+      detail::reportExpected(diag_, *e,
+                             "a map with clearance, max_slope (degrees), max_step, ground_band (m)");
       return;
     }
     MapReader m(e->value, e->path, e->line, diag_);
     number(m, "clearance", c.terrain.clearance, positive, kPositiveMetres);
-    number(m, "max_slope", c.terrain.maxSlope, [](double v) { return v > 0.0 && v < 90.0; },
-           "a number of degrees in (0, 90)");
+    number(m, "max_slope", c.terrain.maxSlope, belowRightAngle, "a number of degrees in (0, 90)");
     number(m, "max_step", c.terrain.maxStep, positive, kPositiveMetres);
     number(m, "ground_band", c.terrain.groundBand, positive, kPositiveMetres);
     m.finish(names, true);

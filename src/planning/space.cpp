@@ -19,8 +19,8 @@ std::uint64_t PlanningContext::checks() const noexcept {
 }
 
 std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::BenchmarkConfig& config,
-                                             const collision::CollisionChecker& checker,
-                                             double mapResolution, const TerrainModel* terrain) {
+                                             const collision::CollisionChecker& checker, double mapResolution,
+                                             const TerrainModel* terrain) {
   auto ctx = std::make_unique<PlanningContext>();
   ctx->type = type;
   ctx->robotZ = config.robotZ;
