@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "voxbench/bench/trial.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
 #include "voxbench/config/config.hpp"
 #include "voxbench/env/map.hpp"
@@ -214,6 +215,39 @@ TEST_F(RampWorld, FixedZFindsNoPathAndTerrainClimbsTheRamp) {
   EXPECT_GT(steepest, 8 * kDeg) << "and tilted on the ramps";
   // Lengths are along the ground: longer than the flat distance by the climb.
   EXPECT_GT(planning::metricLength(*ctx, path), planning::metricLength(*flat, path) + 0.05);
+}
+
+TEST_F(RampWorld, AStoredTrialsPathCarriesTheTiltedGroundPoses) {
+  config::BenchmarkConfig c = cfg(config::GroundModel::Terrain);
+  c.interpolationParameter = 200;
+  auto terrain = planning::makeTerrain(map_, c);
+  ASSERT_TRUE(terrain.ok()) << terrain.error().describe();
+  collision::FclChecker checker(map_, c.robotBody);
+  bench::TrialSpec spec;
+  spec.config = &c;
+  spec.checker = &checker;
+  spec.mapResolution = 0.1;
+  spec.terrain = terrain.value().get();
+  spec.space = SpaceType::SE2;
+  spec.planner = "RRTstar";
+  spec.timeLimit = 3.0;
+  spec.start = {-8, 0, 0.45, 0, 0, 0};
+  spec.goal = {8, 0, 0.45, 0, 0, 0};
+  spec.seed = 3;
+  const bench::RunRecord r = bench::runTrial(spec);
+  ASSERT_TRUE(r.solved) << bench::statusName(r.status) << " " << r.failure;
+  double highest = -1e9, steepest = 0.0;
+  for (const core::Pose& p : r.interpolatedPath) {
+    highest = std::max(highest, p.z);
+    steepest = std::max(steepest, std::abs(p.pitch));
+  }
+  EXPECT_GT(highest, 1.0) << "the stored path climbs onto the plateau";
+  EXPECT_GT(steepest, 8 * kDeg) << "and its poses tilt on the ramps, as replays draw them";
+  double flat = 0.0;  // the same interpolated path's horizontal length
+  for (std::size_t i = 1; i < r.interpolatedPath.size(); ++i)
+    flat += std::hypot(r.interpolatedPath[i].x - r.interpolatedPath[i - 1].x,
+                       r.interpolatedPath[i].y - r.interpolatedPath[i - 1].y);
+  EXPECT_GT(r.interpolatedMetricLength, flat + 0.1) << "metres along the ground, up and down the ramps";
 }
 
 TEST(TerrainConfig, ThePaperWorldConfigsLoadWithGroundUnderTheirBounds) {
