@@ -2,9 +2,11 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "command.hpp"
 #include "voxbench/bench/experiment.hpp"
+#include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/store.hpp"
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/config/config.hpp"
@@ -22,7 +24,49 @@ struct RunArgs {
   bool force = false;
   std::string checker;
   bool quiet = false;
+  std::string jobs = "1";
+  bool problemsOnly = false;
+  std::string problems;
+  std::string shard;
 };
+
+// `--shard K/N`: 1 <= K <= N.
+core::Result<bench::Shard> parseShard(const std::string& text) {
+  bench::Shard shard;
+  char slash = 0, extra = 0;
+  std::istringstream in(text);
+  if (!(in >> shard.index >> slash >> shard.count) || slash != '/' || (in >> extra)) {
+    return core::Error{"--shard: expected K/N (shard K of N, 1 <= K <= N), got '" + text + "'"};
+  }
+  if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
+    return core::Error{"--shard " + text + ": K must be between 1 and N, and N at least 1"};
+  }
+  return shard;
+}
+
+// `--jobs N|auto`: at least 1; auto is the cores this process may use.
+core::Result<int> parseJobs(const std::string& text, const config::BenchmarkConfig& config) {
+  const int cores = static_cast<int>(bench::allowedCpus().size());
+  int jobs = 0;
+  if (text == "auto") {
+    jobs = cores;
+  } else {
+    std::size_t used = 0;
+    try {
+      jobs = std::stoi(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size() || jobs < 1) {
+      return core::Error{"--jobs: expected a whole number >= 1 or 'auto', got '" + text + "'"};
+    }
+  }
+  if (jobs > 1 && config.isolation != config::Isolation::Process) {
+    return core::Error{"--jobs " + text +
+                       ": parallel trials need `isolation: process` (each trial is a child)"};
+  }
+  return jobs;
+}
 
 int run(const RunArgs& args) {
   auto cfg = config::loadConfig(args.config);
@@ -44,6 +88,41 @@ int run(const RunArgs& args) {
     printError(checker.error().describe());
     return kExitFailure;
   }
+  bench::Shard shard;
+  if (!args.shard.empty()) {
+    auto parsed = parseShard(args.shard);
+    if (!parsed) {
+      printError(parsed.error().describe());
+      return kExitFailure;
+    }
+    if (args.problems.empty()) {
+      printError(
+          "--shard " + args.shard +
+          " needs --problems DB: shards must share one problem set (make it once with --problems-only), "
+          "since problems made on each machine would differ with its load");
+      return kExitFailure;
+    }
+    shard = parsed.value();
+  }
+  if (!args.problems.empty() && !fs::is_regular_file(args.problems)) {
+    printError("--problems " + args.problems + ": no such database");
+    return kExitFailure;
+  }
+  if (!args.problems.empty() && fs::exists(config.resultsOutputFile) &&
+      fs::equivalent(args.problems, config.resultsOutputFile)) {
+    printError("--problems " + args.problems + " is the output database itself; give another --out");
+    return kExitFailure;
+  }
+  auto jobs = parseJobs(args.jobs, config);
+  if (!jobs) {
+    printError(jobs.error().describe());
+    return kExitFailure;
+  }
+  if (const auto cores = bench::allowedCpus().size(); static_cast<std::size_t>(jobs.value()) > cores) {
+    std::fprintf(
+        stderr, "warning: --jobs %d on %zu cores: trials share cores, and time-limited planners reach less\n",
+        jobs.value(), cores);
+  }
   // Planner parameters are checked before a database is created.
   auto settings = bench::resolvePlannerSettings(config, map.value(), *checker.value());
   if (!settings) {
@@ -63,11 +142,17 @@ int run(const RunArgs& args) {
     return kExitFailure;
   }
   std::fprintf(stderr,
-               "voxbench run: %s on %s (%zu planners x %zu spaces x %d problems x %d runs, %.2f s each)\n",
+               "voxbench run: %s on %s (%zu planners x %zu spaces x %d problems x %d runs, %.2f s each; "
+               "%d job%s)\n",
                args.config.c_str(), config.octomapFile.c_str(), config.selectedPlanners.size(),
-               config.stateSpaces.size(), config.epochs, config.batchSize, config.plannerTimeout);
+               config.stateSpaces.size(), config.epochs, config.batchSize, config.plannerTimeout,
+               jobs.value(), jobs.value() == 1 ? "" : "s");
   bench::ExperimentOptions options;
   options.resume = args.resume;
+  options.jobs = jobs.value();
+  options.problemsOnly = args.problemsOnly;
+  options.problemsFrom = args.problems.empty() ? fs::path() : fs::absolute(args.problems);
+  options.shard = shard;
   options.progress = args.quiet ? nullptr : stderr;
   options.plannerSettings = std::move(settings.value());
   auto summary = bench::runExperiment(config, map.value(), *checker.value(), store.value(), options);
@@ -99,6 +184,15 @@ void addRunCommand(CLI::App& app, int& exitCode) {
       ->excludes(resume);
   cmd->add_option("--checker", args->checker, "Collision checker (overrides collision_checker): fcl | voxel");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress output");
+  cmd->add_option("--jobs,-j", args->jobs,
+                  "Trials at once, each pinned to its own core(s): N >= 1 or auto (the usable cores)");
+  auto* problemsOnly = cmd->add_flag("--problems-only", args->problemsOnly,
+                                     "Make the problems and their ground truths only (a problems database)");
+  cmd->add_option("--problems", args->problems,
+                  "Take every problem from this problems database instead of generating them")
+      ->excludes(problemsOnly);
+  cmd->add_option("--shard", args->shard, "Run only shard K of N of the trials (needs --problems)")
+      ->excludes(problemsOnly);
   cmd->callback([args, &exitCode] { exitCode = run(*args); });
 }
 

@@ -43,10 +43,14 @@ void addRerunCommand(CLI::App& app, int& exitCode);
 /// `bench planning`: the same problems with the FCL and the voxel checker (cmd_bench_planning.cpp).
 void addBenchPlanningCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);
+/// `merge PART... --out DB`: the shards of one benchmark in one database (cmd_merge.cpp).
+void addMergeCommand(CLI::App& app, int& exitCode);
 /// `collide` (pose file -> 1/0 per line) and `bench collision` (FCL vs voxel checker).
 void addCollideCommand(CLI::App& app, int& exitCode);
 void addBenchCollisionCommand(CLI::App& app, int& exitCode);
 /// `bench isolation`: the per-run cost of a child process vs in-process; exits 1 above 5 %.
 void addBenchIsolationCommand(CLI::App& app, int& exitCode);
+/// `bench jobs`: the same seeds with 1 job and with N (cmd_bench_jobs.cpp).
+void addBenchJobsCommand(CLI::App& app, int& exitCode);
 
 }  // namespace voxbench::app

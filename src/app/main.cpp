@@ -17,12 +17,14 @@ int main(int argc, char** argv) {
   int exitCode = voxbench::app::kExitOk;
   voxbench::app::addRunCommand(app, exitCode);
   voxbench::app::addExportCommand(app, exitCode);
+  voxbench::app::addMergeCommand(app, exitCode);
   voxbench::app::addRerunCommand(app, exitCode);
   voxbench::app::addInfoCommand(app, exitCode);
   voxbench::app::addCollideCommand(app, exitCode);
   voxbench::app::addBenchCollisionCommand(app, exitCode);
   voxbench::app::addBenchPlanningCommand(app, exitCode);
   voxbench::app::addBenchIsolationCommand(app, exitCode);
+  voxbench::app::addBenchJobsCommand(app, exitCode);
 #ifdef VOXBENCH_WITH_RENDER
   voxbench::app::addRenderCommand(app, exitCode);
   voxbench::app::addSceneCommand(app, exitCode);

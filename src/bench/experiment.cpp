@@ -2,11 +2,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <deque>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -104,16 +109,6 @@ std::string nowIso() {
   return buf;
 }
 
-// Runs `work` the way the config says: in a child process, or here.
-ChildOutcome isolated(const config::BenchmarkConfig& config, double budget,
-                      const std::function<std::string()>& work) {
-  if (config.isolation == config::Isolation::None) return runInProcess(work);
-  ChildLimits limits;
-  limits.wallSeconds = budget + config.killGrace;
-  limits.memoryMb = config.maxMemoryMb;
-  return runInChild(work, limits);
-}
-
 std::string failureKey(const RunRecord& r) {
   if (r.status == RunStatus::Abort) return "hung (killed at the time limit)";
   if (r.status == RunStatus::OutOfMemory) return "out of memory";
@@ -152,17 +147,19 @@ std::string runLabel(const RunRecord& r) {
          r.planner;
 }
 
-}  // namespace
-
-// One planner run, isolated; a failed child becomes a record with the matching status.
-RunRecord executeTrial(const TrialSpec& spec) {
-  const config::BenchmarkConfig& config = *spec.config;
-  const bool fresh = config.isolation == config::Isolation::Process;
-  ChildOutcome out = isolated(config, spec.timeLimit, [&spec, fresh] {
+// The work of a trial in its child: a fresh process seeds OMPL first.
+std::function<std::string()> trialWork(const TrialSpec& spec) {
+  const bool fresh = spec.config->isolation == config::Isolation::Process;
+  return [&spec, fresh] {
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
     if (fresh) seedOmpl(spec.seed);
     return toJson(runTrial(spec));
-  });
+  };
+}
+
+RunRecord recordFromOutcome(const TrialSpec& spec, ChildOutcome out) {
+  const config::BenchmarkConfig& config = *spec.config;
+  const bool fresh = config.isolation == config::Isolation::Process;
   if (out.kind == ChildOutcome::Kind::Ok) {
     auto rec = runFromJson(out.payload);
     if (rec) {
@@ -195,6 +192,24 @@ RunRecord executeTrial(const TrialSpec& spec) {
   }
   rec.failure = out.message;
   return rec;
+}
+
+ChildLimits trialLimits(const TrialSpec& spec) {
+  ChildLimits limits;
+  limits.wallSeconds = spec.timeLimit + spec.config->killGrace;
+  limits.memoryMb = spec.config->maxMemoryMb;
+  return limits;
+}
+
+}  // namespace
+
+// One planner run, isolated; a failed child becomes a record with the matching status.
+RunRecord executeTrial(const TrialSpec& spec) {
+  const config::BenchmarkConfig& config = *spec.config;
+  const auto work = trialWork(spec);
+  ChildOutcome out =
+      config.isolation == config::Isolation::None ? runInProcess(work) : runInChild(work, trialLimits(spec));
+  return recordFromOutcome(spec, std::move(out));
 }
 
 std::uint64_t problemSeed(const config::BenchmarkConfig& config, SpaceType space, int index) {
@@ -260,6 +275,62 @@ core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConf
   return out;
 }
 
+std::string problemSetYaml(const config::BenchmarkConfig& config) {
+  config::BenchmarkConfig c = config;
+  c.selectedPlanners.clear();
+  c.plannerTimeout = 0;
+  c.batchSize = 0;
+  c.resultsOutputFile.clear();
+  c.sourceFile.clear();
+  return config::toYaml(c);
+}
+
+std::string benchmarkYaml(const config::BenchmarkConfig& config) {
+  config::BenchmarkConfig c = config;
+  c.resultsOutputFile.clear();
+  c.sourceFile.clear();
+  return config::toYaml(c);
+}
+
+std::vector<TrialKey> allTrials(const config::BenchmarkConfig& config) {
+  std::vector<TrialKey> out;
+  for (SpaceType space : config.stateSpaces) {
+    for (int pi = 0; pi < config.epochs; ++pi) {
+      for (int ri = 0; ri < config.batchSize; ++ri) {
+        for (const std::string& planner : config.selectedPlanners) out.push_back({space, pi, ri, planner});
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+// Slots a trial takes: CForest and APS plan in parallel_instances threads, each on its own core.
+int trialSlots(const config::BenchmarkConfig& config, const std::string& planner, int jobs) {
+  if (planner == "CForest" || planner == "AnytimePathShortening") {
+    return std::max(1, std::min(config.parallelInstances, jobs));
+  }
+  return 1;
+}
+}  // namespace
+
+std::vector<int> assignShards(const config::BenchmarkConfig& config, int count) {
+  assert(count >= 1);
+  const std::vector<TrialKey> trials = allTrials(config);
+  // Greedy: each trial, in benchmark order, to the shard with the least expected work so far (the
+  // lowest index on ties). Expected work is core-seconds: a CForest trial takes its instances' cores.
+  std::vector<double> load(static_cast<std::size_t>(count), 0.0);
+  std::vector<int> shard;
+  shard.reserve(trials.size());
+  for (const TrialKey& t : trials) {
+    const double work = config.plannerTimeout * trialSlots(config, t.planner, config.parallelInstances);
+    const auto k = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    load[k] += work;
+    shard.push_back(static_cast<int>(k) + 1);
+  }
+  return shard;
+}
+
 namespace {
 
 // The phases of runExperiment(), over the state they share: the database's meta check, the
@@ -278,7 +349,12 @@ class ExperimentRunner {
         perProblem_(config.solvability.time + config.groundTruth.time),
         perRun_(config.plannerTimeout),
         totalRuns_(static_cast<int>(config.stateSpaces.size()) * config.epochs * config.batchSize *
-                   static_cast<int>(config.selectedPlanners.size())) {}
+                   static_cast<int>(config.selectedPlanners.size())),
+        jobs_(std::max(1, options.jobs)) {
+    const std::vector<int> allowed = allowedCpus();
+    for (int k = 0; k < jobs_; ++k) cpus_.push_back(allowed[static_cast<std::size_t>(k) % allowed.size()]);
+    if (options.shard.count > 0) shardOf_ = assignShards(config, options.shard.count);
+  }
 
   Status checkAndRecordMeta();
   Status registerPlanners();
@@ -288,12 +364,24 @@ class ExperimentRunner {
   Result<ExperimentSummary> finish(std::chrono::steady_clock::time_point t0);
 
  private:
+  // A trial to run, and what to do with its record (which may queue more tasks).
+  struct Task {
+    TrialSpec spec;
+    int slots = 1;
+    std::function<Status(RunRecord&&, std::deque<Task>&)> done;
+    std::string cores;  // the cores its child was pinned to ("0,1"; empty: not pinned)
+  };
   [[nodiscard]] ExperimentRow experimentRow(const std::string& spaceName) const;
-  // The problem `index` of `space`: sampled until the solvability check solves a candidate, with
-  // the better of that path and the ground-truth run's as its ground truth.
-  Result<Problem> generateProblem(SpaceType space, int index);
-  // The runs of one problem that the database does not hold yet.
-  Status runProblem(SpaceType space, std::int64_t experimentId, const Problem& problem);
+  // Runs the tasks, up to jobs_ slots at once (each child on its own cores), in queue order.
+  Status execute(std::deque<Task> queue);
+  // The problems of `space` that the database does not hold: each sampled until the solvability
+  // check solves a candidate, with the better of that path and the ground-truth run's as its
+  // ground truth; stored in index order.
+  Status generateProblems(SpaceType space, std::int64_t experimentId);
+  // The runs of `space`'s problems that the database does not hold yet (of this shard only).
+  Status runTrials(SpaceType space, std::int64_t experimentId);
+  // Copies `space`'s problems from options_.problemsFrom (checked against this config).
+  Status importProblems(SpaceType space, std::int64_t experimentId);
   [[nodiscard]] TrialSpec trialSpec(SpaceType space, const core::Pose& start, const core::Pose& goal,
                                     int problemIndex) const;
 
@@ -304,11 +392,16 @@ class ExperimentRunner {
   const ExperimentOptions& options_;
   const std::string resolved_;        // the resolved config, stored with the results
   const double perProblem_, perRun_;  // budget in seconds, for the progress bar's ETA
-  const int totalRuns_;
+  int totalRuns_;                     // the runs this invocation is for (its shard's; none for problems only)
   std::optional<core::Progress> progress_;
   std::map<std::string, std::int64_t> plannerIds_;
   ExperimentSummary summary_;
   int runOrdinal_ = 0;
+  int jobs_ = 1;
+  std::chrono::steady_clock::time_point spaceStart_;
+  std::vector<int> shardOf_;  // assignShards() when sharded, in allTrials() order
+  std::optional<ResultStore> problemsFrom_;
+  std::vector<int> cpus_;  // the cores the slots take, one per slot
 };
 
 // Reproducibility: the resolved config goes with the results; a resumed run must match it.
@@ -318,6 +411,18 @@ Status ExperimentRunner::checkAndRecordMeta() {
   if (stored.value() && *stored.value() != resolved_) {
     return Error{store_.path().string() + ": this database was started with a different configuration; " +
                  "resume it with the same config (see its vb_meta.config_yaml) or write to a new --out"};
+  }
+  const std::string shard = options_.shard.count > 0 ? std::to_string(options_.shard.index) + "/" +
+                                                           std::to_string(options_.shard.count)
+                                                     : std::string("all");
+  auto storedShard = store_.meta("shard");
+  if (!storedShard) return storedShard.error();
+  if (storedShard.value() && *storedShard.value() != shard) {
+    return Error{store_.path().string() + ": this database holds shard " + *storedShard.value() + "; shard " +
+                 shard + " must go to its own --out (one database per shard)"};
+  }
+  if (!storedShard.value()) {
+    if (auto s = store_.setMeta("shard", shard); !s) return s.error();
   }
   if (!options_.resume) {
     auto count = store_.runCount();
@@ -359,9 +464,14 @@ Status ExperimentRunner::registerPlanners() {
 }
 
 void ExperimentRunner::startProgress() {
-  const auto nPlanners = static_cast<double>(config_.selectedPlanners.size());
-  progress_.emplace(options_.progress, static_cast<double>(config_.stateSpaces.size()) * config_.epochs *
-                                           (perProblem_ + config_.batchSize * nPlanners * perRun_));
+  if (options_.problemsOnly) {
+    totalRuns_ = 0;
+  } else if (!shardOf_.empty()) {
+    totalRuns_ = static_cast<int>(std::count(shardOf_.begin(), shardOf_.end(), options_.shard.index));
+  }
+  progress_.emplace(
+      options_.progress,
+      static_cast<double>(config_.stateSpaces.size()) * config_.epochs * perProblem_ + totalRuns_ * perRun_);
 }
 
 ExperimentRow ExperimentRunner::experimentRow(const std::string& spaceName) const {
@@ -396,127 +506,326 @@ Status ExperimentRunner::runSpace(SpaceType space) {
   const std::string spaceStr(config::spaceName(space));
   auto expId = store_.ensureExperiment(experimentRow(spaceStr));
   if (!expId) return expId.error();
-  const auto expStart = std::chrono::steady_clock::now();
-  for (int pi = 0; pi < config_.epochs; ++pi) {
-    auto found = store_.findProblem(spaceStr, pi);
-    if (!found) return found.error();
-    Problem problem;
-    if (found.value()) {
-      problem = *found.value();
-      progress_->advance(perProblem_);
-    } else {
-      auto made = generateProblem(space, pi);
-      if (!made) return made.error();
-      problem = std::move(made.value());
-      if (auto id = store_.insertProblem(expId.value(), problem); !id) return id.error();
-      ++summary_.problemsGenerated;
-      progress_->advance(perProblem_);
-      progress_->message(spaceStr + " problem " + std::to_string(pi) + ": ground truth " +
-                         std::to_string(problem.gtMetricLength) + " m after " +
-                         std::to_string(problem.attempts) + " candidate(s)");
+  spaceStart_ = std::chrono::steady_clock::now();
+  if (!options_.problemsFrom.empty()) {
+    if (auto s = importProblems(space, expId.value()); !s) return s;
+  }
+  if (auto s = generateProblems(space, expId.value()); !s) return s;
+  if (options_.problemsOnly) return {};
+  return runTrials(space, expId.value());
+}
+
+Status ExperimentRunner::execute(std::deque<Task> queue) {
+  ChildPool pool;
+  std::map<int, Task> running;
+  std::vector<int> slotOwner(static_cast<std::size_t>(jobs_), -1);
+  int nextId = 0;
+  auto freeSlots = [&] { return static_cast<int>(std::count(slotOwner.begin(), slotOwner.end(), -1)); };
+  while (!queue.empty() || !running.empty()) {
+    // Start what fits, in queue order (a wide task waits for its slots).
+    while (!queue.empty() && freeSlots() >= std::min(queue.front().slots, jobs_)) {
+      Task task = std::move(queue.front());
+      queue.pop_front();
+      if (config_.isolation == config::Isolation::None) {
+        if (auto s = task.done(executeTrial(task.spec), queue); !s) return s;
+        continue;
+      }
+      const int id = nextId++;
+      std::vector<int> cpus;
+      for (std::size_t k = 0; k < slotOwner.size() && static_cast<int>(cpus.size()) < task.slots; ++k) {
+        if (slotOwner[k] >= 0) continue;
+        slotOwner[k] = id;
+        cpus.push_back(cpus_[k]);
+      }
+      if (jobs_ == 1) cpus.clear();  // one job at a time: the process's own affinity
+      const TrialSpec& spec = running.emplace(id, std::move(task)).first->second.spec;
+      std::string error;
+      if (!pool.start(id, trialWork(spec), trialLimits(spec), cpus, error)) {
+        ChildOutcome failed;
+        failed.message = error;
+        Task t = std::move(running.at(id));
+        running.erase(id);
+        std::replace(slotOwner.begin(), slotOwner.end(), id, -1);
+        if (auto s = t.done(recordFromOutcome(t.spec, std::move(failed)), queue); !s) return s;
+        continue;
+      }
+      std::string cores;
+      for (int c : cpus) {
+        if (!cores.empty()) cores += ',';
+        cores += std::to_string(c);
+      }
+      running.at(id).cores = cores;
     }
-    if (auto s = runProblem(space, expId.value(), problem); !s) return s;
-    const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - expStart).count();
-    if (auto s = store_.setExperimentTotalTime(expId.value(), spent); !s) return s.error();
+    if (running.empty()) continue;
+    auto [id, outcome] = pool.next();
+    Task task = std::move(running.at(id));
+    running.erase(id);
+    std::replace(slotOwner.begin(), slotOwner.end(), id, -1);
+    RunRecord rec = recordFromOutcome(task.spec, std::move(outcome));
+    rec.cores = task.cores;
+    if (auto s = task.done(std::move(rec), queue); !s) return s;
   }
   return {};
 }
 
-Result<Problem> ExperimentRunner::generateProblem(SpaceType space, int pi) {
+Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experimentId) {
   const std::string spaceStr(config::spaceName(space));
-  const std::uint64_t pseed = problemSeed(config_, space, pi);
-  std::mt19937_64 rng(pseed);
-  std::string lastReason;
-  for (int attempt = 0; attempt < config_.maxProblemAttempts; ++attempt) {
-    progress_->setLabel(spaceStr + " problem " + std::to_string(pi + 1) + "/" +
-                        std::to_string(config_.epochs) + ": candidate " + std::to_string(attempt + 1) +
-                        " (solvability, ground truth)");
-    auto cand = sampleCandidate(config_, checker_, space, rng);
-    if (!cand) return Error{spaceStr + " problem " + std::to_string(pi) + ": " + cand.error().message};
-    TrialSpec spec = trialSpec(space, cand->first, cand->second, pi);
-    spec.runIndex = -1;
-    spec.planner = config_.solvability.planner;
-    spec.timeLimit = config_.solvability.time;
-    spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 1}) & kSeedMask;
-    const RunRecord solv = executeTrial(spec);
-    if (solv.status != RunStatus::ExactSolution) {
-      lastReason = "solvability check (" + spec.planner + ", " + std::to_string(spec.timeLimit) +
-                   " s) found no exact solution: " + std::string(statusName(solv.status)) +
-                   (solv.failure.empty() ? "" : " (" + solv.failure + ")");
-      if (auto s = store_.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
+  // One candidate search per missing problem, advanced by its tasks' records.
+  struct Search {
+    int index = 0;
+    std::uint64_t seed = 0;
+    std::mt19937_64 rng;
+    int attempt = -1;
+    std::pair<core::Pose, core::Pose> candidate{};
+    RunRecord solvability;
+    std::string lastReason;
+  };
+  std::vector<std::unique_ptr<Search>> searches;
+  std::map<int, Problem> made;  // generated, waiting for the lower indices to be stored
+  int nextToStore = 0;
+  for (int pi = 0; pi < config_.epochs; ++pi) {
+    auto found = store_.findProblem(spaceStr, pi);
+    if (!found) return found.error();
+    if (found.value()) {
+      progress_->advance(perProblem_);
       continue;
     }
-    spec.planner = config_.groundTruth.planner;
-    spec.timeLimit = config_.groundTruth.time;
-    spec.runIndex = -2;
-    spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2}) & kSeedMask;
-    const RunRecord gt = executeTrial(spec);
+    auto search = std::make_unique<Search>();
+    search->index = pi;
+    search->seed = problemSeed(config_, space, pi);
+    search->rng.seed(search->seed);
+    searches.push_back(std::move(search));
+  }
+  if (searches.empty()) return {};
+  std::vector<int> missing;
+  for (const auto& sp : searches) missing.push_back(sp->index);
+
+  // Stores every generated problem whose lower-indexed missing problems are stored.
+  auto storeReady = [&]() -> Status {
+    while (nextToStore < static_cast<int>(missing.size())) {
+      auto it = made.find(missing[static_cast<std::size_t>(nextToStore)]);
+      if (it == made.end()) break;
+      Problem& problem = it->second;
+      if (auto id = store_.insertProblem(experimentId, problem); !id) return id.error();
+      ++summary_.problemsGenerated;
+      progress_->advance(perProblem_);
+      progress_->message(spaceStr + " problem " + std::to_string(problem.index) + ": ground truth " +
+                         std::to_string(problem.gtMetricLength) + " m after " +
+                         std::to_string(problem.attempts) + " candidate(s)");
+      made.erase(it);
+      ++nextToStore;
+    }
+    return {};
+  };
+
+  // The next candidate's solvability task, or the error that no candidate is left.
+  std::function<Status(Search&, std::deque<Task>&)> nextCandidate;
+  std::function<Status(Search&, RunRecord&&, std::deque<Task>&)> onSolvability, onGroundTruth;
+  nextCandidate = [&](Search& sp, std::deque<Task>& queue) -> Status {
+    const int pi = sp.index;
+    if (++sp.attempt >= config_.maxProblemAttempts) {
+      return Error{spaceStr + " problem " + std::to_string(pi) + ": no solvable start/goal pair in " +
+                   std::to_string(config_.maxProblemAttempts) +
+                   " attempts (max_problem_attempts); last: " + sp.lastReason};
+    }
+    progress_->setLabel(spaceStr + " problem " + std::to_string(pi + 1) + "/" +
+                        std::to_string(config_.epochs) + ": candidate " + std::to_string(sp.attempt + 1) +
+                        " (solvability, ground truth)");
+    auto cand = sampleCandidate(config_, checker_, space, sp.rng);
+    if (!cand) return Error{spaceStr + " problem " + std::to_string(pi) + ": " + cand.error().message};
+    sp.candidate = *cand;
+    Task task;
+    task.spec = trialSpec(space, cand->first, cand->second, pi);
+    task.spec.runIndex = -1;
+    task.spec.planner = config_.solvability.planner;
+    task.spec.timeLimit = config_.solvability.time;
+    task.spec.seed = core::deriveSeed(sp.seed, {static_cast<std::uint64_t>(sp.attempt), 1}) & kSeedMask;
+    task.slots = trialSlots(config_, task.spec.planner, jobs_);
+    task.done = [&sp, &onSolvability](RunRecord&& r, std::deque<Task>& q) {
+      return onSolvability(sp, std::move(r), q);
+    };
+    queue.push_back(std::move(task));
+    return {};
+  };
+  onSolvability = [&](Search& sp, RunRecord&& solv, std::deque<Task>& queue) -> Status {
+    if (solv.status != RunStatus::ExactSolution) {
+      sp.lastReason = "solvability check (" + config_.solvability.planner + ", " +
+                      std::to_string(config_.solvability.time) +
+                      " s) found no exact solution: " + std::string(statusName(solv.status)) +
+                      (solv.failure.empty() ? "" : " (" + solv.failure + ")");
+      if (auto s = store_.insertRejected(spaceStr, sp.index, sp.attempt, sp.lastReason); !s) return s.error();
+      return nextCandidate(sp, queue);
+    }
+    sp.solvability = std::move(solv);
+    Task task;
+    task.spec = trialSpec(space, sp.candidate.first, sp.candidate.second, sp.index);
+    task.spec.runIndex = -2;
+    task.spec.planner = config_.groundTruth.planner;
+    task.spec.timeLimit = config_.groundTruth.time;
+    task.spec.seed = core::deriveSeed(sp.seed, {static_cast<std::uint64_t>(sp.attempt), 2}) & kSeedMask;
+    task.slots = trialSlots(config_, task.spec.planner, jobs_);
+    task.done = [&sp, &onGroundTruth](RunRecord&& r, std::deque<Task>& q) {
+      return onGroundTruth(sp, std::move(r), q);
+    };
+    // The ground truth goes first: it is the long task, and its problem's runs wait for it.
+    queue.push_front(std::move(task));
+    return {};
+  };
+  onGroundTruth = [&](Search& sp, RunRecord&& gt, std::deque<Task>&) -> Status {
+    const RunRecord& solv = sp.solvability;
     // The better of the two exact solutions is the ground truth.
-    const RunRecord& best =
-        gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength ? gt : solv;
+    const bool gtBest = gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength;
+    const RunRecord& best = gtBest ? gt : solv;
     if (gt.status != RunStatus::ExactSolution) {
-      lastReason = "ground truth (" + spec.planner + ") ended with " + std::string(statusName(gt.status)) +
-                   (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
-                   "; the solvability path serves instead";
-      if (auto s = store_.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
+      sp.lastReason = "ground truth (" + config_.groundTruth.planner + ") ended with " +
+                      std::string(statusName(gt.status)) +
+                      (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
+                      "; the solvability path serves instead";
+      if (auto s = store_.insertRejected(spaceStr, sp.index, sp.attempt, sp.lastReason); !s) return s.error();
     }
     Problem problem;
     problem.space = spaceStr;
-    problem.index = pi;
-    problem.seed = pseed;
-    problem.start = cand->first;
-    problem.goal = cand->second;
-    problem.attempts = attempt + 1;
-    problem.gtPlanner = &best == &gt ? config_.groundTruth.planner : config_.solvability.planner;
-    problem.gtTime = &best == &gt ? config_.groundTruth.time : config_.solvability.time;
+    problem.index = sp.index;
+    problem.seed = sp.seed;
+    problem.start = sp.candidate.first;
+    problem.goal = sp.candidate.second;
+    problem.attempts = sp.attempt + 1;
+    problem.gtPlanner = gtBest ? config_.groundTruth.planner : config_.solvability.planner;
+    problem.gtTime = gtBest ? config_.groundTruth.time : config_.solvability.time;
     problem.gtStatus = best.status;
     problem.gtLength = best.length;
     problem.gtMetricLength = best.metricLength;
     problem.gtSmoothness = best.smoothness;
     problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
-    return problem;
+    made.emplace(sp.index, std::move(problem));
+    return storeReady();
+  };
+
+  std::deque<Task> queue;
+  for (const auto& sp : searches) {
+    if (auto s = nextCandidate(*sp, queue); !s) return s;
   }
-  return Error{spaceStr + " problem " + std::to_string(pi) + ": no solvable start/goal pair in " +
-               std::to_string(config_.maxProblemAttempts) +
-               " attempts (max_problem_attempts); last: " + lastReason};
+  return execute(std::move(queue));
 }
 
-Status ExperimentRunner::runProblem(SpaceType space, std::int64_t experimentId, const Problem& problem) {
-  const std::string spaceStr(config::spaceName(space));
-  const int pi = problem.index;
-  for (int ri = 0; ri < config_.batchSize; ++ri) {
-    for (const std::string& planner : config_.selectedPlanners) {
-      ++runOrdinal_;
-      const std::int64_t pid = plannerIds_[planner];
-      auto has = store_.hasRun(experimentId, pid, pi, ri);
-      if (!has) return has.error();
-      if (has.value()) {
-        ++summary_.runsSkipped;
-        progress_->advance(perRun_);
-        continue;
+Status ExperimentRunner::importProblems(SpaceType space, std::int64_t experimentId) {
+  const std::string from = options_.problemsFrom.string();
+  if (!problemsFrom_) {
+    auto opened = ResultStore::openReadOnly(options_.problemsFrom);
+    if (!opened) return opened.error();
+    auto yaml = opened->meta("config_yaml");
+    if (!yaml) return yaml.error();
+    if (!yaml.value())
+      return Error{from + ": holds no configuration (vb_meta.config_yaml): not a problems database"};
+    auto theirs = config::parseConfig(**yaml, from + ":vb_meta.config_yaml",
+                                      options_.problemsFrom.parent_path(), {.requireFiles = false});
+    if (!theirs) return theirs.error();
+    const std::string a = problemSetYaml(theirs.value()), b = problemSetYaml(config_);
+    if (a != b) {
+      // Name the first setting that differs.
+      std::istringstream sa(a), sb(b);
+      std::string la, lb;
+      while (std::getline(sa, la) && std::getline(sb, lb) && la == lb) {
       }
-      TrialSpec spec = trialSpec(space, problem.start, problem.goal, pi);
-      spec.planner = planner;
-      spec.timeLimit = config_.plannerTimeout;
-      spec.runIndex = ri;
-      spec.seed = runSeed(config_, space, pi, planner, ri);
-      spec.groundTruthMetres = problem.gtMetricLength;
-      progress_->setLabel("run " + std::to_string(runOrdinal_) + "/" + std::to_string(totalRuns_) + ": " +
-                          spaceStr + " problem " + std::to_string(pi + 1) + "/" +
-                          std::to_string(config_.epochs) + " run " + std::to_string(ri + 1) + "/" +
-                          std::to_string(config_.batchSize) + " " + planner);
-      const RunRecord rec = executeTrial(spec);
-      if (auto id = store_.insertRun(experimentId, pid, problem.id, rec); !id) return id.error();
-      ++summary_.runsDone;
-      if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort ||
-          rec.status == RunStatus::OutOfMemory) {
-        progress_->message("warning: " + runLabel(rec) + ": " + std::string(statusName(rec.status)) + " (" +
-                           rec.failure + "); recorded, continuing");
-      }
-      progress_->advance(perRun_);
+      return Error{from + ": its problems were made with another configuration: it has `" + la +
+                   "` where this config has `" + lb + "`"};
     }
+    problemsFrom_.emplace(std::move(opened.value()));
+  }
+  const std::string spaceStr(config::spaceName(space));
+  for (int pi = 0; pi < config_.epochs; ++pi) {
+    auto theirs = problemsFrom_->findProblem(spaceStr, pi);
+    if (!theirs) return theirs.error();
+    if (!theirs.value()) {
+      return Error{from + ": has no " + spaceStr + " problem " + std::to_string(pi) +
+                   "; complete it with `voxbench run CONFIG --problems-only --out " + from + " --resume`"};
+    }
+    auto ours = store_.findProblem(spaceStr, pi);
+    if (!ours) return ours.error();
+    if (ours.value()) {
+      if (ours.value()->seed != theirs.value()->seed || ours.value()->start != theirs.value()->start ||
+          ours.value()->goal != theirs.value()->goal) {
+        return Error{store_.path().string() + ": its " + spaceStr + " problem " + std::to_string(pi) +
+                     " differs from " + from + "'s: it was made from another problems database"};
+      }
+      continue;
+    }
+    Problem copy = *theirs.value();
+    if (auto id = store_.insertProblem(experimentId, copy); !id) return id.error();
   }
   return {};
+}
+
+Status ExperimentRunner::runTrials(SpaceType space, std::int64_t experimentId) {
+  const std::string spaceStr(config::spaceName(space));
+  const auto expStart = spaceStart_;
+  std::deque<Task> queue;
+  const auto spaceIndex = static_cast<std::size_t>(
+      std::find(config_.stateSpaces.begin(), config_.stateSpaces.end(), space) - config_.stateSpaces.begin());
+  const std::size_t nPlanners = config_.selectedPlanners.size();
+  for (int pi = 0; pi < config_.epochs; ++pi) {
+    auto found = store_.findProblem(spaceStr, pi);
+    if (!found) return found.error();
+    if (!found.value())
+      return Error{store_.path().string() + ": " + spaceStr + " problem " + std::to_string(pi) +
+                   " is missing after problem generation"};
+    const Problem& problem = *found.value();
+    for (int ri = 0; ri < config_.batchSize; ++ri) {
+      for (std::size_t k = 0; k < nPlanners; ++k) {
+        const std::string& planner = config_.selectedPlanners[k];
+        if (!shardOf_.empty()) {
+          const std::size_t trial =
+              ((spaceIndex * static_cast<std::size_t>(config_.epochs) + static_cast<std::size_t>(pi)) *
+                   static_cast<std::size_t>(config_.batchSize) +
+               static_cast<std::size_t>(ri)) *
+                  nPlanners +
+              k;
+          if (shardOf_[trial] != options_.shard.index) continue;
+        }
+        const std::int64_t pid = plannerIds_[planner];
+        auto has = store_.hasRun(experimentId, pid, pi, ri);
+        if (!has) return has.error();
+        if (has.value()) {
+          ++runOrdinal_;
+          ++summary_.runsSkipped;
+          progress_->advance(perRun_);
+          continue;
+        }
+        Task task;
+        task.spec = trialSpec(space, problem.start, problem.goal, pi);
+        task.spec.planner = planner;
+        task.spec.timeLimit = config_.plannerTimeout;
+        task.spec.runIndex = ri;
+        task.spec.seed = runSeed(config_, space, pi, planner, ri);
+        task.spec.groundTruthMetres = problem.gtMetricLength;
+        task.slots = trialSlots(config_, planner, jobs_);
+        const std::int64_t problemId = problem.id;
+        const std::string label = spaceStr + " problem " + std::to_string(pi + 1) + "/" +
+                                  std::to_string(config_.epochs) + " run " + std::to_string(ri + 1) + "/" +
+                                  std::to_string(config_.batchSize) + " " + planner;
+        task.done = [this, experimentId, pid, problemId, label, expStart](RunRecord&& rec,
+                                                                          std::deque<Task>&) -> Status {
+          ++runOrdinal_;
+          if (auto id = store_.insertRun(experimentId, pid, problemId, rec); !id) return id.error();
+          ++summary_.runsDone;
+          if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort ||
+              rec.status == RunStatus::OutOfMemory) {
+            progress_->message("warning: " + runLabel(rec) + ": " + std::string(statusName(rec.status)) +
+                               " (" + rec.failure + "); recorded, continuing");
+          }
+          progress_->setLabel("run " + std::to_string(runOrdinal_) + "/" + std::to_string(totalRuns_) +
+                              " done: " + label);
+          progress_->advance(perRun_);
+          const double spent =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - expStart).count();
+          if (auto s = store_.setExperimentTotalTime(experimentId, spent); !s) return s.error();
+          return Status{};
+        };
+        queue.push_back(std::move(task));
+      }
+    }
+  }
+  return execute(std::move(queue));
 }
 
 // The summary covers every run in the database, including those of earlier (resumed) sessions.

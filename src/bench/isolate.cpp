@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -9,12 +10,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cassert>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <new>
+#include <vector>
 
 namespace voxbench::bench {
 namespace {
@@ -100,62 +103,80 @@ std::string signalName(int sig) {
   return "signal " + std::to_string(sig);
 }
 
-ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLimits& limits) {
-  ChildOutcome outcome;
+std::vector<int> allowedCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) {
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+    }
+  }
+  if (cpus.empty()) cpus.push_back(0);
+  return cpus;
+}
+
+ChildPool::~ChildPool() {
+  for (auto& [id, c] : children_) {
+    ::kill(c.pid, SIGKILL);
+    ::close(c.fd);
+    int status = 0;
+    while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+}
+
+bool ChildPool::start(int id, const std::function<std::string()>& work, const ChildLimits& limits,
+                      const std::vector<int>& cpus, std::string& error) {
+  assert(children_.count(id) == 0);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
-    outcome.message = std::string("pipe failed: ") + std::strerror(errno);
-    return outcome;
+    error = std::string("pipe failed: ") + std::strerror(errno);
+    return false;
   }
-  std::size_t parentVirt = 0, parentRes = 0;
-  memoryNow(parentVirt, parentRes);
+  Child c;
+  std::size_t parentVirt = 0;
+  memoryNow(parentVirt, c.parentResident);
   std::fflush(nullptr);
-  const auto t0 = std::chrono::steady_clock::now();
+  c.t0 = std::chrono::steady_clock::now();
+  c.limits = limits;
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    outcome.message = std::string("fork failed: ") + std::strerror(errno);
-    return outcome;
+    error = std::string("fork failed: ") + std::strerror(errno);
+    return false;
   }
   if (pid == 0) {
     ::close(fds[0]);
+    if (!cpus.empty()) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      for (int cpu : cpus) CPU_SET(cpu, &set);
+      ::sched_setaffinity(0, sizeof set, &set);
+    }
     childMain(fds[1], work, limits);
   }
   ::close(fds[1]);
+  c.pid = pid;
+  c.fd = fds[0];
+  children_.emplace(id, std::move(c));
+  return true;
+}
 
-  std::string data;
-  bool timedOut = false;
-  char buf[65536];
-  for (;;) {
-    int waitMs = -1;
-    if (limits.wallSeconds > 0) {
-      const double left = limits.wallSeconds - secondsSince(t0);
-      if (left <= 0) {
-        timedOut = true;
-        break;
-      }
-      waitMs = static_cast<int>(left * 1000.0) + 1;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    const int r = ::poll(&p, 1, waitMs);
-    if (r < 0 && errno == EINTR) continue;
-    if (r == 0) continue;  // re-check the deadline
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // EOF: the child closed its end or died
-    data.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
+namespace {
+// How a child that has closed its pipe (or was killed at its limit) ended.
+ChildOutcome reap(pid_t pid, bool timedOut, const ChildLimits& limits,
+                  std::chrono::steady_clock::time_point t0, std::size_t parentResident, std::string& data) {
+  ChildOutcome outcome;
   if (timedOut) ::kill(pid, SIGKILL);
-
   int status = 0;
   rusage usage{};
   while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
   outcome.wallSeconds = secondsSince(t0);
   const double peak = static_cast<double>(usage.ru_maxrss) * 1024.0;  // ru_maxrss is in KiB
-  outcome.peakRssMb = std::max(0.0, (peak - static_cast<double>(parentRes)) / (1024.0 * 1024.0));
+  outcome.peakRssMb = std::max(0.0, (peak - static_cast<double>(parentResident)) / (1024.0 * 1024.0));
 
   if (timedOut) {
     outcome.kind = ChildOutcome::Kind::Timeout;
@@ -184,6 +205,66 @@ ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLim
   outcome.message =
       !data.empty() && data[0] == 'E' ? data.substr(1) : "child exited with code " + std::to_string(code);
   return outcome;
+}
+}  // namespace
+
+std::pair<int, ChildOutcome> ChildPool::next() {
+  assert(!children_.empty());
+  std::vector<pollfd> polls;
+  std::vector<int> ids;
+  char buf[65536];
+  for (;;) {
+    // The nearest deadline bounds the wait; a child past its deadline is killed and reported.
+    polls.clear();
+    ids.clear();
+    int waitMs = -1;
+    for (auto& [id, c] : children_) {
+      if (c.limits.wallSeconds > 0) {
+        const double left = c.limits.wallSeconds - secondsSince(c.t0);
+        if (left <= 0) {
+          const int doneId = id;
+          ::close(c.fd);
+          Child done = std::move(c);
+          children_.erase(doneId);
+          return {doneId, reap(done.pid, true, done.limits, done.t0, done.parentResident, done.data)};
+        }
+        const int ms = static_cast<int>(left * 1000.0) + 1;
+        waitMs = waitMs < 0 ? ms : std::min(waitMs, ms);
+      }
+      polls.push_back({c.fd, POLLIN, 0});
+      ids.push_back(id);
+    }
+    const int r = ::poll(polls.data(), polls.size(), waitMs);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) continue;  // re-check the deadlines
+    for (std::size_t k = 0; k < polls.size(); ++k) {
+      if (polls[k].revents == 0) continue;
+      Child& c = children_.at(ids[k]);
+      const ssize_t n = ::read(c.fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n > 0) {
+        c.data.append(buf, static_cast<std::size_t>(n));
+        continue;
+      }
+      // EOF: the child closed its end or died.
+      ::close(c.fd);
+      Child done = std::move(c);
+      const int id = ids[k];
+      children_.erase(id);
+      return {id, reap(done.pid, false, done.limits, done.t0, done.parentResident, done.data)};
+    }
+  }
+}
+
+ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLimits& limits) {
+  ChildPool pool;
+  std::string error;
+  if (!pool.start(0, work, limits, {}, error)) {
+    ChildOutcome outcome;
+    outcome.message = error;
+    return outcome;
+  }
+  return pool.next().second;
 }
 
 ChildOutcome runInProcess(const std::function<std::string()>& work) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
 
 #include "voxbench/bench/run_columns.hpp"
 
@@ -169,7 +170,7 @@ std::string runsTableSql() {
       "plannerid INTEGER";
   for (const RunColumn& c : runColumns()) sql += ", " + c.column() + " " + c.type;
   sql +=
-      ", seed INTEGER, vb_problem_id INTEGER, failure TEXT"
+      ", seed INTEGER, vb_problem_id INTEGER, failure TEXT, cores TEXT"
       ", FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE"
       ", FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
       "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);"
@@ -258,9 +259,11 @@ core::Status ResultStore::createSchema() {
     (void)exec("ROLLBACK;");
     return core::Error{path_.string() + ": cannot create the results schema: " + s.error().message};
   }
-  // Databases from before vb_paths.interpolated get the column (empty for their runs).
-  if (!hasColumn("vb_paths", "interpolated")) {
-    if (auto s = exec("ALTER TABLE vb_paths ADD COLUMN interpolated TEXT;"); !s) {
+  // Databases from before vb_paths.interpolated and runs.cores get the columns (empty for their runs).
+  for (const auto& [table, column] : {std::pair<const char*, const char*>{"vb_paths", "interpolated"},
+                                      std::pair<const char*, const char*>{"runs", "cores"}}) {
+    if (hasColumn(table, column)) continue;
+    if (auto s = exec(std::string("ALTER TABLE ") + table + " ADD COLUMN " + column + " TEXT;"); !s) {
       (void)exec("ROLLBACK;");
       return s.error();
     }
@@ -277,6 +280,14 @@ core::Status ResultStore::createSchema() {
     ins.reset();
   }
   return exec("COMMIT;");
+}
+
+core::Result<std::vector<std::pair<std::string, std::string>>> ResultStore::metaEntries() {
+  Stmt q(db_, "SELECT key, value FROM vb_meta ORDER BY key");
+  if (!q.ok()) return sqlError("cannot read vb_meta");
+  std::vector<std::pair<std::string, std::string>> out;
+  while (q.step() == SQLITE_ROW) out.emplace_back(q.text(0), q.text(1));
+  return out;
 }
 
 core::Result<std::optional<std::string>> ResultStore::meta(const std::string& key) {
@@ -378,7 +389,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     sql += ", " + c.column();
     values += ",?";
   }
-  sql += ", seed, vb_problem_id, failure) VALUES (" + values + ",?,?,?)";
+  sql += ", seed, vb_problem_id, failure, cores) VALUES (" + values + ",?,?,?,?)";
   if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
   auto fail = [this](const std::string& what) -> core::Error {
     core::Error e = sqlError(what);
@@ -396,6 +407,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     q.bindInt(i++, static_cast<std::int64_t>(run.seed));
     q.bindInt(i++, problemId);
     q.bind(i++, run.failure);
+    q.bind(i++, run.cores);
     if (q.step() != SQLITE_DONE) return fail("cannot write runs");
     runId = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
   }
@@ -496,8 +508,10 @@ core::Result<std::size_t> ResultStore::runCount() {
 
 core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_t> experimentId) {
   const auto& cols = runColumns();
+  // Databases written before runs.cores existed (opened read-only) have no cores.
   std::string sql =
-      "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name";
+      std::string("SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, ") +
+      (hasColumn("runs", "cores") ? "r.cores" : "''") + ", p.name, e.name";
   for (const RunColumn& c : cols) sql += ", r." + c.column();
   sql +=
       " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
@@ -516,9 +530,10 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
     s.problemId = q.integer(3);
     s.record.seed = static_cast<std::uint64_t>(q.integer(4));
     s.record.failure = q.text(5);
-    s.record.planner = q.text(6);
-    s.record.space = q.text(7);
-    int c = 8;
+    s.record.cores = q.text(6);
+    s.record.planner = q.text(7);
+    s.record.space = q.text(8);
+    int c = 9;
     for (const RunColumn& col : cols) col.set(s.record, q.optReal(c++));
     byId[s.id] = out.size();
     out.push_back(std::move(s));

@@ -8,6 +8,7 @@
 // the recorded seed, so that a crash is recorded and the benchmark goes on. Each finished run is
 // committed to the results database at once; `resume` skips what is already stored.
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <optional>
@@ -48,8 +49,41 @@ namespace voxbench::bench {
 /// Each planner's resolved OMPL parameters, as (name, value) pairs.
 using PlannerSettings = std::map<std::string, std::vector<std::pair<std::string, std::string>>>;
 
+/// The resolved config without what leaves the problem set alone (the planners, their time and
+/// runs, the output file): equal for every run that may share one problems database.
+[[nodiscard]] std::string problemSetYaml(const config::BenchmarkConfig& config);
+/// The resolved config without its output file: equal for the shards of one benchmark.
+[[nodiscard]] std::string benchmarkYaml(const config::BenchmarkConfig& config);
+
+/// One planner run of the benchmark, by its key in the results database.
+struct TrialKey {
+  config::SpaceType space = config::SpaceType::SE2;
+  int problem = 0, run = 0;
+  std::string planner;
+  friend bool operator==(const TrialKey&, const TrialKey&) = default;
+};
+/// Every trial of the config, in the order the benchmark runs them.
+[[nodiscard]] std::vector<TrialKey> allTrials(const config::BenchmarkConfig& config);
+/// The shard (1..count) of each trial of allTrials(): a deterministic split that balances the
+/// shards' expected core-seconds (planner time x the cores a trial takes), not their counts.
+[[nodiscard]] std::vector<int> assignShards(const config::BenchmarkConfig& config, int count);
+
+/// Shard `index` of `count` (1-based); count 0 means the whole benchmark.
+struct Shard {
+  int index = 0, count = 0;
+};
+
 struct ExperimentOptions {
-  bool resume = false;           // skip runs already in the database
+  bool resume = false;  // skip runs already in the database
+  /// Trials at once, each child pinned to its own core(s) (needs isolation: process).
+  int jobs = 1;
+  /// Make the problems and their ground truths only, no planner runs (`--problems-only`).
+  bool problemsOnly = false;
+  /// Take every problem from this database (`--problems`) instead of generating any; its
+  /// problem-set config must equal this one's (problemSetYaml()).
+  std::filesystem::path problemsFrom;
+  /// Run only this shard's trials (`--shard K/N`).
+  Shard shard;
   std::FILE* progress = stderr;  // nullptr: silent
   /// Settings from resolvePlannerSettings(), if the caller already has them (it validates the
   /// config's planner_params before creating a database); computed here otherwise.

@@ -6,8 +6,15 @@
 // The child inherits the parent's memory (the map and the collision checker are built before
 // forking and shared copy-on-write), sends its result back through a pipe as a string, and
 // never touches the parent's database. The parent must be single-threaded when it forks.
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstddef>
 #include <functional>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace voxbench::bench {
 
@@ -29,6 +36,41 @@ struct ChildOutcome {
 /// Runs `work` in a child process under `limits` and reports how it ended. An exception
 /// thrown by `work` is an Error outcome with its message. Not thread-safe (forks).
 [[nodiscard]] ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLimits& limits);
+
+/// Children running at once: each started with its own limits and, where given, pinned to its own
+/// cores (sched_setaffinity), so that parallel time-limited runs never share a core. The parent
+/// polls every child's pipe in one thread; a child that ends is reported by next(). Not
+/// thread-safe (forks); the parent must be single-threaded when it starts a child.
+class ChildPool {
+ public:
+  ChildPool() = default;
+  ~ChildPool();  // kills and reaps every child still running
+  ChildPool(const ChildPool&) = delete;
+  ChildPool& operator=(const ChildPool&) = delete;
+
+  /// Starts `work` in a child under `limits`, pinned to `cpus` (empty: the parent's affinity).
+  /// `id` names it in next(). False, with the reason in `error`, when the child cannot start.
+  [[nodiscard]] bool start(int id, const std::function<std::string()>& work, const ChildLimits& limits,
+                           const std::vector<int>& cpus, std::string& error);
+  /// Blocks until one running child ends (or is killed at its limit); its id and outcome.
+  /// Precondition: running() > 0.
+  [[nodiscard]] std::pair<int, ChildOutcome> next();
+  [[nodiscard]] std::size_t running() const noexcept { return children_.size(); }
+
+ private:
+  struct Child {
+    pid_t pid = -1;
+    int fd = -1;
+    std::chrono::steady_clock::time_point t0;
+    ChildLimits limits;
+    std::size_t parentResident = 0;
+    std::string data;
+  };
+  std::map<int, Child> children_;
+};
+
+/// The CPUs this process may run on (sched_getaffinity), in ascending order.
+[[nodiscard]] std::vector<int> allowedCpus();
 
 /// Runs `work` in this process (isolation: none), catching exceptions and bad_alloc.
 [[nodiscard]] ChildOutcome runInProcess(const std::function<std::string()>& work);

@@ -89,6 +89,7 @@ struct RunRecord {
   long long iterations = -1;  // from the planner's "iterations" progress property
   std::uint64_t collisionChecks = 0;
   std::string failure;  // crash signal name, abort reason, error text
+  std::string cores;    // the CPUs the run's child was pinned to ("0,1"); empty when not pinned
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
   /// The solution interpolated to interpolation_parameter states along the space's own motions

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "voxbench/bench/records.hpp"
@@ -62,6 +63,8 @@ class ResultStore {
   // --- metadata ---
   [[nodiscard]] core::Result<std::optional<std::string>> meta(const std::string& key);
   [[nodiscard]] core::Status setMeta(const std::string& key, const std::string& value);
+  /// Every vb_meta entry, by key.
+  [[nodiscard]] core::Result<std::vector<std::pair<std::string, std::string>>> metaEntries();
 
   // --- writing ---
   /// The experiment named `row.name`, created from `row` if absent. Returns its id.
