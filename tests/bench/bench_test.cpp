@@ -434,17 +434,16 @@ TEST_F(BenchTest, ProgressIsRecordedRaceFreeForBitStarAndForPlannersWithoutCallb
   }
 }
 
-TEST_F(BenchTest, KillMinus9DuringARunThenResumeLosesNothingAndDuplicatesNothing) {
-  const fs::path cfgPath = *dir_ / "kill.yaml";
-  const fs::path db = *dir_ / "kill.db";
-  std::ofstream(cfgPath) << yaml("RRTstar, PRMstar, BITstar", "batch_size: 4\n");
+// Runs the CLI with `--jobs jobs`, kills it with SIGKILL after a few committed runs, resumes it, and
+// checks that nothing was lost or stored twice.
+void killThenResume(const fs::path& cfgPath, const fs::path& db, const std::string& jobs) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     ::freopen("/dev/null", "w", stdout);
     ::freopen("/dev/null", "w", stderr);
-    ::execl(VOXBENCH_BINARY, VOXBENCH_BINARY, "run", cfgPath.c_str(), "--out", db.c_str(), "--quiet",
-            nullptr);
+    ::execl(VOXBENCH_BINARY, VOXBENCH_BINARY, "run", cfgPath.c_str(), "--out", db.c_str(), "--quiet", "--jobs",
+            jobs.c_str(), nullptr);
     ::_exit(127);
   }
   // Wait until a few runs are committed, then kill the parent benchmark process outright.
@@ -464,12 +463,24 @@ TEST_F(BenchTest, KillMinus9DuringARunThenResumeLosesNothingAndDuplicatesNothing
   ASSERT_GE(afterKill, before) << "nothing committed was lost";
 
   const std::string resume = std::string(VOXBENCH_BINARY) + " run " + cfgPath.string() + " --out " +
-                             db.string() + " --resume --quiet > /dev/null 2>&1";
+                             db.string() + " --resume --quiet --jobs " + jobs + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(resume.c_str()), 0);
   EXPECT_EQ(countRows(db, "SELECT count(*) FROM runs"), 12);
   EXPECT_EQ(countRows(db, "SELECT count(*) FROM (SELECT DISTINCT plannerid, problem, run FROM runs)"), 12);
   EXPECT_EQ(countRows(db, "SELECT count(*) FROM vb_problems"), 1);
   EXPECT_EQ(countRows(db, "SELECT count(*) FROM vb_paths"), 12);
+}
+
+TEST_F(BenchTest, KillMinus9DuringARunThenResumeLosesNothingAndDuplicatesNothing) {
+  const fs::path cfgPath = *dir_ / "kill.yaml";
+  std::ofstream(cfgPath) << yaml("RRTstar, PRMstar, BITstar", "batch_size: 4\n");
+  killThenResume(cfgPath, *dir_ / "kill.db", "1");
+}
+
+TEST_F(BenchTest, KillMinus9DuringTwoParallelRunsThenResumeLosesNothingAndDuplicatesNothing) {
+  const fs::path cfgPath = *dir_ / "kill2.yaml";
+  std::ofstream(cfgPath) << yaml("RRTstar, PRMstar, BITstar", "batch_size: 4\n");
+  killThenResume(cfgPath, *dir_ / "kill2.db", "2");
 }
 
 TEST_F(BenchTest, TheOmplLogRoundTripsThroughOmplBenchmarkStatistics) {
