@@ -442,8 +442,8 @@ void killThenResume(const fs::path& cfgPath, const fs::path& db, const std::stri
   if (pid == 0) {
     ::freopen("/dev/null", "w", stdout);
     ::freopen("/dev/null", "w", stderr);
-    ::execl(VOXBENCH_BINARY, VOXBENCH_BINARY, "run", cfgPath.c_str(), "--out", db.c_str(), "--quiet", "--jobs",
-            jobs.c_str(), nullptr);
+    ::execl(VOXBENCH_BINARY, VOXBENCH_BINARY, "run", cfgPath.c_str(), "--out", db.c_str(), "--quiet",
+            "--jobs", jobs.c_str(), nullptr);
     ::_exit(127);
   }
   // Wait until a few runs are committed, then kill the parent benchmark process outright.
