@@ -95,11 +95,12 @@ int run(const RunArgs& args) {
       printError(parsed.error().describe());
       return kExitFailure;
     }
-    if (args.problems.empty()) {
+    if (args.problems.empty() && !args.problemsOnly) {
       printError(
           "--shard " + args.shard +
-          " needs --problems DB: shards must share one problem set (make it once with --problems-only), "
-          "since problems made on each machine would differ with its load");
+          " needs --problems DB: shards must share one problem set (make it once with --problems-only, "
+          "itself sharded if need be, and merge), since problems made on each machine would differ with its "
+          "load");
       return kExitFailure;
     }
     shard = parsed.value();
@@ -191,8 +192,9 @@ void addRunCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--problems", args->problems,
                   "Take every problem from this problems database instead of generating them")
       ->excludes(problemsOnly);
-  cmd->add_option("--shard", args->shard, "Run only shard K of N of the trials (needs --problems)")
-      ->excludes(problemsOnly);
+  cmd->add_option("--shard", args->shard,
+                  "Run only shard K of N of the trials (needs --problems); with --problems-only, make only "
+                  "shard K of N of the problems");
   cmd->callback([args, &exitCode] { exitCode = run(*args); });
 }
 

@@ -332,6 +332,11 @@ int trialSlots(const config::BenchmarkConfig& config, const std::string& planner
 }
 }  // namespace
 
+int problemShard(int problem, int count) {
+  assert(count >= 1 && problem >= 0);
+  return problem % count + 1;
+}
+
 std::vector<int> assignShards(const config::BenchmarkConfig& config, int count) {
   assert(count >= 1);
   const std::vector<TrialKey> trials = allTrials(config);
@@ -443,6 +448,8 @@ Status ExperimentRunner::checkAndRecordMeta() {
   }
   if (!storedShard.value()) {
     if (auto s = store_.setMeta("shard", shard); !s) return s.error();
+    // What merge joins: problem parts (--problems-only) or trial parts.
+    if (auto s = store_.setMeta("role", options_.problemsOnly ? "problems" : "trials"); !s) return s.error();
   }
   if (!options_.resume) {
     auto count = store_.runCount();
@@ -484,14 +491,19 @@ Status ExperimentRunner::registerPlanners() {
 }
 
 void ExperimentRunner::startProgress() {
+  int problems = static_cast<int>(config_.stateSpaces.size()) * config_.epochs;
   if (options_.problemsOnly) {
     totalRuns_ = 0;
+    if (options_.shard.count > 0) {
+      int mine = 0;
+      for (int g = 0; g < problems; ++g)
+        mine += problemShard(g, options_.shard.count) == options_.shard.index;
+      problems = mine;
+    }
   } else if (!shardOf_.empty()) {
     totalRuns_ = static_cast<int>(std::count(shardOf_.begin(), shardOf_.end(), options_.shard.index));
   }
-  progress_.emplace(
-      options_.progress,
-      static_cast<double>(config_.stateSpaces.size()) * config_.epochs * perProblem_ + totalRuns_ * perRun_);
+  progress_.emplace(options_.progress, problems * perProblem_ + totalRuns_ * perRun_);
 }
 
 ExperimentRow ExperimentRunner::experimentRow(const std::string& spaceName) const {
@@ -604,7 +616,13 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
   std::vector<std::unique_ptr<Search>> searches;
   std::map<int, Problem> made;  // generated, waiting for the lower indices to be stored
   int nextToStore = 0;
+  const auto spaceIndex = static_cast<int>(
+      std::find(config_.stateSpaces.begin(), config_.stateSpaces.end(), space) - config_.stateSpaces.begin());
   for (int pi = 0; pi < config_.epochs; ++pi) {
+    if (options_.problemsOnly && options_.shard.count > 0 &&
+        problemShard(spaceIndex * config_.epochs + pi, options_.shard.count) != options_.shard.index) {
+      continue;  // another problem shard's
+    }
     auto found = store_.findProblem(spaceStr, pi);
     if (!found) return found.error();
     if (found.value()) {

@@ -20,7 +20,8 @@ struct Part {
   fs::path path;
   ResultStore store;
   config::BenchmarkConfig config;
-  std::string shard;  // vb_meta.shard: "K/N" or "all"
+  std::string shard;          // vb_meta.shard: "K/N" or "all"
+  bool problemsOnly = false;  // vb_meta.role: a part of `run --problems-only`
   std::vector<Problem> problems;
 };
 
@@ -52,7 +53,13 @@ core::Result<Part> openPart(const fs::path& path) {
   std::sort(problems->begin(), problems->end(), [](const Problem& a, const Problem& b) {
     return std::tie(a.space, a.index) < std::tie(b.space, b.index);
   });
-  return Part{path, std::move(store.value()), std::move(cfg.value()), shard.value().value_or("all"),
+  auto role = store->meta("role");
+  if (!role) return role.error();
+  return Part{path,
+              std::move(store.value()),
+              std::move(cfg.value()),
+              shard.value().value_or("all"),
+              role.value().value_or("trials") == "problems",
               std::move(problems.value())};
 }
 
@@ -78,10 +85,10 @@ core::Result<MergeReport> mergeInto(std::vector<Part>& parts, const fs::path& ou
       return Error{p.path.string() + ": a part of another benchmark than " + first.path.string() + ": " +
                    firstDifference(benchmarkYaml(p.config), benchmarkYaml(first.config))};
     }
-    if (p.problems.size() != first.problems.size() ||
-        !std::equal(p.problems.begin(), p.problems.end(), first.problems.begin(), sameProblem)) {
-      return Error{p.path.string() + ": its problems differ from " + first.path.string() +
-                   "'s: the parts must be run from one problems database (--problems)"};
+    if (p.problemsOnly != first.problemsOnly) {
+      return Error{
+          p.path.string() + " and " + first.path.string() +
+          ": one is a problems part (--problems-only), the other a trials part; merge each kind apart"};
     }
     int k = 0, n = 0;
     char slash = 0;
@@ -127,12 +134,25 @@ core::Result<MergeReport> mergeInto(std::vector<Part>& parts, const fs::path& ou
     if (!id) return id.error();
     experimentIds[row.name] = id.value();
   }
-  for (Problem p : first.problems) {
+  // The union of the parts' problems; a problem in two parts must be the same problem.
+  std::map<std::pair<std::string, int>, std::pair<Problem, fs::path>> problems;
+  for (const Part& p : parts) {
+    for (const Problem& q : p.problems) {
+      auto [it, fresh] = problems.try_emplace({q.space, q.index}, q, p.path);
+      if (!fresh && !sameProblem(it->second.first, q)) {
+        return Error{p.path.string() + ": its " + q.space + " problem " + std::to_string(q.index) +
+                     " differs from " + it->second.second.string() +
+                     "'s: the parts must come from one problems database (--problems)"};
+      }
+    }
+  }
+  for (auto& [key, entry] : problems) {
+    Problem& p = entry.first;
     if (!experimentIds.count(p.space))
       return Error{first.path.string() + ": problem of unknown space " + p.space};
     auto id = store->insertProblem(experimentIds[p.space], p);
     if (!id) return id.error();
-    problemIds[{p.space, p.index}] = id.value();
+    problemIds[key] = id.value();
   }
   std::map<std::string, fs::path> runOwner;  // run key -> part
   std::map<std::int64_t, double> totalTime;  // experiment -> the slowest part's time
@@ -173,8 +193,30 @@ core::Result<MergeReport> mergeInto(std::vector<Part>& parts, const fs::path& ou
     if (auto s = store->setExperimentTotalTime(experiment, seconds); !s) return s.error();
   }
 
-  // Every run of the benchmark, by shard.
-  const std::vector<TrialKey> trials = allTrials(first.config);
+  // Every problem of the benchmark, by problem shard.
+  std::map<int, std::vector<std::string>> missingProblems;
+  for (std::size_t s = 0; s < first.config.stateSpaces.size(); ++s) {
+    const std::string space(config::spaceName(first.config.stateSpaces[s]));
+    for (int i = 0; i < first.config.epochs; ++i) {
+      if (problems.count({space, i})) continue;
+      missingProblems[problemShard(static_cast<int>(s) * first.config.epochs + i, shardCount)].push_back(
+          space + " problem " + std::to_string(i));
+    }
+  }
+  for (const auto& [shard, keys] : missingProblems) {
+    const std::string name = std::to_string(shard) + "/" + std::to_string(shardCount);
+    std::string line = "shard " + name +
+                       (shardOwner.count(name) || shardCount == 1 ? "" : " (no part given)") + ": " +
+                       std::to_string(keys.size()) + " problem(s) missing: ";
+    for (std::size_t k = 0; k < keys.size() && k < 3; ++k) {
+      if (k > 0) line += ", ";
+      line += keys[k];
+    }
+    if (keys.size() > 3) line += ", ...";
+    report.missing.push_back(line);
+  }
+  // Every run of the benchmark, by shard (none for problem parts).
+  const std::vector<TrialKey> trials = first.problemsOnly ? std::vector<TrialKey>{} : allTrials(first.config);
   const std::vector<int> shardOf = assignShards(first.config, shardCount);
   report.expected = static_cast<int>(trials.size());
   std::map<int, std::vector<std::string>> missingByShard;
@@ -197,7 +239,9 @@ core::Result<MergeReport> mergeInto(std::vector<Part>& parts, const fs::path& ou
   }
   if (!report.missing.empty() && !options.allowPartial) {
     std::string text = "merge: " + std::to_string(report.expected - report.runs) + " of " +
-                       std::to_string(report.expected) + " runs are missing (--allow-partial merges anyway):";
+                       std::to_string(report.expected) + " runs" +
+                       (missingProblems.empty() ? std::string() : std::string(" and some problems")) +
+                       " are missing (--allow-partial merges anyway):";
     for (const std::string& l : report.missing) text += "\n  " + l;
     return Error{text};
   }

@@ -191,6 +191,41 @@ TEST_F(ParallelTest, ShardsOfOneProblemSetMergeIntoTheRunKeysOfOneRun) {
   EXPECT_NE(twice.error().message.find("both hold shard 1/3"), std::string::npos) << twice.error().message;
 }
 
+TEST_F(ParallelTest, ProblemMakingShardedByProblemMergesIntoOneProblemsDatabase) {
+  const auto cfg = config("RRTstar", 3);
+  std::vector<fs::path> parts;
+  for (int k = 1; k <= 2; ++k) {
+    bench::ExperimentOptions make;
+    make.problemsOnly = true;
+    make.shard = {k, 2};
+    parts.push_back(*dir_ / ("problems-part-" + std::to_string(k) + ".db"));
+    ASSERT_EQ(run(cfg, parts.back(), make), "");
+  }
+  EXPECT_EQ(problemsOf(parts[0]).size(), 2u) << "problems 0 and 2 of 3";
+  EXPECT_EQ(problemsOf(parts[1]).size(), 1u) << "problem 1";
+  // One missing problem shard is named.
+  auto refused = bench::mergeDatabases({parts[0]}, *dir_ / "problems-partial.db");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("shard 2/2 (no part given): 1 problem(s) missing: SE2 problem 1"),
+            std::string::npos)
+      << refused.error().message;
+  const fs::path problems = *dir_ / "problems-merged.db";
+  auto merged = bench::mergeDatabases(parts, problems);
+  ASSERT_TRUE(merged.ok()) << merged.error().describe();
+  EXPECT_EQ(merged->runs, 0);
+  ASSERT_EQ(problemsOf(problems).size(), 3u);
+  // The merged problems database serves trial runs like one made whole.
+  bench::ExperimentOptions use;
+  use.problemsFrom = problems;
+  const fs::path results = *dir_ / "from-merged-problems.db";
+  ASSERT_EQ(run(cfg, results, use), "");
+  EXPECT_EQ(keysOf(results), keysOf(cfg));
+  // A problems part and a trials part do not merge together.
+  auto mixed = bench::mergeDatabases({parts[0], results}, *dir_ / "mixed.db");
+  ASSERT_FALSE(mixed.ok());
+  EXPECT_NE(mixed.error().message.find("merge each kind apart"), std::string::npos) << mixed.error().message;
+}
+
 TEST_F(ParallelTest, AProblemsDatabaseOfAnotherConfigOrAnotherShardInOneFileIsRefused) {
   const auto cfg = config();
   const fs::path problems = *dir_ / "problems-other.db";

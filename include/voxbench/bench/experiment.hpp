@@ -70,6 +70,11 @@ struct TrialKey {
 /// shards' expected core-seconds (planner time x the cores a trial takes), not their counts.
 [[nodiscard]] std::vector<int> assignShards(const config::BenchmarkConfig& config, int count);
 
+/// The shard (1..count) of problem `problem` (numbered across the config's spaces in order: space
+/// s's problem i is s * epochs + i) when `run --problems-only --shard K/N` splits problem making.
+/// Every problem costs the same budget (solvability and ground truth), so the split is round-robin.
+[[nodiscard]] int problemShard(int problem, int count);
+
 /// Shard `index` of `count` (1-based); count 0 means the whole benchmark.
 struct Shard {
   int index = 0, count = 0;
@@ -84,7 +89,7 @@ struct ExperimentOptions {
   /// Take every problem from this database (`--problems`) instead of generating any; its
   /// problem-set config must equal this one's (problemSetYaml()).
   std::filesystem::path problemsFrom;
-  /// Run only this shard's trials (`--shard K/N`).
+  /// Run only this shard's trials (`--shard K/N`); with problemsOnly, make only its problems.
   Shard shard;
   std::FILE* progress = stderr;  // nullptr: silent
   /// Settings from resolvePlannerSettings(), if the caller already has them (it validates the

@@ -1,7 +1,8 @@
 #pragma once
 // voxbench::bench merge: the shards of one benchmark (`run --problems P --shard K/N`) joined into
 // one results database, as if one run had made it: the same problem set and run keys, every run
-// with its progress and path, a self-contained file (no WAL) that Planner Arena opens.
+// with its progress and path, a self-contained file (no WAL) that Planner Arena opens. The shards
+// of problem making (`run --problems-only --shard K/N`) merge the same way into one problems database.
 #include <filesystem>
 #include <string>
 #include <vector>
