@@ -12,6 +12,7 @@
 #include "command.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bench/store.hpp"
+#include "voxbench/bench/writer_lock.hpp"
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/config/config.hpp"
 #include "voxbench/env/map.hpp"
@@ -61,6 +62,8 @@ core::Result<Table> runWith(const config::BenchmarkConfig& base, const std::stri
   cfg.resultsOutputFile = db;
   auto checker = collision::makeChecker(checkerName, map, cfg.robotBody);
   if (!checker) return checker.error();
+  auto lock = bench::WriterLock::acquire(db);
+  if (!lock) return lock.error();
   auto store = bench::ResultStore::open(db);
   if (!store) return store.error();
   if (problems) {

@@ -1,4 +1,4 @@
-// `voxbench export DB --ompl-log FILE | --csv FILE`.
+// `voxbench export DB --ompl-log FILE | --csv FILE | --sqlite FILE`.
 #include <cstdio>
 
 #include "command.hpp"
@@ -9,16 +9,19 @@ namespace voxbench::app {
 
 void addExportCommand(CLI::App& app, int& exitCode) {
   struct Args {
-    std::string db, log, csv;
+    std::string db, log, csv, sqlite;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("export", "Export a results database to OMPL's .log format or CSV");
   cmd->add_option("db", args->db, "Results database")->required();
   cmd->add_option("--ompl-log", args->log, "OMPL benchmark log to write (one per state space)");
   cmd->add_option("--csv", args->csv, "CSV file to write, one row per run");
+  cmd->add_option(
+      "--sqlite", args->sqlite,
+      "A self-contained copy of the database to write (one file, no -wal: opens read-only anywhere)");
   cmd->callback([args, &exitCode] {
-    if (args->log.empty() && args->csv.empty()) {
-      printError("export: give --ompl-log FILE and/or --csv FILE");
+    if (args->log.empty() && args->csv.empty() && args->sqlite.empty()) {
+      printError("export: give --ompl-log FILE, --csv FILE and/or --sqlite FILE");
       exitCode = kExitFailure;
       return;
     }
@@ -44,6 +47,14 @@ void addExportCommand(CLI::App& app, int& exitCode) {
         return;
       }
       std::printf("wrote %s\n", args->csv.c_str());
+    }
+    if (!args->sqlite.empty()) {
+      if (auto s = store->snapshotTo(args->sqlite); !s) {
+        printError(s.error().describe());
+        exitCode = kExitFailure;
+        return;
+      }
+      std::printf("wrote %s\n", args->sqlite.c_str());
     }
     exitCode = kExitOk;
   });

@@ -5,7 +5,9 @@
 
 #include "command.hpp"
 #include "voxbench/bench/experiment.hpp"
+#include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/store.hpp"
+#include "voxbench/bench/writer_lock.hpp"
 #include "voxbench/collision/checker.hpp"
 #include "voxbench/config/config.hpp"
 #include "voxbench/env/map.hpp"
@@ -24,7 +26,10 @@ struct RunArgs {
   bool quiet = false;
 };
 
+constexpr int kExitStopped = 130;  // 128 + SIGINT, as a shell reports an interrupted command
+
 int run(const RunArgs& args) {
+  bench::stopOnTerminationSignals();
   auto cfg = config::loadConfig(args.config);
   if (!cfg) {
     printError(cfg.error().describe());
@@ -50,6 +55,12 @@ int run(const RunArgs& args) {
     printError(settings.error().describe());
     return kExitFailure;
   }
+  // One writer per database, locked before it is read, written or (--force) deleted.
+  auto lock = bench::WriterLock::acquire(config.resultsOutputFile);
+  if (!lock) {
+    printError(lock.error().describe());
+    return kExitFailure;
+  }
   std::error_code ec;
   if (args.force) {
     for (const char* suffix : {"", "-wal", "-shm"})
@@ -62,6 +73,10 @@ int run(const RunArgs& args) {
     printError(store.error().describe());
     return kExitFailure;
   }
+  if (bench::stopRequested()) {
+    std::fprintf(stderr, "stopped before the first run\n");
+    return kExitStopped;
+  }
   std::fprintf(stderr,
                "voxbench run: %s on %s (%zu planners x %zu spaces x %d problems x %d runs, %.2f s each)\n",
                args.config.c_str(), config.octomapFile.c_str(), config.selectedPlanners.size(),
@@ -71,10 +86,20 @@ int run(const RunArgs& args) {
   options.progress = args.quiet ? nullptr : stderr;
   options.plannerSettings = std::move(settings.value());
   auto summary = bench::runExperiment(config, map.value(), *checker.value(), store.value(), options);
+  const auto self = store->makeSelfContained();
+  if (bench::stopRequested()) {
+    auto kept = store->runCount();
+    std::fprintf(stderr,
+                 "\nstopped: %zu runs kept in %s; continue with `voxbench run %s --out %s --resume`\n",
+                 kept ? kept.value() : std::size_t{0}, config.resultsOutputFile.c_str(), args.config.c_str(),
+                 config.resultsOutputFile.c_str());
+    return kExitStopped;
+  }
+  if (!self) printError(self.error().describe());
   if (!summary) {
     printError(summary.error().describe());
     auto kept = store->runCount();
-    if (kept && kept.value() > 0) {
+    if (kept && kept.value() > 0 && !args.resume) {
       std::fprintf(stderr, "the %zu finished runs are kept in %s; continue with --resume\n", kept.value(),
                    config.resultsOutputFile.c_str());
     }

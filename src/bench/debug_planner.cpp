@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <thread>
@@ -20,14 +21,15 @@ namespace og = ompl::geometric;
 
 namespace {
 
-constexpr Fault kFaults[] = {Fault::None, Fault::Segfault, Fault::Abort, Fault::Hang, Fault::Oom};
+constexpr Fault kFaults[] = {Fault::None,   Fault::Segfault, Fault::Abort,
+                             Fault::Assert, Fault::Hang,     Fault::Oom};
 
 // The `fault` parameter: a string that must name a Fault (OMPL's SpecificParam<std::string>
 // would accept any text).
 class FaultParam final : public ob::GenericParam {
  public:
   explicit FaultParam(DebugFaultPlanner& planner) : ob::GenericParam("fault"), planner_(planner) {
-    setRangeSuggestion("none,segfault,abort,hang,oom");
+    setRangeSuggestion("none,segfault,abort,assert,hang,oom");
   }
   bool setValue(const std::string& value) override {
     const auto fault = parseFault(value);
@@ -45,6 +47,14 @@ class FaultParam final : public ob::GenericParam {
   int* volatile p = nullptr;  // volatile: the compiler cannot turn the store into a trap (SIGILL)
   *p = 42;
   std::raise(SIGSEGV);
+  std::abort();
+}
+
+// What a failed assert() prints (glibc's format), then the abort, whether or not NDEBUG is set.
+[[noreturn]] void failAssertion() {
+  std::fprintf(stderr, "voxbench: %s:%d: %s: Assertion `%s' failed.\n", __FILE__, __LINE__, __func__,
+               "the debug planner asserts");
+  std::fflush(stderr);
   std::abort();
 }
 
@@ -73,6 +83,8 @@ std::string_view faultName(Fault fault) noexcept {
       return "segfault";
     case Fault::Abort:
       return "abort";
+    case Fault::Assert:
+      return "assert";
     case Fault::Hang:
       return "hang";
     case Fault::Oom:
@@ -93,6 +105,8 @@ DebugFaultPlanner::DebugFaultPlanner(const ob::SpaceInformationPtr& si, const st
   specs_.approximateSolutions = false;
   specs_.optimizingPaths = false;
   params_.add(std::make_shared<FaultParam>(*this));
+  declareParam<int>("allocate_mb", this, &DebugFaultPlanner::setAllocateMb, &DebugFaultPlanner::allocateMb,
+                    "0:1:4096");
 }
 
 ob::PlannerStatus DebugFaultPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -102,6 +116,8 @@ ob::PlannerStatus DebugFaultPlanner::solve(const ob::PlannerTerminationCondition
       segfault();
     case Fault::Abort:
       std::abort();
+    case Fault::Assert:
+      failAssertion();
     case Fault::Hang:
       hang();
     case Fault::Oom:
@@ -109,6 +125,9 @@ ob::PlannerStatus DebugFaultPlanner::solve(const ob::PlannerTerminationCondition
     case Fault::None:
       break;
   }
+  // Memory the run holds until it returns, every page touched: a known amount for the memory column.
+  std::vector<char> held(static_cast<std::size_t>(allocateMb_) << 20);
+  for (std::size_t i = 0; i < held.size(); i += 4096) static_cast<volatile char*>(held.data())[i] = 1;
   const ob::State* start = pis_.nextStart();
   const ob::State* goal = pis_.nextGoal(ptc);
   if (start == nullptr) return ob::PlannerStatus::INVALID_START;
@@ -127,11 +146,9 @@ void registerDebugPlanners() {
     const char* name;
     Fault fault;
   };
-  static constexpr Named kPlanners[] = {{"DebugFaultPlanner", Fault::None},
-                                        {"DebugSegfault", Fault::Segfault},
-                                        {"DebugAbort", Fault::Abort},
-                                        {"DebugHang", Fault::Hang},
-                                        {"DebugOom", Fault::Oom}};
+  static constexpr Named kPlanners[] = {
+      {"DebugFaultPlanner", Fault::None}, {"DebugSegfault", Fault::Segfault}, {"DebugAbort", Fault::Abort},
+      {"DebugAssert", Fault::Assert},     {"DebugHang", Fault::Hang},         {"DebugOom", Fault::Oom}};
   for (const Named& p : kPlanners) {
     const std::string name = p.name;
     const Fault fault = p.fault;

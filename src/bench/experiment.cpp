@@ -29,6 +29,7 @@ using core::Status;
 
 namespace {
 
+constexpr const char* kStopped = "stopped by a signal";
 constexpr std::uint64_t kSeedMask = 0x7FFFFFFFFFFFFFFFull;  // seeds fit SQLite's signed integers
 
 bool inBounds(const config::Bounds& b, const core::Pose& p, bool planar) {
@@ -104,6 +105,82 @@ std::string nowIso() {
   return buf;
 }
 
+struct Fingerprint {
+  std::string hash;  // 16 hex digits
+  std::uintmax_t size = 0;
+};
+
+// FNV-1a (64-bit) of the file's bytes, and its size: what identifies a map's content.
+Result<Fingerprint> fileFingerprint(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path.string() + ": cannot read the map to fingerprint it"};
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  std::uintmax_t size = 0;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 0x100000001b3ull;
+    size += n;
+  }
+  if (in.bad()) return Error{path.string() + ": read error while fingerprinting the map"};
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return Fingerprint{hex, size};
+}
+
+// The experiment's meaning: every setting, without the names of the files that led to it (the
+// config's own name, the output path, the map's path: the map counts by its content).
+std::string meaningYaml(const config::BenchmarkConfig& config) {
+  config::BenchmarkConfig c = config;
+  c.sourceFile.clear();
+  c.resultsOutputFile.clear();
+  c.octomapFile.clear();
+  for (auto& [planner, params] : c.plannerParams) {
+    for (auto& p : params) p.line = 0;
+  }
+  for (config::PlannerTime* t : {&c.solvability, &c.groundTruth}) {
+    for (auto& p : t->params) p.line = 0;
+  }
+  return config::toYaml(c);
+}
+
+// The top-level keys whose YAML differs between two toYaml() texts, with both values when short.
+std::string describeYamlDifference(const std::string& was, const std::string& now) {
+  auto blocks = [](const std::string& text) {
+    std::map<std::string, std::string> out;
+    std::istringstream in(text);
+    std::string line, key;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (line[0] != ' ' && line[0] != '-') {
+        key = line.substr(0, line.find(':'));
+        out[key] = line.substr(std::min(line.size(), key.size() + 1));
+      } else {
+        out[key] += "\n" + line;
+      }
+    }
+    return out;
+  };
+  const auto a = blocks(was), b = blocks(now);
+  std::string out;
+  auto trim = [](std::string v) {
+    while (!v.empty() && v.front() == ' ') v.erase(0, 1);
+    return v.find('\n') == std::string::npos && v.size() <= 40 ? v : std::string("...");
+  };
+  for (const auto& [key, value] : b) {
+    auto it = a.find(key);
+    if (it != a.end() && it->second == value) continue;
+    out += (out.empty() ? "" : ", ") + key + ": " +
+           (it == a.end() ? std::string("(absent)") : trim(it->second)) + " in the database, " + trim(value) +
+           " now";
+  }
+  for (const auto& [key, value] : a) {
+    if (!b.count(key)) out += (out.empty() ? "" : ", ") + key + ": absent now";
+  }
+  return out.empty() ? "its settings differ" : out;
+}
+
 // Runs `work` the way the config says: in a child process, or here.
 ChildOutcome isolated(const config::BenchmarkConfig& config, double budget,
                       const std::function<std::string()>& work) {
@@ -166,10 +243,8 @@ RunRecord executeTrial(const TrialSpec& spec) {
   if (out.kind == ChildOutcome::Kind::Ok) {
     auto rec = runFromJson(out.payload);
     if (rec) {
-      if (fresh) {
-        rec->wallTime = out.wallSeconds;
-        rec->memoryMb = out.peakRssMb;
-      }
+      if (fresh) rec->wallTime = out.wallSeconds;
+      rec->stderrText = std::move(out.stderrText);
       return std::move(rec.value());
     }
     out.kind = ChildOutcome::Kind::Error;
@@ -178,7 +253,7 @@ RunRecord executeTrial(const TrialSpec& spec) {
   RunRecord rec = emptyRecord(spec);
   rec.time = std::min(out.wallSeconds, spec.timeLimit + config.killGrace);
   rec.wallTime = out.wallSeconds;
-  rec.memoryMb = out.peakRssMb;
+  rec.memoryMb = out.usedMb;
   switch (out.kind) {
     case ChildOutcome::Kind::Crash:
       rec.status = RunStatus::Crash;
@@ -194,6 +269,7 @@ RunRecord executeTrial(const TrialSpec& spec) {
       break;  // an exception: OMPL's Benchmark calls this Crash
   }
   rec.failure = out.message;
+  rec.stderrText = std::move(out.stderrText);
   return rec;
 }
 
@@ -230,6 +306,22 @@ core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConf
     auto ctx = planning::makeContext(config.stateSpaces.front(), config, checker, map.resolution());
     if (auto s = planning::validatePlannerParams(config, ctx->si); !s) {
       for (const auto& d : s.error().details) errors.push_back(d);
+    }
+    // The problem-making planners' own parameters, named by their keys.
+    for (const auto& [key, maker] :
+         {std::pair<std::string, const config::PlannerTime*>{"solvability_check", &config.solvability},
+          {"ground_truth", &config.groundTruth}}) {
+      if (maker->params.empty()) continue;
+      config::BenchmarkConfig own = config;
+      own.plannerParams = {{maker->planner, maker->params}};
+      if (auto s = planning::validatePlannerParams(own, ctx->si); !s) {
+        const std::string from = ": planner_params." + maker->planner + ".";
+        for (std::string d : s.error().details) {
+          if (auto at = d.find(from); at != std::string::npos)
+            d.replace(at, from.size(), ": " + key + ".params.");
+          errors.push_back(d);
+        }
+      }
     }
     for (const std::string& name : config.selectedPlanners) {
       auto planner = planning::makePlanner(name, ctx->si, config);
@@ -288,6 +380,8 @@ class ExperimentRunner {
   Result<ExperimentSummary> finish(std::chrono::steady_clock::time_point t0);
 
  private:
+  [[nodiscard]] Result<std::string> identityDifference(
+      const std::vector<std::pair<std::string, std::string>>& identity);
   [[nodiscard]] ExperimentRow experimentRow(const std::string& spaceName) const;
   // The problem `index` of `space`: sampled until the solvability check solves a candidate, with
   // the better of that path and the ground-truth run's as its ground truth.
@@ -311,36 +405,88 @@ class ExperimentRunner {
   int runOrdinal_ = 0;
 };
 
-// Reproducibility: the resolved config goes with the results; a resumed run must match it.
+// Reproducibility: the resolved config goes with the results, and a database continues only the
+// experiment it was started with: the same meaning (settings, map content, checker), whatever the
+// spelling of the paths that led to it.
 Status ExperimentRunner::checkAndRecordMeta() {
+  auto fingerprint = fileFingerprint(map_.source());
+  if (!fingerprint) return fingerprint.error();
+  const std::vector<std::pair<std::string, std::string>> identity = {
+      {"experiment", meaningYaml(config_)},
+      {"map_hash", fingerprint->hash},
+      {"map_size", std::to_string(fingerprint->size)},
+      {"collision_checker", std::string(checker_.name())}};
   auto stored = store_.meta("config_yaml");
   if (!stored) return stored.error();
-  if (stored.value() && *stored.value() != resolved_) {
-    return Error{store_.path().string() + ": this database was started with a different configuration; " +
-                 "resume it with the same config (see its vb_meta.config_yaml) or write to a new --out"};
-  }
-  if (!options_.resume) {
-    auto count = store_.runCount();
-    if (!count) return count.error();
-    if (count.value() > 0) {
-      return Error{store_.path().string() + ": the database already holds " + std::to_string(count.value()) +
-                   " runs; pass --resume to continue it, --force to start over, or choose another --out"};
+  auto runs = store_.runCount();
+  if (!runs) return runs.error();
+  if (stored.value()) {
+    auto difference = identityDifference(identity);
+    if (!difference) return difference.error();
+    if (!difference->empty()) {
+      if (runs.value() > 0) {
+        return Error{store_.path().string() + ": this database holds another experiment (" + *difference +
+                     "); run it with the config it was started with (vb_meta.config_yaml), write to a new "
+                     "--out, or --force to delete its " +
+                     std::to_string(runs.value()) + " runs and start over"};
+      }
+      // No run is stored: nothing is lost by starting the corrected experiment here.
+      if (auto s = store_.clearExperiment(); !s) return s.error();
+      stored.value().reset();
     }
   }
+  if (!options_.resume && runs.value() > 0) {
+    return Error{store_.path().string() + ": the database already holds " + std::to_string(runs.value()) +
+                 " runs; pass --resume to continue it, --force to start over, or choose another --out"};
+  }
   if (stored.value()) return {};
-  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
-           {"config_yaml", resolved_},
-           {"voxbench_version", VOXBENCH_VERSION},
-           {"ompl_version", omplVersion()},
-           {"hostname", hostName()},
-           {"cpuinfo", cpuInfo()},
-           {"started", nowIso()},
-           {"map", map_.source().string()},
-           {"collision_checker", std::string(checker_.name())},
-           {"isolation", config_.isolation == config::Isolation::Process ? "process" : "none"}}) {
+  std::vector<std::pair<std::string, std::string>> meta = {
+      {"config_yaml", resolved_},
+      {"voxbench_version", VOXBENCH_VERSION},
+      {"ompl_version", omplVersion()},
+      {"hostname", hostName()},
+      {"cpuinfo", cpuInfo()},
+      {"started", nowIso()},
+      {"map", map_.source().string()},
+      {"isolation", config_.isolation == config::Isolation::Process ? "process" : "none"}};
+  meta.insert(meta.end(), identity.begin(), identity.end());
+  for (const auto& [k, v] : meta) {
     if (auto s = store_.setMeta(k, v); !s) return s.error();
   }
   return {};
+}
+
+// "" when the stored identity matches `identity`; otherwise what differs, for the user.
+Result<std::string> ExperimentRunner::identityDifference(
+    const std::vector<std::pair<std::string, std::string>>& identity) {
+  std::vector<std::string> differences;
+  for (const auto& [key, now] : identity) {
+    auto was = store_.meta(key);
+    if (!was) return was.error();
+    if (!was.value()) {
+      // A database from before this key existed: its config_yaml is all there is to compare.
+      if (key != "experiment") continue;
+      auto yaml = store_.meta("config_yaml");
+      if (!yaml) return yaml.error();
+      if (yaml.value() && *yaml.value() != resolved_) differences.push_back("its configuration differs");
+      continue;
+    }
+    if (*was.value() == now) continue;
+    if (key == "experiment") {
+      differences.push_back(describeYamlDifference(*was.value(), now));
+    } else if (key == "map_hash") {
+      auto size = store_.meta("map_size");
+      differences.push_back("the map " + map_.source().string() +
+                            ": content changed since this database was started (hash " + *was.value() + ", " +
+                            (size && size.value() ? *size.value() : std::string("?")) + " bytes; now hash " +
+                            now + ")");
+    } else if (key == "collision_checker") {
+      differences.push_back("collision_checker: " + *was.value() + " in the database, " + now + " now");
+    }
+  }
+  std::string out;
+  for (const auto& d : differences) out += (out.empty() ? "" : "; ") + d;
+  return out;
 }
 
 Status ExperimentRunner::registerPlanners() {
@@ -398,6 +544,7 @@ Status ExperimentRunner::runSpace(SpaceType space) {
   if (!expId) return expId.error();
   const auto expStart = std::chrono::steady_clock::now();
   for (int pi = 0; pi < config_.epochs; ++pi) {
+    if (stopRequested()) return Error{kStopped};
     auto found = store_.findProblem(spaceStr, pi);
     if (!found) return found.error();
     Problem problem;
@@ -437,8 +584,10 @@ Result<Problem> ExperimentRunner::generateProblem(SpaceType space, int pi) {
     spec.runIndex = -1;
     spec.planner = config_.solvability.planner;
     spec.timeLimit = config_.solvability.time;
+    spec.problemMakerParams = &config_.solvability.params;
     spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 1}) & kSeedMask;
     const RunRecord solv = executeTrial(spec);
+    if (stopRequested()) return Error{kStopped};
     if (solv.status != RunStatus::ExactSolution) {
       lastReason = "solvability check (" + spec.planner + ", " + std::to_string(spec.timeLimit) +
                    " s) found no exact solution: " + std::string(statusName(solv.status)) +
@@ -448,9 +597,11 @@ Result<Problem> ExperimentRunner::generateProblem(SpaceType space, int pi) {
     }
     spec.planner = config_.groundTruth.planner;
     spec.timeLimit = config_.groundTruth.time;
+    spec.problemMakerParams = &config_.groundTruth.params;
     spec.runIndex = -2;
     spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2}) & kSeedMask;
     const RunRecord gt = executeTrial(spec);
+    if (stopRequested()) return Error{kStopped};
     // The better of the two exact solutions is the ground truth.
     const RunRecord& best =
         gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength ? gt : solv;
@@ -506,6 +657,7 @@ Status ExperimentRunner::runProblem(SpaceType space, std::int64_t experimentId, 
                           std::to_string(config_.epochs) + " run " + std::to_string(ri + 1) + "/" +
                           std::to_string(config_.batchSize) + " " + planner);
       const RunRecord rec = executeTrial(spec);
+      if (stopRequested()) return Error{kStopped};  // a killed run is not a result
       if (auto id = store_.insertRun(experimentId, pid, problem.id, rec); !id) return id.error();
       ++summary_.runsDone;
       if (rec.status == RunStatus::Crash || rec.status == RunStatus::Abort ||

@@ -9,12 +9,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <new>
+#include <string>
 
 namespace voxbench::bench {
 namespace {
@@ -24,6 +28,8 @@ constexpr int kExitError = 3;
 constexpr int kExitOutOfMemory = 4;
 
 int gResultFd = -1;  // the child's write end, for the new-handler
+volatile std::sig_atomic_t gStop = 0;
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
 // Called by operator new in any thread of the child when an allocation fails under the cap.
 void outOfMemoryHandler() {
@@ -57,10 +63,22 @@ void memoryNow(std::size_t& virtualBytes, std::size_t& residentBytes) {
   residentBytes = pagesRes * page;
 }
 
+// A "VmHWM:" or "VmRSS:" line of /proc/self/status, KiB (0 if absent).
+long statusKb(const char* key) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  const std::size_t n = std::strlen(key);
+  while (std::getline(status, line)) {
+    if (line.compare(0, n, key) == 0) return std::strtol(line.c_str() + n, nullptr, 10);
+  }
+  return 0;
+}
+
 [[noreturn]] void childMain(int fd, const std::function<std::string()>& work, const ChildLimits& limits) {
   gResultFd = fd;
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed benchmark takes its running child with it
   ::signal(SIGPIPE, SIG_IGN);
+  for (int sig : kStopSignals) ::signal(sig, SIG_DFL);
   if (limits.memoryMb > 0) {
     std::size_t virt = 0, res = 0;
     memoryNow(virt, res);
@@ -69,6 +87,9 @@ void memoryNow(std::size_t& virtualBytes, std::size_t& residentBytes) {
     ::setrlimit(RLIMIT_AS, &rl);
   }
   std::set_new_handler(outOfMemoryHandler);
+  // The resident set the work starts from, for the memory of a run that dies.
+  const RunMemory memory;
+  writeAll(fd, "B" + std::to_string(memory.startKb()) + "\n");
   int code = kExitOk;
   std::string out;
   try {
@@ -88,11 +109,75 @@ void memoryNow(std::size_t& virtualBytes, std::size_t& residentBytes) {
   ::_exit(code);  // no atexit handlers, no stdio flush of the parent's buffers
 }
 
+constexpr std::size_t kMaxStderr = 16384;  // of a child's stderr, kept with its run
+
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
+
+std::string stderrSummary(const std::string& text) {
+  // glibc: "prog: /path/File.cpp:107: void f(): Assertion `x' failed."
+  const auto at = text.find(": Assertion `");
+  if (at != std::string::npos) {
+    const auto lineStart = text.rfind('\n', at);
+    const std::string line = text.substr(lineStart == std::string::npos ? 0 : lineStart + 1,
+                                         at - (lineStart == std::string::npos ? 0 : lineStart + 1));
+    // The "file:line" field: the last ": "-separated field with a ':' and digits after it.
+    std::size_t end = line.size();
+    while (end != std::string::npos && end > 0) {
+      const auto sep = line.rfind(": ", end - 1);
+      const std::string field =
+          line.substr(sep == std::string::npos ? 0 : sep + 2, end - (sep == std::string::npos ? 0 : sep + 2));
+      const auto colon = field.rfind(':');
+      if (colon != std::string::npos && colon + 1 < field.size() &&
+          field.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+        const auto slash = field.rfind('/', colon);
+        return field.substr(slash == std::string::npos ? 0 : slash + 1) + " assertion";
+      }
+      if (sep == std::string::npos) break;
+      end = sep;
+    }
+    return "assertion";
+  }
+  // Otherwise the last non-empty line, short.
+  std::size_t end = text.find_last_not_of(" \n\r\t");
+  if (end == std::string::npos) return "";
+  const auto start = text.rfind('\n', end);
+  std::string last = text.substr(start == std::string::npos ? 0 : start + 1,
+                                 end + 1 - (start == std::string::npos ? 0 : start + 1));
+  if (last.size() > 120) last = last.substr(0, 117) + "...";
+  return last;
+}
+
+void requestStop() noexcept {
+  gStop = 1;
+}
+
+bool stopRequested() noexcept {
+  return gStop != 0;
+}
+
+void stopOnTerminationSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = [](int) { requestStop(); };
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART
+  for (int sig : kStopSignals) ::sigaction(sig, &sa, nullptr);
+}
+
+RunMemory::RunMemory() {
+  {
+    std::ofstream reset("/proc/self/clear_refs");
+    reset << "5";  // resets VmHWM (the peak) to the current resident set
+  }
+  startKb_ = statusKb("VmRSS:");
+}
+
+double RunMemory::usedMb() const {
+  return std::max(0.0, static_cast<double>(statusKb("VmHWM:") - startKb_) / 1024.0);
+}
 
 std::string signalName(int sig) {
   const char* abbrev = ::sigabbrev_np(sig);
@@ -102,61 +187,103 @@ std::string signalName(int sig) {
 
 ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLimits& limits) {
   ChildOutcome outcome;
-  int fds[2];
+  int fds[2], err[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
     outcome.message = std::string("pipe failed: ") + std::strerror(errno);
     return outcome;
   }
-  std::size_t parentVirt = 0, parentRes = 0;
-  memoryNow(parentVirt, parentRes);
+  if (::pipe2(err, O_CLOEXEC) != 0) {
+    outcome.message = std::string("pipe failed: ") + std::strerror(errno);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return outcome;
+  }
   std::fflush(nullptr);
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = ::fork();
   if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
+    for (int fd : {fds[0], fds[1], err[0], err[1]}) ::close(fd);
     outcome.message = std::string("fork failed: ") + std::strerror(errno);
     return outcome;
   }
   if (pid == 0) {
     ::close(fds[0]);
+    ::close(err[0]);
+    ::dup2(err[1], STDERR_FILENO);  // the parent keeps it with the run (assertion texts, OMPL errors)
+    ::close(err[1]);
     childMain(fds[1], work, limits);
   }
   ::close(fds[1]);
+  ::close(err[1]);
 
   std::string data;
-  bool timedOut = false;
+  bool timedOut = false, stopped = false;
   char buf[65536];
+  pollfd p[2] = {{fds[0], POLLIN, 0}, {err[0], POLLIN, 0}};
   for (;;) {
-    int waitMs = -1;
+    if (stopRequested()) {
+      stopped = true;
+      break;
+    }
+    int waitMs = 100;  // at most: a stop request is seen within this
     if (limits.wallSeconds > 0) {
       const double left = limits.wallSeconds - secondsSince(t0);
       if (left <= 0) {
         timedOut = true;
         break;
       }
-      waitMs = static_cast<int>(left * 1000.0) + 1;
+      waitMs = std::min(waitMs, static_cast<int>(left * 1000.0) + 1);
     }
-    pollfd p{fds[0], POLLIN, 0};
-    const int r = ::poll(&p, 1, waitMs);
+    const int r = ::poll(p, 2, waitMs);
     if (r < 0 && errno == EINTR) continue;
     if (r == 0) continue;  // re-check the deadline
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // EOF: the child closed its end or died
-    data.append(buf, static_cast<std::size_t>(n));
+    if (p[1].fd >= 0 && (p[1].revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
+      const ssize_t n = ::read(p[1].fd, buf, sizeof buf);
+      if (n > 0) {
+        const auto room = kMaxStderr - std::min(kMaxStderr, outcome.stderrText.size());
+        outcome.stderrText.append(buf, std::min(room, static_cast<std::size_t>(n)));
+      } else if (n == 0 || errno != EINTR) {
+        ::close(p[1].fd);
+        p[1].fd = -1;  // poll ignores negative descriptors
+      }
+    }
+    if ((p[0].revents & (POLLIN | POLLHUP | POLLERR)) != 0) {
+      const ssize_t n = ::read(fds[0], buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;  // EOF: the child closed its end or died
+      data.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  // What the child wrote to stderr just before it ended.
+  if (p[1].fd >= 0) {
+    ::fcntl(p[1].fd, F_SETFL, O_NONBLOCK);
+    for (ssize_t n; (n = ::read(p[1].fd, buf, sizeof buf)) > 0;) {
+      const auto room = kMaxStderr - std::min(kMaxStderr, outcome.stderrText.size());
+      outcome.stderrText.append(buf, std::min(room, static_cast<std::size_t>(n)));
+    }
+    ::close(p[1].fd);
   }
   ::close(fds[0]);
-  if (timedOut) ::kill(pid, SIGKILL);
+  if (timedOut || stopped) ::kill(pid, SIGKILL);
 
   int status = 0;
   rusage usage{};
   while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
   outcome.wallSeconds = secondsSince(t0);
-  const double peak = static_cast<double>(usage.ru_maxrss) * 1024.0;  // ru_maxrss is in KiB
-  outcome.peakRssMb = std::max(0.0, (peak - static_cast<double>(parentRes)) / (1024.0 * 1024.0));
+  if (!data.empty() && data[0] == 'B') {
+    const auto eol = data.find('\n');
+    const long startKb = std::strtol(data.c_str() + 1, nullptr, 10);
+    // ru_maxrss (KiB) is the child's peak since RunMemory reset it.
+    outcome.usedMb = std::max(0.0, static_cast<double>(usage.ru_maxrss - startKb) / 1024.0);
+    data.erase(0, eol == std::string::npos ? data.size() : eol + 1);
+  }
 
+  if (stopped) {
+    outcome.kind = ChildOutcome::Kind::Stopped;
+    outcome.message = "stopped";
+    return outcome;
+  }
   if (timedOut) {
     outcome.kind = ChildOutcome::Kind::Timeout;
     outcome.message = "killed after " + std::to_string(limits.wallSeconds) + " s wall-clock limit";
@@ -166,6 +293,8 @@ ChildOutcome runInChild(const std::function<std::string()>& work, const ChildLim
     outcome.kind = ChildOutcome::Kind::Crash;
     outcome.signal = WTERMSIG(status);
     outcome.message = signalName(outcome.signal);
+    if (const std::string why = stderrSummary(outcome.stderrText); !why.empty())
+      outcome.message += ": " + why;
     return outcome;
   }
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

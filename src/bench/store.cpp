@@ -169,7 +169,7 @@ std::string runsTableSql() {
       "plannerid INTEGER";
   for (const RunColumn& c : runColumns()) sql += ", " + c.column() + " " + c.type;
   sql +=
-      ", seed INTEGER, vb_problem_id INTEGER, failure TEXT"
+      ", seed INTEGER, vb_problem_id INTEGER, failure TEXT, vb_stderr TEXT"
       ", FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE"
       ", FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
       "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);"
@@ -233,6 +233,33 @@ core::Result<ResultStore> ResultStore::open(const std::filesystem::path& path) {
   return store;
 }
 
+core::Status ResultStore::makeSelfContained() {
+  // Every committed page into the main file, then rollback-journal mode: no -wal or -shm file
+  // is needed to open it, also from a read-only folder.
+  if (auto s = exec("PRAGMA wal_checkpoint(TRUNCATE); PRAGMA journal_mode=DELETE;"); !s) {
+    return core::Error{path_.string() +
+                       ": cannot checkpoint the database into one file: " + s.error().message};
+  }
+  return {};
+}
+
+core::Status ResultStore::snapshotTo(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec)) {
+    return core::Error{file.string() + ": exists already; choose a new file for the snapshot"};
+  }
+  Stmt q(db_, "VACUUM INTO ?");
+  q.bind(1, file.string());
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write the snapshot " + file.string());
+  sqlite3* out = nullptr;
+  const bool ok = sqlite3_open_v2(file.c_str(), &out, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK &&
+                  sqlite3_exec(out, "PRAGMA journal_mode=DELETE;", nullptr, nullptr, nullptr) == SQLITE_OK;
+  const std::string msg = out ? sqlite3_errmsg(out) : "out of memory";
+  sqlite3_close(out);
+  if (!ok) return core::Error{file.string() + ": cannot set the snapshot's journal mode: " + msg};
+  return {};
+}
+
 core::Result<ResultStore> ResultStore::openReadOnly(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return core::Error{path.string() + ": results database not found"};
@@ -261,6 +288,13 @@ core::Status ResultStore::createSchema() {
   // Databases from before vb_paths.interpolated get the column (empty for their runs).
   if (!hasColumn("vb_paths", "interpolated")) {
     if (auto s = exec("ALTER TABLE vb_paths ADD COLUMN interpolated TEXT;"); !s) {
+      (void)exec("ROLLBACK;");
+      return s.error();
+    }
+  }
+  // Databases from before runs.vb_stderr get the column (empty for their runs).
+  if (!hasColumn("runs", "vb_stderr")) {
+    if (auto s = exec("ALTER TABLE runs ADD COLUMN vb_stderr TEXT;"); !s) {
       (void)exec("ROLLBACK;");
       return s.error();
     }
@@ -298,27 +332,51 @@ core::Status ResultStore::setMeta(const std::string& key, const std::string& val
 }
 
 core::Result<std::int64_t> ResultStore::ensureExperiment(const ExperimentRow& row) {
+  // The check and the insert in one write transaction: two writers cannot both insert.
+  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
+  auto fail = [this](const std::string& what) -> core::Error {
+    core::Error e = sqlError(what);
+    (void)exec("ROLLBACK;");
+    return e;
+  };
+  std::int64_t id = 0;
   {
     Stmt q(db_, "SELECT id FROM experiments WHERE name = ?");
+    if (!q.ok()) return fail("cannot read experiments");
     q.bind(1, row.name);
-    if (q.ok() && q.step() == SQLITE_ROW) return q.integer(0);
+    if (q.step() == SQLITE_ROW) id = q.integer(0);
   }
-  Stmt q(db_,
-         "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname, "
-         "cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-  q.bind(1, row.name);
-  q.bind(2, row.totalTime);
-  q.bind(3, row.timeLimit);
-  q.bind(4, row.memoryLimit);
-  q.bindInt(5, row.runCount);
-  q.bind(6, row.version);
-  q.bind(7, row.hostname);
-  q.bind(8, row.cpuinfo);
-  q.bind(9, row.date);
-  q.bind(10, row.seed);
-  q.bind(11, row.setup);
-  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write experiments");
-  return static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  if (id == 0) {
+    Stmt q(db_,
+           "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname, "
+           "cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+    q.bind(1, row.name);
+    q.bind(2, row.totalTime);
+    q.bind(3, row.timeLimit);
+    q.bind(4, row.memoryLimit);
+    q.bindInt(5, row.runCount);
+    q.bind(6, row.version);
+    q.bind(7, row.hostname);
+    q.bind(8, row.cpuinfo);
+    q.bind(9, row.date);
+    q.bind(10, row.seed);
+    q.bind(11, row.setup);
+    if (!q.ok() || q.step() != SQLITE_DONE) return fail("cannot write experiments");
+    id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  }
+  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit experiments");
+  return id;
+}
+
+core::Status ResultStore::clearExperiment() {
+  if (auto s = exec("BEGIN IMMEDIATE; DELETE FROM progress; DELETE FROM vb_paths; DELETE FROM runs; "
+                    "DELETE FROM vb_problems; DELETE FROM vb_rejected; DELETE FROM plannerConfigs; "
+                    "DELETE FROM experiments; DELETE FROM vb_meta; COMMIT;");
+      !s) {
+    (void)exec("ROLLBACK;");
+    return s.error();
+  }
+  return {};
 }
 
 core::Status ResultStore::setExperimentTotalTime(std::int64_t experimentId, double seconds) {
@@ -330,17 +388,29 @@ core::Status ResultStore::setExperimentTotalTime(std::int64_t experimentId, doub
 }
 
 core::Result<std::int64_t> ResultStore::ensurePlanner(const std::string& name, const std::string& settings) {
+  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
+  auto fail = [this](const std::string& what) -> core::Error {
+    core::Error e = sqlError(what);
+    (void)exec("ROLLBACK;");
+    return e;
+  };
+  std::int64_t id = 0;
   {
     Stmt q(db_, "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?");
+    if (!q.ok()) return fail("cannot read plannerConfigs");
     q.bind(1, name);
     q.bind(2, settings);
-    if (q.ok() && q.step() == SQLITE_ROW) return q.integer(0);
+    if (q.step() == SQLITE_ROW) id = q.integer(0);
   }
-  Stmt q(db_, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
-  q.bind(1, name);
-  q.bind(2, settings);
-  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write plannerConfigs");
-  return static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  if (id == 0) {
+    Stmt q(db_, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
+    q.bind(1, name);
+    q.bind(2, settings);
+    if (!q.ok() || q.step() != SQLITE_DONE) return fail("cannot write plannerConfigs");
+    id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  }
+  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit plannerConfigs");
+  return id;
 }
 
 core::Result<std::int64_t> ResultStore::insertProblem(std::int64_t experimentId, Problem& p) {
@@ -378,7 +448,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     sql += ", " + c.column();
     values += ",?";
   }
-  sql += ", seed, vb_problem_id, failure) VALUES (" + values + ",?,?,?)";
+  sql += ", seed, vb_problem_id, failure, vb_stderr) VALUES (" + values + ",?,?,?,?)";
   if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
   auto fail = [this](const std::string& what) -> core::Error {
     core::Error e = sqlError(what);
@@ -396,6 +466,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     q.bindInt(i++, static_cast<std::int64_t>(run.seed));
     q.bindInt(i++, problemId);
     q.bind(i++, run.failure);
+    q.bind(i++, run.stderrText);
     if (q.step() != SQLITE_DONE) return fail("cannot write runs");
     runId = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
   }
@@ -497,7 +568,8 @@ core::Result<std::size_t> ResultStore::runCount() {
 core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_t> experimentId) {
   const auto& cols = runColumns();
   std::string sql =
-      "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name";
+      "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name, " +
+      std::string(hasColumn("runs", "vb_stderr") ? "r.vb_stderr" : "''");  // older databases have none
   for (const RunColumn& c : cols) sql += ", r." + c.column();
   sql +=
       " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
@@ -518,7 +590,8 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
     s.record.failure = q.text(5);
     s.record.planner = q.text(6);
     s.record.space = q.text(7);
-    int c = 8;
+    s.record.stderrText = q.text(8);
+    int c = 9;
     for (const RunColumn& col : cols) col.set(s.record, q.optReal(c++));
     byId[s.id] = out.size();
     out.push_back(std::move(s));

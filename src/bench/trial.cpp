@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <ompl/base/PlannerData.h>
@@ -18,6 +19,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "voxbench/bench/isolate.hpp"
 #include "voxbench/planning/metrics.hpp"
 #include "voxbench/planning/planners.hpp"
 #include "voxbench/planning/space.hpp"
@@ -105,7 +107,14 @@ RunRecord runTrial(const TrialSpec& spec) {
   pdef->setStartAndGoalStates(start, goal, spec.config->goalTolerance);
   pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(ctx->si));
 
-  auto made = planning::makePlanner(spec.planner, ctx->si, *spec.config);
+  // A problem-making planner gets only its own parameters.
+  std::optional<config::BenchmarkConfig> ownParams;
+  if (spec.problemMakerParams) {
+    ownParams.emplace(*spec.config);
+    ownParams->plannerParams.clear();
+    if (!spec.problemMakerParams->empty()) ownParams->plannerParams[spec.planner] = *spec.problemMakerParams;
+  }
+  auto made = planning::makePlanner(spec.planner, ctx->si, ownParams ? *ownParams : *spec.config);
   if (!made) {
     rec.status = RunStatus::Unknown;
     rec.failure = made.error().describe();
@@ -152,8 +161,7 @@ RunRecord runTrial(const TrialSpec& spec) {
     }
   };
 
-  rusage before{};
-  getrusage(RUSAGE_SELF, &before);
+  const RunMemory memory;
   progress.start = std::chrono::steady_clock::now();
   std::thread watcher(watch);
   const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(spec.timeLimit));
@@ -161,9 +169,7 @@ RunRecord runTrial(const TrialSpec& spec) {
   solving.store(false, std::memory_order_release);
   watcher.join();
   rec.time = std::chrono::duration<double>(solved0 - progress.start).count();
-  rusage after{};
-  getrusage(RUSAGE_SELF, &after);
-  rec.memoryMb = std::max(0.0, static_cast<double>(after.ru_maxrss - before.ru_maxrss) / 1024.0);
+  rec.memoryMb = memory.usedMb();
 
   rec.status = toStatus(status);
   rec.collisionChecks = ctx->checks();

@@ -398,9 +398,9 @@ class ConfigReader {
   void plannerTime(MapReader& top, std::string_view key, PlannerTime& out) {
     auto e = top.take(key);
     if (!e) return;
-    const std::vector<std::string_view> names = {"planner", "time"};
+    const std::vector<std::string_view> names = {"planner", "time", "params"};
     if (!e->value.IsMap()) {
-      detail::reportExpected(diag_, *e, "a map with planner and time (s)");
+      detail::reportExpected(diag_, *e, "a map with planner, time (s) and optionally params");
       return;
     }
     MapReader m(e->value, e->path, e->line, diag_);
@@ -408,6 +408,14 @@ class ConfigReader {
       if (auto name = plannerName(p->line, p->path, p->value)) out.planner = *name;
     }
     number(m, "time", out.time, positive, kPositiveSeconds);
+    if (auto p = m.take("params")) {
+      if (!p->value.IsMap()) {
+        detail::reportExpected(diag_, *p, "a map of parameter: value");
+      } else {
+        MapReader params(p->value, p->path, p->line, diag_);
+        out.params = readOverrides(params);
+      }
+    }
     m.finish(names, true);
   }
 
@@ -438,14 +446,18 @@ class ConfigReader {
         continue;
       }
       MapReader params(p.value, p.path, p.line, diag_);
-      std::vector<ParamOverride> overrides;
-      for (const Entry& param : params.takeAll()) {
-        if (auto v = detail::readString(diag_, param, "a scalar parameter value")) {
-          overrides.push_back({param.key, *v, param.line});
-        }
-      }
-      c.plannerParams[*canonical] = std::move(overrides);
+      c.plannerParams[*canonical] = readOverrides(params);
     }
+  }
+
+  std::vector<ParamOverride> readOverrides(MapReader& params) {
+    std::vector<ParamOverride> overrides;
+    for (const Entry& param : params.takeAll()) {
+      if (auto v = detail::readString(diag_, param, "a scalar parameter value")) {
+        overrides.push_back({param.key, *v, param.line});
+      }
+    }
+    return overrides;
   }
 
   void readMapFile(MapReader& top, BenchmarkConfig& c) {
@@ -494,6 +506,9 @@ void emitPlannerTime(YAML::Emitter& out, std::string_view key, const PlannerTime
   out << YAML::Key << std::string(key) << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "planner" << YAML::Value << t.planner;
   emitNumber(out, "time", t.time);
+  out << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
+  for (const auto& p : t.params) out << YAML::Key << p.name << YAML::Value << p.value;
+  out << YAML::EndMap;
   out << YAML::EndMap;
 }
 
@@ -637,6 +652,9 @@ bool sameSettings(const BenchmarkConfig& a, const BenchmarkConfig& b) {
     c.sourceFile.clear();
     for (auto& [planner, params] : c.plannerParams) {
       for (auto& p : params) p.line = 0;
+    }
+    for (PlannerTime* t : {&c.solvability, &c.groundTruth}) {
+      for (auto& p : t->params) p.line = 0;
     }
     return c;
   };

@@ -387,7 +387,8 @@ TEST_F(BenchTest, TheExperimentFillsTheDatabaseAndResumeAddsNothingTwice) {
   opt.resume = true;
   auto refused = bench::runExperiment(other, *map_, checker, store.value(), opt);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("different configuration"), std::string::npos);
+  EXPECT_NE(refused.error().message.find("another experiment (planner_timeout: 0.2"), std::string::npos)
+      << refused.error().message;
 }
 
 TEST_F(BenchTest, RunsAreReproducibleFromTheirRecordedSeed) {

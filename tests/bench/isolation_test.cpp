@@ -3,6 +3,9 @@
 // in-process with both collision checkers.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/mman.h>
+
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -55,6 +58,60 @@ class IsolationTest : public testing::WallWorld {
     return c.ok() ? c.value() : config::BenchmarkConfig{};
   }
 };
+
+// The memory column is what the run allocated, not the child's peak against the parent's: here the
+// parent holds 64 MB of shared memory a child does not count, and the planner allocates 48 MB.
+TEST_F(IsolationTest, TheMemoryColumnIsWhatTheRunItselfAllocated) {
+  constexpr std::size_t kParentBytes = 64u << 20;
+  void* shared = ::mmap(nullptr, kParentBytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(shared, MAP_FAILED);
+  std::memset(shared, 1, kParentBytes);
+  auto measure = [&](int allocateMb) {
+    const auto cfg = parse("DebugFaultPlanner", "planner_params: {DebugFaultPlanner: {allocate_mb: " +
+                                                    std::to_string(allocateMb) + "}}\nisolation: process\n");
+    auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);
+    EXPECT_TRUE(checker.ok());
+    bench::TrialSpec spec;
+    spec.config = &cfg;
+    spec.checker = checker.value().get();
+    spec.mapResolution = map_->resolution();
+    spec.planner = "DebugFaultPlanner";
+    spec.timeLimit = 1.0;
+    spec.start = {5, -5, 1.0, 0, 0, 0};
+    spec.goal = {5, 5, 1.0, 0, 0, 0};
+    const bench::RunRecord r = bench::executeTrial(spec);
+    EXPECT_EQ(r.status, RunStatus::ExactSolution) << r.failure;
+    return r.memoryMb;
+  };
+  const double big = measure(48), none = measure(0);
+  ::munmap(shared, kParentBytes);
+  EXPECT_GT(big, 44.0);
+  EXPECT_LT(big, 64.0);
+  EXPECT_LT(none, 6.0);
+}
+
+// A child's stderr goes with its run, not to the terminal: the failure names the assertion.
+TEST_F(IsolationTest, AChildsStderrIsCapturedAndItsAssertionNamedInTheFailure) {
+  const auto cfg = parse("DebugAssert", "isolation: process\n");
+  auto checker = collision::makeChecker("fcl", *map_, cfg.robotBody);
+  ASSERT_TRUE(checker.ok());
+  bench::TrialSpec spec;
+  spec.config = &cfg;
+  spec.checker = checker.value().get();
+  spec.mapResolution = map_->resolution();
+  spec.planner = "DebugAssert";
+  spec.timeLimit = 1.0;
+  spec.start = {5, -5, 1.0, 0, 0, 0};
+  spec.goal = {5, 5, 1.0, 0, 0, 0};
+  ::testing::internal::CaptureStderr();
+  const bench::RunRecord r = bench::executeTrial(spec);
+  const std::string terminal = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.status, RunStatus::Crash);
+  EXPECT_EQ(r.failure.rfind("SIGABRT: debug_planner.cpp:", 0), 0u) << r.failure;
+  EXPECT_NE(r.failure.find(" assertion"), std::string::npos) << r.failure;
+  EXPECT_NE(r.stderrText.find("Assertion `"), std::string::npos) << r.stderrText;
+  EXPECT_EQ(terminal.find("Assertion"), std::string::npos) << "printed raw: " << terminal;
+}
 
 // Rows of a query against the database at `db`, each row its columns joined by '|'.
 std::vector<std::string> queryRows(const fs::path& db, const std::string& sql) {

@@ -17,23 +17,25 @@
 
 namespace voxbench::bench {
 
-/// What DebugFaultPlanner::solve() does. Segfault, Abort, Hang and Oom never return.
+/// What DebugFaultPlanner::solve() does. Segfault, Abort, Assert, Hang and Oom never return.
 enum class Fault {
   None,      // returns the straight start-goal path if its motion is valid, else Timeout at the limit
   Segfault,  // writes through a null pointer (SIGSEGV)
-  Abort,     // std::abort() (SIGABRT), like a failed assertion
+  Abort,     // std::abort() (SIGABRT)
+  Assert,    // prints a failed assertion's message (glibc's format) on stderr, then aborts
   Hang,      // ignores the termination condition and sleeps forever
   Oom,       // allocates 16 MB blocks until allocation fails (meant for the max_memory cap)
 };
 
-/// "none", "segfault", "abort", "hang", "oom".
+/// "none", "segfault", "abort", "assert", "hang", "oom".
 [[nodiscard]] std::string_view faultName(Fault fault) noexcept;
 /// The fault called `name` (exact lower case), or nullopt.
 [[nodiscard]] std::optional<Fault> parseFault(std::string_view name) noexcept;
 
-/// A geometric planner for tests. Parameter `fault` (none | segfault | abort | hang | oom) is set
+/// A geometric planner for tests. Parameter `fault` (none | segfault | abort | assert | hang | oom) is set
 /// by name through its ParamSet (config: planner_params: {DebugFaultPlanner: {fault: abort}}); an
-/// unknown value is rejected. Not thread-safe; one solve() at a time, like any OMPL planner.
+/// unknown value is rejected. Parameter `allocate_mb` makes solve() hold that much touched memory. Not
+/// thread-safe; one solve() at a time, like any OMPL planner.
 class DebugFaultPlanner final : public ompl::base::Planner {
  public:
   DebugFaultPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name, Fault fault);
@@ -42,15 +44,18 @@ class DebugFaultPlanner final : public ompl::base::Planner {
 
   void setFault(Fault fault) noexcept { fault_ = fault; }
   [[nodiscard]] Fault fault() const noexcept { return fault_; }
+  void setAllocateMb(int mb) noexcept { allocateMb_ = mb < 0 ? 0 : mb; }
+  [[nodiscard]] int allocateMb() const noexcept { return allocateMb_; }
 
  private:
   Fault fault_;
+  int allocateMb_ = 0;  // parameter allocate_mb: MB held (every page touched) during solve()
 };
 
 /// Registers the debug planners with planning::registerExtraPlanner(), which also makes the config
 /// accept their names: DebugFaultPlanner (fault none unless planner_params sets it) and one name
-/// per fixed fault, DebugSegfault, DebugAbort, DebugHang and DebugOom, so that one config can run
-/// every fault. Idempotent; call it before loading a config that names them. Not thread-safe.
+/// per fixed fault, DebugSegfault, DebugAbort, DebugAssert, DebugHang and DebugOom, so that one config can
+/// run every fault. Idempotent; call it before loading a config that names them. Not thread-safe.
 void registerDebugPlanners();
 
 /// The environment variable that makes the app call registerDebugPlanners().

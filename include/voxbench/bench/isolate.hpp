@@ -17,13 +17,29 @@ struct ChildLimits {
 };
 
 struct ChildOutcome {
-  enum class Kind { Ok, Crash, Timeout, OutOfMemory, Error };
+  enum class Kind { Ok, Crash, Timeout, OutOfMemory, Error, Stopped };
   Kind kind = Kind::Error;
-  std::string payload;  // what the work returned (Ok only)
-  std::string message;  // signal name ("SIGSEGV"), or the error text
+  std::string payload;     // what the work returned (Ok only)
+  std::string message;     // "SIGSEGV", "SIGABRT: File.cpp:107 assertion", or the error text
+  std::string stderrText;  // what the child wrote to stderr (the first 16 KiB)
   int signal = 0;
   double wallSeconds = 0.0;
-  double peakRssMb = 0.0;  // the child's peak resident set growth over the parent's, MB
+  double usedMb = 0.0;  // the child's peak resident set over its own at the start of the work, MB
+};
+
+/// The memory a run allocates, as OMPL's Benchmark means its `memory` column: the process's
+/// peak resident set from now on (the peak is reset here through /proc/self/clear_refs) over
+/// its resident set now, in MB. Pages inherited from a parent do not count.
+class RunMemory {
+ public:
+  RunMemory();
+  /// MB above the resident set at construction, at the peak since then (>= 0).
+  [[nodiscard]] double usedMb() const;
+  /// The resident set at construction, KiB.
+  [[nodiscard]] long startKb() const noexcept { return startKb_; }
+
+ private:
+  long startKb_ = 0;
 };
 
 /// Runs `work` in a child process under `limits` and reports how it ended. An exception
@@ -32,6 +48,19 @@ struct ChildOutcome {
 
 /// Runs `work` in this process (isolation: none), catching exceptions and bad_alloc.
 [[nodiscard]] ChildOutcome runInProcess(const std::function<std::string()>& work);
+
+/// Asks every running and future runInChild() to stop: its child is killed and the outcome is
+/// Stopped. Async-signal-safe: made for SIGINT, SIGTERM and SIGHUP handlers.
+void requestStop() noexcept;
+/// True once requestStop() was called.
+[[nodiscard]] bool stopRequested() noexcept;
+/// Installs requestStop() as the handler of SIGINT, SIGTERM and SIGHUP (without SA_RESTART, so
+/// that a wait in progress returns). Children reset them to the default.
+void stopOnTerminationSignals();
+
+/// One short phrase for a child's stderr: "File.cpp:107 assertion" for a failed assert(), else
+/// its last non-empty line (at most 120 characters); "" for none.
+[[nodiscard]] std::string stderrSummary(const std::string& text);
 
 /// "SIGSEGV" for 11, etc.
 [[nodiscard]] std::string signalName(int signal);

@@ -88,7 +88,8 @@ struct RunRecord {
   long long graphMotions = -1;
   long long iterations = -1;  // from the planner's "iterations" progress property
   std::uint64_t collisionChecks = 0;
-  std::string failure;  // crash signal name, abort reason, error text
+  std::string failure;     // one line: "SIGABRT: File.cpp:107 assertion", abort reason, error text
+  std::string stderrText;  // what the run's child wrote to stderr (runs.vb_stderr), bounded
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
   /// The solution interpolated to interpolation_parameter states along the space's own motions

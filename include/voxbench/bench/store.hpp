@@ -66,6 +66,8 @@ class ResultStore {
   // --- writing ---
   /// The experiment named `row.name`, created from `row` if absent. Returns its id.
   [[nodiscard]] core::Result<std::int64_t> ensureExperiment(const ExperimentRow& row);
+  /// Empties every table (experiments, planners, problems, runs, meta) in one transaction.
+  [[nodiscard]] core::Status clearExperiment();
   [[nodiscard]] core::Status setExperimentTotalTime(std::int64_t experimentId, double seconds);
   /// The plannerConfigs id of (name, settings), created if absent.
   [[nodiscard]] core::Result<std::int64_t> ensurePlanner(const std::string& name,
@@ -90,6 +92,14 @@ class ResultStore {
   [[nodiscard]] core::Result<std::vector<StoredRun>> runs(
       std::optional<std::int64_t> experimentId = std::nullopt);
   [[nodiscard]] core::Result<std::size_t> runCount();
+
+  /// Checkpoints the write-ahead log into the database and switches it to journal mode DELETE:
+  /// one self-contained file (Planner Arena opens it from a read-only folder). A writer calls
+  /// it when it finishes; the next writer's open() switches back to WAL.
+  [[nodiscard]] core::Status makeSelfContained();
+  /// Writes a consistent copy of the database to `file` (which must not exist), in journal
+  /// mode DELETE.
+  [[nodiscard]] core::Status snapshotTo(const std::filesystem::path& file);
 
   /// Executes SQL (no results). For tests and maintenance.
   [[nodiscard]] core::Status exec(const std::string& sql);

@@ -3,6 +3,7 @@
 // the calling process; the experiment runs it inside an isolated child (see isolate.hpp).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "voxbench/bench/records.hpp"
 #include "voxbench/collision/checker.hpp"
@@ -23,6 +24,9 @@ struct TrialSpec {
   int runIndex = 0;
   std::uint64_t seed = 0;          // recorded; the caller seeds OMPL's RNG (see seedOmpl())
   double groundTruthMetres = 0.0;  // > 0: fill normalizedLength
+  /// The planner's parameters when it makes problems (solvability_check.params,
+  /// ground_truth.params), in place of config->plannerParams; nullptr for a benchmarked run.
+  const std::vector<config::ParamOverride>* problemMakerParams = nullptr;
 };
 
 /// Builds the space, problem and planner, solves within the time limit and measures the run.

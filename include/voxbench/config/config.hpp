@@ -40,19 +40,22 @@ struct Bounds {
   friend bool operator==(const Bounds&, const Bounds&) = default;
 };
 
-/// A planner name (canonical OMPL name) and a time budget in seconds.
-struct PlannerTime {
-  std::string planner = "RRTstar";
-  double time = 10.0;
-  friend bool operator==(const PlannerTime&, const PlannerTime&) = default;
-};
-
 /// One `planner_params: {Planner: {name: value}}` entry, with where it came from.
 struct ParamOverride {
   std::string name;
   std::string value;  // as written in YAML; OMPL's ParamSet parses it
   int line = 0;       // 1-based line in the config file
   friend bool operator==(const ParamOverride&, const ParamOverride&) = default;
+};
+
+/// A problem-making planner (solvability_check, ground_truth): canonical OMPL name, time budget
+/// in seconds, and its own parameters (planner_params, which are for the benchmarked planners,
+/// never reach it).
+struct PlannerTime {
+  std::string planner = "RRTstar";
+  double time = 10.0;
+  std::vector<ParamOverride> params{};
+  friend bool operator==(const PlannerTime&, const PlannerTime&) = default;
 };
 
 /// How each run is isolated from the benchmark process.
@@ -82,8 +85,8 @@ struct BenchmarkConfig {
   std::filesystem::path octomapFile;          // octomap_file (resolved against the config's folder)
   std::uint64_t seed = 1;                     // seed
   double robotZ = 0.5;                        // robot_z, m: box-centre height in planar spaces
-  PlannerTime solvability{"RRTstar", 10.0};   // solvability_check {planner, time}
-  PlannerTime groundTruth{"RRTstar", 500.0};  // ground_truth {planner, time}
+  PlannerTime solvability{"RRTstar", 10.0};   // solvability_check {planner, time, params}
+  PlannerTime groundTruth{"RRTstar", 500.0};  // ground_truth {planner, time, params}
   double motionCheckResolution = 0.0;         // motion_check_resolution, m; 0 = map resolution
   std::map<std::string, std::vector<ParamOverride>> plannerParams;  // planner_params
   int parallelInstances = 8;                                        // parallel_instances (CForest, APS)
