@@ -260,6 +260,10 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
       if (!loaded) return (void)std::fprintf(stderr, "error: %s\n", loaded.error().describe().c_str());
       map = std::make_unique<env::Map>(std::move(loaded.value()));
       std::printf("map:              %s\n", opt->map.c_str());
+      if (const std::string w = env::staleInnerWarning(*map); !w.empty()) {
+        std::fprintf(stderr, "warning: %s: %s; the figures below measure empty space\n", opt->map.c_str(),
+                     w.c_str());
+      }
     } else {
       return (void)std::fprintf(stderr, "error: bench collision needs --map MAP or --synthetic WxH\n");
     }

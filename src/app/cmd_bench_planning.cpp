@@ -96,7 +96,7 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
     printError(cfg.error().describe());
     return kExitFailure;
   }
-  auto map = env::loadMap(cfg->octomapFile);
+  auto map = env::loadMap(cfg->octomapFile, {cfg->repairInnerNodes});
   if (!map) {
     printError(map.error().describe());
     return kExitFailure;

@@ -18,6 +18,9 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
       return;
     }
     std::fputs(env::describe(map.value()).c_str(), stdout);
+    if (const std::string w = env::staleInnerWarning(map.value()); !w.empty()) {
+      std::fprintf(stderr, "warning: %s: %s\n", path->c_str(), w.c_str());
+    }
     exitCode = kExitOk;
   });
 }

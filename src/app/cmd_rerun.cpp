@@ -86,7 +86,7 @@ int rerun(const RerunArgs& a) {
     return kExitFailure;
   }
   if (!a.map.empty()) cfg->octomapFile = a.map;
-  auto map = env::loadMap(cfg->octomapFile);
+  auto map = env::loadMap(cfg->octomapFile, {cfg->repairInnerNodes});
   if (!map) {
     printError(map.error().describe());
     return kExitFailure;

@@ -1,6 +1,11 @@
 // `voxbench run CONFIG [--out DB] [--resume]`: the paper's experiment into a results database.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "command.hpp"
@@ -26,6 +31,34 @@ struct RunArgs {
   bool quiet = false;
 };
 
+// Says which and why when `out` cannot hold a database: a directory, a parent that is a file, a
+// folder that cannot be created or written, a read-only file. Creates missing parent folders.
+core::Status checkOut(const fs::path& out) {
+  std::error_code ec;
+  if (fs::is_directory(out, ec)) {
+    return core::Error{out.string() +
+                       ": is a directory; --out (results_output_file) names the database file"};
+  }
+  for (fs::path p = out.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
+      return core::Error{out.string() + ": cannot be created: " + p.string() + " is a file, not a folder"};
+    }
+  }
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::exists(parent, ec) && !fs::create_directories(parent, ec)) {
+    return core::Error{out.string() + ": cannot create its folder " + parent.string() + ": " + ec.message()};
+  }
+  if (fs::exists(out, ec) && ::access(out.c_str(), W_OK) != 0) {
+    return core::Error{out.string() + ": is read-only (" + std::strerror(errno) +
+                       "); make it writable or choose another --out"};
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    return core::Error{out.string() + ": its folder " + parent.string() + " is not writable (" +
+                       std::strerror(errno) + "); SQLite writes its journal and voxbench its lock there"};
+  }
+  return {};
+}
+
 constexpr int kExitStopped = 130;  // 128 + SIGINT, as a shell reports an interrupted command
 
 int run(const RunArgs& args) {
@@ -38,10 +71,26 @@ int run(const RunArgs& args) {
   config::BenchmarkConfig config = std::move(cfg.value());
   if (!args.out.empty()) config.resultsOutputFile = fs::absolute(args.out);
   if (!args.checker.empty()) config.collisionChecker = args.checker;
+  for (const auto& [planner, params] : config.plannerParams) {
+    if (std::find(config.selectedPlanners.begin(), config.selectedPlanners.end(), planner) !=
+        config.selectedPlanners.end())
+      continue;
+    std::fprintf(
+        stderr,
+        "warning: %s:%d: planner_params.%s: %s is not in selected_planners; its parameters do nothing\n",
+        args.config.c_str(), params.empty() ? 0 : params.front().line, planner.c_str(), planner.c_str());
+  }
 
-  auto map = env::loadMap(config.octomapFile);
+  auto map = env::loadMap(config.octomapFile, {config.repairInnerNodes});
   if (!map) {
     printError(map.error().describe());
+    return kExitFailure;
+  }
+  if (const std::string w = env::staleInnerWarning(map.value()); !w.empty()) {
+    std::fprintf(stderr, "warning: %s: %s\n", config.octomapFile.c_str(), w.c_str());
+  }
+  if (auto s = bench::checkBoundsAgainstMap(config, map.value()); !s) {
+    printError(s.error().describe());
     return kExitFailure;
   }
   auto checker = collision::makeChecker(config.collisionChecker, map.value(), config.robotBody);
@@ -55,6 +104,10 @@ int run(const RunArgs& args) {
     printError(settings.error().describe());
     return kExitFailure;
   }
+  if (auto s = checkOut(config.resultsOutputFile); !s) {
+    printError(s.error().describe());
+    return kExitFailure;
+  }
   // One writer per database, locked before it is read, written or (--force) deleted.
   auto lock = bench::WriterLock::acquire(config.resultsOutputFile);
   if (!lock) {
@@ -66,8 +119,7 @@ int run(const RunArgs& args) {
     for (const char* suffix : {"", "-wal", "-shm"})
       fs::remove(config.resultsOutputFile.string() + suffix, ec);
   }
-  if (config.resultsOutputFile.has_parent_path())
-    fs::create_directories(config.resultsOutputFile.parent_path(), ec);
+  const bool existed = fs::exists(config.resultsOutputFile, ec);
   auto store = bench::ResultStore::open(config.resultsOutputFile);
   if (!store) {
     printError(store.error().describe());
@@ -98,6 +150,16 @@ int run(const RunArgs& args) {
   if (!self) printError(self.error().describe());
   if (!summary) {
     printError(summary.error().describe());
+    // A new database with no problem and no run would only block the corrected config.
+    auto runs = store->runCount();
+    auto problems = store->problems();
+    if (!existed && runs && runs.value() == 0 && problems && problems->empty()) {
+      store = core::Error{"closed"};
+      for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+        fs::remove(config.resultsOutputFile.string() + suffix, ec);
+      std::fprintf(stderr, "no problem or run was stored: %s removed\n", config.resultsOutputFile.c_str());
+      return kExitFailure;
+    }
     auto kept = store->runCount();
     if (kept && kept.value() > 0 && !args.resume) {
       std::fprintf(stderr, "the %zu finished runs are kept in %s; continue with --resume\n", kept.value(),

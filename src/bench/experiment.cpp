@@ -30,6 +30,7 @@ using core::Status;
 namespace {
 
 constexpr const char* kStopped = "stopped by a signal";
+constexpr int kGroundTruthRetries = 2;                      // a crashed ground truth runs at most 3 times
 constexpr std::uint64_t kSeedMask = 0x7FFFFFFFFFFFFFFFull;  // seeds fit SQLite's signed integers
 
 bool inBounds(const config::Bounds& b, const core::Pose& p, bool planar) {
@@ -296,6 +297,39 @@ core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(const config::Be
   return std::make_pair(start.value(), goal.value());
 }
 
+core::Status checkBoundsAgainstMap(const config::BenchmarkConfig& config, const env::Map& map) {
+  if (config.allowOutsideMap) return {};
+  const core::Aabb& m = map.bounds();
+  const config::Bounds& b = config.bounds;
+  auto range = [](double lo, double hi) {
+    std::ostringstream o;
+    o << "[" << lo << ", " << hi << "]";
+    return o.str();
+  };
+  const std::string extent = "the map's extent is x " + range(m.min.x, m.max.x) + ", y " +
+                             range(m.min.y, m.max.y) + ", z " + range(m.min.z, m.max.z) + " (" +
+                             map.source().string() + ")";
+  const std::string file = config.sourceFile.empty() ? std::string("<config>") : config.sourceFile.string();
+  const std::string fix = "; set allow_outside_map: true to plan there anyway";
+  if (b.maxx < m.min.x || b.minx > m.max.x || b.maxy < m.min.y || b.miny > m.max.y) {
+    return Error{file + ": state_space_bounds x " + range(b.minx, b.maxx) + ", y " + range(b.miny, b.maxy) +
+                 " lie entirely outside the map: " + extent + fix};
+  }
+  bool planar = false, spatial = false;
+  for (SpaceType s : config.stateSpaces) (config::isPlanar(s) ? planar : spatial) = true;
+  if (planar && (config.robotZ < m.min.z || config.robotZ > m.max.z)) {
+    std::ostringstream z;
+    z << config.robotZ;
+    return Error{file + ": robot_z " + z.str() + " is " + (config.robotZ < m.min.z ? "below" : "above") +
+                 " the map: " + extent + fix};
+  }
+  if (spatial && (b.maxz < m.min.z || b.minz > m.max.z)) {
+    return Error{file + ": state_space_bounds z " + range(b.minz, b.maxz) +
+                 " lie entirely outside the map: " + extent + fix};
+  }
+  return {};
+}
+
 core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConfig& config,
                                                      const env::Map& map,
                                                      const collision::CollisionChecker& checker) {
@@ -448,6 +482,7 @@ Status ExperimentRunner::checkAndRecordMeta() {
       {"cpuinfo", cpuInfo()},
       {"started", nowIso()},
       {"map", map_.source().string()},
+      {"map_repair", map_.stats().innerRepaired ? "update_inner_occupancy" : "none"},
       {"isolation", config_.isolation == config::Isolation::Process ? "process" : "none"}};
   meta.insert(meta.end(), identity.begin(), identity.end());
   for (const auto& [k, v] : meta) {
@@ -599,17 +634,33 @@ Result<Problem> ExperimentRunner::generateProblem(SpaceType space, int pi) {
     spec.timeLimit = config_.groundTruth.time;
     spec.problemMakerParams = &config_.groundTruth.params;
     spec.runIndex = -2;
-    spec.seed = core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2}) & kSeedMask;
-    const RunRecord gt = executeTrial(spec);
-    if (stopRequested()) return Error{kStopped};
+    // A crashed ground truth is run again with a derived seed, a bounded number of times.
+    RunRecord gt;
+    for (int retry = 0; retry <= kGroundTruthRetries; ++retry) {
+      spec.seed = (retry == 0 ? core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2})
+                              : core::deriveSeed(pseed, {static_cast<std::uint64_t>(attempt), 2,
+                                                         static_cast<std::uint64_t>(retry)})) &
+                  kSeedMask;
+      gt = executeTrial(spec);
+      if (stopRequested()) return Error{kStopped};
+      if (gt.status == RunStatus::ExactSolution) break;
+      lastReason = "ground truth (" + spec.planner + ", seed " + std::to_string(spec.seed) + ") ended with " +
+                   std::string(statusName(gt.status)) + (gt.failure.empty() ? "" : " (" + gt.failure + ")");
+      if (auto s = store_.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
+      if (gt.status != RunStatus::Crash) break;
+    }
     // The better of the two exact solutions is the ground truth.
     const RunRecord& best =
         gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength ? gt : solv;
-    if (gt.status != RunStatus::ExactSolution) {
-      lastReason = "ground truth (" + spec.planner + ") ended with " + std::string(statusName(gt.status)) +
-                   (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
-                   "; the solvability path serves instead";
-      if (auto s = store_.insertRejected(spaceStr, pi, attempt, lastReason); !s) return s.error();
+    const bool degraded = gt.status != RunStatus::ExactSolution;
+    if (degraded) {
+      progress_->message("warning: " + spaceStr + " problem " + std::to_string(pi) + ": ground truth " +
+                         spec.planner + " ended with " + std::string(statusName(gt.status)) +
+                         (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
+                         (gt.status == RunStatus::Crash
+                              ? " on " + std::to_string(kGroundTruthRetries + 1) + " seeds"
+                              : std::string()) +
+                         "; reference degraded to the " + config_.solvability.planner + " solvability path");
     }
     Problem problem;
     problem.space = spaceStr;
@@ -625,6 +676,7 @@ Result<Problem> ExperimentRunner::generateProblem(SpaceType space, int pi) {
     problem.gtMetricLength = best.metricLength;
     problem.gtSmoothness = best.smoothness;
     problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
+    problem.gtDegraded = degraded;
     return problem;
   }
   return Error{spaceStr + " problem " + std::to_string(pi) + ": no solvable start/goal pair in " +

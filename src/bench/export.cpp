@@ -170,18 +170,18 @@ core::Status exportCsv(ResultStore& store, const fs::path& path) {
   if (!runs) return runs.error();
   auto problems = store.problems();
   if (!problems) return problems.error();
-  std::map<std::int64_t, double> gt;
-  for (const auto& p : problems.value()) gt[p.id] = p.gtMetricLength;
+  std::map<std::int64_t, const Problem*> gt;
+  for (const auto& p : problems.value()) gt[p.id] = &p;
   std::ostringstream o;
   o << "space,planner,seed";
   for (const RunColumn& c : runColumns()) o << "," << c.column();
-  o << ",failure,ground_truth_metres\n";
+  o << ",failure,ground_truth_metres,reference_degraded\n";
   for (const StoredRun& r : runs.value()) {
     o << csvEscape(r.record.space) << "," << csvEscape(r.record.planner) << "," << r.record.seed;
     for (const RunColumn& c : runColumns()) o << "," << fmtValue(c.value(r.record), c.type);
     o << "," << csvEscape(r.record.failure) << ",";
     auto it = gt.find(r.problemId);
-    if (it != gt.end()) o << shortest(it->second);
+    if (it != gt.end()) o << shortest(it->second->gtMetricLength) << "," << (it->second->gtDegraded ? 1 : 0);
     o << "\n";
   }
   return writeAtomically(path, o.str());

@@ -137,6 +137,8 @@ const std::vector<ProblemColumn>& problemColumns() {
          auto path = posesFromJson(q.text(c));
          if (path) p.gtPath = std::move(path.value());
        }},
+      {"gt_degraded", "INTEGER", [](Stmt& q, int i, const Problem& p) { q.bindInt(i, p.gtDegraded ? 1 : 0); },
+       [](Stmt& q, int c, Problem& p) { p.gtDegraded = q.integer(c) != 0; }},
   };
   return kColumns;
 }
@@ -149,9 +151,11 @@ std::string problemsTableSql() {
   return sql + ", UNIQUE (space, idx));";
 }
 
-std::string problemSelectSql() {
+// `present` says whether a column exists: a database from before a column reads it as NULL.
+template <typename Present>
+std::string problemSelectSql(Present present) {
   std::string sql = "SELECT id";
-  for (const ProblemColumn& c : problemColumns()) sql += ", " + c.name;
+  for (const ProblemColumn& c : problemColumns()) sql += ", " + (present(c.name) ? c.name : "NULL");
   return sql + " FROM vb_problems";
 }
 
@@ -226,6 +230,15 @@ core::Result<ResultStore> ResultStore::open(const std::filesystem::path& path) {
   }
   ResultStore store(db, path);
   sqlite3_busy_timeout(db, 5000);
+  // A non-empty database voxbench did not create is refused before anything is written to it.
+  {
+    Stmt q(db,
+           "SELECT group_concat(name, ', '), max(name = 'vb_meta') FROM sqlite_master WHERE type = 'table'");
+    if (q.ok() && q.step() == SQLITE_ROW && !q.text(0).empty() && q.integer(1) == 0) {
+      return core::Error{path.string() + ": a SQLite database that voxbench did not create (tables: " +
+                         q.text(0) + "); refusing to add tables to it: choose another --out"};
+    }
+  }
   if (auto s = store.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;"); !s) {
     return core::Error{path.string() + ": not a usable SQLite database (" + s.error().message + ")"};
   }
@@ -288,6 +301,14 @@ core::Status ResultStore::createSchema() {
   // Databases from before vb_paths.interpolated get the column (empty for their runs).
   if (!hasColumn("vb_paths", "interpolated")) {
     if (auto s = exec("ALTER TABLE vb_paths ADD COLUMN interpolated TEXT;"); !s) {
+      (void)exec("ROLLBACK;");
+      return s.error();
+    }
+  }
+  // Databases from before a vb_problems column get it (NULL for their problems).
+  for (const ProblemColumn& c : problemColumns()) {
+    if (hasColumn("vb_problems", c.name)) continue;
+    if (auto s = exec("ALTER TABLE vb_problems ADD COLUMN " + c.name + " " + c.type + ";"); !s) {
       (void)exec("ROLLBACK;");
       return s.error();
     }
@@ -525,7 +546,8 @@ core::Result<std::vector<PlannerRow>> ResultStore::planners() {
 }
 
 core::Result<std::optional<Problem>> ResultStore::findProblem(const std::string& space, int index) {
-  Stmt q(db_, problemSelectSql() + " WHERE space = ? AND idx = ?");
+  Stmt q(db_, problemSelectSql([this](const std::string& c) { return hasColumn("vb_problems", c); }) +
+                  " WHERE space = ? AND idx = ?");
   if (!q.ok()) return sqlError("cannot read vb_problems");
   q.bind(1, space);
   q.bindInt(2, index);
@@ -534,7 +556,8 @@ core::Result<std::optional<Problem>> ResultStore::findProblem(const std::string&
 }
 
 core::Result<std::vector<Problem>> ResultStore::problems() {
-  Stmt q(db_, problemSelectSql() + " ORDER BY id");
+  Stmt q(db_, problemSelectSql([this](const std::string& c) { return hasColumn("vb_problems", c); }) +
+                  " ORDER BY id");
   if (!q.ok()) return sqlError("cannot read vb_problems");
   std::vector<Problem> out;
   while (q.step() == SQLITE_ROW) out.push_back(readProblem(q));

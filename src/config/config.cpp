@@ -56,7 +56,9 @@ const std::vector<std::string_view> kTopLevelKeys = {"planner_timeout",
                                                      "isolation",
                                                      "isolation_grace",
                                                      "max_problem_attempts",
-                                                     "max_sample_attempts"};
+                                                     "max_sample_attempts",
+                                                     "map_repair",
+                                                     "allow_outside_map"};
 
 // The paper's ROS-only keys: accepted so its listing loads unchanged, otherwise ignored.
 constexpr std::array<std::string_view, 3> kIgnoredKeys = {"octomap_topic", "visualize_a_sample_benchmark",
@@ -170,6 +172,10 @@ class ConfigReader {
     number(top, "isolation_grace", c.killGrace, nonNegative, kNonNegativeSeconds);
     integer(top, "max_problem_attempts", c.maxProblemAttempts, 1, kIntAtLeastOne);
     integer(top, "max_sample_attempts", c.maxSampleAttempts, 1, kIntAtLeastOne);
+    choice(top, "map_repair", {"none", "update_inner_occupancy"},
+           [&](const std::string& v) { c.repairInnerNodes = v == "update_inner_occupancy"; });
+    choice(top, "allow_outside_map", {"true", "false"},
+           [&](const std::string& v) { c.allowOutsideMap = v == "true"; });
 
     top.finish(kTopLevelKeys, false);
   }
@@ -355,13 +361,16 @@ class ConfigReader {
     for (std::size_t i = 0; i < kBoundKeys.size(); i += 2) {
       const BoundKey& lo = kBoundKeys[i];
       const BoundKey& hi = kBoundKeys[i + 1];
-      if (b.*lo.field > b.*hi.field) {
+      // x and y must span an area: OMPL's motion checks need a positive extent.
+      const bool strict = lo.name == "minx" || lo.name == "miny";
+      if (b.*lo.field > b.*hi.field || (strict && b.*lo.field == b.*hi.field)) {
         const Entry& el = *entries[i];
         const Entry& eh = *entries[i + 1];
+        const char* op = b.*lo.field == b.*hi.field ? " == " : " > ";
         diag_.add(el.line, el.path,
-                  "expected " + std::string(lo.name) + " <= " + std::string(hi.name) + ", got " +
-                      std::string(lo.name) + " " + el.value.Scalar() + " > " + std::string(hi.name) + " " +
-                      eh.value.Scalar() + " (line " + std::to_string(eh.line) + ")");
+                  "expected " + std::string(lo.name) + (strict ? " < " : " <= ") + std::string(hi.name) +
+                      ", got " + std::string(lo.name) + " " + el.value.Scalar() + op + std::string(hi.name) +
+                      " " + eh.value.Scalar() + " (line " + std::to_string(eh.line) + ")");
         ordered = false;
       }
     }
@@ -642,6 +651,9 @@ std::string toYaml(const BenchmarkConfig& c) {
   emitNumber(out, "isolation_grace", c.killGrace);
   out << YAML::Key << "max_problem_attempts" << YAML::Value << c.maxProblemAttempts;
   out << YAML::Key << "max_sample_attempts" << YAML::Value << c.maxSampleAttempts;
+  out << YAML::Key << "map_repair" << YAML::Value
+      << std::string(c.repairInnerNodes ? "update_inner_occupancy" : "none");
+  out << YAML::Key << "allow_outside_map" << YAML::Value << c.allowOutsideMap;
   out << YAML::EndMap;
   assert(out.good());
   return std::string(out.c_str()) + "\n";

@@ -19,6 +19,17 @@ namespace {
 constexpr const char* kBinaryHeader = "# Octomap OcTree binary file";
 constexpr const char* kTextHeader = "# Octomap OcTree file";
 
+// Occupied leaves under `node` that have a non-occupied ancestor (`hidden`) or are below one.
+std::size_t hiddenOccupied(const octomap::OcTree& tree, const octomap::OcTreeNode* node, bool hidden) {
+  if (!tree.nodeHasChildren(node)) return hidden && tree.isNodeOccupied(node) ? 1 : 0;
+  hidden = hidden || !tree.isNodeOccupied(node);
+  std::size_t n = 0;
+  for (unsigned int i = 0; i < 8; ++i) {
+    if (tree.nodeChildExists(node, i)) n += hiddenOccupied(tree, tree.getNodeChild(node, i), hidden);
+  }
+  return n;
+}
+
 MapStats computeStats(const octomap::OcTree& tree, std::string headerId) {
   MapStats s;
   s.resolution = tree.getResolution();
@@ -42,6 +53,7 @@ MapStats computeStats(const octomap::OcTree& tree, std::string headerId) {
     }
   }
   if (any) s.bounds = {lo, hi};
+  if (tree.getRoot() != nullptr) s.hiddenOccupiedLeaves = hiddenOccupied(tree, tree.getRoot(), false);
   return s;
 }
 
@@ -201,15 +213,18 @@ core::Result<std::shared_ptr<octomap::OcTree>> loadText(const fs::path& path, co
 
 }  // namespace
 
-Map::Map(std::shared_ptr<const octomap::OcTree> tree, fs::path source, std::string headerId)
-    : tree_(std::move(tree)), source_(std::move(source)), stats_(computeStats(*tree_, std::move(headerId))) {}
+Map::Map(std::shared_ptr<const octomap::OcTree> tree, fs::path source, std::string headerId,
+         bool innerRepaired)
+    : tree_(std::move(tree)), source_(std::move(source)), stats_(computeStats(*tree_, std::move(headerId))) {
+  stats_.innerRepaired = innerRepaired;
+}
 
 bool Map::occupiedAt(const core::Vec3& p) const {
   const octomap::OcTreeNode* node = tree_->search(p.x, p.y, p.z);
   return node != nullptr && tree_->isNodeOccupied(node);
 }
 
-core::Result<Map> loadMap(const fs::path& path) {
+core::Result<Map> loadMap(const fs::path& path, LoadOptions options) {
   const std::string name = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) return Error{name + ": map file not found"};
@@ -225,7 +240,16 @@ core::Result<Map> loadMap(const fs::path& path) {
     auto id = readBinaryHeader(in, name);
     headerId = id ? id.value() : "OcTree";
   }
-  return Map(std::move(tree.value()), path, headerId);
+  if (options.updateInnerOccupancy) tree.value()->updateInnerOccupancy();
+  return Map(std::move(tree.value()), path, headerId, options.updateInnerOccupancy);
+}
+
+std::string staleInnerWarning(const Map& map) {
+  const std::size_t n = map.stats().hiddenOccupiedLeaves;
+  if (n == 0) return "";
+  return std::to_string(n) +
+         " occupied leaves are invisible to FCL because their parents are marked free (stale inner nodes); "
+         "set map_repair: update_inner_occupancy in the config to recompute them";
 }
 
 std::string describe(const Map& map) {
@@ -246,6 +270,8 @@ std::string describe(const Map& map) {
     << "free leaves:     " << s.freeLeaves << "\n"
     << "occupied volume: " << s.occupiedVolume << " m^3\n"
     << "memory:          " << static_cast<double>(s.memoryBytes) / (1024.0 * 1024.0) << " MiB\n";
+  if (s.innerRepaired) o << "inner nodes:     recomputed from their children (map_repair)\n";
+  if (const std::string w = staleInnerWarning(map); !w.empty()) o << "warning: " << w << "\n";
   return o.str();
 }
 

@@ -1,5 +1,7 @@
 #include "voxbench/planning/planners.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 
@@ -82,6 +84,30 @@ std::string paramNames(const ob::Planner& planner) {
   return out.empty() ? "none" : out;
 }
 
+// "" when `value` fits OMPL's range suggestion ("lo:step:hi" for numbers, "0,1" for booleans),
+// else what was expected. Numbers below `lo` are refused; above `hi` only when hi <= 1 (a
+// probability or fraction: goal_bias), since OMPL's upper suggestions are often just typical.
+std::string outsideRange(const std::string& value, const std::string& range) {
+  if (range == "0,1") {
+    return value == "0" || value == "1" || value == "true" || value == "false"
+               ? ""
+               : "expected a boolean (0, 1, true, false)";
+  }
+  const auto c1 = range.find(':'), c2 = range.rfind(':');
+  if (c1 == std::string::npos || c1 == c2) return "";
+  char* end = nullptr;
+  const double lo = std::strtod(range.c_str(), &end);
+  const double hi = std::strtod(range.c_str() + c2 + 1, nullptr);
+  const double v = std::strtod(value.c_str(), &end);
+  if (end == value.c_str() || *end != '\0' || !std::isfinite(v)) return "expected a number";
+  if (v < lo || (hi <= 1.0 && v > hi)) {
+    return "expected a number " + (hi <= 1.0
+                                       ? "in [" + range.substr(0, c1) + ", " + range.substr(c2 + 1) + "]"
+                                       : ">= " + range.substr(0, c1));
+  }
+  return "";
+}
+
 // Applies the overrides for `name`; appends one message per problem to `errors`.
 void applyParams(const config::BenchmarkConfig& config, const std::string& name, ob::Planner& planner,
                  std::vector<std::string>& errors) {
@@ -93,9 +119,22 @@ void applyParams(const config::BenchmarkConfig& config, const std::string& name,
     if (!planner.params().hasParam(p.name)) {
       errors.push_back(where + ": " + name + " has no parameter '" + p.name +
                        "' (valid: " + paramNames(planner) + ")");
-    } else if (!planner.params().setParam(p.name, p.value)) {
-      errors.push_back(where + ": invalid value '" + p.value + "' for " + name + "'s parameter " + p.name);
+      continue;
     }
+    const std::string range = planner.params()[p.name].getRangeSuggestion();
+    if (auto why = outsideRange(p.value, range); !why.empty()) {
+      errors.push_back(where + ": invalid value '" + p.value + "' for " + name + "'s parameter " + p.name +
+                       ": " + why);
+      continue;
+    }
+    bool set = false;
+    try {  // OMPL's ParamSet throws on text it cannot convert
+      set = planner.params().setParam(p.name, p.value);
+    } catch (const std::exception&) {
+      set = false;
+    }
+    if (!set)
+      errors.push_back(where + ": invalid value '" + p.value + "' for " + name + "'s parameter " + p.name);
   }
 }
 

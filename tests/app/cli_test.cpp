@@ -111,7 +111,7 @@ TEST_F(Cli, ACorruptMapIsAClearError) {
   expectCleanFailure(run("run " + cfg.string() + " --out " + (dir_ / "c.db").string()));
 }
 
-TEST_F(Cli, AStartThatCannotBeSampledSaysWhyAndKeepsTheDatabase) {
+TEST_F(Cli, AStartThatCannotBeSampledSaysWhyAndLeavesNoEmptyDatabase) {
   // Bounds inside the wall: every start collides.
   const fs::path cfg =
       write("walled.yaml", config("max_sample_attempts: 300\n")
@@ -121,7 +121,30 @@ TEST_F(Cli, AStartThatCannotBeSampledSaysWhyAndKeepsTheDatabase) {
   const Outcome o = run("run " + cfg.string() + " --out " + db.string());
   expectCleanFailure(o);
   EXPECT_NE(o.output.find("no valid start found in 300 samples"), std::string::npos) << o.output;
-  EXPECT_TRUE(fs::exists(db)) << "the database stays (with its config and rejected candidates)";
+  EXPECT_FALSE(fs::exists(db)) << "a database with no problem and no run would block the corrected config";
+  EXPECT_NE(o.output.find("no problem or run was stored"), std::string::npos) << o.output;
+}
+
+TEST_F(Cli, AnUnusableOutSaysWhichAndWhy) {
+  const fs::path cfg = write("ok.yaml", config(""));
+  const Outcome dir = run("run " + cfg.string() + " --out " + dir_.path().string());
+  expectCleanFailure(dir);
+  EXPECT_NE(dir.output.find("is a directory"), std::string::npos) << dir.output;
+  const fs::path file = write("plain.txt", "x");
+  const Outcome parent = run("run " + cfg.string() + " --out " + (file / "r.db").string());
+  expectCleanFailure(parent);
+  EXPECT_NE(parent.output.find("plain.txt is a file, not a folder"), std::string::npos) << parent.output;
+  const fs::path foreign = dir_ / "foreign.db";
+  ASSERT_EQ(std::system(("sqlite3 " + foreign.string() +
+                         " 'CREATE TABLE notes (t TEXT); INSERT INTO notes VALUES (1);'")
+                            .c_str()),
+            0);
+  const auto before = fs::file_size(foreign);
+  const Outcome other = run("run " + cfg.string() + " --out " + foreign.string());
+  expectCleanFailure(other);
+  EXPECT_NE(other.output.find("voxbench did not create"), std::string::npos) << other.output;
+  EXPECT_EQ(fs::file_size(foreign), before) << "nothing is added to a foreign database";
+  EXPECT_FALSE(fs::exists(foreign.string() + "-wal"));
 }
 
 TEST_F(Cli, ExportOfAMissingOrForeignDatabaseIsAClearError) {

@@ -316,5 +316,99 @@ TEST_F(Writer, SigintStopsKillsTheChildAndSaysHowToContinue) {
   for (pid_t child; pids >> child;) EXPECT_NE(::kill(child, 0), 0) << "child " << child << " still runs";
 }
 
+TEST_F(Writer, ACrashedGroundTruthIsRetriedThenMarkedDegradedWithOneWarning) {
+  const fs::path cfg = writeConfig("gt.yaml", "ground_truth: {planner: DebugAbort, time: 0.2}\n");
+  const Outcome o = finish(start("run " + cfg.string() + " --out " + db().string()));
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_EQ(count(db(), "SELECT count(*) FROM vb_problems WHERE gt_degraded = 1"), 2);
+  EXPECT_EQ(count(db(), "SELECT count(*) FROM vb_rejected WHERE reason LIKE '%SIGABRT%'"), 6)
+      << "each problem's ground truth ran 3 times";
+  std::size_t warnings = 0;
+  for (std::size_t at = 0; (at = o.output.find("warning: SE2 problem ", at)) != std::string::npos; ++at) {
+    ++warnings;
+  }
+  EXPECT_EQ(warnings, 2u) << "one line per problem: " << o.output;
+  EXPECT_NE(o.output.find("reference degraded"), std::string::npos) << o.output;
+  const fs::path csv = dir_ / "runs.csv";
+  ASSERT_EQ(finish(start("export " + db().string() + " --csv " + csv.string())).code, 0);
+  std::ifstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_NE(header.find(",reference_degraded"), std::string::npos) << header;
+  EXPECT_EQ(row.substr(row.rfind(',') + 1), "1") << row;
+}
+
+TEST_F(Writer, StaleInnerNodesAreWarnedInInfoAndRunAndRepairedOnRequest) {
+  auto tree = testing::wallWithGap();
+  for (auto it = tree.begin_tree(), end = tree.end_tree(); it != end; ++it) {
+    if (!it.isLeaf()) it->setLogOdds(-2.0f);  // every inner node free, as in some public .ot files
+  }
+  const fs::path stale = dir_ / "stale.ot";
+  ASSERT_TRUE(tree.write(stale.string()));
+  const Outcome info = finish(start("info " + stale.string()));
+  EXPECT_EQ(info.code, 0) << info.output;
+  EXPECT_NE(info.output.find("occupied leaves are invisible to FCL because their parents are marked free"),
+            std::string::npos)
+      << info.output;
+  const fs::path cfg = writeConfig("stale.yaml", "octomap_file: " + stale.string() + "\n");
+  const Outcome warned = finish(start(runArgs("", cfg)));
+  EXPECT_NE(warned.output.find("warning: " + stale.string() + ": "), std::string::npos) << warned.output;
+  fs::remove(db());
+  const fs::path repaired = writeConfig(
+      "repaired.yaml", "octomap_file: " + stale.string() + "\nmap_repair: update_inner_occupancy\n");
+  const Outcome ok = finish(start(runArgs("", repaired)));
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_EQ(ok.output.find("invisible"), std::string::npos) << ok.output;
+  EXPECT_EQ(count(db(),
+                  "SELECT count(*) FROM vb_meta WHERE key = 'map_repair' AND value = "
+                  "'update_inner_occupancy'"),
+            1);
+}
+
+TEST_F(Writer, BoundsOutsideTheMapAndDegenerateBoundsAreRefused) {
+  const std::string bounds =
+      "state_space_bounds: {minx: 100, maxx: 120, miny: -9, maxy: 9, minz: 0.5, "
+      "maxz: 1.5, minyaw: -3, maxyaw: 3}\n";
+  const Outcome outside = finish(start(runArgs("", writeConfig("outside.yaml", bounds))));
+  EXPECT_EQ(outside.code, 1) << outside.output;
+  EXPECT_NE(outside.output.find("lie entirely outside the map: the map's extent is x [-10, 10]"),
+            std::string::npos)
+      << outside.output;
+  EXPECT_NE(outside.output.find("allow_outside_map: true"), std::string::npos) << outside.output;
+  EXPECT_FALSE(fs::exists(db()));
+  const Outcome low = finish(start(runArgs("", writeConfig("low.yaml", "robot_z: -5\n"))));
+  EXPECT_EQ(low.code, 1) << low.output;
+  EXPECT_NE(low.output.find("robot_z -5 is below the map"), std::string::npos) << low.output;
+  const Outcome flat = finish(
+      start(runArgs("", writeConfig("flat.yaml",
+                                    "state_space_bounds: {minx: 3, maxx: 3, miny: -9, maxy: 9, minz: 0.5, "
+                                    "maxz: 1.5, minyaw: -3, maxyaw: 3}\n"))));
+  EXPECT_EQ(flat.code, 1) << flat.output;
+  EXPECT_NE(flat.output.find("expected minx < maxx, got minx 3 == maxx 3"), std::string::npos) << flat.output;
+}
+
+TEST_F(Writer, BadPlannerParamsAreRefusedNamingFileLinePlannerAndParameter) {
+  for (const auto& [value, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"{range: abc}", "invalid value 'abc' for RRTstar's parameter range: expected a number"},
+           {"{range: true}", "invalid value 'true' for RRTstar's parameter range: expected a number"},
+           {"{range: -5}", "invalid value '-5' for RRTstar's parameter range: expected a number >= 0"},
+           {"{goal_bias: 2.0}",
+            "invalid value '2.0' for RRTstar's parameter goal_bias: expected a number in [0"}}) {
+    const fs::path cfg = writeConfig("params.yaml", "planner_params:\n  RRTstar: " + value + "\n");
+    const Outcome o = finish(start(runArgs("", cfg)));
+    EXPECT_EQ(o.code, 1) << o.output;
+    EXPECT_NE(o.output.find(cfg.string() + ":"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find(": planner_params.RRTstar."), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find(expected), std::string::npos) << o.output;
+    EXPECT_FALSE(fs::exists(db()));
+  }
+  const fs::path unused = writeConfig("unused.yaml", "planner_params:\n  RRTstar: {range: 2}\n");
+  const Outcome o = finish(start(runArgs("", unused)));
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("warning: " + unused.string() + ":"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("RRTstar is not in selected_planners"), std::string::npos) << o.output;
+}
+
 }  // namespace
 }  // namespace voxbench

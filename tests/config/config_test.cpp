@@ -305,7 +305,7 @@ TEST(ConfigErrors, MinGreaterThanMaxNamesBothKeys) {
   minyaw: -3.14
   maxyaw: 3.14
 )"));
-  EXPECT_TRUE(hasError(r, 4, "state_space_boundries.minx", "expected minx <= maxx, got minx 5 > maxx -5"));
+  EXPECT_TRUE(hasError(r, 4, "state_space_boundries.minx", "expected minx < maxx, got minx 5 > maxx -5"));
   EXPECT_TRUE(hasError(r, 8, "state_space_boundries.minz", "expected minz <= maxz, got minz 3 > maxz 2"));
   EXPECT_EQ(errorsOf(r).size(), 2u);
 }

@@ -33,6 +33,46 @@ TEST(LoadMap, TheBundledForestLoadsWithItsKnownStatistics) {
   EXPECT_NE(text.find("occupied leaves: 79378"), std::string::npos) << text;
 }
 
+// A hand-made .ot whose inner nodes all say "free" (as some public maps do): FCL descends only
+// into occupied inner nodes, so its occupied leaves are invisible until the inner nodes are
+// recomputed from their children.
+TEST(LoadMap, StaleInnerNodesAreDetectedAndRepairedOnRequest) {
+  testing::TempDir dir;
+  octomap::OcTree tree(0.5);
+  testing::fillBox(tree, 0.5, 0.5, 0, 2, 2, 0.5);  // 3 x 3 x 1 = 9 occupied leaves, none pruned
+  tree.updateInnerOccupancy();
+  for (auto it = tree.begin_tree(), end = tree.end_tree(); it != end; ++it) {
+    if (!it.isLeaf()) it->setLogOdds(-2.0f);
+  }
+  const fs::path path = dir / "stale.ot";
+  ASSERT_TRUE(tree.write(path.string()));
+
+  auto stale = env::loadMap(path);
+  ASSERT_TRUE(stale.ok()) << stale.error().describe();
+  EXPECT_EQ(stale->stats().occupiedLeaves, 9u);
+  EXPECT_EQ(stale->stats().hiddenOccupiedLeaves, 9u);
+  EXPECT_FALSE(stale->stats().innerRepaired);
+  const std::string text = env::describe(stale.value());
+  EXPECT_NE(
+      text.find("warning: 9 occupied leaves are invisible to FCL because their parents are marked free"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(text.find("map_repair: update_inner_occupancy"), std::string::npos) << text;
+
+  env::LoadOptions repair;
+  repair.updateInnerOccupancy = true;
+  auto fixed = env::loadMap(path, repair);
+  ASSERT_TRUE(fixed.ok()) << fixed.error().describe();
+  EXPECT_EQ(fixed->stats().hiddenOccupiedLeaves, 0u);
+  EXPECT_TRUE(fixed->stats().innerRepaired);
+  EXPECT_TRUE(fixed->tree().isNodeOccupied(fixed->tree().getRoot()));
+  EXPECT_EQ(env::describe(fixed.value()).find("invisible"), std::string::npos);
+
+  auto healthy = env::loadMap(kForest);
+  ASSERT_TRUE(healthy.ok());
+  EXPECT_EQ(healthy->stats().hiddenOccupiedLeaves, 0u);
+}
+
 TEST(LoadMap, AMissingFileIsAClearError) {
   auto map = env::loadMap("/nonexistent/map.bt");
   ASSERT_FALSE(map.ok());

@@ -84,6 +84,10 @@ struct ExperimentSummary {
 [[nodiscard]] core::Result<PlannerSettings> resolvePlannerSettings(
     const config::BenchmarkConfig& config, const env::Map& map, const collision::CollisionChecker& checker);
 
+/// Refuses bounds that lie entirely outside the map's extent, or a planar robot_z below or above
+/// it (runs there plan in empty space), naming the extent; allow_outside_map: true allows it.
+[[nodiscard]] core::Status checkBoundsAgainstMap(const config::BenchmarkConfig& config, const env::Map& map);
+
 /// A multi-line summary table of `summary` (for the terminal).
 [[nodiscard]] std::string formatSummary(const ExperimentSummary& summary);
 

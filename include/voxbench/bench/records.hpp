@@ -57,6 +57,9 @@ struct Problem {
   double gtMetricLength = 0.0;  // metres: the basis of the normalized length
   double gtSmoothness = 0.0;
   std::vector<core::Pose> gtPath;
+  /// The ground-truth run failed (crashed on every retry, or found no exact solution): the
+  /// reference is the solvability path, and normalized lengths against it are weaker.
+  bool gtDegraded = false;
 };
 
 /// Everything measured in one run. NaN where a value does not apply (no solution).

@@ -95,6 +95,8 @@ struct BenchmarkConfig {
   double killGrace = 5.0;                    // isolation_grace, s beyond the time budget
   int maxProblemAttempts = 200;              // max_problem_attempts: candidate pairs per problem
   int maxSampleAttempts = 10000;             // max_sample_attempts: samples per valid pose
+  bool repairInnerNodes = false;             // map_repair: none | update_inner_occupancy
+  bool allowOutsideMap = false;              // allow_outside_map: bounds or robot_z beyond the map's extent
 
   /// Every field, provenance included; see sameSettings() for the comparison without it.
   friend bool operator==(const BenchmarkConfig&, const BenchmarkConfig&) = default;

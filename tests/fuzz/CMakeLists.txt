@@ -1,0 +1,28 @@
+# libFuzzer targets for voxbench's readers, under AddressSanitizer and UndefinedBehaviorSanitizer.
+# A project of its own (clang only): scripts/fuzz configures it into build/fuzz and runs each
+# target for a bounded time on its seed corpus (corpus/<target>/).
+cmake_minimum_required(VERSION 3.22)
+project(voxbench_fuzz LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+
+function(voxbench_fuzz name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${root}/include ${root}/src/config)
+  target_include_directories(${name} SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_compile_options(${name} PRIVATE ${sanitize})
+  target_link_options(${name} PRIVATE ${sanitize})
+endfunction()
+
+voxbench_fuzz(fuzz_config fuzz_config.cpp ${root}/src/config/config.cpp ${root}/src/config/yaml_reader.cpp
+              ${root}/src/config/planner_names.cpp)
+target_link_libraries(fuzz_config PRIVATE yaml-cpp)
+voxbench_fuzz(fuzz_map fuzz_map.cpp ${root}/src/env/map.cpp)
+target_link_libraries(fuzz_map PRIVATE ${OCTOMAP_LIBRARIES})
+voxbench_fuzz(fuzz_pose fuzz_pose.cpp ${root}/src/collision/pose_file.cpp)

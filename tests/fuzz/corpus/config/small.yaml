@@ -1,0 +1,35 @@
+# small.yaml: the tiny seeded benchmark behind tests/data/small.db, the fixed results database
+# of the figure, replay and scene tests (see README.md here for how to remake it).
+octomap_file: ../../assets/maps/forest_gen_forest0.bt
+results_output_file: small.db
+seed: 7
+
+state_spaces: [SE2, SE3]
+selected_planners: [RRTstar, PRMstar, BITstar]
+
+planner_timeout: 0.2
+interpolation_parameter: 40
+epochs: 2
+batch_size: 2
+solvability_check: {planner: RRTstar, time: 1.0}
+ground_truth: {planner: RRTstar, time: 1.0}
+parallel_instances: 1
+
+state_space_boundries:
+  minx: -4.5
+  maxx: 4.5
+  miny: -4.5
+  maxy: 4.5
+  minz: 0.4
+  maxz: 1.5
+  minyaw: -3.14159
+  maxyaw: 3.14159
+robot_z: 0.6
+robot_body_dimens: {x: 0.6, y: 0.4, z: 0.3}
+min_turning_radius: 1.0
+goal_tolerance: 0.2
+min_euclidean_dist_start_to_goal: 6.0
+motion_check_resolution: 0.1
+max_memory: 2048
+collision_checker: fcl
+isolation: process
