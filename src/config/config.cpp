@@ -58,7 +58,9 @@ const std::vector<std::string_view> kTopLevelKeys = {"planner_timeout",
                                                      "max_problem_attempts",
                                                      "max_sample_attempts",
                                                      "map_repair",
-                                                     "allow_outside_map"};
+                                                     "allow_outside_map",
+                                                     "ground_model",
+                                                     "terrain"};
 
 // The paper's ROS-only keys: accepted so its listing loads unchanged, otherwise ignored.
 constexpr std::array<std::string_view, 3> kIgnoredKeys = {"octomap_topic", "visualize_a_sample_benchmark",
@@ -90,6 +92,9 @@ bool positive(double v) {
 }
 bool nonNegative(double v) {
   return v >= 0.0;
+}
+bool belowRightAngle(double degrees) {
+  return degrees > 0.0 && degrees < 90.0;
 }
 bool anyNumber(double /*v*/) {
   return true;
@@ -176,6 +181,10 @@ class ConfigReader {
            [&](const std::string& v) { c.repairInnerNodes = v == "update_inner_occupancy"; });
     choice(top, "allow_outside_map", {"true", "false"},
            [&](const std::string& v) { c.allowOutsideMap = v == "true"; });
+    choice(top, "ground_model", {"fixed_z", "terrain"}, [&](const std::string& v) {
+      c.groundModel = v == "terrain" ? GroundModel::Terrain : GroundModel::FixedZ;
+    });
+    readTerrain(top, c);
 
     top.finish(kTopLevelKeys, false);
   }
@@ -402,6 +411,23 @@ class ConfigReader {
     }
     m.finish(names, true);
     if (ok) c.robotBody = body;
+  }
+
+  void readTerrain(MapReader& top, BenchmarkConfig& c) {
+    auto e = top.take("terrain");
+    if (!e) return;
+    const std::vector<std::string_view> names = {"clearance", "max_slope", "max_step", "ground_band"};
+    if (!e->value.IsMap()) {
+      detail::reportExpected(diag_, *e,
+                             "a map with clearance, max_slope (degrees), max_step, ground_band (m)");
+      return;
+    }
+    MapReader m(e->value, e->path, e->line, diag_);
+    number(m, "clearance", c.terrain.clearance, positive, kPositiveMetres);
+    number(m, "max_slope", c.terrain.maxSlope, belowRightAngle, "a number of degrees in (0, 90)");
+    number(m, "max_step", c.terrain.maxStep, positive, kPositiveMetres);
+    number(m, "ground_band", c.terrain.groundBand, positive, kPositiveMetres);
+    m.finish(names, true);
   }
 
   void plannerTime(MapReader& top, std::string_view key, PlannerTime& out) {
@@ -654,6 +680,14 @@ std::string toYaml(const BenchmarkConfig& c) {
   out << YAML::Key << "map_repair" << YAML::Value
       << std::string(c.repairInnerNodes ? "update_inner_occupancy" : "none");
   out << YAML::Key << "allow_outside_map" << YAML::Value << c.allowOutsideMap;
+  out << YAML::Key << "ground_model" << YAML::Value
+      << std::string(c.groundModel == GroundModel::Terrain ? "terrain" : "fixed_z");
+  out << YAML::Key << "terrain" << YAML::Value << YAML::BeginMap;
+  emitNumber(out, "clearance", c.terrain.clearance);
+  emitNumber(out, "max_slope", c.terrain.maxSlope);
+  emitNumber(out, "max_step", c.terrain.maxStep);
+  emitNumber(out, "ground_band", c.terrain.groundBand);
+  out << YAML::EndMap;
   out << YAML::EndMap;
   assert(out.good());
   return std::string(out.c_str()) + "\n";
