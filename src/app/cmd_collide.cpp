@@ -26,6 +26,11 @@ void addCollideCommand(CLI::App& app, int& exitCode) {
     exitCode = kExitFailure;
     auto box = collision::parseBoxSize(opt->box);
     if (!box) return (void)std::fprintf(stderr, "error: --box: %s\n", box.error().describe().c_str());
+    if (box->x > 100 || box->y > 100 || box->z > 100) {
+      return (void)std::fprintf(stderr,
+                                "error: --box %s: each extent must be at most 100 m (a ground robot's box)\n",
+                                opt->box.c_str());
+    }
     auto poses = collision::readPoseFile(opt->poses);
     if (!poses) return (void)std::fprintf(stderr, "error: %s\n", poses.error().describe().c_str());
     auto map = env::loadMap(opt->map);

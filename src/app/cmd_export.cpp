@@ -1,5 +1,6 @@
 // `voxbench export DB --ompl-log FILE | --csv FILE | --sqlite FILE`.
 #include <cstdio>
+#include <filesystem>
 
 #include "command.hpp"
 #include "voxbench/bench/export.hpp"
@@ -24,6 +25,14 @@ void addExportCommand(CLI::App& app, int& exitCode) {
       printError("export: give --ompl-log FILE, --csv FILE and/or --sqlite FILE");
       exitCode = kExitFailure;
       return;
+    }
+    for (const std::string* out : {&args->log, &args->csv, &args->sqlite}) {
+      std::error_code ec;
+      if (!out->empty() && std::filesystem::is_directory(*out, ec)) {
+        printError(*out + ": is a directory; give the file to write");
+        exitCode = kExitFailure;
+        return;
+      }
     }
     auto store = bench::ResultStore::openReadOnly(args->db);
     if (!store) {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -311,16 +312,31 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--camera", args->camera, "orbit | top | fit")->capture_default_str();
   cmd->add_option("--fit-to", args->fitTo, "what fit/top frame: map | problem | paths | auto")
       ->capture_default_str();
-  cmd->add_option("--yaw", args->yaw, "orbit azimuth of the eye, degrees from +x")->capture_default_str();
+  // A finite number: CLI::Range lets NaN through (every comparison with it is false).
+  const CLI::Validator finite(
+      [](std::string& v) {
+        char* end = nullptr;
+        const double d = std::strtod(v.c_str(), &end);
+        return end != v.c_str() && *end == '\0' && std::isfinite(d) ? std::string()
+                                                                    : "expected a finite number";
+      },
+      "FINITE");
+  cmd->add_option("--yaw", args->yaw, "orbit azimuth of the eye, degrees from +x")
+      ->capture_default_str()
+      ->check(finite);
   cmd->add_option("--pitch", args->pitch, "orbit elevation, degrees (positive looks down)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite);
   cmd->add_option("--distance", args->distance, "orbit distance in metres (default: fitted)");
   cmd->add_option("--target", args->target, "orbit target x,y,z (default: fitted centre)");
-  cmd->add_option("--fov", args->fov, "vertical field of view, degrees")->capture_default_str();
+  cmd->add_option("--fov", args->fov, "vertical field of view, degrees (1 to 170)")
+      ->capture_default_str()
+      ->check(finite & CLI::Range(1.0, 170.0));
   cmd->add_option("--cut-z", args->cutZ, "hide voxels above this height (m)");
   cmd->add_option("--lod", args->lod,
                   "level of detail: 0 = finest cells, L = cells 2^L larger; default: automatic (cells up to "
-                  "2.5 px at the target)");
+                  "2.5 px at the target)")
+      ->check(CLI::Range(0, 15));
   cmd->add_option("--path", args->paths, "path CSV (x,y,z[,yaw] per line); repeatable");
   cmd->add_option("--label", args->labels, "legend label of the matching --path; repeatable");
   cmd->add_option("--start", args->start, "start pose x,y,z,yaw (radians)");

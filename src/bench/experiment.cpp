@@ -335,7 +335,9 @@ core::Status checkBoundsAgainstMap(const config::BenchmarkConfig& config, const 
   }
   bool planar = false, spatial = false;
   for (SpaceType s : config.stateSpaces) (config::isPlanar(s) ? planar : spatial) = true;
-  if (planar && (config.robotZ < m.min.z || config.robotZ > m.max.z)) {
+  // With ground_model: terrain the box stands on the ground, and robot_z is not used.
+  const bool fixedZ = config.groundModel == config::GroundModel::FixedZ;
+  if (planar && fixedZ && (config.robotZ < m.min.z || config.robotZ > m.max.z)) {
     std::ostringstream z;
     z << config.robotZ;
     return Error{file + ": robot_z " + z.str() + " is " + (config.robotZ < m.min.z ? "below" : "above") +

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <system_error>
 
@@ -137,10 +138,14 @@ class ConfigReader {
   void read(const YAML::Node& root, BenchmarkConfig& c) {
     MapReader top(root, "", 1, diag_);
 
-    number(top, "planner_timeout", c.plannerTimeout, positive, kPositiveSeconds);
-    integer(top, "interpolation_parameter", c.interpolationParameter, 2, "an integer >= 2");
-    number(top, "octomap_voxel_size", c.octomapVoxelSize, nonNegative,
-           "a non-negative number of metres (0 = the map's resolution)");
+    number(
+        top, "planner_timeout", c.plannerTimeout, [](double v) { return v > 0 && v <= 86400; },
+        "a positive number of seconds, at most 86400 (one day)");
+    integer(top, "interpolation_parameter", c.interpolationParameter, 2, "an integer from 2 to 100000",
+            100000);
+    number(
+        top, "octomap_voxel_size", c.octomapVoxelSize, [](double v) { return v >= 0 && v <= 100; },
+        "a number of metres from 0 (the map's resolution) to 100");
     readSpaces(top, c);
     readPlanners(top, c);
     number(top, "min_turning_radius", c.minTurningRadius, positive, kPositiveMetres);
@@ -148,9 +153,11 @@ class ConfigReader {
     readBody(top, c);
     number(top, "goal_tolerance", c.goalTolerance, nonNegative, kNonNegativeMetres);
     number(top, "min_euclidean_dist_start_to_goal", c.minStartGoalDistance, nonNegative, kNonNegativeMetres);
-    integer(top, "epochs", c.epochs, 1, kIntAtLeastOne);
-    integer(top, "batch_size", c.batchSize, 1, kIntAtLeastOne);
-    number(top, "max_memory", c.maxMemoryMb, positive, "a positive number of megabytes");
+    integer(top, "epochs", c.epochs, 1, "an integer from 1 to 100000", 100000);
+    integer(top, "batch_size", c.batchSize, 1, "an integer from 1 to 100000", 100000);
+    number(
+        top, "max_memory", c.maxMemoryMb, [](double v) { return v >= 64 && v <= 1048576; },
+        "a number of megabytes from 64 to 1048576 (1 TiB): the memory each run may add");
     c.resultsOutputFile = resolvePath(base_, c.resultsOutputFile.string());
     if (auto e = top.take("results_output_file")) {
       if (auto s = detail::readString(diag_, *e, "a file path")) {
@@ -197,9 +204,16 @@ class ConfigReader {
     }
   }
 
-  void integer(MapReader& m, std::string_view key, int& out, int minimum, std::string_view expected) {
+  void integer(MapReader& m, std::string_view key, int& out, int minimum, std::string_view expected,
+               int maximum = std::numeric_limits<int>::max()) {
     if (auto e = m.take(key)) {
-      if (auto v = detail::readInt(diag_, *e, minimum, expected)) out = *v;
+      if (auto v = detail::readInt(diag_, *e, minimum, expected)) {
+        if (*v <= maximum) {
+          out = *v;
+        } else {
+          detail::reportExpected(diag_, *e, expected);
+        }
+      }
     }
   }
 
@@ -403,7 +417,9 @@ class ConfigReader {
       if (!sub) {
         missing(e->line, m.childPath(names[i]), kPositiveMetres);
         ok = false;
-      } else if (auto v = detail::readDouble(diag_, *sub, positive, kPositiveMetres)) {
+      } else if (auto v = detail::readDouble(
+                     diag_, *sub, [](double d) { return d > 0 && d <= 100; },
+                     "a positive number of metres, at most 100 (a ground robot's box)")) {
         body.*fields[i] = *v;
       } else {
         ok = false;

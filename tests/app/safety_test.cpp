@@ -410,5 +410,26 @@ TEST_F(Writer, BadPlannerParamsAreRefusedNamingFileLinePlannerAndParameter) {
   EXPECT_NE(o.output.find("RRTstar is not in selected_planners"), std::string::npos) << o.output;
 }
 
+TEST_F(Writer, NonsenseCommandLineValuesAreRefused) {
+  ASSERT_EQ(finish(start(runArgs(""))).code, 0);
+  const Outcome csv = finish(start("export " + db().string() + " --csv " + dir_.path().string()));
+  EXPECT_EQ(csv.code, 1) << csv.output;
+  EXPECT_NE(csv.output.find("is a directory"), std::string::npos) << csv.output;
+  const fs::path poses = dir_ / "poses.csv";
+  std::ofstream(poses) << "1,1,1,0,0,0\n";
+  const Outcome box =
+      finish(start("collide " + map_.string() + " --box 1e300,1,1 --poses " + poses.string()));
+  EXPECT_EQ(box.code, 1) << box.output;
+  EXPECT_NE(box.output.find("at most 100 m"), std::string::npos) << box.output;
+#ifdef VOXBENCH_WITH_RENDER
+  const std::string render = "render --map " + map_.string() + " --out " + (dir_ / "x.png").string();
+  for (const char* bad : {"--fov 0", "--fov 180", "--yaw nan", "--lod 99"}) {
+    const Outcome o = finish(start(render + " " + std::string(bad)));
+    EXPECT_NE(o.code, 0) << bad << ": " << o.output;
+    EXPECT_FALSE(fs::exists(dir_ / "x.png")) << bad;
+  }
+#endif
+}
+
 }  // namespace
 }  // namespace voxbench

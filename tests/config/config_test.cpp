@@ -237,26 +237,49 @@ TEST(SpaceNames, RoundTripAndParseCaseInsensitively) {
 
 // ---- errors ----
 
+// Values that parse but make no sense get a bound each, named in the message.
+TEST(ConfigErrors, ValuesBeyondTheirSaneBoundsAreRefused) {
+  for (const auto& [text, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"planner_timeout: 1e12\n",
+            "planner_timeout: expected a positive number of seconds, at most 86400"},
+           {"interpolation_parameter: 2000000000\n",
+            "interpolation_parameter: expected an integer from 2 to 100000"},
+           {"epochs: 1000000000\n", "epochs: expected an integer from 1 to 100000"},
+           {"max_memory: 1\n", "max_memory: expected a number of megabytes from 64 to 1048576"},
+           {"max_memory: 1e300\n", "max_memory: expected a number of megabytes from 64 to 1048576"},
+           {"robot_body_dimens: {x: 1000, y: 1, z: 1}\n",
+            "robot_body_dimens.x: expected a positive number of metres, at most 100"},
+           {"octomap_voxel_size: 1e30\n", "octomap_voxel_size: expected a number of metres from 0"}}) {
+    const auto r = parse(minimal(text));
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.error().describe().find(expected), std::string::npos) << r.error().describe();
+  }
+}
+
 TEST(ConfigErrors, ANegativeTimeoutNamesFileLineKeyAndExpectation) {
   const auto r = parse(minimal("planner_timeout: -1\n"));
   const auto errors = errorsOf(r);
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0],
-            "configs/x.yaml:3: planner_timeout: expected a positive number of seconds, got \"-1\"");
+  EXPECT_EQ(
+      errors[0],
+      "configs/x.yaml:3: planner_timeout: expected a positive number of seconds, at most 86400 (one day), "
+      "got \"-1\"");
   EXPECT_EQ(r.error().message, "configs/x.yaml: 1 error in the configuration");
 }
 
 TEST(ConfigErrors, ZeroTimeoutsAreRejected) {
   const auto r = parse(minimal("planner_timeout: 0\nground_truth: {time: 0}\n"));
-  EXPECT_TRUE(hasError(r, 3, "planner_timeout", "expected a positive number of seconds, got \"0\""));
+  EXPECT_TRUE(hasError(r, 3, "planner_timeout",
+                       "expected a positive number of seconds, at most 86400 (one day), got \"0\""));
   EXPECT_TRUE(hasError(r, 4, "ground_truth.time", "expected a positive number of seconds"));
 }
 
 TEST(ConfigErrors, AStringWhereANumberIsExpectedIsAWrongType) {
   const auto r = parse(minimal("goal_tolerance: small\nmax_memory: \"4096\"\nrobot_z: [1]\n"));
   EXPECT_TRUE(hasError(r, 3, "goal_tolerance", "expected a non-negative number of metres, got \"small\""));
-  EXPECT_TRUE(
-      hasError(r, 4, "max_memory", "expected a positive number of megabytes, got the string \"4096\""));
+  EXPECT_TRUE(hasError(r, 4, "max_memory",
+                       "expected a number of megabytes from 64 to 1048576 (1 TiB): the memory each run may "
+                       "add, got the string \"4096\""));
   EXPECT_TRUE(hasError(r, 5, "robot_z", "expected a number of metres, got a list"));
 }
 
@@ -271,9 +294,9 @@ TEST(ConfigErrors, IntegerKeysRejectFractionsAndTooSmallValues) {
       parse(minimal("interpolation_parameter: 1\nepochs: 2.5\nbatch_size: 0\n"
                     "parallel_instances: -2\nmax_problem_attempts: 0\n"
                     "max_sample_attempts: many\n"));
-  EXPECT_TRUE(hasError(r, 3, "interpolation_parameter", "expected an integer >= 2, got \"1\""));
-  EXPECT_TRUE(hasError(r, 4, "epochs", "expected an integer >= 1, got \"2.5\""));
-  EXPECT_TRUE(hasError(r, 5, "batch_size", "expected an integer >= 1, got \"0\""));
+  EXPECT_TRUE(hasError(r, 3, "interpolation_parameter", "expected an integer from 2 to 100000, got \"1\""));
+  EXPECT_TRUE(hasError(r, 4, "epochs", "expected an integer from 1 to 100000, got \"2.5\""));
+  EXPECT_TRUE(hasError(r, 5, "batch_size", "expected an integer from 1 to 100000, got \"0\""));
   EXPECT_TRUE(hasError(r, 6, "parallel_instances", "expected an integer >= 1"));
   EXPECT_TRUE(hasError(r, 7, "max_problem_attempts", "expected an integer >= 1"));
   EXPECT_TRUE(hasError(r, 8, "max_sample_attempts", "expected an integer >= 1, got \"many\""));
@@ -288,7 +311,8 @@ TEST(ConfigErrors, NegativeDistancesAndSizesAreRejected) {
   EXPECT_TRUE(hasError(r, 3, "goal_tolerance", "expected a non-negative number of metres"));
   EXPECT_TRUE(hasError(r, 4, "min_euclidean_dist_start_to_goal", "expected a non-negative number of metres"));
   EXPECT_TRUE(hasError(r, 5, "min_turning_radius", "expected a positive number of metres, got \"0\""));
-  EXPECT_TRUE(hasError(r, 6, "octomap_voxel_size", "expected a non-negative number of metres"));
+  EXPECT_TRUE(hasError(r, 6, "octomap_voxel_size",
+                       "expected a number of metres from 0 (the map's resolution) to 100"));
   EXPECT_TRUE(hasError(r, 7, "motion_check_resolution", "expected a positive number of metres"));
   EXPECT_TRUE(hasError(r, 8, "isolation_grace", "expected a non-negative number of seconds"));
   EXPECT_TRUE(hasError(r, 9, "seed", "expected a non-negative integer"));
@@ -326,7 +350,9 @@ TEST(ConfigErrors, BothBoundsSpellingsTogetherAreRejected) {
 
 TEST(ConfigErrors, RobotBodyDimensionsMustBePositiveAndComplete) {
   const auto r = parse(minimal("robot_body_dimens:\n  x: 0\n  y: -1\n"));
-  EXPECT_TRUE(hasError(r, 4, "robot_body_dimens.x", "expected a positive number of metres, got \"0\""));
+  EXPECT_TRUE(
+      hasError(r, 4, "robot_body_dimens.x",
+               "expected a positive number of metres, at most 100 (a ground robot's box), got \"0\""));
   EXPECT_TRUE(hasError(r, 5, "robot_body_dimens.y", "expected a positive number of metres"));
   EXPECT_TRUE(hasError(r, 3, "robot_body_dimens.z", "missing required key"));
 }
@@ -503,7 +529,7 @@ TEST(LoadConfig, ErrorsNameTheFileAsGiven) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message, file.string() + ": 1 error in the configuration");
   ASSERT_EQ(r.error().details.size(), 1u);
-  EXPECT_EQ(r.error().details[0], file.string() + ":3: epochs: expected an integer >= 1, got \"0\"");
+  EXPECT_EQ(r.error().details[0], file.string() + ":3: epochs: expected an integer from 1 to 100000, got \"0\"");
 }
 
 TEST(ParseConfig, AStoredConfigReadsBackWhenItsMapHasMoved) {
