@@ -62,7 +62,6 @@ core::Status checkOut(const fs::path& out) {
 constexpr int kExitStopped = 130;  // 128 + SIGINT, as a shell reports an interrupted command
 
 int run(const RunArgs& args) {
-  bench::stopOnTerminationSignals();
   auto cfg = config::loadConfig(args.config);
   if (!cfg) {
     printError(cfg.error().describe());
@@ -137,6 +136,7 @@ int run(const RunArgs& args) {
   options.resume = args.resume;
   options.progress = args.quiet ? nullptr : stderr;
   options.plannerSettings = std::move(settings.value());
+  bench::stopOnTerminationSignals();  // from here on a signal stops cleanly; before, it just ends
   auto summary = bench::runExperiment(config, map.value(), *checker.value(), store.value(), options);
   const auto self = store->makeSelfContained();
   if (bench::stopRequested()) {

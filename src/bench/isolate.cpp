@@ -161,7 +161,14 @@ bool stopRequested() noexcept {
 
 void stopOnTerminationSignals() {
   struct sigaction sa {};
-  sa.sa_handler = [](int) { requestStop(); };
+  // A second signal ends the process at once (the default action), e.g. a second Ctrl-C.
+  sa.sa_handler = [](int sig) {
+    if (stopRequested()) {
+      ::signal(sig, SIG_DFL);
+      ::raise(sig);
+    }
+    requestStop();
+  };
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART
   for (int sig : kStopSignals) ::sigaction(sig, &sa, nullptr);

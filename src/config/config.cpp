@@ -587,11 +587,59 @@ std::optional<SpaceType> parseSpaceName(std::string_view name) {
   return std::nullopt;
 }
 
+// The line (1-based) of a ',' that starts a token outside any [list] or {map}, or 0. yaml-cpp
+// 0.7 loops allocating memory on such text (found by tests/fuzz: ",", " ,", "- a\n,"), so it is
+// refused before yaml-cpp reads it.
+int strayComma(std::string_view text) {
+  int line = 1, depth = 0;
+  char quote = 0;
+  bool comment = false, tokenStart = true;  // at a line's start, or after '-', '?' or ':' and spaces
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      tokenStart = true;
+      if (quote == '\'') quote = 0;  // a broken single-quoted scalar: yaml-cpp reports it
+      continue;
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (c == quote && (quote == '\'' || i == 0 || text[i - 1] != '\\')) quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
+      comment = true;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+      tokenStart = false;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+      tokenStart = false;
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+      tokenStart = false;
+    } else if (c == ',' && depth == 0 && tokenStart) {
+      return line;
+    } else if (c == '-' || c == '?' || c == ':') {
+      tokenStart = true;
+    } else if (c != ' ' && c != '\t' && c != '\r') {
+      tokenStart = false;
+    }
+  }
+  return 0;
+}
+
 core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::string& sourceName,
                                           const std::filesystem::path& baseDir, ParseOptions options) {
   Diagnostics diag(sourceName);
   BenchmarkConfig config;
   try {
+    if (const int line = strayComma(yamlText); line > 0) {
+      YAML::Mark mark;
+      mark.line = line - 1;
+      throw YAML::ParserException(mark, "a ',' outside a [list] or {map}");
+    }
     const std::vector<YAML::Node> docs = YAML::LoadAll(std::string(yamlText));
     const YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
     if (docs.size() > 1) {

@@ -256,6 +256,18 @@ TEST(ConfigErrors, ValuesBeyondTheirSaneBoundsAreRefused) {
   }
 }
 
+// Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 loops allocating memory on a ',' that starts a
+// token outside a flow collection; the reader refuses it first, naming the line.
+TEST(ConfigErrors, AStrayCommaIsMalformedYamlNotAnEndlessLoop) {
+  for (const std::string text : {",# smal#l.", ",", " ,", "#c\n,", "- a\n,", "? ,", "- ,"}) {
+    const auto r = parse(text);
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.error().describe().find("malformed YAML"), std::string::npos) << r.error().describe();
+  }
+  EXPECT_TRUE(parse(minimal("state_spaces: [SE2, SE3]\nseed: 3 # a, b\n")).ok());
+  EXPECT_TRUE(parse(minimal("results_output_file: \"a,b.db\"\n")).ok());
+}
+
 TEST(ConfigErrors, ANegativeTimeoutNamesFileLineKeyAndExpectation) {
   const auto r = parse(minimal("planner_timeout: -1\n"));
   const auto errors = errorsOf(r);
@@ -529,7 +541,8 @@ TEST(LoadConfig, ErrorsNameTheFileAsGiven) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message, file.string() + ": 1 error in the configuration");
   ASSERT_EQ(r.error().details.size(), 1u);
-  EXPECT_EQ(r.error().details[0], file.string() + ":3: epochs: expected an integer from 1 to 100000, got \"0\"");
+  EXPECT_EQ(r.error().details[0],
+            file.string() + ":3: epochs: expected an integer from 1 to 100000, got \"0\"");
 }
 
 TEST(ParseConfig, AStoredConfigReadsBackWhenItsMapHasMoved) {
