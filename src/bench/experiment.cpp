@@ -35,6 +35,8 @@ using core::Status;
 
 namespace {
 
+constexpr const char* kStopped = "stopped by a signal";
+constexpr int kGroundTruthRetries = 2;                      // a crashed ground truth runs at most 3 times
 constexpr std::uint64_t kSeedMask = 0x7FFFFFFFFFFFFFFFull;  // seeds fit SQLite's signed integers
 
 bool inBounds(const config::Bounds& b, const core::Pose& p, bool planar) {
@@ -126,6 +128,82 @@ std::string nowIso() {
   return buf;
 }
 
+struct Fingerprint {
+  std::string hash;  // 16 hex digits
+  std::uintmax_t size = 0;
+};
+
+// FNV-1a (64-bit) of the file's bytes, and its size: what identifies a map's content.
+Result<Fingerprint> fileFingerprint(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path.string() + ": cannot read the map to fingerprint it"};
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  std::uintmax_t size = 0;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 0x100000001b3ull;
+    size += n;
+  }
+  if (in.bad()) return Error{path.string() + ": read error while fingerprinting the map"};
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return Fingerprint{hex, size};
+}
+
+// The experiment's meaning: every setting, without the names of the files that led to it (the
+// config's own name, the output path, the map's path: the map counts by its content).
+std::string meaningYaml(const config::BenchmarkConfig& config) {
+  config::BenchmarkConfig c = config;
+  c.sourceFile.clear();
+  c.resultsOutputFile.clear();
+  c.octomapFile.clear();
+  for (auto& [planner, params] : c.plannerParams) {
+    for (auto& p : params) p.line = 0;
+  }
+  for (config::PlannerTime* t : {&c.solvability, &c.groundTruth}) {
+    for (auto& p : t->params) p.line = 0;
+  }
+  return config::toYaml(c);
+}
+
+// The top-level keys whose YAML differs between two toYaml() texts, with both values when short.
+std::string describeYamlDifference(const std::string& was, const std::string& now) {
+  auto blocks = [](const std::string& text) {
+    std::map<std::string, std::string> out;
+    std::istringstream in(text);
+    std::string line, key;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (line[0] != ' ' && line[0] != '-') {
+        key = line.substr(0, line.find(':'));
+        out[key] = line.substr(std::min(line.size(), key.size() + 1));
+      } else {
+        out[key] += "\n" + line;
+      }
+    }
+    return out;
+  };
+  const auto a = blocks(was), b = blocks(now);
+  std::string out;
+  auto trim = [](std::string v) {
+    while (!v.empty() && v.front() == ' ') v.erase(0, 1);
+    return v.find('\n') == std::string::npos && v.size() <= 40 ? v : std::string("...");
+  };
+  for (const auto& [key, value] : b) {
+    auto it = a.find(key);
+    if (it != a.end() && it->second == value) continue;
+    out += (out.empty() ? "" : ", ") + key + ": " +
+           (it == a.end() ? std::string("(absent)") : trim(it->second)) + " in the database, " + trim(value) +
+           " now";
+  }
+  for (const auto& [key, value] : a) {
+    if (!b.count(key)) out += (out.empty() ? "" : ", ") + key + ": absent now";
+  }
+  return out.empty() ? "its settings differ" : out;
+}
+
 std::string failureKey(const RunRecord& r) {
   if (r.status == RunStatus::Abort) return "hung (killed at the time limit)";
   if (r.status == RunStatus::OutOfMemory) return "out of memory";
@@ -180,10 +258,8 @@ RunRecord recordFromOutcome(const TrialSpec& spec, ChildOutcome out) {
   if (out.kind == ChildOutcome::Kind::Ok) {
     auto rec = runFromJson(out.payload);
     if (rec) {
-      if (fresh) {
-        rec->wallTime = out.wallSeconds;
-        rec->memoryMb = out.peakRssMb;
-      }
+      if (fresh) rec->wallTime = out.wallSeconds;
+      rec->stderrText = std::move(out.stderrText);
       return std::move(rec.value());
     }
     out.kind = ChildOutcome::Kind::Error;
@@ -192,7 +268,7 @@ RunRecord recordFromOutcome(const TrialSpec& spec, ChildOutcome out) {
   RunRecord rec = emptyRecord(spec);
   rec.time = std::min(out.wallSeconds, spec.timeLimit + config.killGrace);
   rec.wallTime = out.wallSeconds;
-  rec.memoryMb = out.peakRssMb;
+  rec.memoryMb = out.usedMb;
   switch (out.kind) {
     case ChildOutcome::Kind::Crash:
       rec.status = RunStatus::Crash;
@@ -208,6 +284,7 @@ RunRecord recordFromOutcome(const TrialSpec& spec, ChildOutcome out) {
       break;  // an exception: OMPL's Benchmark calls this Crash
   }
   rec.failure = out.message;
+  rec.stderrText = std::move(out.stderrText);
   return rec;
 }
 
@@ -253,6 +330,41 @@ core::Result<std::pair<core::Pose, core::Pose>> sampleCandidate(const config::Be
   return std::make_pair(start.value(), goal.value());
 }
 
+core::Status checkBoundsAgainstMap(const config::BenchmarkConfig& config, const env::Map& map) {
+  if (config.allowOutsideMap) return {};
+  const core::Aabb& m = map.bounds();
+  const config::Bounds& b = config.bounds;
+  auto range = [](double lo, double hi) {
+    std::ostringstream o;
+    o << "[" << lo << ", " << hi << "]";
+    return o.str();
+  };
+  const std::string extent = "the map's extent is x " + range(m.min.x, m.max.x) + ", y " +
+                             range(m.min.y, m.max.y) + ", z " + range(m.min.z, m.max.z) + " (" +
+                             map.source().string() + ")";
+  const std::string file = config.sourceFile.empty() ? std::string("<config>") : config.sourceFile.string();
+  const std::string fix = "; set allow_outside_map: true to plan there anyway";
+  if (b.maxx < m.min.x || b.minx > m.max.x || b.maxy < m.min.y || b.miny > m.max.y) {
+    return Error{file + ": state_space_bounds x " + range(b.minx, b.maxx) + ", y " + range(b.miny, b.maxy) +
+                 " lie entirely outside the map: " + extent + fix};
+  }
+  bool planar = false, spatial = false;
+  for (SpaceType s : config.stateSpaces) (config::isPlanar(s) ? planar : spatial) = true;
+  // With ground_model: terrain the box stands on the ground, and robot_z is not used.
+  const bool fixedZ = config.groundModel == config::GroundModel::FixedZ;
+  if (planar && fixedZ && (config.robotZ < m.min.z || config.robotZ > m.max.z)) {
+    std::ostringstream z;
+    z << config.robotZ;
+    return Error{file + ": robot_z " + z.str() + " is " + (config.robotZ < m.min.z ? "below" : "above") +
+                 " the map: " + extent + fix};
+  }
+  if (spatial && (b.maxz < m.min.z || b.minz > m.max.z)) {
+    return Error{file + ": state_space_bounds z " + range(b.minz, b.maxz) +
+                 " lie entirely outside the map: " + extent + fix};
+  }
+  return {};
+}
+
 core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConfig& config,
                                                      const env::Map& map,
                                                      const collision::CollisionChecker& checker) {
@@ -263,6 +375,22 @@ core::Result<PlannerSettings> resolvePlannerSettings(const config::BenchmarkConf
     auto ctx = planning::makeContext(config.stateSpaces.front(), config, checker, map.resolution());
     if (auto s = planning::validatePlannerParams(config, ctx->si); !s) {
       for (const auto& d : s.error().details) errors.push_back(d);
+    }
+    // The problem-making planners' own parameters, named by their keys.
+    for (const auto& [key, maker] :
+         {std::pair<std::string, const config::PlannerTime*>{"solvability_check", &config.solvability},
+          {"ground_truth", &config.groundTruth}}) {
+      if (maker->params.empty()) continue;
+      config::BenchmarkConfig own = config;
+      own.plannerParams = {{maker->planner, maker->params}};
+      if (auto s = planning::validatePlannerParams(own, ctx->si); !s) {
+        const std::string from = ": planner_params." + maker->planner + ".";
+        for (std::string d : s.error().details) {
+          if (auto at = d.find(from); at != std::string::npos)
+            d.replace(at, from.size(), ": " + key + ".params.");
+          errors.push_back(d);
+        }
+      }
     }
     for (const std::string& name : config.selectedPlanners) {
       auto planner = planning::makePlanner(name, ctx->si, config);
@@ -395,6 +523,8 @@ class ExperimentRunner {
     std::function<Status(RunRecord&&, std::deque<Task>&)> done;
     std::string cores;  // the cores its child was pinned to ("0,1"; empty: not pinned)
   };
+  [[nodiscard]] Result<std::string> identityDifference(
+      const std::vector<std::pair<std::string, std::string>>& identity);
   [[nodiscard]] ExperimentRow experimentRow(const std::string& spaceName) const;
   // Runs the tasks, up to jobs_ slots at once (each child on its own cores), in queue order.
   Status execute(std::deque<Task> queue);
@@ -429,13 +559,35 @@ class ExperimentRunner {
   std::vector<int> cpus_;  // the cores the slots take, one per slot
 };
 
-// Reproducibility: the resolved config goes with the results; a resumed run must match it.
+// Reproducibility: the resolved config goes with the results, and a database continues only the
+// experiment it was started with: the same meaning (settings, map content, checker), whatever the
+// spelling of the paths that led to it.
 Status ExperimentRunner::checkAndRecordMeta() {
+  auto fingerprint = fileFingerprint(map_.source());
+  if (!fingerprint) return fingerprint.error();
+  const std::vector<std::pair<std::string, std::string>> identity = {
+      {"experiment", meaningYaml(config_)},
+      {"map_hash", fingerprint->hash},
+      {"map_size", std::to_string(fingerprint->size)},
+      {"collision_checker", std::string(checker_.name())}};
   auto stored = store_.meta("config_yaml");
   if (!stored) return stored.error();
-  if (stored.value() && *stored.value() != resolved_) {
-    return Error{store_.path().string() + ": this database was started with a different configuration; " +
-                 "resume it with the same config (see its vb_meta.config_yaml) or write to a new --out"};
+  auto runs = store_.runCount();
+  if (!runs) return runs.error();
+  if (stored.value()) {
+    auto difference = identityDifference(identity);
+    if (!difference) return difference.error();
+    if (!difference->empty()) {
+      if (runs.value() > 0) {
+        return Error{store_.path().string() + ": this database holds another experiment (" + *difference +
+                     "); run it with the config it was started with (vb_meta.config_yaml), write to a new "
+                     "--out, or --force to delete its " +
+                     std::to_string(runs.value()) + " runs and start over"};
+      }
+      // No run is stored: nothing is lost by starting the corrected experiment here.
+      if (auto s = store_.clearExperiment(); !s) return s.error();
+      stored.value().reset();
+    }
   }
   const std::string shard = options_.shard.count > 0 ? std::to_string(options_.shard.index) + "/" +
                                                            std::to_string(options_.shard.count)
@@ -451,28 +603,59 @@ Status ExperimentRunner::checkAndRecordMeta() {
     // What merge joins: problem parts (--problems-only) or trial parts.
     if (auto s = store_.setMeta("role", options_.problemsOnly ? "problems" : "trials"); !s) return s.error();
   }
-  if (!options_.resume) {
-    auto count = store_.runCount();
-    if (!count) return count.error();
-    if (count.value() > 0) {
-      return Error{store_.path().string() + ": the database already holds " + std::to_string(count.value()) +
-                   " runs; pass --resume to continue it, --force to start over, or choose another --out"};
-    }
+  if (!options_.resume && runs.value() > 0) {
+    return Error{store_.path().string() + ": the database already holds " + std::to_string(runs.value()) +
+                 " runs; pass --resume to continue it, --force to start over, or choose another --out"};
   }
   if (stored.value()) return {};
-  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
-           {"config_yaml", resolved_},
-           {"voxbench_version", VOXBENCH_VERSION},
-           {"ompl_version", omplVersion()},
-           {"hostname", hostName()},
-           {"cpuinfo", cpuInfo()},
-           {"started", nowIso()},
-           {"map", map_.source().string()},
-           {"collision_checker", std::string(checker_.name())},
-           {"isolation", config_.isolation == config::Isolation::Process ? "process" : "none"}}) {
+  std::vector<std::pair<std::string, std::string>> meta = {
+      {"config_yaml", resolved_},
+      {"voxbench_version", VOXBENCH_VERSION},
+      {"ompl_version", omplVersion()},
+      {"hostname", hostName()},
+      {"cpuinfo", cpuInfo()},
+      {"started", nowIso()},
+      {"map", map_.source().string()},
+      {"map_repair", map_.stats().innerRepaired ? "update_inner_occupancy" : "none"},
+      {"isolation", config_.isolation == config::Isolation::Process ? "process" : "none"}};
+  meta.insert(meta.end(), identity.begin(), identity.end());
+  for (const auto& [k, v] : meta) {
     if (auto s = store_.setMeta(k, v); !s) return s.error();
   }
   return {};
+}
+
+// "" when the stored identity matches `identity`; otherwise what differs, for the user.
+Result<std::string> ExperimentRunner::identityDifference(
+    const std::vector<std::pair<std::string, std::string>>& identity) {
+  std::vector<std::string> differences;
+  for (const auto& [key, now] : identity) {
+    auto was = store_.meta(key);
+    if (!was) return was.error();
+    if (!was.value()) {
+      // A database from before this key existed: its config_yaml is all there is to compare.
+      if (key != "experiment") continue;
+      auto yaml = store_.meta("config_yaml");
+      if (!yaml) return yaml.error();
+      if (yaml.value() && *yaml.value() != resolved_) differences.push_back("its configuration differs");
+      continue;
+    }
+    if (*was.value() == now) continue;
+    if (key == "experiment") {
+      differences.push_back(describeYamlDifference(*was.value(), now));
+    } else if (key == "map_hash") {
+      auto size = store_.meta("map_size");
+      differences.push_back("the map " + map_.source().string() +
+                            ": content changed since this database was started (hash " + *was.value() + ", " +
+                            (size && size.value() ? *size.value() : std::string("?")) + " bytes; now hash " +
+                            now + ")");
+    } else if (key == "collision_checker") {
+      differences.push_back("collision_checker: " + *was.value() + " in the database, " + now + " now");
+    }
+  }
+  std::string out;
+  for (const auto& d : differences) out += (out.empty() ? "" : "; ") + d;
+  return out;
 }
 
 Status ExperimentRunner::registerPlanners() {
@@ -555,12 +738,15 @@ Status ExperimentRunner::execute(std::deque<Task> queue) {
   int nextId = 0;
   auto freeSlots = [&] { return static_cast<int>(std::count(slotOwner.begin(), slotOwner.end(), -1)); };
   while (!queue.empty() || !running.empty()) {
+    if (stopRequested()) return Error{kStopped};  // the pool kills the running children
     // Start what fits, in queue order (a wide task waits for its slots).
     while (!queue.empty() && freeSlots() >= std::min(queue.front().slots, jobs_)) {
       Task task = std::move(queue.front());
       queue.pop_front();
       if (config_.isolation == config::Isolation::None) {
-        if (auto s = task.done(executeTrial(task.spec), queue); !s) return s;
+        RunRecord rec = executeTrial(task.spec);
+        if (stopRequested()) return Error{kStopped};  // a killed run is not a result
+        if (auto s = task.done(std::move(rec), queue); !s) return s;
         continue;
       }
       const int id = nextId++;
@@ -591,6 +777,7 @@ Status ExperimentRunner::execute(std::deque<Task> queue) {
     }
     if (running.empty()) continue;
     auto [id, outcome] = pool.next();
+    if (outcome.kind == ChildOutcome::Kind::Stopped || stopRequested()) return Error{kStopped};
     Task task = std::move(running.at(id));
     running.erase(id);
     std::replace(slotOwner.begin(), slotOwner.end(), id, -1);
@@ -611,6 +798,7 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     int attempt = -1;
     std::pair<core::Pose, core::Pose> candidate{};
     RunRecord solvability;
+    int gtRetry = 0;  // ground-truth runs crashed so far for this candidate
     std::string lastReason;
   };
   std::vector<std::unique_ptr<Search>> searches;
@@ -660,6 +848,7 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
   // The next candidate's solvability task, or the error that no candidate is left.
   std::function<Status(Search&, std::deque<Task>&)> nextCandidate;
   std::function<Status(Search&, RunRecord&&, std::deque<Task>&)> onSolvability, onGroundTruth;
+  std::function<Status(Search&, std::deque<Task>&)> groundTruthTask;
   nextCandidate = [&](Search& sp, std::deque<Task>& queue) -> Status {
     const int pi = sp.index;
     if (++sp.attempt >= config_.maxProblemAttempts) {
@@ -678,6 +867,7 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     task.spec.runIndex = -1;
     task.spec.planner = config_.solvability.planner;
     task.spec.timeLimit = config_.solvability.time;
+    task.spec.problemMakerParams = &config_.solvability.params;
     task.spec.seed = core::deriveSeed(sp.seed, {static_cast<std::uint64_t>(sp.attempt), 1}) & kSeedMask;
     task.slots = trialSlots(config_, task.spec.planner, jobs_);
     task.done = [&sp, &onSolvability](RunRecord&& r, std::deque<Task>& q) {
@@ -696,12 +886,21 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
       return nextCandidate(sp, queue);
     }
     sp.solvability = std::move(solv);
+    sp.gtRetry = 0;
+    return groundTruthTask(sp, queue);
+  };
+  // The ground-truth run of the accepted candidate; a crashed one runs again with a derived seed.
+  groundTruthTask = [&](Search& sp, std::deque<Task>& queue) -> Status {
     Task task;
     task.spec = trialSpec(space, sp.candidate.first, sp.candidate.second, sp.index);
     task.spec.runIndex = -2;
     task.spec.planner = config_.groundTruth.planner;
     task.spec.timeLimit = config_.groundTruth.time;
-    task.spec.seed = core::deriveSeed(sp.seed, {static_cast<std::uint64_t>(sp.attempt), 2}) & kSeedMask;
+    task.spec.problemMakerParams = &config_.groundTruth.params;
+    const auto attempt = static_cast<std::uint64_t>(sp.attempt);
+    task.spec.seed = (sp.gtRetry == 0 ? core::deriveSeed(sp.seed, {attempt, 2})
+                                      : core::deriveSeed(sp.seed, {attempt, 2, static_cast<std::uint64_t>(sp.gtRetry)})) &
+                     kSeedMask;
     task.slots = trialSlots(config_, task.spec.planner, jobs_);
     task.done = [&sp, &onGroundTruth](RunRecord&& r, std::deque<Task>& q) {
       return onGroundTruth(sp, std::move(r), q);
@@ -710,17 +909,31 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     queue.push_front(std::move(task));
     return {};
   };
-  onGroundTruth = [&](Search& sp, RunRecord&& gt, std::deque<Task>&) -> Status {
+  onGroundTruth = [&](Search& sp, RunRecord&& gt, std::deque<Task>& queue) -> Status {
     const RunRecord& solv = sp.solvability;
+    if (gt.status != RunStatus::ExactSolution) {
+      sp.lastReason = "ground truth (" + config_.groundTruth.planner + ", seed " + std::to_string(gt.seed) +
+                      ") ended with " + std::string(statusName(gt.status)) +
+                      (gt.failure.empty() ? "" : " (" + gt.failure + ")");
+      if (auto s = store_.insertRejected(spaceStr, sp.index, sp.attempt, sp.lastReason); !s) return s.error();
+      // A crashed ground truth is run again with a derived seed, a bounded number of times.
+      if (gt.status == RunStatus::Crash && sp.gtRetry < kGroundTruthRetries) {
+        ++sp.gtRetry;
+        return groundTruthTask(sp, queue);
+      }
+    }
     // The better of the two exact solutions is the ground truth.
     const bool gtBest = gt.status == RunStatus::ExactSolution && gt.metricLength <= solv.metricLength;
     const RunRecord& best = gtBest ? gt : solv;
-    if (gt.status != RunStatus::ExactSolution) {
-      sp.lastReason = "ground truth (" + config_.groundTruth.planner + ") ended with " +
-                      std::string(statusName(gt.status)) +
-                      (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
-                      "; the solvability path serves instead";
-      if (auto s = store_.insertRejected(spaceStr, sp.index, sp.attempt, sp.lastReason); !s) return s.error();
+    const bool degraded = gt.status != RunStatus::ExactSolution;
+    if (degraded) {
+      progress_->message("warning: " + spaceStr + " problem " + std::to_string(sp.index) + ": ground truth " +
+                         config_.groundTruth.planner + " ended with " + std::string(statusName(gt.status)) +
+                         (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
+                         (gt.status == RunStatus::Crash
+                              ? " on " + std::to_string(sp.gtRetry + 1) + " seeds"
+                              : std::string()) +
+                         "; reference degraded to the " + config_.solvability.planner + " solvability path");
     }
     Problem problem;
     problem.space = spaceStr;
@@ -736,6 +949,7 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     problem.gtMetricLength = best.metricLength;
     problem.gtSmoothness = best.smoothness;
     problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
+    problem.gtDegraded = degraded;
     made.emplace(sp.index, std::move(problem));
     return storeReady();
   };

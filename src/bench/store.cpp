@@ -138,6 +138,8 @@ const std::vector<ProblemColumn>& problemColumns() {
          auto path = posesFromJson(q.text(c));
          if (path) p.gtPath = std::move(path.value());
        }},
+      {"gt_degraded", "INTEGER", [](Stmt& q, int i, const Problem& p) { q.bindInt(i, p.gtDegraded ? 1 : 0); },
+       [](Stmt& q, int c, Problem& p) { p.gtDegraded = q.integer(c) != 0; }},
   };
   return kColumns;
 }
@@ -150,9 +152,11 @@ std::string problemsTableSql() {
   return sql + ", UNIQUE (space, idx));";
 }
 
-std::string problemSelectSql() {
+// `present` says whether a column exists: a database from before a column reads it as NULL.
+template <typename Present>
+std::string problemSelectSql(Present present) {
   std::string sql = "SELECT id";
-  for (const ProblemColumn& c : problemColumns()) sql += ", " + c.name;
+  for (const ProblemColumn& c : problemColumns()) sql += ", " + (present(c.name) ? c.name : "NULL");
   return sql + " FROM vb_problems";
 }
 
@@ -170,7 +174,7 @@ std::string runsTableSql() {
       "plannerid INTEGER";
   for (const RunColumn& c : runColumns()) sql += ", " + c.column() + " " + c.type;
   sql +=
-      ", seed INTEGER, vb_problem_id INTEGER, failure TEXT, cores TEXT"
+      ", seed INTEGER, vb_problem_id INTEGER, failure TEXT, vb_stderr TEXT, cores TEXT"
       ", FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE"
       ", FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
       "CREATE UNIQUE INDEX IF NOT EXISTS vb_runs_key ON runs (experimentid, plannerid, problem, run);"
@@ -227,11 +231,47 @@ core::Result<ResultStore> ResultStore::open(const std::filesystem::path& path) {
   }
   ResultStore store(db, path);
   sqlite3_busy_timeout(db, 5000);
+  // A non-empty database voxbench did not create is refused before anything is written to it.
+  {
+    Stmt q(db,
+           "SELECT group_concat(name, ', '), max(name = 'vb_meta') FROM sqlite_master WHERE type = 'table'");
+    if (q.ok() && q.step() == SQLITE_ROW && !q.text(0).empty() && q.integer(1) == 0) {
+      return core::Error{path.string() + ": a SQLite database that voxbench did not create (tables: " +
+                         q.text(0) + "); refusing to add tables to it: choose another --out"};
+    }
+  }
   if (auto s = store.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;"); !s) {
     return core::Error{path.string() + ": not a usable SQLite database (" + s.error().message + ")"};
   }
   if (auto s = store.createSchema(); !s) return s.error();
   return store;
+}
+
+core::Status ResultStore::makeSelfContained() {
+  // Every committed page into the main file, then rollback-journal mode: no -wal or -shm file
+  // is needed to open it, also from a read-only folder.
+  if (auto s = exec("PRAGMA wal_checkpoint(TRUNCATE); PRAGMA journal_mode=DELETE;"); !s) {
+    return core::Error{path_.string() +
+                       ": cannot checkpoint the database into one file: " + s.error().message};
+  }
+  return {};
+}
+
+core::Status ResultStore::snapshotTo(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec)) {
+    return core::Error{file.string() + ": exists already; choose a new file for the snapshot"};
+  }
+  Stmt q(db_, "VACUUM INTO ?");
+  q.bind(1, file.string());
+  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write the snapshot " + file.string());
+  sqlite3* out = nullptr;
+  const bool ok = sqlite3_open_v2(file.c_str(), &out, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK &&
+                  sqlite3_exec(out, "PRAGMA journal_mode=DELETE;", nullptr, nullptr, nullptr) == SQLITE_OK;
+  const std::string msg = out ? sqlite3_errmsg(out) : "out of memory";
+  sqlite3_close(out);
+  if (!ok) return core::Error{file.string() + ": cannot set the snapshot's journal mode: " + msg};
+  return {};
 }
 
 core::Result<ResultStore> ResultStore::openReadOnly(const std::filesystem::path& path) {
@@ -264,6 +304,21 @@ core::Status ResultStore::createSchema() {
                                       std::pair<const char*, const char*>{"runs", "cores"}}) {
     if (hasColumn(table, column)) continue;
     if (auto s = exec(std::string("ALTER TABLE ") + table + " ADD COLUMN " + column + " TEXT;"); !s) {
+      (void)exec("ROLLBACK;");
+      return s.error();
+    }
+  }
+  // Databases from before a vb_problems column get it (NULL for their problems).
+  for (const ProblemColumn& c : problemColumns()) {
+    if (hasColumn("vb_problems", c.name)) continue;
+    if (auto s = exec("ALTER TABLE vb_problems ADD COLUMN " + c.name + " " + c.type + ";"); !s) {
+      (void)exec("ROLLBACK;");
+      return s.error();
+    }
+  }
+  // Databases from before runs.vb_stderr get the column (empty for their runs).
+  if (!hasColumn("runs", "vb_stderr")) {
+    if (auto s = exec("ALTER TABLE runs ADD COLUMN vb_stderr TEXT;"); !s) {
       (void)exec("ROLLBACK;");
       return s.error();
     }
@@ -309,27 +364,51 @@ core::Status ResultStore::setMeta(const std::string& key, const std::string& val
 }
 
 core::Result<std::int64_t> ResultStore::ensureExperiment(const ExperimentRow& row) {
+  // The check and the insert in one write transaction: two writers cannot both insert.
+  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
+  auto fail = [this](const std::string& what) -> core::Error {
+    core::Error e = sqlError(what);
+    (void)exec("ROLLBACK;");
+    return e;
+  };
+  std::int64_t id = 0;
   {
     Stmt q(db_, "SELECT id FROM experiments WHERE name = ?");
+    if (!q.ok()) return fail("cannot read experiments");
     q.bind(1, row.name);
-    if (q.ok() && q.step() == SQLITE_ROW) return q.integer(0);
+    if (q.step() == SQLITE_ROW) id = q.integer(0);
   }
-  Stmt q(db_,
-         "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname, "
-         "cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-  q.bind(1, row.name);
-  q.bind(2, row.totalTime);
-  q.bind(3, row.timeLimit);
-  q.bind(4, row.memoryLimit);
-  q.bindInt(5, row.runCount);
-  q.bind(6, row.version);
-  q.bind(7, row.hostname);
-  q.bind(8, row.cpuinfo);
-  q.bind(9, row.date);
-  q.bind(10, row.seed);
-  q.bind(11, row.setup);
-  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write experiments");
-  return static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  if (id == 0) {
+    Stmt q(db_,
+           "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname, "
+           "cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+    q.bind(1, row.name);
+    q.bind(2, row.totalTime);
+    q.bind(3, row.timeLimit);
+    q.bind(4, row.memoryLimit);
+    q.bindInt(5, row.runCount);
+    q.bind(6, row.version);
+    q.bind(7, row.hostname);
+    q.bind(8, row.cpuinfo);
+    q.bind(9, row.date);
+    q.bind(10, row.seed);
+    q.bind(11, row.setup);
+    if (!q.ok() || q.step() != SQLITE_DONE) return fail("cannot write experiments");
+    id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  }
+  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit experiments");
+  return id;
+}
+
+core::Status ResultStore::clearExperiment() {
+  if (auto s = exec("BEGIN IMMEDIATE; DELETE FROM progress; DELETE FROM vb_paths; DELETE FROM runs; "
+                    "DELETE FROM vb_problems; DELETE FROM vb_rejected; DELETE FROM plannerConfigs; "
+                    "DELETE FROM experiments; DELETE FROM vb_meta; COMMIT;");
+      !s) {
+    (void)exec("ROLLBACK;");
+    return s.error();
+  }
+  return {};
 }
 
 core::Status ResultStore::setExperimentTotalTime(std::int64_t experimentId, double seconds) {
@@ -341,17 +420,29 @@ core::Status ResultStore::setExperimentTotalTime(std::int64_t experimentId, doub
 }
 
 core::Result<std::int64_t> ResultStore::ensurePlanner(const std::string& name, const std::string& settings) {
+  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
+  auto fail = [this](const std::string& what) -> core::Error {
+    core::Error e = sqlError(what);
+    (void)exec("ROLLBACK;");
+    return e;
+  };
+  std::int64_t id = 0;
   {
     Stmt q(db_, "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?");
+    if (!q.ok()) return fail("cannot read plannerConfigs");
     q.bind(1, name);
     q.bind(2, settings);
-    if (q.ok() && q.step() == SQLITE_ROW) return q.integer(0);
+    if (q.step() == SQLITE_ROW) id = q.integer(0);
   }
-  Stmt q(db_, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
-  q.bind(1, name);
-  q.bind(2, settings);
-  if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write plannerConfigs");
-  return static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  if (id == 0) {
+    Stmt q(db_, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
+    q.bind(1, name);
+    q.bind(2, settings);
+    if (!q.ok() || q.step() != SQLITE_DONE) return fail("cannot write plannerConfigs");
+    id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
+  }
+  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit plannerConfigs");
+  return id;
 }
 
 core::Result<std::int64_t> ResultStore::insertProblem(std::int64_t experimentId, Problem& p) {
@@ -389,7 +480,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     sql += ", " + c.column();
     values += ",?";
   }
-  sql += ", seed, vb_problem_id, failure, cores) VALUES (" + values + ",?,?,?,?)";
+  sql += ", seed, vb_problem_id, failure, vb_stderr, cores) VALUES (" + values + ",?,?,?,?,?)";
   if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
   auto fail = [this](const std::string& what) -> core::Error {
     core::Error e = sqlError(what);
@@ -407,6 +498,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     q.bindInt(i++, static_cast<std::int64_t>(run.seed));
     q.bindInt(i++, problemId);
     q.bind(i++, run.failure);
+    q.bind(i++, run.stderrText);
     q.bind(i++, run.cores);
     if (q.step() != SQLITE_DONE) return fail("cannot write runs");
     runId = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
@@ -466,7 +558,8 @@ core::Result<std::vector<PlannerRow>> ResultStore::planners() {
 }
 
 core::Result<std::optional<Problem>> ResultStore::findProblem(const std::string& space, int index) {
-  Stmt q(db_, problemSelectSql() + " WHERE space = ? AND idx = ?");
+  Stmt q(db_, problemSelectSql([this](const std::string& c) { return hasColumn("vb_problems", c); }) +
+                  " WHERE space = ? AND idx = ?");
   if (!q.ok()) return sqlError("cannot read vb_problems");
   q.bind(1, space);
   q.bindInt(2, index);
@@ -475,7 +568,8 @@ core::Result<std::optional<Problem>> ResultStore::findProblem(const std::string&
 }
 
 core::Result<std::vector<Problem>> ResultStore::problems() {
-  Stmt q(db_, problemSelectSql() + " ORDER BY id");
+  Stmt q(db_, problemSelectSql([this](const std::string& c) { return hasColumn("vb_problems", c); }) +
+                  " ORDER BY id");
   if (!q.ok()) return sqlError("cannot read vb_problems");
   std::vector<Problem> out;
   while (q.step() == SQLITE_ROW) out.push_back(readProblem(q));
@@ -510,8 +604,9 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
   const auto& cols = runColumns();
   // Databases written before runs.cores existed (opened read-only) have no cores.
   std::string sql =
-      std::string("SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, ") +
-      (hasColumn("runs", "cores") ? "r.cores" : "''") + ", p.name, e.name";
+      "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name, " +
+      std::string(hasColumn("runs", "vb_stderr") ? "r.vb_stderr" : "''") +  // older databases have none
+      std::string(hasColumn("runs", "cores") ? ", r.cores" : ", ''");
   for (const RunColumn& c : cols) sql += ", r." + c.column();
   sql +=
       " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
@@ -530,10 +625,11 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
     s.problemId = q.integer(3);
     s.record.seed = static_cast<std::uint64_t>(q.integer(4));
     s.record.failure = q.text(5);
-    s.record.cores = q.text(6);
-    s.record.planner = q.text(7);
-    s.record.space = q.text(8);
-    int c = 9;
+    s.record.planner = q.text(6);
+    s.record.space = q.text(7);
+    s.record.stderrText = q.text(8);
+    s.record.cores = q.text(9);
+    int c = 10;
     for (const RunColumn& col : cols) col.set(s.record, q.optReal(c++));
     byId[s.id] = out.size();
     out.push_back(std::move(s));

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <system_error>
 
@@ -57,6 +58,8 @@ const std::vector<std::string_view> kTopLevelKeys = {"planner_timeout",
                                                      "isolation_grace",
                                                      "max_problem_attempts",
                                                      "max_sample_attempts",
+                                                     "map_repair",
+                                                     "allow_outside_map",
                                                      "ground_model",
                                                      "terrain"};
 
@@ -135,10 +138,14 @@ class ConfigReader {
   void read(const YAML::Node& root, BenchmarkConfig& c) {
     MapReader top(root, "", 1, diag_);
 
-    number(top, "planner_timeout", c.plannerTimeout, positive, kPositiveSeconds);
-    integer(top, "interpolation_parameter", c.interpolationParameter, 2, "an integer >= 2");
-    number(top, "octomap_voxel_size", c.octomapVoxelSize, nonNegative,
-           "a non-negative number of metres (0 = the map's resolution)");
+    number(
+        top, "planner_timeout", c.plannerTimeout, [](double v) { return v > 0 && v <= 86400; },
+        "a positive number of seconds, at most 86400 (one day)");
+    integer(top, "interpolation_parameter", c.interpolationParameter, 2, "an integer from 2 to 100000",
+            100000);
+    number(
+        top, "octomap_voxel_size", c.octomapVoxelSize, [](double v) { return v >= 0 && v <= 100; },
+        "a number of metres from 0 (the map's resolution) to 100");
     readSpaces(top, c);
     readPlanners(top, c);
     number(top, "min_turning_radius", c.minTurningRadius, positive, kPositiveMetres);
@@ -146,9 +153,11 @@ class ConfigReader {
     readBody(top, c);
     number(top, "goal_tolerance", c.goalTolerance, nonNegative, kNonNegativeMetres);
     number(top, "min_euclidean_dist_start_to_goal", c.minStartGoalDistance, nonNegative, kNonNegativeMetres);
-    integer(top, "epochs", c.epochs, 1, kIntAtLeastOne);
-    integer(top, "batch_size", c.batchSize, 1, kIntAtLeastOne);
-    number(top, "max_memory", c.maxMemoryMb, positive, "a positive number of megabytes");
+    integer(top, "epochs", c.epochs, 1, "an integer from 1 to 100000", 100000);
+    integer(top, "batch_size", c.batchSize, 1, "an integer from 1 to 100000", 100000);
+    number(
+        top, "max_memory", c.maxMemoryMb, [](double v) { return v >= 64 && v <= 1048576; },
+        "a number of megabytes from 64 to 1048576 (1 TiB): the memory each run may add");
     c.resultsOutputFile = resolvePath(base_, c.resultsOutputFile.string());
     if (auto e = top.take("results_output_file")) {
       if (auto s = detail::readString(diag_, *e, "a file path")) {
@@ -175,6 +184,10 @@ class ConfigReader {
     number(top, "isolation_grace", c.killGrace, nonNegative, kNonNegativeSeconds);
     integer(top, "max_problem_attempts", c.maxProblemAttempts, 1, kIntAtLeastOne);
     integer(top, "max_sample_attempts", c.maxSampleAttempts, 1, kIntAtLeastOne);
+    choice(top, "map_repair", {"none", "update_inner_occupancy"},
+           [&](const std::string& v) { c.repairInnerNodes = v == "update_inner_occupancy"; });
+    choice(top, "allow_outside_map", {"true", "false"},
+           [&](const std::string& v) { c.allowOutsideMap = v == "true"; });
     choice(top, "ground_model", {"fixed_z", "terrain"}, [&](const std::string& v) {
       c.groundModel = v == "terrain" ? GroundModel::Terrain : GroundModel::FixedZ;
     });
@@ -191,9 +204,16 @@ class ConfigReader {
     }
   }
 
-  void integer(MapReader& m, std::string_view key, int& out, int minimum, std::string_view expected) {
+  void integer(MapReader& m, std::string_view key, int& out, int minimum, std::string_view expected,
+               int maximum = std::numeric_limits<int>::max()) {
     if (auto e = m.take(key)) {
-      if (auto v = detail::readInt(diag_, *e, minimum, expected)) out = *v;
+      if (auto v = detail::readInt(diag_, *e, minimum, expected)) {
+        if (*v <= maximum) {
+          out = *v;
+        } else {
+          detail::reportExpected(diag_, *e, expected);
+        }
+      }
     }
   }
 
@@ -364,13 +384,16 @@ class ConfigReader {
     for (std::size_t i = 0; i < kBoundKeys.size(); i += 2) {
       const BoundKey& lo = kBoundKeys[i];
       const BoundKey& hi = kBoundKeys[i + 1];
-      if (b.*lo.field > b.*hi.field) {
+      // x and y must span an area: OMPL's motion checks need a positive extent.
+      const bool strict = lo.name == "minx" || lo.name == "miny";
+      if (b.*lo.field > b.*hi.field || (strict && b.*lo.field == b.*hi.field)) {
         const Entry& el = *entries[i];
         const Entry& eh = *entries[i + 1];
+        const char* op = b.*lo.field == b.*hi.field ? " == " : " > ";
         diag_.add(el.line, el.path,
-                  "expected " + std::string(lo.name) + " <= " + std::string(hi.name) + ", got " +
-                      std::string(lo.name) + " " + el.value.Scalar() + " > " + std::string(hi.name) + " " +
-                      eh.value.Scalar() + " (line " + std::to_string(eh.line) + ")");
+                  "expected " + std::string(lo.name) + (strict ? " < " : " <= ") + std::string(hi.name) +
+                      ", got " + std::string(lo.name) + " " + el.value.Scalar() + op + std::string(hi.name) +
+                      " " + eh.value.Scalar() + " (line " + std::to_string(eh.line) + ")");
         ordered = false;
       }
     }
@@ -394,7 +417,9 @@ class ConfigReader {
       if (!sub) {
         missing(e->line, m.childPath(names[i]), kPositiveMetres);
         ok = false;
-      } else if (auto v = detail::readDouble(diag_, *sub, positive, kPositiveMetres)) {
+      } else if (auto v = detail::readDouble(
+                     diag_, *sub, [](double d) { return d > 0 && d <= 100; },
+                     "a positive number of metres, at most 100 (a ground robot's box)")) {
         body.*fields[i] = *v;
       } else {
         ok = false;
@@ -424,9 +449,9 @@ class ConfigReader {
   void plannerTime(MapReader& top, std::string_view key, PlannerTime& out) {
     auto e = top.take(key);
     if (!e) return;
-    const std::vector<std::string_view> names = {"planner", "time"};
+    const std::vector<std::string_view> names = {"planner", "time", "params"};
     if (!e->value.IsMap()) {
-      detail::reportExpected(diag_, *e, "a map with planner and time (s)");
+      detail::reportExpected(diag_, *e, "a map with planner, time (s) and optionally params");
       return;
     }
     MapReader m(e->value, e->path, e->line, diag_);
@@ -434,6 +459,14 @@ class ConfigReader {
       if (auto name = plannerName(p->line, p->path, p->value)) out.planner = *name;
     }
     number(m, "time", out.time, positive, kPositiveSeconds);
+    if (auto p = m.take("params")) {
+      if (!p->value.IsMap()) {
+        detail::reportExpected(diag_, *p, "a map of parameter: value");
+      } else {
+        MapReader params(p->value, p->path, p->line, diag_);
+        out.params = readOverrides(params);
+      }
+    }
     m.finish(names, true);
   }
 
@@ -464,14 +497,18 @@ class ConfigReader {
         continue;
       }
       MapReader params(p.value, p.path, p.line, diag_);
-      std::vector<ParamOverride> overrides;
-      for (const Entry& param : params.takeAll()) {
-        if (auto v = detail::readString(diag_, param, "a scalar parameter value")) {
-          overrides.push_back({param.key, *v, param.line});
-        }
-      }
-      c.plannerParams[*canonical] = std::move(overrides);
+      c.plannerParams[*canonical] = readOverrides(params);
     }
+  }
+
+  std::vector<ParamOverride> readOverrides(MapReader& params) {
+    std::vector<ParamOverride> overrides;
+    for (const Entry& param : params.takeAll()) {
+      if (auto v = detail::readString(diag_, param, "a scalar parameter value")) {
+        overrides.push_back({param.key, *v, param.line});
+      }
+    }
+    return overrides;
   }
 
   void readMapFile(MapReader& top, BenchmarkConfig& c) {
@@ -520,6 +557,9 @@ void emitPlannerTime(YAML::Emitter& out, std::string_view key, const PlannerTime
   out << YAML::Key << std::string(key) << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "planner" << YAML::Value << t.planner;
   emitNumber(out, "time", t.time);
+  out << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
+  for (const auto& p : t.params) out << YAML::Key << p.name << YAML::Value << p.value;
+  out << YAML::EndMap;
   out << YAML::EndMap;
 }
 
@@ -547,11 +587,59 @@ std::optional<SpaceType> parseSpaceName(std::string_view name) {
   return std::nullopt;
 }
 
+// The line (1-based) of a ',' that starts a token outside any [list] or {map}, or 0. yaml-cpp
+// 0.7 loops allocating memory on such text (found by tests/fuzz: ",", " ,", "- a\n,"), so it is
+// refused before yaml-cpp reads it.
+int strayComma(std::string_view text) {
+  int line = 1, depth = 0;
+  char quote = 0;
+  bool comment = false, tokenStart = true;  // at a line's start, or after '-', '?' or ':' and spaces
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      tokenStart = true;
+      if (quote == '\'') quote = 0;  // a broken single-quoted scalar: yaml-cpp reports it
+      continue;
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (c == quote && (quote == '\'' || i == 0 || text[i - 1] != '\\')) quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
+      comment = true;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+      tokenStart = false;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+      tokenStart = false;
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+      tokenStart = false;
+    } else if (c == ',' && depth == 0 && tokenStart) {
+      return line;
+    } else if (c == '-' || c == '?' || c == ':') {
+      tokenStart = true;
+    } else if (c != ' ' && c != '\t' && c != '\r') {
+      tokenStart = false;
+    }
+  }
+  return 0;
+}
+
 core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::string& sourceName,
                                           const std::filesystem::path& baseDir, ParseOptions options) {
   Diagnostics diag(sourceName);
   BenchmarkConfig config;
   try {
+    if (const int line = strayComma(yamlText); line > 0) {
+      YAML::Mark mark;
+      mark.line = line - 1;
+      throw YAML::ParserException(mark, "a ',' outside a [list] or {map}");
+    }
     const std::vector<YAML::Node> docs = YAML::LoadAll(std::string(yamlText));
     const YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
     if (docs.size() > 1) {
@@ -653,6 +741,9 @@ std::string toYaml(const BenchmarkConfig& c) {
   emitNumber(out, "isolation_grace", c.killGrace);
   out << YAML::Key << "max_problem_attempts" << YAML::Value << c.maxProblemAttempts;
   out << YAML::Key << "max_sample_attempts" << YAML::Value << c.maxSampleAttempts;
+  out << YAML::Key << "map_repair" << YAML::Value
+      << std::string(c.repairInnerNodes ? "update_inner_occupancy" : "none");
+  out << YAML::Key << "allow_outside_map" << YAML::Value << c.allowOutsideMap;
   out << YAML::Key << "ground_model" << YAML::Value
       << std::string(c.groundModel == GroundModel::Terrain ? "terrain" : "fixed_z");
   out << YAML::Key << "terrain" << YAML::Value << YAML::BeginMap;
@@ -671,6 +762,9 @@ bool sameSettings(const BenchmarkConfig& a, const BenchmarkConfig& b) {
     c.sourceFile.clear();
     for (auto& [planner, params] : c.plannerParams) {
       for (auto& p : params) p.line = 0;
+    }
+    for (PlannerTime* t : {&c.solvability, &c.groundTruth}) {
+      for (auto& p : t->params) p.line = 0;
     }
     return c;
   };

@@ -1,5 +1,10 @@
 voxbench_add_test(test_cli SOURCES cli_test.cpp LIBS voxbench_octomap)
 add_dependencies(test_cli voxbench)
+voxbench_add_test(test_safety SOURCES safety_test.cpp LIBS voxbench_bench voxbench_octomap SQLite::SQLite3)
+add_dependencies(test_safety voxbench)
+if(TARGET voxbench_render)
+  target_compile_definitions(test_safety PRIVATE VOXBENCH_WITH_RENDER)
+endif()
 voxbench_add_test(test_world_cli SOURCES world_cli_test.cpp LIBS voxbench_octomap)
 add_dependencies(test_world_cli voxbench)
 

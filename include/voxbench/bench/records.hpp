@@ -57,6 +57,9 @@ struct Problem {
   double gtMetricLength = 0.0;  // metres: the basis of the normalized length
   double gtSmoothness = 0.0;
   std::vector<core::Pose> gtPath;
+  /// The ground-truth run failed (crashed on every retry, or found no exact solution): the
+  /// reference is the solvability path, and normalized lengths against it are weaker.
+  bool gtDegraded = false;
 };
 
 /// Everything measured in one run. NaN where a value does not apply (no solution).
@@ -88,8 +91,9 @@ struct RunRecord {
   long long graphMotions = -1;
   long long iterations = -1;  // from the planner's "iterations" progress property
   std::uint64_t collisionChecks = 0;
-  std::string failure;  // crash signal name, abort reason, error text
-  std::string cores;    // the CPUs the run's child was pinned to ("0,1"); empty when not pinned
+  std::string failure;     // one line: "SIGABRT: File.cpp:107 assertion", abort reason, error text
+  std::string stderrText;  // what the run's child wrote to stderr (runs.vb_stderr), bounded
+  std::string cores;       // the CPUs the run's child was pinned to ("0,1"); empty when not pinned
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
   /// The solution interpolated to interpolation_parameter states along the space's own motions
