@@ -898,9 +898,10 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     task.spec.timeLimit = config_.groundTruth.time;
     task.spec.problemMakerParams = &config_.groundTruth.params;
     const auto attempt = static_cast<std::uint64_t>(sp.attempt);
-    task.spec.seed = (sp.gtRetry == 0 ? core::deriveSeed(sp.seed, {attempt, 2})
-                                      : core::deriveSeed(sp.seed, {attempt, 2, static_cast<std::uint64_t>(sp.gtRetry)})) &
-                     kSeedMask;
+    task.spec.seed =
+        (sp.gtRetry == 0 ? core::deriveSeed(sp.seed, {attempt, 2})
+                         : core::deriveSeed(sp.seed, {attempt, 2, static_cast<std::uint64_t>(sp.gtRetry)})) &
+        kSeedMask;
     task.slots = trialSlots(config_, task.spec.planner, jobs_);
     task.done = [&sp, &onGroundTruth](RunRecord&& r, std::deque<Task>& q) {
       return onGroundTruth(sp, std::move(r), q);
@@ -930,9 +931,8 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
       progress_->message("warning: " + spaceStr + " problem " + std::to_string(sp.index) + ": ground truth " +
                          config_.groundTruth.planner + " ended with " + std::string(statusName(gt.status)) +
                          (gt.failure.empty() ? "" : " (" + gt.failure + ")") +
-                         (gt.status == RunStatus::Crash
-                              ? " on " + std::to_string(sp.gtRetry + 1) + " seeds"
-                              : std::string()) +
+                         (gt.status == RunStatus::Crash ? " on " + std::to_string(sp.gtRetry + 1) + " seeds"
+                                                        : std::string()) +
                          "; reference degraded to the " + config_.solvability.planner + " solvability path");
     }
     Problem problem;

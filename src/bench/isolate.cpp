@@ -312,7 +312,8 @@ ChildOutcome ChildPool::finish(Child& c, bool timedOut, bool stopped) {
     outcome.kind = ChildOutcome::Kind::Crash;
     outcome.signal = WTERMSIG(status);
     outcome.message = signalName(outcome.signal);
-    if (const std::string why = stderrSummary(outcome.stderrText); !why.empty()) outcome.message += ": " + why;
+    if (const std::string why = stderrSummary(outcome.stderrText); !why.empty())
+      outcome.message += ": " + why;
     return outcome;
   }
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
