@@ -1,7 +1,9 @@
 // `voxbench bench planning --config CONFIG [--keep DIR]`: the same problems planned with the FCL
 // checker and with the voxel checker; per state space and planner it prints what each reached
 // within planner_timeout (iterations, graph states), the exact-solution share and the median
-// normalized length, FCL and voxel side by side.
+// normalized length, FCL and voxel side by side; then what their motion validators did: the
+// step-by-step one with FCL, the fast one with the voxel checker (checks and time per motion), and
+// the iteration gain.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +26,7 @@ namespace {
 struct Figures {
   int runs = 0, exact = 0;
   std::vector<double> iterations, graphStates, normalized, checks;
+  std::vector<double> checksPerMotion, secondsPerMotion;
 };
 
 double median(std::vector<double> v) {
@@ -49,6 +52,10 @@ core::Result<Table> collect(bench::ResultStore& store) {
     if (r.graphStates >= 0) f.graphStates.push_back(static_cast<double>(r.graphStates));
     if (std::isfinite(r.normalizedLength)) f.normalized.push_back(r.normalizedLength);
     f.checks.push_back(static_cast<double>(r.collisionChecks));
+    if (r.motions > 0 && r.motionChecks >= 0) {
+      f.checksPerMotion.push_back(static_cast<double>(r.motionChecks) / static_cast<double>(r.motions));
+    }
+    if (std::isfinite(r.motionSeconds)) f.secondsPerMotion.push_back(r.motionSeconds);
   }
   return t;
 }
@@ -152,6 +159,21 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
                   fmt(median(f.checks)).c_str(), fmt(median(v.checks)).c_str(), fmt(ef).c_str(),
                   fmt(ev).c_str(), fmt(median(f.normalized), "%.1f").c_str(),
                   fmt(median(v.normalized), "%.1f").c_str());
+    }
+  }
+  std::printf("\nmotion validators: step-by-step with fcl, fast with voxel (medians over runs)\n");
+  for (const auto& [space, planners] : fcl.value()) {
+    std::printf("\n%s\n", space.c_str());
+    std::printf("  %-22s | %12s %12s | %10s %10s | %8s | %9s\n", "planner", "checks/mot s", "checks/mot f",
+                "us/mot s", "us/mot f", "x faster", "iter gain");
+    for (const auto& [name, f] : planners) {
+      const Figures& v = voxel.value()[space][name];
+      const double usF = 1e6 * median(f.secondsPerMotion), usV = 1e6 * median(v.secondsPerMotion);
+      std::printf("  %-22s | %12s %12s | %10s %10s | %8s | %9s\n", name.c_str(),
+                  fmt(median(f.checksPerMotion), "%.1f").c_str(),
+                  fmt(median(v.checksPerMotion), "%.1f").c_str(), fmt(usF, "%.2f").c_str(),
+                  fmt(usV, "%.2f").c_str(), fmt(usF / usV, "%.1f").c_str(),
+                  fmt(median(v.iterations) / median(f.iterations), "%.1f").c_str());
     }
   }
   std::printf("\nlen = median normalized length (100 = ground truth, exact solutions); databases: %s\n",

@@ -59,6 +59,8 @@ void addRunCommand(CLI::App& app, int& exitCode);
 void addRerunCommand(CLI::App& app, int& exitCode);
 /// `bench planning`: the same problems with the FCL and the voxel checker (cmd_bench_planning.cpp).
 void addBenchPlanningCommand(CLI::App& app, int& exitCode);
+/// `bench motion`: the step-by-step and the fast motion validator (cmd_bench_motion.cpp).
+void addBenchMotionCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);
 /// `collide` (pose file -> 1/0 per line) and `bench collision` (FCL vs voxel checker).
 void addCollideCommand(CLI::App& app, int& exitCode);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   voxbench::app::addCollideCommand(app, exitCode);
   voxbench::app::addBenchCollisionCommand(app, exitCode);
   voxbench::app::addBenchPlanningCommand(app, exitCode);
+  voxbench::app::addBenchMotionCommand(app, exitCode);
   voxbench::app::addBenchIsolationCommand(app, exitCode);
 #ifdef VOXBENCH_WITH_RENDER
   voxbench::app::addRenderCommand(app, exitCode);

@@ -100,6 +100,9 @@ std::string toJson(const RunRecord& r) {
   j["graph_motions"] = r.graphMotions;
   j["iterations"] = r.iterations;
   j["checks"] = r.collisionChecks;
+  j["motions"] = r.motions;
+  j["motion_checks"] = r.motionChecks;
+  j["motion_seconds"] = num(r.motionSeconds);
   j["failure"] = r.failure;
   json prog = json::array();
   for (const auto& p : r.progress) prog.push_back(json::array({num(p.time), num(p.bestCost)}));
@@ -144,6 +147,9 @@ core::Result<RunRecord> runFromJson(std::string_view text) {
     r.graphMotions = j.at("graph_motions").get<long long>();
     r.iterations = j.at("iterations").get<long long>();
     r.collisionChecks = j.at("checks").get<std::uint64_t>();
+    r.motions = j.value("motions", -1LL);
+    r.motionChecks = j.value("motion_checks", -1LL);
+    r.motionSeconds = getNum(j, "motion_seconds");
     r.failure = j.at("failure").get<std::string>();
     for (const auto& p : j.at("progress")) {
       r.progress.push_back(

@@ -191,6 +191,14 @@ core::Status ResultStore::createSchema() {
       return s.error();
     }
   }
+  // Databases from before a run column was added get it (NULL for their runs).
+  for (const RunColumn& c : runColumns()) {
+    if (hasColumn("runs", c.column())) continue;
+    if (auto s = exec("ALTER TABLE runs ADD COLUMN " + c.column() + " " + c.type + ";"); !s) {
+      (void)exec("ROLLBACK;");
+      return s.error();
+    }
+  }
   // OMPL's status enum, plus voxbench's out-of-memory value.
   Stmt ins(db_, "INSERT OR IGNORE INTO enums VALUES ('status', ?, ?)");
   for (int v = 0; v < kRunStatusCount; ++v) {
@@ -475,7 +483,8 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
   const auto& cols = runColumns();
   std::string sql =
       "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name";
-  for (const RunColumn& c : cols) sql += ", r." + c.column();
+  // A database from before a column was added (opened read-only, not migrated) reads it as NULL.
+  for (const RunColumn& c : cols) sql += hasColumn("runs", c.column()) ? ", r." + c.column() : ", NULL";
   sql +=
       " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
   if (experimentId) sql += " WHERE r.experimentid = ?";

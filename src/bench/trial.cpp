@@ -21,6 +21,7 @@
 #include "voxbench/planning/metrics.hpp"
 #include "voxbench/planning/planners.hpp"
 #include "voxbench/planning/space.hpp"
+#include "voxbench/planning/validity.hpp"
 
 namespace voxbench::bench {
 namespace ob = ompl::base;
@@ -90,6 +91,7 @@ RunRecord emptyRecord(const TrialSpec& spec) {
   rec.length = rec.smoothness = rec.metricLength = kNaN;
   rec.interpolatedLength = rec.interpolatedSmoothness = rec.interpolatedMetricLength = kNaN;
   rec.normalizedLength = rec.goalDistance = rec.timeToFirstSolution = rec.bestCost = kNaN;
+  rec.motionSeconds = kNaN;
   return rec;
 }
 
@@ -167,6 +169,12 @@ RunRecord runTrial(const TrialSpec& spec) {
 
   rec.status = toStatus(status);
   rec.collisionChecks = ctx->checks();
+  {
+    const planning::MotionStats ms = ctx->motionStats();
+    rec.motions = static_cast<long long>(ms.motions);
+    rec.motionChecks = static_cast<long long>(ms.checks);
+    rec.motionSeconds = ms.timed ? ms.secondsPerMotion() : kNaN;
+  }
   rec.iterations = propertyValue(*planner, "iterations INTEGER");
   {
     ob::PlannerData data(ctx->si);

@@ -17,9 +17,18 @@ std::uint64_t PlanningContext::checks() const noexcept {
   return validity ? validity->checks() : 0;
 }
 
+MotionStats PlanningContext::motionStats() const noexcept {
+  return motion ? motion->stats() : MotionStats{};
+}
+
+double sweepRadius(SpaceType type, const core::BoxSize& box) noexcept {
+  return type == SpaceType::SE3 ? 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z)
+                                : 0.5 * std::hypot(box.x, box.y);
+}
+
 std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::BenchmarkConfig& config,
-                                             const collision::CollisionChecker& checker,
-                                             double mapResolution) {
+                                             const collision::CollisionChecker& checker, double mapResolution,
+                                             MotionCheck motionCheck) {
   auto ctx = std::make_unique<PlanningContext>();
   ctx->type = type;
   ctx->robotZ = config.robotZ;
@@ -58,12 +67,18 @@ std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::Bench
   ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
   ctx->validity = std::make_shared<BoxValidityChecker>(ctx->si, *ctx, checker);
   ctx->si->setStateValidityChecker(ctx->validity);
-  const core::BoxSize box = checker.box();
-  const double radius = type == SpaceType::SE3
-                            ? 0.5 * std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z)
-                            : 0.5 * std::hypot(box.x, box.y);
-  ctx->si->setMotionValidator(
-      std::make_shared<ResolutionMotionValidator>(ctx->si, *ctx, ctx->motionResolution, radius));
+  const double radius = sweepRadius(type, checker.box());
+  if (motionCheck == MotionCheck::Auto) {
+    motionCheck = checker.name() == "voxel" ? MotionCheck::Fast : MotionCheck::Step;
+  }
+  if (motionCheck == MotionCheck::Fast) {
+    ctx->motion =
+        std::make_shared<FastMotionValidator>(ctx->si, *ctx, ctx->motionResolution, radius,
+                                              config.minTurningRadius, FastMotionValidator::Options{});
+  } else {
+    ctx->motion = std::make_shared<ResolutionMotionValidator>(ctx->si, *ctx, ctx->motionResolution, radius);
+  }
+  ctx->si->setMotionValidator(ctx->motion);
   // Planners that count segments themselves (validSegmentCount) see the same resolution.
   const double extent = ctx->space->getMaximumExtent();
   if (extent > 0) ctx->space->setLongestValidSegmentFraction(std::min(1.0, ctx->motionResolution / extent));

@@ -1,6 +1,7 @@
 #include "voxbench/planning/validity.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <ompl/base/SpaceInformation.h>
@@ -22,10 +23,43 @@ bool BoxValidityChecker::isValid(const ob::State* state) const {
   return !checker_.collides(poseOf(ctx_, state));
 }
 
+namespace {
+std::int64_t nowNs() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+MotionStats CountingMotionValidator::stats() const noexcept {
+  MotionStats s;
+  s.motions = motions_.total();
+  s.checks = checks_.total();
+  s.clearances = clearances_.total();
+  s.timed = timed_.total();
+  s.timedSeconds = static_cast<double>(timedNanos_.total()) * 1e-9;
+  return s;
+}
+
+CountingMotionValidator::Scope::Scope(const CountingMotionValidator& v) noexcept : v_(v) {
+  thread_local unsigned calls = 0;
+  if (++calls % kTimedEvery == 0) start_ = nowNs();
+}
+
+CountingMotionValidator::Scope::~Scope() {
+  if (start_ >= 0) {
+    v_.timedNanos_.add(static_cast<std::uint64_t>(std::max<std::int64_t>(0, nowNs() - start_)));
+    v_.timed_.add();
+  }
+  v_.motions_.add();
+  if (checks) v_.checks_.add(checks);
+  if (clearances) v_.clearances_.add(clearances);
+}
+
 ResolutionMotionValidator::ResolutionMotionValidator(const ob::SpaceInformationPtr& si,
                                                      const PlanningContext& ctx, double resolution,
                                                      double boxRadius)
-    : ob::MotionValidator(si), ctx_(ctx), resolution_(resolution), boxRadius_(boxRadius) {}
+    : CountingMotionValidator(si), ctx_(ctx), resolution_(resolution), boxRadius_(boxRadius) {}
 
 namespace {
 // Rotation angle between the orientations of two states (radians).
@@ -46,13 +80,22 @@ double rotationAngle(const PlanningContext& ctx, const ob::State* a, const ob::S
 }
 }  // namespace
 
-unsigned int ResolutionMotionValidator::steps(const ob::State* a, const ob::State* b) const {
+unsigned int motionSteps(const PlanningContext& ctx, const ob::State* a, const ob::State* b,
+                         double resolution, double boxRadius, double* centreTravel) {
   // Box-centre travel plus the arc swept by the box's far corner when turning in place.
-  const double sweep = metricDistance(ctx_, a, b) + rotationAngle(ctx_, a, b) * boxRadius_;
-  return std::max(1u, static_cast<unsigned int>(std::ceil(sweep / resolution_)));
+  const double travel = metricDistance(ctx, a, b);
+  if (centreTravel != nullptr) *centreTravel = travel;
+  const double sweep = travel + rotationAngle(ctx, a, b) * boxRadius;
+  return std::max(1u, static_cast<unsigned int>(std::ceil(sweep / resolution)));
+}
+
+unsigned int ResolutionMotionValidator::steps(const ob::State* a, const ob::State* b) const {
+  return motionSteps(ctx_, a, b, resolution_, boxRadius_);
 }
 
 bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  Scope scope(*this);
+  ++scope.checks;
   if (!si_->isValid(s2)) return false;
   const unsigned int n = steps(s1, s2);
   if (n <= 1) return true;
@@ -60,6 +103,7 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
   bool ok = true;
   for (unsigned int i = 1; i < n && ok; ++i) {
     si_->getStateSpace()->interpolate(s1, s2, static_cast<double>(i) / n, test);
+    ++scope.checks;
     ok = si_->isValid(test);
   }
   si_->freeState(test);
@@ -68,6 +112,7 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
 
 bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                             std::pair<ob::State*, double>& lastValid) const {
+  Scope scope(*this);
   const unsigned int n = steps(s1, s2);
   ob::State* test = si_->allocState();
   bool ok = true;
@@ -78,6 +123,7 @@ bool ResolutionMotionValidator::checkMotion(const ob::State* s1, const ob::State
     } else {
       si_->getStateSpace()->interpolate(s1, s2, t, test);
     }
+    ++scope.checks;
     if (!si_->isValid(test)) {
       const double lastT = static_cast<double>(i - 1) / n;
       if (lastValid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, lastT, lastValid.first);

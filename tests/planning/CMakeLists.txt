@@ -1,1 +1,2 @@
 voxbench_add_test(test_planning SOURCES planning_test.cpp LIBS voxbench_bench voxbench_planning voxbench_ompl)
+voxbench_add_test(test_motion_validator SOURCES motion_validator_test.cpp LIBS voxbench_planning voxbench_collision voxbench_ompl)

@@ -88,7 +88,10 @@ struct RunRecord {
   long long graphMotions = -1;
   long long iterations = -1;  // from the planner's "iterations" progress property
   std::uint64_t collisionChecks = 0;
-  std::string failure;  // crash signal name, abort reason, error text
+  long long motions = -1;       // motions the motion validator checked (-1: not recorded)
+  long long motionChecks = -1;  // collision checks it made for them
+  double motionSeconds = 0.0;   // its mean time per motion (sampled), s; NaN: not recorded
+  std::string failure;          // crash signal name, abort reason, error text
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
   /// The solution interpolated to interpolation_parameter states along the space's own motions

@@ -26,6 +26,17 @@ class ShardedCounter {
     }
   }
 
+  /// Adds `n` at once (the same slot rules as add()).
+  void add(std::uint64_t n) noexcept {
+    const unsigned s = slot();
+    if (s < kSlots - 1) {
+      std::atomic<std::uint64_t>& v = slots_[s].value;
+      v.store(v.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
+    } else {
+      slots_[kSlots - 1].value.fetch_add(n, std::memory_order_relaxed);
+    }
+  }
+
   [[nodiscard]] std::uint64_t total() const noexcept {
     std::uint64_t sum = 0;
     for (const Slot& s : slots_) sum += s.value.load(std::memory_order_relaxed);

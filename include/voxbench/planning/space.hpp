@@ -17,6 +17,12 @@
 namespace voxbench::planning {
 
 class BoxValidityChecker;
+class CountingMotionValidator;
+struct MotionStats;
+
+/// Which motion validator a context installs: the checker's own choice (Auto: FastMotionValidator
+/// for the voxel checker, the step-by-step ResolutionMotionValidator otherwise), or either one.
+enum class MotionCheck { Auto, Step, Fast };
 
 /// One state space ready for planning. Owns the OMPL objects (shared_ptr, as OMPL wants).
 /// Not copyable; the checker it uses is borrowed and must outlive it.
@@ -27,9 +33,12 @@ struct PlanningContext {
   ompl::base::StateSpacePtr space;
   ompl::base::SpaceInformationPtr si;
   std::shared_ptr<BoxValidityChecker> validity;
+  std::shared_ptr<CountingMotionValidator> motion;  // the installed motion validator
 
   /// Collision checks made through this context so far (validity + motion checks).
   [[nodiscard]] std::uint64_t checks() const noexcept;
+  /// What the motion validator did so far.
+  [[nodiscard]] MotionStats motionStats() const noexcept;
 };
 
 /// Builds the space `type` bounded by the config, with validity and motion checking through
@@ -37,7 +46,12 @@ struct PlanningContext {
 [[nodiscard]] std::unique_ptr<PlanningContext> makeContext(config::SpaceType type,
                                                            const config::BenchmarkConfig& config,
                                                            const collision::CollisionChecker& checker,
-                                                           double mapResolution);
+                                                           double mapResolution,
+                                                           MotionCheck motionCheck = MotionCheck::Auto);
+
+/// The radius of the box's bounding sphere (planar spaces: of its footprint's circle), m: what
+/// the motion validators add per radian of rotation.
+[[nodiscard]] double sweepRadius(config::SpaceType type, const core::BoxSize& box) noexcept;
 
 /// The box-centre pose of an OMPL state of `ctx`'s space (planar: z = robotZ, roll = pitch = 0).
 [[nodiscard]] core::Pose poseOf(const PlanningContext& ctx, const ompl::base::State* state);
