@@ -169,6 +169,18 @@ TEST_F(Cli, BenchCollisionRunsTheBaselineCodeWhenAskedAndStillAgreesWithFcl) {
   EXPECT_NE(o.output.find("disagreements:    0"), std::string::npos) << o.output;
 }
 
+TEST_F(Cli, BenchMotionComparesBothValidatorsWithBothCheckersInEverySpace) {
+  const Outcome o = run("bench motion --map " + map_.string() + " --motions 2000 --fcl-every 10");
+  EXPECT_EQ(o.code, 0) << o.output;
+  for (const char* space : {"\nSE2: ", "\nSE3: ", "\nDUBINS: ", "\nREEDS: "}) {
+    EXPECT_NE(o.output.find(space), std::string::npos) << space << o.output;
+  }
+  EXPECT_NE(o.output.find("  fast          fcl    |"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("\ndisagreements: 0\n"), std::string::npos) << o.output;
+  expectCleanFailure(run("bench motion --map " + map_.string() + " --space SE4"));
+  expectCleanFailure(run("bench motion --map " + (dir_ / "missing.bt").string()));
+}
+
 TEST_F(Cli, UsageErrorsExitWithCodeTwo) {
   EXPECT_EQ(run("run").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
