@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -191,6 +192,32 @@ TEST(FastMotionValidator, GrazesOneVoxelAtTheResolutionStep) {
   }
   EXPECT_GT(hits, 0);
   EXPECT_GT(misses, 0);  // beyond y 0.4 + tolerance the box passes the voxel
+}
+
+TEST(FastMotionValidator, TheTestCheckersClearanceIsExactAndSound) {
+  testing::TempDir dir;
+  const env::Map map = syntheticMap(
+      [](octomap::OcTree& t) { t.updateNode(octomap::point3d(1.05f, 0.55f, 0.95f), true); }, dir, "one.bt");
+  const core::BoxSize box{0.2, 0.2, 0.2};
+  const collision::VoxelChecker voxel(map, box);
+  const testing::ExactClearanceChecker exact(map, voxel);
+  const double r = 0.5 * std::sqrt(0.12);
+  // Above the voxel's top face (z 1.0) by 0.5 m; diagonally off its corner (1.1, 0.6, 1.0).
+  EXPECT_NEAR(exact.clearance({1.05, 0.55, 1.5, 0, 0, 0}), 0.5 - r, 1e-6);
+  EXPECT_NEAR(exact.clearance({1.4, 0.9, 1.3, 0.3, 0.2, 0.1}), std::sqrt(0.27) - r, 1e-6);
+  EXPECT_EQ(exact.clearance({1.05, 0.55, 1.1, 0, 0, 0}), 0.0);  // the sphere reaches the voxel
+  // Sound: a positive clearance means the box is free in every orientation.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5), a(-M_PI, M_PI);
+  int positive = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const core::Pose p{1.05 + u(rng), 0.55 + u(rng), 0.95 + u(rng), a(rng), a(rng) / 2, a(rng)};
+    if (exact.clearance(p) > 0) {
+      ++positive;
+      EXPECT_FALSE(voxel.collides(p)) << p.x << " " << p.y << " " << p.z;
+    }
+  }
+  EXPECT_GT(positive, 1000);
 }
 
 TEST(FastMotionValidator, FindsAWallOneVoxelThickInEverySpace) {
