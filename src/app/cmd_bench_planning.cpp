@@ -161,15 +161,16 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
                   fmt(median(v.normalized), "%.1f").c_str());
     }
   }
+  // No '|' and no bare space name in this part: scripts/bench-report reads the table above by them.
   std::printf("\nmotion validators: step-by-step with fcl, fast with voxel (medians over runs)\n");
   for (const auto& [space, planners] : fcl.value()) {
-    std::printf("\n%s\n", space.c_str());
-    std::printf("  %-22s | %12s %12s | %10s %10s | %8s | %9s\n", "planner", "checks/mot s", "checks/mot f",
+    std::printf("\n%s motions\n", space.c_str());
+    std::printf("  %-22s   %12s %12s   %10s %10s   %8s   %9s\n", "planner", "checks/mot s", "checks/mot f",
                 "us/mot s", "us/mot f", "x faster", "iter gain");
     for (const auto& [name, f] : planners) {
       const Figures& v = voxel.value()[space][name];
       const double usF = 1e6 * median(f.secondsPerMotion), usV = 1e6 * median(v.secondsPerMotion);
-      std::printf("  %-22s | %12s %12s | %10s %10s | %8s | %9s\n", name.c_str(),
+      std::printf("  %-22s   %12s %12s   %10s %10s   %8s   %9s\n", name.c_str(),
                   fmt(median(f.checksPerMotion), "%.1f").c_str(),
                   fmt(median(v.checksPerMotion), "%.1f").c_str(), fmt(usF, "%.2f").c_str(),
                   fmt(usV, "%.2f").c_str(), fmt(usF / usV, "%.1f").c_str(),

@@ -1,8 +1,8 @@
 #include "voxbench/planning/validity.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -24,10 +24,12 @@ bool BoxValidityChecker::isValid(const ob::State* state) const {
 }
 
 namespace {
+// This thread's CPU time (ns): a motion timed on a shared machine does not count the time the
+// thread spent preempted (a 1-in-16 sample of wall time would, and one preemption skews its mean).
 std::int64_t nowNs() noexcept {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
 }
 }  // namespace
 

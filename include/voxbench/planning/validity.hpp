@@ -50,8 +50,9 @@ class BoxValidityChecker final : public ompl::base::StateValidityChecker {
   mutable core::ShardedCounter checks_;
 };
 
-/// What a motion validator did, summed over threads. Time is sampled (one motion in
-/// kTimedEvery per thread is timed), so that the clock costs the planner nothing measurable.
+/// What a motion validator did, summed over threads. Time is the thread's CPU time, sampled (one
+/// motion in kTimedEvery per thread is timed), so that the clock costs the planner nothing
+/// measurable and preemption on a shared machine does not count.
 struct MotionStats {
   std::uint64_t motions = 0;     // checkMotion() calls, both overloads
   std::uint64_t checks = 0;      // collision checks made for them
