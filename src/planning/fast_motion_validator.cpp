@@ -10,6 +10,7 @@
 // so the states within reach(c) indices of a queried one are free; their bounds are still tested
 // (a box test around p of the same radius, else state by state).
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -227,7 +228,10 @@ FastMotionValidator::FastMotionValidator(const ob::SpaceInformationPtr& si, cons
       resolution_(resolution),
       boxRadius_(boxRadius),
       turningRadius_(turningRadius),
-      options_(options) {}
+      options_(options) {
+  assert(ctx.validity != nullptr && ctx.terrain == nullptr &&
+         "the fast validator asks BoxValidityChecker's checker");
+}
 
 bool FastMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   Scope scope(*this);

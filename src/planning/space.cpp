@@ -7,6 +7,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 
+#include "voxbench/planning/terrain.hpp"
 #include "voxbench/planning/validity.hpp"
 
 namespace voxbench::planning {
@@ -14,7 +15,7 @@ namespace ob = ompl::base;
 using config::SpaceType;
 
 std::uint64_t PlanningContext::checks() const noexcept {
-  return validity ? validity->checks() : 0;
+  return (validity ? validity->checks() : 0) + (terrainValidity ? terrainValidity->checks() : 0);
 }
 
 MotionStats PlanningContext::motionStats() const noexcept {
@@ -28,7 +29,7 @@ double sweepRadius(SpaceType type, const core::BoxSize& box) noexcept {
 
 std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::BenchmarkConfig& config,
                                              const collision::CollisionChecker& checker, double mapResolution,
-                                             MotionCheck motionCheck) {
+                                             const TerrainModel* terrain, MotionCheck motionCheck) {
   auto ctx = std::make_unique<PlanningContext>();
   ctx->type = type;
   ctx->robotZ = config.robotZ;
@@ -65,12 +66,21 @@ std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::Bench
   }
 
   ctx->si = std::make_shared<ob::SpaceInformation>(ctx->space);
-  ctx->validity = std::make_shared<BoxValidityChecker>(ctx->si, *ctx, checker);
-  ctx->si->setStateValidityChecker(ctx->validity);
+  if (terrain) {
+    ctx->terrain = terrain;
+    ctx->terrainValidity = std::make_shared<TerrainValidityChecker>(ctx->si, *ctx, *terrain, checker);
+    ctx->si->setStateValidityChecker(ctx->terrainValidity);
+  } else {
+    ctx->validity = std::make_shared<BoxValidityChecker>(ctx->si, *ctx, checker);
+    ctx->si->setStateValidityChecker(ctx->validity);
+  }
   const double radius = sweepRadius(type, checker.box());
   if (motionCheck == MotionCheck::Auto) {
     motionCheck = checker.name() == "voxel" ? MotionCheck::Fast : MotionCheck::Step;
   }
+  // On terrain a state's validity is the terrain checker's (the ground under the footprint, the
+  // lifted box): the fast validator's clearance rule does not hold there.
+  if (terrain) motionCheck = MotionCheck::Step;
   if (motionCheck == MotionCheck::Fast) {
     ctx->motion =
         std::make_shared<FastMotionValidator>(ctx->si, *ctx, ctx->motionResolution, radius,
@@ -94,6 +104,10 @@ core::Pose poseOf(const PlanningContext& ctx, const ob::State* state) {
     return {s->getX(), s->getY(), s->getZ(), rpy[0], rpy[1], rpy[2]};
   }
   const auto* s = state->as<ob::SE2StateSpace::StateType>();
+  if (ctx.terrain) {
+    const GroundPose g = ctx.terrain->place(s->getX(), s->getY(), s->getYaw());
+    if (g.verdict != GroundVerdict::NoGround) return g.pose;
+  }
   return {s->getX(), s->getY(), ctx.robotZ, 0.0, 0.0, s->getYaw()};
 }
 

@@ -1,5 +1,7 @@
 voxbench_add_test(test_cli SOURCES cli_test.cpp LIBS voxbench_octomap)
 add_dependencies(test_cli voxbench)
+voxbench_add_test(test_world_cli SOURCES world_cli_test.cpp LIBS voxbench_octomap)
+add_dependencies(test_world_cli voxbench)
 
 # The README against the binary's --help and the config's keys (no GL; fast).
 voxbench_add_test(test_readme SOURCES readme_test.cpp LIBS voxbench_config)

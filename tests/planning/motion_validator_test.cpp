@@ -17,9 +17,11 @@
 #include "../support/clearance_checker.hpp"
 #include "../support/synthetic_map.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
+#include "voxbench/env/elevation.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/planning/motion_sampler.hpp"
 #include "voxbench/planning/space.hpp"
+#include "voxbench/planning/terrain.hpp"
 #include "voxbench/planning/validity.hpp"
 
 #ifndef VOXBENCH_ASSETS_DIR
@@ -43,7 +45,7 @@ struct Pair {
 Pair makePair(SpaceType type, const config::BenchmarkConfig& cfg, const collision::CollisionChecker& checker,
               double mapResolution, planning::FastMotionValidator::Options options = {}) {
   Pair p;
-  p.ctx = planning::makeContext(type, cfg, checker, mapResolution, planning::MotionCheck::Step);
+  p.ctx = planning::makeContext(type, cfg, checker, mapResolution, nullptr, planning::MotionCheck::Step);
   p.resolution = p.ctx->motionResolution;
   p.fast = std::make_shared<planning::FastMotionValidator>(p.ctx->si, *p.ctx, p.resolution,
                                                            planning::sweepRadius(type, checker.box()),
@@ -290,6 +292,13 @@ TEST(FastMotionValidator, MakeContextChoosesByChecker) {
   EXPECT_EQ(fast->si->getMotionValidator().get(), fast->motion.get());
   auto step = planning::makeContext(SpaceType::SE2, cfg, other, map.resolution());
   EXPECT_NE(dynamic_cast<const planning::ResolutionMotionValidator*>(step->motion.get()), nullptr);
+  // On terrain a state's validity is the terrain checker's: the step-by-step validator, voxel or not.
+  config::TerrainSettings ts;
+  const core::Aabb& mb = map.bounds();
+  const planning::TerrainModel terrain(
+      env::ElevationMap::build(map.tree(), mb.min.x, mb.min.y, mb.max.x, mb.max.y), ts, box);
+  auto onTerrain = planning::makeContext(SpaceType::SE2, cfg, voxel, map.resolution(), &terrain);
+  EXPECT_NE(dynamic_cast<const planning::ResolutionMotionValidator*>(onTerrain->motion.get()), nullptr);
   // Its counts: one motion, its checks, all within the context's checks.
   ob::ScopedState<> a(step->space), b(step->space);
   planning::setPose(*step, {-2, 0, 1, 0, 0, 0}, a.get());

@@ -17,6 +17,8 @@
 namespace voxbench::planning {
 
 class BoxValidityChecker;
+class TerrainModel;
+class TerrainValidityChecker;
 class CountingMotionValidator;
 struct MotionStats;
 
@@ -34,6 +36,9 @@ struct PlanningContext {
   ompl::base::SpaceInformationPtr si;
   std::shared_ptr<BoxValidityChecker> validity;
   std::shared_ptr<CountingMotionValidator> motion;  // the installed motion validator
+  /// `ground_model: terrain`: the borrowed model and the validity checker through it (else null).
+  const TerrainModel* terrain = nullptr;
+  std::shared_ptr<TerrainValidityChecker> terrainValidity;
 
   /// Collision checks made through this context so far (validity + motion checks).
   [[nodiscard]] std::uint64_t checks() const noexcept;
@@ -42,18 +47,18 @@ struct PlanningContext {
 };
 
 /// Builds the space `type` bounded by the config, with validity and motion checking through
-/// `checker`. `mapResolution` is the default motion-check resolution (m).
-[[nodiscard]] std::unique_ptr<PlanningContext> makeContext(config::SpaceType type,
-                                                           const config::BenchmarkConfig& config,
-                                                           const collision::CollisionChecker& checker,
-                                                           double mapResolution,
-                                                           MotionCheck motionCheck = MotionCheck::Auto);
+/// `checker`. `mapResolution` is the default motion-check resolution (m). With `terrain` (borrowed;
+/// given when the config's ground_model is terrain), states stand on the ground (terrain.hpp).
+[[nodiscard]] std::unique_ptr<PlanningContext> makeContext(
+    config::SpaceType type, const config::BenchmarkConfig& config, const collision::CollisionChecker& checker,
+    double mapResolution, const TerrainModel* terrain = nullptr, MotionCheck motionCheck = MotionCheck::Auto);
 
 /// The radius of the box's bounding sphere (planar spaces: of its footprint's circle), m: what
 /// the motion validators add per radian of rotation.
 [[nodiscard]] double sweepRadius(config::SpaceType type, const core::BoxSize& box) noexcept;
 
-/// The box-centre pose of an OMPL state of `ctx`'s space (planar: z = robotZ, roll = pitch = 0).
+/// The box-centre pose of an OMPL state of `ctx`'s space (planar: z = robotZ, roll = pitch = 0;
+/// with a terrain model, the pose on the ground, or z = robotZ where there is none).
 [[nodiscard]] core::Pose poseOf(const PlanningContext& ctx, const ompl::base::State* state);
 
 /// Writes `pose` into `state` (planar spaces take x, y, yaw; SE3 takes all six).
