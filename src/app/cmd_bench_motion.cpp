@@ -206,7 +206,8 @@ int benchMotion(const Options& opt) {
   std::size_t disagreements = 0;
   const std::size_t perSpace = opt.motions / spaces.size();
   for (config::SpaceType type : spaces) {
-    auto ctxV = planning::makeContext(type, cfg, voxel, map.resolution(), nullptr, planning::MotionCheck::Step);
+    auto ctxV =
+        planning::makeContext(type, cfg, voxel, map.resolution(), nullptr, planning::MotionCheck::Step);
     auto ctxF = planning::makeContext(type, cfg, fcl, map.resolution(), nullptr, planning::MotionCheck::Step);
     const double radius = planning::sweepRadius(type, box.value());
     auto fastV = std::make_shared<planning::FastMotionValidator>(ctxV->si, *ctxV, resolution, radius,
