@@ -18,7 +18,7 @@
 
 #include "command.hpp"
 #include "voxbench/collision/fcl_checker.hpp"
-#include "voxbench/collision/pose_file.hpp"
+#include "voxbench/collision/tools/pose_file.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
 #include "voxbench/config/config.hpp"
 #include "voxbench/env/map.hpp"

@@ -92,6 +92,7 @@ struct RunRecord {
   long long motionChecks = -1;  // collision checks it made for them
   double motionSeconds = 0.0;   // its mean time per motion (sampled), s; NaN: not recorded
   std::string failure;          // crash signal name, abort reason, error text
+  std::string cores;            // the CPUs the run's child was pinned to ("0,1"); empty when not pinned
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
   /// The solution interpolated to interpolation_parameter states along the space's own motions

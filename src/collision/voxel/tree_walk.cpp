@@ -1,7 +1,14 @@
-// The tree walk's code (tree_walk.hpp), included twice by tree_walk.cpp: once as baseline x86-64
-// code and once under `#pragma GCC target("arch=x86-64-v3")` (isa.hpp), each time inside its own
-// namespace, so that the two copies never share a symbol. No include guard, and no #include here:
-// tree_walk.cpp includes what this needs first.
+#include "tree_walk.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <iterator>
+
+namespace voxbench::collision::detail {
+
 namespace {
 
 enum class Class { kOut, kIn, kMaybe };
@@ -11,8 +18,8 @@ enum class Class { kOut, kIn, kMaybe };
 // `depth` is how far the box reaches past the query box's faces relative to their half widths
 // (<= 1 inside): undecided boxes with the smaller value are searched first.
 // The same as two flags (kOut: out; kIn: inside and not out), without branching.
-inline void classifyFlags(const Query& q, const double m[3], const double h[3], double& depth, bool& out,
-                          bool& inside) noexcept {
+VOXBENCH_ALWAYS_INLINE void classifyFlags(const Query& q, const double m[3], const double h[3], double& depth,
+                                          bool& out, bool& inside) noexcept {
   const double d0 = m[0] - q.c[0], d1 = m[1] - q.c[1], d2 = m[2] - q.c[2];
   out = (std::abs(d0) > h[0] + q.e[0] + kMargin) | (std::abs(d1) > h[1] + q.e[1] + kMargin) |
         (std::abs(d2) > h[2] + q.e[2] + kMargin);
@@ -26,7 +33,8 @@ inline void classifyFlags(const Query& q, const double m[3], const double h[3], 
     depth = std::max(depth, (l + r) * q.invB[k]);
   }
 }
-inline Class classify(const Query& q, const double m[3], const double h[3], double& depth) noexcept {
+VOXBENCH_ALWAYS_INLINE Class classify(const Query& q, const double m[3], const double h[3],
+                                      double& depth) noexcept {
   bool out, inside;
   classifyFlags(q, m, h, depth, out, inside);
   return out ? Class::kOut : (inside ? Class::kIn : Class::kMaybe);
@@ -34,7 +42,7 @@ inline Class classify(const Query& q, const double m[3], const double h[3], doub
 
 // True when the centre of cell c lies inside the query box (so the cell, if occupied, collides),
 // without branching.
-inline bool centreInside(const Query& q, const double c[3]) noexcept {
+VOXBENCH_ALWAYS_INLINE bool centreInside(const Query& q, const double c[3]) noexcept {
   const double d[3] = {c[0] + 0.5 - q.c[0], c[1] + 0.5 - q.c[1], c[2] + 0.5 - q.c[2]};
   bool in = true;
   for (int k = 0; k < 3; ++k)
@@ -49,7 +57,7 @@ struct Undecided {
   double key[N];
   int count = 0;
   [[nodiscard]] bool full() const noexcept { return count == N; }
-  void add(const T& t, double k) noexcept {
+  VOXBENCH_ALWAYS_INLINE void add(const T& t, double k) noexcept {
     int i = count++;
     for (; i > 0 && key[i - 1] > k; --i) {
       item[i] = item[i - 1];
@@ -62,7 +70,7 @@ struct Undecided {
 
 // Tight bounds of the set bits of a block word (VoxelTree::blockBounds()), w != 0, as centre and
 // half sides relative to the block's lower corner.
-inline void blockBox(std::uint64_t w, double m[3], double h[3]) noexcept {
+VOXBENCH_ALWAYS_INLINE void blockBox(std::uint64_t w, double m[3], double h[3]) noexcept {
   int lo[3], hi[3];
   VoxelTree::blockBounds(w, lo, hi);
   for (int a = 0; a < 3; ++a) {
@@ -98,7 +106,7 @@ constexpr auto kInvSide = [] {
 
 // The children of a node with lower corner o and children of side 1 / inv that the query's
 // axis-aligned bounds reach.
-inline std::uint64_t reachable(const Query& q, const int o[3], double inv) noexcept {
+VOXBENCH_ALWAYS_INLINE std::uint64_t reachable(const Query& q, const int o[3], double inv) noexcept {
   std::uint64_t mask = ~0ull;
   for (int a = 0; a < 3; ++a) {
     const double lo = (q.c[a] - q.e[a] - kMargin - o[a]) * inv, hi = (q.c[a] + q.e[a] + kMargin - o[a]) * inv;
@@ -120,9 +128,13 @@ class Walker {
         prefetch_(prefetch),
         thin_(2.0 * std::min(q.B[0], std::min(q.B[1], q.B[2]))) {}
 
-  // Non-empty node `n` of level L >= 1 with lower corner o, already undecided.
-  bool node(int level, const VoxelTree::Node& n, const int o[3]) {
-    if (n.first == VoxelTree::kFull) return fullNode(level, o);
+  // Non-empty node `n` of level L >= 1 with lower corner o, already undecided. A real call in each
+  // instruction set's code (isa.hpp): the walk recurses through it.
+  template <Isa I>
+  bool node(int level, const VoxelTree::Node& n, const int o[3]) noexcept;
+  template <Isa I>
+  VOXBENCH_ALWAYS_INLINE bool nodeBody(int level, const VoxelTree::Node& n, const int o[3]) noexcept {
+    if (n.first == VoxelTree::kFull) return fullNode<I>(level, o);
     const int cs = VoxelTree::side(level - 1);
     struct Child {
       std::uint32_t index;
@@ -145,9 +157,8 @@ class Walker {
     }
     // Every reachable child is classified before any is searched: where children are no wider
     // than the box is thin, first its whole cube on the box's axes (a few additions, without
-    // branching on the outcome; freiburg: 6% faster, other maps within 1%), then its tight
-    // bounds. The cube test works in units of the child side (a power of two): the body
-    // coordinates of child 0's centre, and a cube's reach along the body axes.
+    // branching on the outcome), then its tight bounds. The cube test works in units of the child side (a
+    // power of two): the body coordinates of child 0's centre, and a cube's reach along the body axes.
     std::uint64_t kept = n.mask & near;
     if (cs <= thin_) {
       tables();
@@ -163,9 +174,9 @@ class Walker {
         kept |= static_cast<std::uint64_t>(!separated(base, reach, b)) << b;
       }
     }
-    // Then the kept children's tight bounds and witness cells, without branching on the outcome
-    // (freiburg: 3% faster; other maps within 1%): a hit when a child lies inside the box or its
-    // witness cell's centre does, the others searched in order of depth.
+    // Then the kept children's tight bounds and witness cells, without branching on the outcome: a
+    // hit when a child lies inside the box or its witness cell's centre does, the others searched
+    // in order of depth.
     {
       std::uint64_t hit = 0, maybe = 0;
       double depthOf[64];
@@ -211,14 +222,15 @@ class Walker {
     for (int u = 0; u < undecided.count; ++u) {
       const auto [i, b] = undecided.item[u];
       const int co[3] = {o[0] + (b & 3) * cs, o[1] + ((b >> 2) & 3) * cs, o[2] + (b >> 4) * cs};
-      if (below == nullptr ? block(blocks[i], co) : node(level - 1, below[i], co)) return true;
+      if (below == nullptr ? block(blocks[i], co) : node<I>(level - 1, below[i], co)) return true;
     }
     return false;
   }
 
   // True when the cube of child b, whose centre lies at `base` plus the step_ table's offsets (in
   // units of its side), lies beyond `reach` on a body axis: separated from the box.
-  [[nodiscard]] bool separated(const double base[3], const double reach[3], int b) const noexcept {
+  [[nodiscard]] VOXBENCH_ALWAYS_INLINE bool separated(const double base[3], const double reach[3],
+                                                      int b) const noexcept {
     const int x = b & 3, y = (b >> 2) & 3, z = b >> 4;
     return (std::abs(base[0] + step_[0][0][x] + step_[0][1][y] + step_[0][2][z]) > reach[0]) |
            (std::abs(base[1] + step_[1][0][x] + step_[1][1][y] + step_[1][2][z]) > reach[1]) |
@@ -226,7 +238,7 @@ class Walker {
   }
 
   // The per-query tables of node() and block(), computed on first use.
-  void tables() noexcept {
+  VOXBENCH_ALWAYS_INLINE void tables() noexcept {
     if (tables_) return;
     // Body-axis offsets of v cells (or children) along each grid axis, in their own units.
     for (int k = 0; k < 3; ++k) {
@@ -241,7 +253,7 @@ class Walker {
   }
 
   // Starts loading the children of node n of level L >= 1.
-  void prefetchChildren(int level, const VoxelTree::Node& n) const noexcept {
+  VOXBENCH_ALWAYS_INLINE void prefetchChildren(int level, const VoxelTree::Node& n) const noexcept {
     if (n.first == VoxelTree::kFull) return;
     if (level == 1) {
       __builtin_prefetch(t_.blocks() + n.first);
@@ -250,8 +262,12 @@ class Walker {
     }
   }
 
-  // A full node of level L >= 1 (every cell occupied) with lower corner o, already undecided.
-  bool fullNode(int level, const int o[3]) {
+  // A full node of level L >= 1 (every cell occupied) with lower corner o, already undecided (a
+  // real call, as node()).
+  template <Isa I>
+  bool fullNode(int level, const int o[3]) noexcept;
+  template <Isa I>
+  VOXBENCH_ALWAYS_INLINE bool fullNodeBody(int level, const int o[3]) noexcept {
     const int cs = VoxelTree::side(level - 1);
     Undecided<int, 64> undecided;
     const double h[3] = {cs * 0.5, cs * 0.5, cs * 0.5};
@@ -268,7 +284,7 @@ class Walker {
     for (int u = 0; u < undecided.count; ++u) {
       const int b = undecided.item[u];
       const int co[3] = {o[0] + (b & 3) * cs, o[1] + ((b >> 2) & 3) * cs, o[2] + (b >> 4) * cs};
-      if (level >= 2 ? fullNode(level - 1, co) : block(~0ull, co)) return true;
+      if (level >= 2 ? fullNode<I>(level - 1, co) : block(~0ull, co)) return true;
     }
     return false;
   }
@@ -276,7 +292,7 @@ class Walker {
   // The occupied cells of block word w with lower corner o, already undecided: classified without
   // branching on the outcome, then a cell whose centre is inside collides; the others that may
   // touch the box wait for FCL's test.
-  bool block(std::uint64_t w, const int o[3]) {
+  VOXBENCH_ALWAYS_INLINE bool block(std::uint64_t w, const int o[3]) noexcept {
     tables();
     const double base[3] = {o[0] + 0.5 - q_.c[0], o[1] + 0.5 - q_.c[1], o[2] + 0.5 - q_.c[2]};
     double l0[3];
@@ -312,7 +328,7 @@ class Walker {
   }
 
   // FCL's test on every cell left undecided.
-  bool finish() { return deferred_.anyHit(exact_); }
+  VOXBENCH_ALWAYS_INLINE bool finish() noexcept { return deferred_.anyHit(exact_); }
 
  private:
   const VoxelTree& t_;
@@ -326,9 +342,15 @@ class Walker {
   DeferredCells<256> deferred_;  // the cells left for exact_
 };
 
+VOXBENCH_ISA_DECLARE(bool, Walker::node, (int level, const VoxelTree::Node& n, const int o[3]))
+VOXBENCH_ISA_DECLARE(bool, Walker::fullNode, (int level, const int o[3]))
+VOXBENCH_ISA_COPIES(bool, Walker::node, Walker::nodeBody,
+                    (int level, const VoxelTree::Node& n, const int o[3]), (level, n, o))
+VOXBENCH_ISA_COPIES(bool, Walker::fullNode, Walker::fullNodeBody, (int level, const int o[3]), (level, o))
+
 }  // namespace
 
-bool probeLattice(const VoxelTree& tree, const Query& q) noexcept {
+VOXBENCH_ALWAYS_INLINE bool probeLattice(const VoxelTree& tree, const Query& q) noexcept {
   double step[3][3];  // step[m]: grid offset of one lattice step along body axis m
   for (int m = 0; m < 3; ++m) {
     const double inset = std::max(q.B[m] - 0.5, 0.5 * q.B[m]);
@@ -352,8 +374,10 @@ bool probeLattice(const VoxelTree& tree, const Query& q) noexcept {
   return false;
 }
 
-bool walk(const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box,
-          double radius, bool probes, bool prefetch) noexcept {
+template <Isa I>
+VOXBENCH_ALWAYS_INLINE bool walk(const VoxelTree& tree, const Query& q, const core::Pose& pose,
+                                 const core::BoxSize& box, double radius, bool probes,
+                                 bool prefetch) noexcept {
   const int top = tree.top(), ts = VoxelTree::side(top);
   const double invTs = 1.0 / ts;  // a power of two
   int r0[3], r1[3];
@@ -417,7 +441,7 @@ bool walk(const VoxelTree& tree, const Query& q, const core::Pose& pose, const c
       undecided.add(t, depth);
       return false;
     }
-    return walker.node(top, n, t.o);
+    return walker.node<I>(top, n, t.o);
   };
   if (!overflow) {
     for (int i = 0; i < nearCount; ++i) {
@@ -436,8 +460,19 @@ bool walk(const VoxelTree& tree, const Query& q, const core::Pose& pose, const c
   }
   for (int i = 0; i < undecided.count; ++i) walker.prefetchChildren(top, tops[undecided.item[i].index]);
   for (int i = 0; i < undecided.count; ++i) {
-    if (walker.node(top, tops[undecided.item[i].index], undecided.item[i].o)) return true;
+    if (walker.node<I>(top, tops[undecided.item[i].index], undecided.item[i].o)) return true;
   }
   // 8. FCL's test on the cells left undecided.
   return walker.finish();
 }
+
+bool probesHit(const VoxelTree& tree, const Query& q) noexcept {
+  return probeLattice(tree, q);
+}
+
+VOXBENCH_ISA_COPIES(bool, walkTree, walk,
+                    (const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box,
+                     double radius, bool probes, bool prefetch),
+                    (tree, q, pose, box, radius, probes, prefetch))
+
+}  // namespace voxbench::collision::detail
