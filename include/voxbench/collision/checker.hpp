@@ -34,12 +34,6 @@ class CollisionChecker {
   [[nodiscard]] virtual std::string_view name() const noexcept = 0;
   /// Bytes owned by the checker beyond the map itself.
   [[nodiscard]] virtual std::size_t memoryBytes() const noexcept { return 0; }
-  /// A lower bound, in metres, on the distance from the box's bounding sphere at `pose`'s centre to
-  /// the nearest occupied cell (0 when unknown or touching). Thread-safe; allocation-free.
-  [[nodiscard]] virtual double clearance(const core::Pose& pose) const noexcept {
-    (void)pose;
-    return 0.0;
-  }
 
   /// A lower bound, in metres, on the distance from the box's bounding sphere at `pose`'s centre to
   /// the nearest occupied cell (0 when unknown or touching). Thread-safe; allocation-free.
