@@ -44,6 +44,8 @@ void addRunCommand(CLI::App& app, int& exitCode);
 void addRerunCommand(CLI::App& app, int& exitCode);
 /// `bench planning`: the same problems with the FCL and the voxel checker (cmd_bench_planning.cpp).
 void addBenchPlanningCommand(CLI::App& app, int& exitCode);
+/// `bench motion`: the step-by-step and the fast motion validator (cmd_bench_motion.cpp).
+void addBenchMotionCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);
 /// `merge PART... --out DB`: the shards of one benchmark in one database (cmd_merge.cpp).
 void addMergeCommand(CLI::App& app, int& exitCode);

@@ -316,6 +316,14 @@ core::Status ResultStore::createSchema() {
       return s.error();
     }
   }
+  // Databases from before a run column was added get it (NULL for their runs).
+  for (const RunColumn& c : runColumns()) {
+    if (hasColumn("runs", c.column())) continue;
+    if (auto s = exec("ALTER TABLE runs ADD COLUMN " + c.column() + " " + c.type + ";"); !s) {
+      (void)exec("ROLLBACK;");
+      return s.error();
+    }
+  }
   // Databases from before runs.vb_stderr get the column (empty for their runs).
   if (!hasColumn("runs", "vb_stderr")) {
     if (auto s = exec("ALTER TABLE runs ADD COLUMN vb_stderr TEXT;"); !s) {
@@ -607,7 +615,8 @@ core::Result<std::vector<StoredRun>> ResultStore::runs(std::optional<std::int64_
       "SELECT r.id, r.experimentid, r.plannerid, r.vb_problem_id, r.seed, r.failure, p.name, e.name, " +
       std::string(hasColumn("runs", "vb_stderr") ? "r.vb_stderr" : "''") +  // older databases have none
       std::string(hasColumn("runs", "cores") ? ", r.cores" : ", ''");
-  for (const RunColumn& c : cols) sql += ", r." + c.column();
+  // A database from before a column was added (opened read-only, not migrated) reads it as NULL.
+  for (const RunColumn& c : cols) sql += hasColumn("runs", c.column()) ? ", r." + c.column() : ", NULL";
   sql +=
       " FROM runs r JOIN plannerConfigs p ON p.id = r.plannerid JOIN experiments e ON e.id = r.experimentid";
   if (experimentId) sql += " WHERE r.experimentid = ?";

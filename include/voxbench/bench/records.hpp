@@ -91,9 +91,12 @@ struct RunRecord {
   long long graphMotions = -1;
   long long iterations = -1;  // from the planner's "iterations" progress property
   std::uint64_t collisionChecks = 0;
-  std::string failure;     // one line: "SIGABRT: File.cpp:107 assertion", abort reason, error text
-  std::string stderrText;  // what the run's child wrote to stderr (runs.vb_stderr), bounded
-  std::string cores;       // the CPUs the run's child was pinned to ("0,1"); empty when not pinned
+  long long motions = -1;       // motions the motion validator checked (-1: not recorded)
+  long long motionChecks = -1;  // collision checks it made for them
+  double motionSeconds = 0.0;   // its mean time per motion (sampled), s; NaN: not recorded
+  std::string failure;          // one line: "SIGABRT: File.cpp:107 assertion", abort reason, error text
+  std::string stderrText;       // what the run's child wrote to stderr (runs.vb_stderr), bounded
+  std::string cores;            // the CPUs the run's child was pinned to ("0,1"); empty when not pinned
   std::vector<ProgressPoint> progress;
   std::vector<core::Pose> path;  // the solution's states (box-centre poses)
   /// The solution interpolated to interpolation_parameter states along the space's own motions

@@ -19,6 +19,12 @@ namespace voxbench::planning {
 class BoxValidityChecker;
 class TerrainModel;
 class TerrainValidityChecker;
+class CountingMotionValidator;
+struct MotionStats;
+
+/// Which motion validator a context installs: the checker's own choice (Auto: FastMotionValidator
+/// for the voxel checker, the step-by-step ResolutionMotionValidator otherwise), or either one.
+enum class MotionCheck { Auto, Step, Fast };
 
 /// One state space ready for planning. Owns the OMPL objects (shared_ptr, as OMPL wants).
 /// Not copyable; the checker it uses is borrowed and must outlive it.
@@ -29,22 +35,27 @@ struct PlanningContext {
   ompl::base::StateSpacePtr space;
   ompl::base::SpaceInformationPtr si;
   std::shared_ptr<BoxValidityChecker> validity;
+  std::shared_ptr<CountingMotionValidator> motion;  // the installed motion validator
   /// `ground_model: terrain`: the borrowed model and the validity checker through it (else null).
   const TerrainModel* terrain = nullptr;
   std::shared_ptr<TerrainValidityChecker> terrainValidity;
 
   /// Collision checks made through this context so far (validity + motion checks).
   [[nodiscard]] std::uint64_t checks() const noexcept;
+  /// What the motion validator did so far.
+  [[nodiscard]] MotionStats motionStats() const noexcept;
 };
 
 /// Builds the space `type` bounded by the config, with validity and motion checking through
 /// `checker`. `mapResolution` is the default motion-check resolution (m). With `terrain` (borrowed;
 /// given when the config's ground_model is terrain), states stand on the ground (terrain.hpp).
-[[nodiscard]] std::unique_ptr<PlanningContext> makeContext(config::SpaceType type,
-                                                           const config::BenchmarkConfig& config,
-                                                           const collision::CollisionChecker& checker,
-                                                           double mapResolution,
-                                                           const TerrainModel* terrain = nullptr);
+[[nodiscard]] std::unique_ptr<PlanningContext> makeContext(
+    config::SpaceType type, const config::BenchmarkConfig& config, const collision::CollisionChecker& checker,
+    double mapResolution, const TerrainModel* terrain = nullptr, MotionCheck motionCheck = MotionCheck::Auto);
+
+/// The radius of the box's bounding sphere (planar spaces: of its footprint's circle), m: what
+/// the motion validators add per radian of rotation.
+[[nodiscard]] double sweepRadius(config::SpaceType type, const core::BoxSize& box) noexcept;
 
 /// The box-centre pose of an OMPL state of `ctx`'s space (planar: z = robotZ, roll = pitch = 0;
 /// with a terrain model, the pose on the ground, or z = robotZ where there is none).
