@@ -12,6 +12,15 @@ function(voxbench_add_test name)
     VOXBENCH_ASSETS_DIR="${VOXBENCH_ASSETS_DIR}"
     VOXBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VOXBENCH_BINARY="$<TARGET_FILE:voxbench>")
+  # GL tests run once per backend: "egl.*" and "osmesa.*" tests (ctest -R '^egl\.'), with
+  # VOXBENCH_GL set for the fixture and for the voxbench binary (whose --gl defaults to it).
+  if(ARG_LABELS STREQUAL "gl")
+    foreach(backend egl osmesa)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${backend}."
+        PROPERTIES LABELS gl ENVIRONMENT "VOXBENCH_GL=${backend}")
+    endforeach()
+    return()
+  endif()
   set(props "")
   if(ARG_LABELS)
     set(props PROPERTIES LABELS "${ARG_LABELS}")
@@ -19,9 +28,9 @@ function(voxbench_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-foreach(module core config env collision planning bench app render ui plot)
+foreach(module core config env collision planning bench app render ui plot explore)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    if(module MATCHES "^(render|ui|plot)$" AND NOT VOXBENCH_BUILD_RENDER)
+    if(module MATCHES "^(render|ui|plot|explore)$" AND NOT VOXBENCH_BUILD_RENDER)
       continue()
     endif()
     add_subdirectory(${module})

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "gl_option.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/render/camera.hpp"
 #include "voxbench/render/context.hpp"
@@ -23,6 +24,7 @@ struct BenchRenderArgs {
   std::string map;
   int width = 1920, height = 1080, frames = 5, samples = 4, lod = -1;
   std::string aa = "supersample";
+  render::ContextBackend gl = render::ContextBackend::kAuto;
 };
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -73,7 +75,7 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
     meshMs = msSince(t0);
   }
 
-  auto context = render::createContext();
+  auto context = render::createContext(glContextOptions(a.gl));
   if (!context) return context.error();
   auto renderer = render::Renderer::create(**context);
   if (!renderer) return renderer.error();
@@ -117,7 +119,8 @@ core::Status runBenchRender(const BenchRenderArgs& a) {
 
   const auto& info = r.contextInfo();
   std::printf("map:              %s\n", a.map.c_str());
-  std::printf("renderer:         %s (%s)\n", info.renderer.c_str(), info.version.c_str());
+  std::printf("renderer:         %s (%s) via %s\n", info.renderer.c_str(), info.version.c_str(),
+              info.platform.c_str());
   std::printf(
       "image:            %dx%d, %d samples per pixel (%s), %d frames (median)\n", a.width, a.height,
       r.stats().samples,
@@ -152,6 +155,7 @@ void addBenchRenderCommand(CLI::App& bench, int& exitCode) {
   auto args = std::make_shared<BenchRenderArgs>();
   auto* cmd =
       bench.add_subcommand("render", "Time mesh building, drawing, readback and PNG encoding of a map");
+  addGlOption(cmd, args->gl);
   cmd->add_option("--map", args->map, "OctoMap file (.bt or .ot)")->required();
   cmd->add_option("--width", args->width, "image width")->capture_default_str();
   cmd->add_option("--height", args->height, "image height")->capture_default_str();

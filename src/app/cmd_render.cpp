@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "command.hpp"
+#include "gl_option.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/render/camera.hpp"
 #include "voxbench/render/context.hpp"
@@ -117,6 +118,7 @@ struct RenderArgs {
   std::vector<std::string> paths, labels;
   bool noUi = false, transparent = false;
   std::string aa = "supersample";
+  render::ContextBackend gl = render::ContextBackend::kAuto;
 };
 
 double pathLength(const std::vector<core::Vec3>& p) {
@@ -249,7 +251,7 @@ core::Status runRender(const RenderArgs& a) {
   auto mesh = render::buildVoxelMesh(map->tree(), meshOptions);
   if (!mesh) return mesh.error();
 
-  auto context = render::createContext();
+  auto context = render::createContext(glContextOptions(a.gl));
   if (!context) return context.error();
   auto renderer = render::Renderer::create(**context);
   if (!renderer) return renderer.error();
@@ -299,6 +301,7 @@ core::Status runRender(const RenderArgs& a) {
 void addRenderCommand(CLI::App& app, int& exitCode) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Render a map, start/goal boxes and paths to a PNG (headless)");
+  addGlOption(cmd, args->gl);
   cmd->add_option("--map", args->map, "OctoMap file (.bt or .ot)")->required();
   cmd->add_option("--out", args->out, "output PNG file")->required();
   cmd->add_option("--width", args->width, "image width in pixels (1..16384)")->capture_default_str();

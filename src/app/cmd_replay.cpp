@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "gl_option.hpp"
 #include "voxbench/bench/store.hpp"
 #include "voxbench/config/config.hpp"
 #include "voxbench/env/map.hpp"
@@ -88,6 +89,7 @@ struct ReplayArgs {
   std::string camera = "fit";
   double yaw = -60.0, pitch = 50.0;
   double cutZ = NAN;  // NaN: Explorer::suggestedCutZ()
+  render::ContextBackend gl = render::ContextBackend::kAuto;
 };
 
 core::Status setWidget(ui::WidgetRegistry& w, const std::string& path, const ui::WidgetValue& v) {
@@ -147,7 +149,7 @@ core::Status runReplay(const ReplayArgs& a) {
 
   auto map = env::loadMap(src->mapPath);
   if (!map) return map.error();
-  auto context = render::createContext();
+  auto context = render::createContext(glContextOptions(a.gl));
   if (!context) return context.error();
   auto renderer = render::Renderer::create(**context);
   if (!renderer) return renderer.error();
@@ -207,6 +209,7 @@ void addReplayCommand(CLI::App& app, int& exitCode) {
   auto a = std::make_shared<ReplayArgs>();
   auto* cmd = app.add_subcommand(
       "replay", "Render a stored trial's paths and an animation of the robot (no re-planning)");
+  addGlOption(cmd, a->gl);
   cmd->add_option("db", a->db, "results database")->required();
   cmd->add_option("--problem", a->problem, "problem index")->required();
   cmd->add_option("--run", a->run, "run index")->required();

@@ -1,5 +1,6 @@
-# voxbench_render: headless OpenGL (OSMesa) rendering of maps, robot boxes and paths to PNG.
+# voxbench_render: headless OpenGL (EGL or OSMesa) rendering of maps, robot boxes and paths to PNG.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(glm REQUIRED)
@@ -28,6 +29,8 @@ add_custom_command(
 add_library(voxbench_render STATIC
   camera.cpp
   color.cpp
+  context.cpp
+  egl_context.cpp
   gl_api.cpp
   image.cpp
   map_drawing.cpp
@@ -46,4 +49,4 @@ target_include_directories(voxbench_render SYSTEM PUBLIC ${IMGUI_INCLUDE_DIRS} $
 target_compile_features(voxbench_render PUBLIC cxx_std_20)
 target_link_libraries(voxbench_render
   PUBLIC voxbench_core voxbench_octomap glm::glm PkgConfig::IMGUI
-  PRIVATE PkgConfig::OSMESA PkgConfig::STB Threads::Threads voxbench_warnings)
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::STB Threads::Threads voxbench_warnings)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "gl_test_support.hpp"
 #include "shader_program.hpp"
 
@@ -12,6 +14,29 @@ TEST(GlContext, IsACoreProfileOfAtLeast33WithUsableLimits) {
   EXPECT_NE(info.version.find("Core Profile"), std::string::npos) << info.version;
   EXPECT_GE(info.maxRenderbufferSize, 8192);
   EXPECT_GE(info.maxViewport, 8192);
+}
+
+TEST(GlContext, IsOfTheBackendAskedFor) {
+  auto& f = test::GlFixture::get();
+  const ContextInfo& info = f.context->info();
+  const ContextBackend asked = test::GlFixture::backend();
+  if (asked != ContextBackend::kAuto) {
+    EXPECT_EQ(info.backend, asked) << info.platform;
+  }
+  EXPECT_EQ(info.platform.rfind(backendName(info.backend), 0), 0u) << info.platform;
+  std::printf("  %s: %s, %s\n", info.platform.c_str(), info.renderer.c_str(), info.version.c_str());
+}
+
+TEST(GlContext, BackendNamesRoundTripAndAWrongOneIsNamed) {
+  for (ContextBackend b : {ContextBackend::kAuto, ContextBackend::kEgl, ContextBackend::kOsMesa}) {
+    auto parsed = parseBackend(backendName(b));
+    ASSERT_TRUE(parsed);
+    EXPECT_EQ(*parsed, b);
+  }
+  auto wrong = parseBackend("vulkan");
+  ASSERT_FALSE(wrong);
+  EXPECT_NE(wrong.error().message.find("'vulkan'"), std::string::npos);
+  EXPECT_NE(wrong.error().message.find("auto, egl or osmesa"), std::string::npos);
 }
 
 TEST(ShaderProgram, ACompileErrorNamesTheFileAndLine) {

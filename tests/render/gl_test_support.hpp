@@ -1,6 +1,9 @@
 #pragma once
-// Shared fixture of the GL tests: one OSMesa context and renderer per test binary.
+// Shared fixture of the GL tests: one context and renderer per test binary, of the backend that
+// VOXBENCH_GL names (auto, egl or osmesa; ctest runs every GL test once per backend).
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 #include "voxbench/render/context.hpp"
 #include "voxbench/render/renderer.hpp"
@@ -12,10 +15,21 @@ struct GlFixture {
   std::unique_ptr<GlContext> context;
   std::unique_ptr<Renderer> renderer;
 
+  /// The backend VOXBENCH_GL asks for (auto when unset).
+  static ContextBackend backend() {
+    const char* name = std::getenv("VOXBENCH_GL");
+    if (name == nullptr || *name == '\0') return ContextBackend::kAuto;
+    auto b = parseBackend(name);
+    if (!b) ADD_FAILURE() << b.error().describe();
+    return b ? *b : ContextBackend::kAuto;
+  }
+
   static GlFixture& get() {
     static GlFixture fixture = [] {
       GlFixture f;
-      auto ctx = createContext();
+      ContextOptions options;
+      options.backend = backend();
+      auto ctx = createContext(options);
       if (!ctx) ADD_FAILURE() << ctx.error().describe();
       f.context = std::move(ctx.value());
       auto r = Renderer::create(*f.context);
