@@ -9,6 +9,8 @@
 #include <map>
 
 #include "command.hpp"
+#include "explore_data.hpp"
+#include "gl_option.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/plot/charts.hpp"
 #include "voxbench/plot/figure_data.hpp"
@@ -23,6 +25,7 @@ struct FiguresArgs {
   std::string db, out, map;
   int width = 1600, height = 900;
   bool noRenders = false;
+  render::ContextBackend gl = render::ContextBackend::kAuto;
 };
 
 core::Status writeText(const std::filesystem::path& path, const std::string& text) {
@@ -37,37 +40,6 @@ core::Status writeText(const std::filesystem::path& path, const std::string& tex
   std::filesystem::rename(tmp, path, ec);
   if (ec) return core::Error{"cannot write " + path.string() + ": " + ec.message()};
   return {};
-}
-
-// The runs of `space` as plot samples, planners in database order (those with runs only).
-plot::SpaceRuns spaceRuns(const TrialSource& src, const std::string& space) {
-  plot::SpaceRuns d;
-  d.space = space;
-  auto tl = src.timeLimits.find(space);
-  d.timeLimit = tl != src.timeLimits.end() && tl->second > 0 ? tl->second : 1.0;
-  for (const auto& p : src.data.planners) {
-    const bool has = std::any_of(src.runs.begin(), src.runs.end(), [&](const bench::RunRecord& r) {
-      return r.space == space && r.planner == p;
-    });
-    if (has) d.planners.push_back(p);
-  }
-  for (const auto& r : src.runs) {
-    if (r.space != space) continue;
-    plot::RunSample s;
-    s.planner = r.planner;
-    s.problem = r.problemIndex;
-    s.run = r.runIndex;
-    s.status = static_cast<int>(r.status);
-    s.normalizedLength = r.normalizedLength;
-    s.smoothness = r.smoothness;
-    s.timeToFirstSolution = r.timeToFirstSolution;
-    auto gt = src.groundTruthCost.find({space, r.problemIndex});
-    s.costReference = gt != src.groundTruthCost.end() ? gt->second : 0.0;
-    for (const auto& p : r.progress) s.progress.emplace_back(p.time, p.bestCost);
-    std::sort(s.progress.begin(), s.progress.end());
-    d.runs.push_back(std::move(s));
-  }
-  return d;
 }
 
 // The problem of `space` with the most exact solutions (lowest index on ties), or -1.
@@ -102,7 +74,7 @@ core::Status runFigures(const FiguresArgs& a) {
   std::filesystem::create_directories(out, ec);
   if (ec) return core::Error{"cannot create " + out.string() + ": " + ec.message()};
 
-  auto context = render::createContext();
+  auto context = render::createContext(glContextOptions(a.gl));
   if (!context) return context.error();
   auto renderer = render::Renderer::create(**context);
   if (!renderer) return renderer.error();
@@ -228,9 +200,41 @@ core::Status runFigures(const FiguresArgs& a) {
 
 }  // namespace
 
+// The runs of `space` as plot samples, planners in database order (those with runs only).
+plot::SpaceRuns spaceRuns(const TrialSource& src, const std::string& space) {
+  plot::SpaceRuns d;
+  d.space = space;
+  auto tl = src.timeLimits.find(space);
+  d.timeLimit = tl != src.timeLimits.end() && tl->second > 0 ? tl->second : 1.0;
+  for (const auto& p : src.data.planners) {
+    const bool has = std::any_of(src.runs.begin(), src.runs.end(), [&](const bench::RunRecord& r) {
+      return r.space == space && r.planner == p;
+    });
+    if (has) d.planners.push_back(p);
+  }
+  for (const auto& r : src.runs) {
+    if (r.space != space) continue;
+    plot::RunSample s;
+    s.planner = r.planner;
+    s.problem = r.problemIndex;
+    s.run = r.runIndex;
+    s.status = static_cast<int>(r.status);
+    s.normalizedLength = r.normalizedLength;
+    s.smoothness = r.smoothness;
+    s.timeToFirstSolution = r.timeToFirstSolution;
+    auto gt = src.groundTruthCost.find({space, r.problemIndex});
+    s.costReference = gt != src.groundTruthCost.end() ? gt->second : 0.0;
+    for (const auto& p : r.progress) s.progress.emplace_back(p.time, p.bestCost);
+    std::sort(s.progress.begin(), s.progress.end());
+    d.runs.push_back(std::move(s));
+  }
+  return d;
+}
+
 void addFiguresCommand(CLI::App& app, int& exitCode) {
   auto a = std::make_shared<FiguresArgs>();
   auto* cmd = app.add_subcommand("figures", "Write the paper's figures (PNG + CSV) from a results database");
+  addGlOption(cmd, a->gl);
   cmd->add_option("db", a->db, "results database")->required();
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_option("--width", a->width, "image width")->capture_default_str();

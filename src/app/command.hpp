@@ -41,6 +41,8 @@ void addBenchRenderCommand(CLI::App& bench, int& exitCode);
 void addSceneCommand(CLI::App& app, int& exitCode);
 void addReplayCommand(CLI::App& app, int& exitCode);
 void addFiguresCommand(CLI::App& app, int& exitCode);
+/// `explore [DB]` (cmd_explore.cpp): the interactive explorer served to a browser.
+void addExploreCommand(CLI::App& app, int& exitCode);
 
 /// A results database read as plain data for the render side (cmd_replay.cpp).
 struct TrialSource {

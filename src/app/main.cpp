@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   voxbench::app::addSceneCommand(app, exitCode);
   voxbench::app::addReplayCommand(app, exitCode);
   voxbench::app::addFiguresCommand(app, exitCode);
+  voxbench::app::addExploreCommand(app, exitCode);
 #endif
   try {
     app.parse(argc, argv);

@@ -90,6 +90,11 @@ core::Result<std::unique_ptr<Explorer>> Explorer::create(render::Renderer& rende
   w.addFloat("View/Camera/Yaw", -60.0, -180.0, 180.0, "azimuth of the eye, degrees from +x");
   w.addFloat("View/Camera/Pitch", 40.0, -10.0, 89.9, "elevation of the eye, degrees (positive looks down)");
   w.addFloat("View/Camera/Distance", 0.0, 0.0, 10000.0, "orbit distance in metres; 0 = fitted");
+  for (const char* axis : {"X", "Y", "Z"}) {
+    w.addFloat(std::string("View/Camera/Pan") + axis, 0.0, -100000.0, 100000.0,
+               std::string("metres the orbit's target moves along ") + axis + " from its fitted place")
+        .hidden = true;
+  }
   const double zLo = std::floor(e->mapBounds_.min.z), zHi = std::ceil(e->mapBounds_.max.z + 1e-9);
   w.addFloat("View/CutZ", zHi, zLo, zHi, "hide voxels above this height (m)");
   w.addBool("Layers/Voxels", true, "the map");
@@ -262,11 +267,18 @@ core::Result<render::Image> Explorer::render(int width, int height) {
     camera = render::topDownCamera(sceneBox, fitAspect);
     camera.eye.z = std::max(camera.eye.z, sceneBox.max.z + 1.0);
     camera.farPlane = camera.eye.z - sceneBox.min.z + 1.0;
+    const glm::dvec3 pan(w.getFloat("View/Camera/PanX"), w.getFloat("View/Camera/PanY"), 0.0);
+    camera.eye += pan;
+    camera.target += pan;
+    if (w.getFloat("View/Camera/Distance") > 0) camera.orthoHeight = w.getFloat("View/Camera/Distance");
   } else {
     render::OrbitView view =
         render::fitOrbit(mode == "fit" ? problemBox : mapBox, fitAspect, w.getFloat("View/Camera/Yaw"),
                          w.getFloat("View/Camera/Pitch"), 40.0);
     if (w.getFloat("View/Camera/Distance") > 0) view.distance = w.getFloat("View/Camera/Distance");
+    view.target.x += w.getFloat("View/Camera/PanX");
+    view.target.y += w.getFloat("View/Camera/PanY");
+    view.target.z += w.getFloat("View/Camera/PanZ");
     const glm::dvec3 target(view.target.x, view.target.y, view.target.z);
     const glm::dvec3 centre((sceneBox.min.x + sceneBox.max.x) / 2, (sceneBox.min.y + sceneBox.max.y) / 2,
                             (sceneBox.min.z + sceneBox.max.z) / 2);
@@ -283,6 +295,7 @@ core::Result<render::Image> Explorer::render(int width, int height) {
     camera.target += right * (0.15 * visibleWidth);
   }
   if (auto st = render::checkCamera(camera, sceneBox, aspect); !st) return st.error();
+  lastCamera_ = camera;
   if (scene.showMap) {
     const int lod =
         render::chooseLodLevel(tree_.getResolution(), glm::length(camera.target - camera.eye),
@@ -311,6 +324,7 @@ core::Result<render::Image> Explorer::render(int width, int height) {
         const float pad = o.fontSize() * 0.5f;
         ImGui::GetStyle().Alpha = 1.0f;
         widgets_.drawPanels(static_cast<float>(width), pad, o.fontSize() * 2.2f, {"Trial"});
+        if (panelHook_) panelHook_(o, width, height);
       }
     });
     if (!st) return st.error();

@@ -107,6 +107,7 @@ void Overlay::newFrame(int width, int height) {
   width_ = width;
   height_ = height;
   panelCount_ = 0;
+  if (inputHook_) inputHook_();
   ImGui::NewFrame();
 }
 

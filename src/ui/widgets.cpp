@@ -240,7 +240,7 @@ void WidgetRegistry::drawPanels(float width, float x, float y, const std::vector
     ImGui::SetWindowFontScale(std::min(1.0f, std::max(0.7f, 13.0f / ImGui::GetFontSize())));
     ImGui::PushItemWidth(ImGui::GetFontSize() * 9.0f);
     for (auto& w : widgets_) {
-      if (firstSegment(w.path) != panel) continue;
+      if (firstSegment(w.path) != panel || w.hidden) continue;
       const std::string label = restOfPath(w.path);
       if (w.swatch.a > 0) {
         const ImVec2 p = ImGui::GetCursorScreenPos();

@@ -13,11 +13,13 @@
 //
 // Widgets (see Explorer::create for ranges):
 //   View/Camera/Mode (fit | orbit | top), View/Camera/Yaw, View/Camera/Pitch,
-//   View/Camera/Distance (0 = fitted), View/CutZ, Layers/Voxels, Layers/Boxes, Layers/Paths,
-//   Layers/Legend, Layers/UI, Trial/Space, Trial/Problem, Trial/Run (-1 = first exact run
-//   of each planner), Trial/Planners/<name>, Trial/GroundTruth, Replay/Robot, Replay/Time.
+//   View/Camera/Distance (0 = fitted), View/Camera/PanX|PanY|PanZ (metres the orbit's target
+//   moves from its fitted place; hidden from the panels, set by dragging), View/CutZ, Layers/Voxels,
+//   Layers/Boxes, Layers/Paths, Layers/Legend, Layers/UI, Trial/Space, Trial/Problem, Trial/Run (-1 = first
+//   exact run of each planner), Trial/Planners/<name>, Trial/GroundTruth, Replay/Robot, Replay/Time.
 // Not thread-safe; the renderer's context must be current on the calling thread.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -110,6 +112,14 @@ class Explorer {
   /// Renders one `width` x `height` frame of the current widget state.
   [[nodiscard]] core::Result<render::Image> render(int width, int height);
 
+  /// The camera of the last frame rendered (a default camera before the first).
+  [[nodiscard]] const render::Camera& lastCamera() const noexcept { return lastCamera_; }
+  /// The overlay whose ImGui context draws the panels (an interactive caller feeds it input).
+  [[nodiscard]] Overlay& overlay() noexcept { return *overlay_; }
+  /// Extra ImGui content drawn after the widget panels while Layers/UI is on: called inside the
+  /// overlay's frame with the frame's width and height. Empty to draw none.
+  void setPanelHook(std::function<void(Overlay&, int, int)> hook) { panelHook_ = std::move(hook); }
+
  private:
   Explorer(render::Renderer& renderer, const octomap::OcTree& tree, TrialData data,
            std::unique_ptr<Overlay> overlay);
@@ -122,6 +132,8 @@ class Explorer {
   WidgetRegistry widgets_;
   core::Aabb mapBounds_{};
   std::optional<std::pair<double, int>> meshKey_;
+  render::Camera lastCamera_{};
+  std::function<void(Overlay&, int, int)> panelHook_;
 };
 
 }  // namespace voxbench::ui

@@ -75,6 +75,9 @@ class Overlay {
   [[nodiscard]] ImDrawList& drawList();
   /// The font size in pixels used by this frame.
   [[nodiscard]] float fontSize() const noexcept { return fontSize_; }
+  /// Called before each ImGui frame, with this overlay's ImGui context current: an interactive
+  /// caller sets ImGui::GetIO()'s mouse and keys there (one input step per frame). Empty = none.
+  void setInputHook(std::function<void()> hook) { inputHook_ = std::move(hook); }
 
  private:
   void newFrame(int width, int height);
@@ -87,6 +90,7 @@ class Overlay {
   float fontSize_ = 0.0f;
   int width_ = 0, height_ = 0;
   int panelCount_ = 0;
+  std::function<void()> inputHook_;
 };
 
 }  // namespace voxbench::ui

@@ -41,6 +41,7 @@ struct Widget {
   std::vector<std::string> choices;
   std::string help;                  // tooltip / error hint
   render::Color swatch{0, 0, 0, 0};  // drawn before the label when alpha > 0 (planner colours)
+  bool hidden = false;               // set by scripts and code (camera drags), not drawn in panels
 
   /// "bool", "int in [0, 3]", "float in [-180, 180]", "one of orbit, top, fit".
   [[nodiscard]] std::string describeDomain() const;

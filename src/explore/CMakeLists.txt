@@ -1,0 +1,24 @@
+# voxbench_explore: the interactive explorer served to a browser (HTTP + WebSocket on one port,
+# Boost.Beast), frames rendered on one GL thread and sent as JPEG (libturbojpeg). Reads plain
+# records only: never links bench or OMPL.
+find_package(Boost 1.74 REQUIRED)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+set(asset_dir ${CMAKE_CURRENT_SOURCE_DIR}/assets)
+set(embedded ${CMAKE_CURRENT_BINARY_DIR}/assets_embedded.cpp)
+add_custom_command(
+  OUTPUT ${embedded}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} -DASSET_DIR=${asset_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  DEPENDS ${asset_dir}/index.html ${asset_dir}/explore.js ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  COMMENT "Embedding the explorer's page"
+  VERBATIM)
+
+add_library(voxbench_explore STATIC protocol.cpp scene_export.cpp panels.cpp frame_loop.cpp server.cpp ${embedded})
+target_include_directories(voxbench_explore PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(voxbench_explore SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+target_compile_features(voxbench_explore PUBLIC cxx_std_20)
+target_compile_definitions(voxbench_explore PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(voxbench_explore
+  PUBLIC voxbench_ui voxbench_render voxbench_plot voxbench_octomap
+  PRIVATE PkgConfig::TURBOJPEG PkgConfig::STB nlohmann_json::nlohmann_json Threads::Threads voxbench_warnings)

@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""The explorer in a real browser (Debian's Chromium through chromedriver and Selenium): open the
+page with the token and wait for the first frame, drag on the canvas and check that the camera
+moved, toggle a planner, move the replay slider, save the scene, render the saved script with
+`voxbench scene` and compare it with what the page shows (golden-image tolerance), and keep a
+screenshot of the page for the log. The test starts and stops its server and browser by pid.
+Usage: browser_test.py VOXBENCH_BINARY RESULTS_DB OUT_DIR"""
+import base64
+import glob
+import io
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from server_harness import ExploreServer  # noqa: E402
+
+from PIL import Image  # noqa: E402
+from selenium import webdriver  # noqa: E402
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
+
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                  "--window-size=1200,800"]
+# tests/golden/README.md's thresholds: channel tolerance, share of differing pixels, mean difference.
+GOLDEN = (40, 0.0005, 0.5)
+
+passed, failed = 0, 0
+
+
+def check(name, ok, detail=""):
+    global passed, failed
+    if ok:
+        passed += 1
+        print(f"ok      {name}", flush=True)
+    else:
+        failed += 1
+        print(f"FAILED  {name} {detail}", flush=True)
+
+
+def wait_for(driver, script, timeout=60, what=""):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = driver.execute_script(script)
+        if value:
+            return value
+        time.sleep(0.1)
+    raise TimeoutError(f"waited {timeout} s for {what or script}")
+
+
+def compare(a, b):
+    """(differing fraction, mean abs difference) of two RGB images of one size, tolerance GOLDEN[0]."""
+    pa, pb = a.convert("RGB").tobytes(), b.convert("RGB").tobytes()
+    differing, total = 0, 0
+    for i in range(0, len(pa), 3):
+        d = max(abs(pa[i] - pb[i]), abs(pa[i + 1] - pb[i + 1]), abs(pa[i + 2] - pb[i + 2]))
+        total += abs(pa[i] - pb[i]) + abs(pa[i + 1] - pb[i + 1]) + abs(pa[i + 2] - pb[i + 2])
+        if d > GOLDEN[0]:
+            differing += 1
+    pixels = len(pa) // 3
+    return differing / pixels, total / (pixels * 3)
+
+
+def children_of(pid):
+    out = []
+    for stat in glob.glob("/proc/[0-9]*/stat"):
+        try:
+            with open(stat) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            if int(fields[1]) == pid:
+                out.append(int(stat.split("/")[2]))
+        except (OSError, ValueError, IndexError):
+            pass
+    return out
+
+
+def stop_browser(driver, service):
+    pid = service.process.pid if service.process else None
+    try:
+        driver.quit()
+    except Exception:  # noqa: BLE001 - the browser may be gone already
+        pass
+    if pid is None:
+        return
+    for child in children_of(pid):
+        try:
+            os.kill(child, signal.SIGKILL)
+        except OSError:
+            pass
+    if service.process.poll() is None:
+        os.kill(pid, signal.SIGKILL)
+
+
+def main():
+    binary, db, out = sys.argv[1], os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    scenes = os.path.join(out, "scenes")
+    downloads = os.path.join(out, "downloads")
+    os.makedirs(downloads)
+    profile = tempfile.mkdtemp(prefix="voxbench-chromium-")
+    srv = ExploreServer(binary, [db, "--scenes", scenes])
+    print(f"        server: {srv.output[0].strip()}")
+    options = webdriver.ChromeOptions()
+    options.binary_location = "/usr/bin/chromium"
+    for flag in CHROMIUM_FLAGS + [f"--user-data-dir={profile}"]:
+        options.add_argument(flag)
+    options.add_experimental_option("prefs", {"download.default_directory": downloads,
+                                              "download.prompt_for_download": False})
+    service = Service("/usr/bin/chromedriver")
+    driver = webdriver.Chrome(service=service, options=options)
+    try:
+        driver.set_page_load_timeout(30)
+        driver.set_script_timeout(30)
+        driver.execute_cdp_cmd("Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": downloads})
+        driver.get(srv.url)
+        wait_for(driver, "return window.vb && vb.frames > 0", 90, "the first frame")
+        check("the page shows a first frame", True)
+        first = wait_for(driver, "return vb.header && vb.header.kind === 'sharp' && vb.header", 60, "a sharp frame")
+        check("the view settles into a sharp frame", first["format"] == "png")
+
+        canvas = driver.find_element(By.ID, "canvas")
+        yaw0, eye0 = first["values"]["View/Camera/Yaw"], first["eye"]
+        chain = ActionChains(driver).move_to_element(canvas).click_and_hold()
+        for _ in range(8):
+            chain = chain.move_by_offset(15, 4).pause(0.05)
+        chain.release().perform()
+        moved = wait_for(driver, f"""const h = vb.header;
+            return h && h.seq >= vb.seq && h.values['View/Camera/Yaw'] !== {yaw0} && h;""", 60, "the drag's frame")
+        check("dragging the canvas orbits the camera", moved["values"]["View/Camera/Yaw"] != yaw0 and moved["eye"] != eye0,
+              (yaw0, moved["values"]["View/Camera/Yaw"]))
+
+        box = driver.find_element(By.CSS_SELECTOR, "#planners input")
+        path = box.get_attribute("data-path")
+        box.click()
+        off = wait_for(driver, f"const h = vb.header; return h && h.values['{path}'] === false && h;", 60, "the toggle")
+        check(f"unticking {path} hides it", off["values"][path] is False)
+
+        slider = driver.find_element(By.ID, "timeline")
+        width = slider.size["width"]
+        ActionChains(driver).move_to_element_with_offset(slider, int(-width / 2 + width * 0.3), 0).click().perform()
+        t = wait_for(driver, "const h = vb.header; return h && h.values['Replay/Time'] < 0.6 && h.values['Replay/Time'];",
+                     60, "the replay time")
+        check("the replay slider moves the replay time", 0.1 < t < 0.5, t)
+        ActionChains(driver).move_to_element(driver.find_element(By.ID, "save")).perform()
+
+        settled = wait_for(driver, "const h = vb.header; return h && h.kind === 'sharp' && h.seq >= vb.seq && h;",
+                           60, "the settled frame")
+        shown = driver.execute_script("return document.getElementById('canvas').toDataURL('image/png');")
+        view_png = os.path.join(out, "browser_view.png")
+        with open(view_png, "wb") as f:
+            f.write(base64.b64decode(shown.split(",", 1)[1]))
+
+        driver.find_element(By.ID, "save").click()
+        scene = wait_for(driver, "return vb.scenes.length > 0 && vb.scenes[0];", 30, "the saved scene")
+        check("Save scene writes the script under --scenes", scene.get("path", "").startswith(scenes) and
+              os.path.exists(scene["path"]), scene.get("path"))
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline and not glob.glob(os.path.join(downloads, "*.yaml")):
+            time.sleep(0.2)
+        check("Save scene also downloads the script", bool(glob.glob(os.path.join(downloads, "*.yaml"))))
+        page_png = os.path.join(out, "page.png")
+        driver.save_screenshot(page_png)
+        print(f"        screenshot of the page: {page_png}")
+
+        r = subprocess.run([binary, "scene", scene["path"], "--out", out], capture_output=True, text=True,
+                           timeout=120)
+        check("voxbench scene renders the saved script", r.returncode == 0, r.stdout + r.stderr)
+        rendered = os.path.join(out, scene["name"].replace(".yaml", ".png"))
+        if r.returncode == 0 and os.path.exists(rendered):
+            a, b = Image.open(view_png), Image.open(rendered)
+            check("the page and the re-render have one size", a.size == b.size, (a.size, b.size))
+            if a.size == b.size:
+                frac, mean = compare(a, b)
+                print(f"        page vs voxbench scene: {frac * 100:.3f}% pixels differ, mean {mean:.3f}")
+                check("the saved scene re-renders the page's picture (golden tolerance)",
+                      frac <= GOLDEN[1] and mean <= GOLDEN[2], (frac, mean))
+        check("the page's frames reflect its events (seq)", settled["seq"] >= 1)
+    finally:
+        stop_browser(driver, service)
+        code, _ = srv.interrupt()
+        shutil.rmtree(profile, ignore_errors=True)
+    check("the server stops cleanly", code == 0, code)
+    print(f"{passed} passed, {failed} failed")
+    return 0 if failed == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
