@@ -43,6 +43,8 @@ void addReplayCommand(CLI::App& app, int& exitCode);
 void addFiguresCommand(CLI::App& app, int& exitCode);
 /// `explore [DB]` (cmd_explore.cpp): the interactive explorer served to a browser.
 void addExploreCommand(CLI::App& app, int& exitCode);
+/// `bench explore [DB]` (cmd_bench_explore.cpp): fps, latency and idle CPU of one explorer tab.
+void addBenchExploreCommand(CLI::App& bench, int& exitCode);
 
 /// A results database read as plain data for the render side (cmd_replay.cpp).
 struct TrialSource {

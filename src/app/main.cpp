@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   voxbench::app::addReplayCommand(app, exitCode);
   voxbench::app::addFiguresCommand(app, exitCode);
   voxbench::app::addExploreCommand(app, exitCode);
+  voxbench::app::addBenchExploreCommand(*voxbench::app::benchCommand(app), exitCode);
 #endif
   try {
     app.parse(argc, argv);

@@ -1,8 +1,10 @@
 #include "voxbench/bench/store.hpp"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -159,11 +161,36 @@ core::Result<ResultStore> ResultStore::open(const std::filesystem::path& path) {
   return store;
 }
 
+namespace {
+
+// "file:" URI of `path` with `?immutable=1`: '%', '?' and '#' escaped.
+std::string immutableUri(const std::filesystem::path& path) {
+  std::string uri = "file:";
+  for (char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#') {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", static_cast<unsigned char>(c));
+      uri += buf;
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+}  // namespace
+
 core::Result<ResultStore> ResultStore::openReadOnly(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return core::Error{path.string() + ": results database not found"};
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+  // A WAL database in a folder we cannot write (a read-only copy, a mount) cannot make its -shm
+  // file and does not open read-only; opened as immutable it does (nothing writes it meanwhile).
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const bool immutable = ::access(dir.c_str(), W_OK) != 0;
+  const std::string name = immutable ? immutableUri(path) : path.string();
+  const int flags = SQLITE_OPEN_READONLY | (immutable ? SQLITE_OPEN_URI : 0);
+  if (sqlite3_open_v2(name.c_str(), &db, flags, nullptr) != SQLITE_OK) {
     std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
     return core::Error{path.string() + ": cannot open results database: " + msg};

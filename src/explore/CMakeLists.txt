@@ -18,7 +18,8 @@ add_library(voxbench_explore STATIC protocol.cpp scene_export.cpp panels.cpp fra
 target_include_directories(voxbench_explore PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(voxbench_explore SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_features(voxbench_explore PUBLIC cxx_std_20)
-target_compile_definitions(voxbench_explore PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW BOOST_ASIO_NO_DEPRECATED)
+# PUBLIC: every translation unit that includes Beast (the app's bench client too) must agree.
+target_compile_definitions(voxbench_explore PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(voxbench_explore
   PUBLIC voxbench_ui voxbench_render voxbench_plot voxbench_octomap
   PRIVATE PkgConfig::TURBOJPEG PkgConfig::STB nlohmann_json::nlohmann_json Threads::Threads voxbench_warnings)

@@ -677,6 +677,7 @@ void FrameLoop::State::renderFrame(Tab& tab) {
   tab.needsRender = false;
   const std::string before = valuesKey(tab.explorer->widgets());
   const auto t0 = Clock::now();
+  tab.explorer->setSamples(1);  // moving frames: no multisampling (the settled one has it)
   auto img = tab.explorer->render(tab.width, tab.height);
   tab.renderMs = msBetween(t0, Clock::now());
   const bool ui = tab.explorer->widgets().getBool("Layers/UI");
@@ -712,7 +713,13 @@ void FrameLoop::State::renderFrame(Tab& tab) {
 
 void FrameLoop::State::sendSharp(Tab& tab) {
   tab.sharpDue.reset();
-  if (tab.last.empty()) return;
+  // The settled frame is the picture `voxbench scene` makes of this view: multisampled, lossless.
+  const auto t0 = Clock::now();
+  tab.explorer->setSamples(4);
+  auto img = tab.explorer->render(tab.width, tab.height);
+  tab.renderMs = msBetween(t0, Clock::now());
+  if (!img) return;
+  tab.last = std::move(img.value());
   const auto e0 = Clock::now();
   std::string png;
   if (auto st = encodePng(tab.last, png); !st) return;

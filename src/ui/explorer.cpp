@@ -307,7 +307,7 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   render::FrameOptions frame;
   frame.width = width;
   frame.height = height;
-  frame.samples = 4;
+  frame.samples = samples_;
   if (auto st = renderer_.beginFrame(frame); !st) return st.error();
   renderer_.drawScene(scene, camera);
   const bool ui = w.getBool("Layers/UI");

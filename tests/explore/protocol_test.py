@@ -198,6 +198,17 @@ def main():
         check("an unknown widget is answered with an error, not a close", "No/Such/Widget" in msg, msg)
         c.close()
 
+        import subprocess
+        busy = subprocess.run([binary, "explore", db, "--port", str(srv.port)], capture_output=True, text=True,
+                              timeout=60)
+        check("a port in use is a clear error", busy.returncode == 1 and "in use" in busy.stderr, busy.stderr)
+        for args, expected in [(["/nonexistent/r.db"], "not found"), ([binary], "not"),
+                               ([db, "--gl", "vulkan"], "vulkan"), ([], "results database")]:
+            r = subprocess.run([binary, "explore", *args, "--port", "0"], capture_output=True, text=True, timeout=60)
+            check(f"explore {' '.join(os.path.basename(a) for a in args) or '(nothing)'} fails clearly",
+                  r.returncode != 0 and expected in r.stderr and "Segmentation" not in r.stderr, (r.returncode, r.stderr))
+        check("still answering after the failed starts", answers(srv))
+
         code, rest = srv.interrupt()
         check("Ctrl-C stops it cleanly (exit 0)", code == 0 and "stopped" in rest, (code, rest))
     finally:

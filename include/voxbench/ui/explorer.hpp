@@ -112,6 +112,9 @@ class Explorer {
   /// Renders one `width` x `height` frame of the current widget state.
   [[nodiscard]] core::Result<render::Image> render(int width, int height);
 
+  /// Multisamples of the frames render() makes (4 by default; 1 for fast interactive frames).
+  void setSamples(int samples) noexcept { samples_ = samples; }
+
   /// The camera of the last frame rendered (a default camera before the first).
   [[nodiscard]] const render::Camera& lastCamera() const noexcept { return lastCamera_; }
   /// The overlay whose ImGui context draws the panels (an interactive caller feeds it input).
@@ -133,6 +136,7 @@ class Explorer {
   core::Aabb mapBounds_{};
   std::optional<std::pair<double, int>> meshKey_;
   render::Camera lastCamera_{};
+  int samples_ = 4;
   std::function<void(Overlay&, int, int)> panelHook_;
 };
 
