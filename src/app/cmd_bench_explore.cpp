@@ -48,7 +48,8 @@ double processCpuSeconds() {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p * v.size())) - (p > 0 ? 1 : 0));
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p * v.size())) - (p > 0 ? 1 : 0));
   return v[i];
 }
 
@@ -84,9 +85,11 @@ class BenchClient {
 
   // Reads until `until` returns true for a frame or `timeout` passes.
   core::Status readUntil(const std::function<bool(const Received&)>& until, double timeoutS) {
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutS));
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutS));
     for (;;) {
-      if (Clock::now() > deadline) return core::Error{"no frame came within " + std::to_string(timeoutS) + " s"};
+      if (Clock::now() > deadline)
+        return core::Error{"no frame came within " + std::to_string(timeoutS) + " s"};
       beast::flat_buffer buf;
       beast::error_code ec;
       ws_.read(buf, ec);
@@ -95,10 +98,11 @@ class BenchClient {
       const std::string data = beast::buffers_to_string(buf.data());
       if (data.size() < 4) continue;
       std::uint32_t n = 0;
-      for (int i = 0; i < 4; ++i) n |= static_cast<std::uint32_t>(static_cast<unsigned char>(data[i])) << (8 * i);
+      for (int i = 0; i < 4; ++i)
+        n |= static_cast<std::uint32_t>(static_cast<unsigned char>(data[i])) << (8 * i);
       const json h = json::parse(data.substr(4, n));
-      Received r{Clock::now(), h["seq"].get<long long>(), h["kind"].get<std::string>(), h["renderMs"].get<double>(),
-                 h["encodeMs"].get<double>()};
+      Received r{Clock::now(), h["seq"].get<long long>(), h["kind"].get<std::string>(),
+                 h["renderMs"].get<double>(), h["encodeMs"].get<double>()};
       frames_.push_back(r);
       if (until(r)) return {};
     }
@@ -151,7 +155,8 @@ core::Status runBenchExplore(const BenchExploreArgs& a) {
     }
   } stop{srv, serving};
 
-  std::printf("bench explore: %s, %dx%d, %s\n", src.data.title.c_str(), a.width, a.height, srv.glDescription().c_str());
+  std::printf("bench explore: %s, %dx%d, %s\n", src.data.title.c_str(), a.width, a.height,
+              srv.glDescription().c_str());
   BenchClient c(srv.port());
   if (auto st = c.handshake(o.token); !st) return st;
   c.send({{"t", "size"}, {"w", a.width}, {"h", a.height}});
@@ -167,15 +172,18 @@ core::Status runBenchExplore(const BenchExploreArgs& a) {
   c.send({{"t", "down"}, {"x", cx}, {"y", cy}, {"b", 0}});
   const long long firstSeq = c.seq();
   std::thread reader([&] {
-    (void)c.readUntil([&](const Received& r) { return r.seq >= firstSeq + a.events && r.kind == "moving"; }, 120);
+    (void)c.readUntil([&](const Received& r) { return r.seq >= firstSeq + a.events && r.kind == "moving"; },
+                      120);
   });
   const auto dragStart = Clock::now();
   const double dragCpu0 = processCpuSeconds();
   // The writer shares the stream with the reader only through Beast's one-read-one-write rule.
   for (int i = 1; i <= a.events; ++i) {
     const double angle = 2 * M_PI * i / a.events;
-    c.send({{"t", "move"}, {"x", cx + 200 * std::sin(angle) + 2.0 * i}, {"y", cy + 60 * std::sin(2 * angle)}});
-    std::this_thread::sleep_until(dragStart + std::chrono::milliseconds(static_cast<long long>(i) * a.intervalMs));
+    c.send(
+        {{"t", "move"}, {"x", cx + 200 * std::sin(angle) + 2.0 * i}, {"y", cy + 60 * std::sin(2 * angle)}});
+    std::this_thread::sleep_until(dragStart +
+                                  std::chrono::milliseconds(static_cast<long long>(i) * a.intervalMs));
   }
   reader.join();
   const auto dragEnd = Clock::now();
@@ -207,10 +215,13 @@ core::Status runBenchExplore(const BenchExploreArgs& a) {
     }
   }
   const double dragS = std::chrono::duration<double>(dragEnd - dragStart).count();
-  std::printf("drag:             %d moves every %d ms, %.2f s, %zu frames\n", a.events, a.intervalMs, dragS, moving);
+  std::printf("drag:             %d moves every %d ms, %.2f s, %zu frames\n", a.events, a.intervalMs, dragS,
+              moving);
   std::printf("frames/s:         %.1f (target >= 20)\n", moving / dragS);
-  std::printf("latency ms:       p50 %.1f, p95 %.1f, max %.1f (event -> first frame reflecting it; targets 60, 150)\n",
-              percentile(latency, 0.5), percentile(latency, 0.95), percentile(latency, 1.0));
+  std::printf(
+      "latency ms:       p50 %.1f, p95 %.1f, max %.1f (event -> first frame reflecting it; targets 60, "
+      "150)\n",
+      percentile(latency, 0.5), percentile(latency, 0.95), percentile(latency, 1.0));
   std::printf("render ms:        p50 %.1f, p95 %.1f (wall, GL thread)\n", percentile(renderMs, 0.5),
               percentile(renderMs, 0.95));
   std::printf("CPU per frame:    %.1f ms (the whole process, all llvmpipe threads, over the drag)\n",
@@ -225,7 +236,8 @@ core::Status runBenchExplore(const BenchExploreArgs& a) {
   std::this_thread::sleep_for(std::chrono::duration<double>(a.idleSeconds));
   const double idleCpu = processCpuSeconds() - cpu0;
   const double idleWall = std::chrono::duration<double>(Clock::now() - i0).count();
-  std::printf("idle CPU:         %.3f%% of a core over %.1f s (target < 1%%)\n", 100.0 * idleCpu / idleWall, idleWall);
+  std::printf("idle CPU:         %.3f%% of a core over %.1f s (target < 1%%)\n", 100.0 * idleCpu / idleWall,
+              idleWall);
   beast::error_code ec;
   c.stream().close(websocket::close_code::normal, ec);
   return {};
@@ -236,15 +248,22 @@ core::Status runBenchExplore(const BenchExploreArgs& a) {
 void addBenchExploreCommand(CLI::App& bench, int& exitCode) {
   auto a = std::make_shared<BenchExploreArgs>();
   auto* cmd = bench.add_subcommand(
-      "explore", "Drive an explorer tab over loopback with an orbit drag: fps, latency, encode time, idle CPU");
+      "explore",
+      "Drive an explorer tab over loopback with an orbit drag: fps, latency, encode time, idle CPU");
   cmd->add_option("results", a->db, "results database (read-only)");
   cmd->add_option("--map", a->map, "map (.bt / .ot), alone or replacing the database's");
   addGlOption(cmd, a->gl);
   cmd->add_option("--width", a->width, "frame width")->capture_default_str()->check(CLI::Range(16, 4096));
   cmd->add_option("--height", a->height, "frame height")->capture_default_str()->check(CLI::Range(16, 4096));
-  cmd->add_option("--events", a->events, "mouse moves of the drag")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--interval", a->intervalMs, "ms between moves")->capture_default_str()->check(CLI::Range(1, 1000));
-  cmd->add_option("--idle", a->idleSeconds, "seconds of idle CPU measured")->capture_default_str()->check(CLI::Range(0.5, 60.0));
+  cmd->add_option("--events", a->events, "mouse moves of the drag")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--interval", a->intervalMs, "ms between moves")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--idle", a->idleSeconds, "seconds of idle CPU measured")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 60.0));
   cmd->callback([a, &exitCode] {
     if (auto st = runBenchExplore(*a); !st) {
       printError("bench explore: " + st.error().describe());

@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "explore_data.hpp"
 #include "gl_option.hpp"
+#include "trial_source.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/plot/charts.hpp"
 #include "voxbench/plot/figure_data.hpp"

@@ -6,6 +6,7 @@
 #include "command.hpp"
 #include "explore_data.hpp"
 #include "gl_option.hpp"
+#include "trial_source.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/explore/panels.hpp"
 #include "voxbench/render/context.hpp"

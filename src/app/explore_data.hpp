@@ -2,7 +2,7 @@
 // The app's adapters from a results database (TrialSource) to the explorer's plain data.
 #include <string>
 
-#include "command.hpp"
+#include "trial_source.hpp"
 #include "voxbench/explore/server.hpp"
 #include "voxbench/plot/figure_data.hpp"
 
