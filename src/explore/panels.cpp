@@ -54,7 +54,9 @@ void drawAnalysisPanels(ui::Overlay& o, const ui::WidgetRegistry& w, const Datas
     ImGui::SetNextWindowPos(ImVec2(left, static_cast<float>(height) - font * 0.5f), ImGuiCond_Always,
                             ImVec2(0.0f, 1.0f));
     ImGui::SetNextWindowSize(ImVec2(tableW, tableH + font * 2.0f), ImGuiCond_Always);
+    ImGui::PushStyleColor(ImGuiCol_TitleBgActive, ImGui::GetStyleColorVec4(ImGuiCol_TitleBg));
     ImGui::Begin("Metrics", nullptr, flags);
+    ImGui::PopStyleColor();
     ImGui::SetWindowFontScale(0.85f);
     constexpr ImGuiTableFlags tableFlags = ImGuiTableFlags_Sortable | ImGuiTableFlags_RowBg |
                                            ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_ScrollY |
@@ -122,7 +124,9 @@ void drawAnalysisPanels(ui::Overlay& o, const ui::WidgetRegistry& w, const Datas
         ImVec2(static_cast<float>(width) - font * 0.5f, static_cast<float>(height) - font * 0.5f),
         ImGuiCond_Always, ImVec2(1.0f, 1.0f));
     ImGui::SetNextWindowSize(ImVec2(chartW, chartH + font * 2.0f), ImGuiCond_Always);
+    ImGui::PushStyleColor(ImGuiCol_TitleBgActive, ImGui::GetStyleColorVec4(ImGuiCol_TitleBg));
     ImGui::Begin("Charts", nullptr, flags);
+    ImGui::PopStyleColor();
     ImGui::SetWindowFontScale(0.85f);
     const ImVec2 p = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();

@@ -235,7 +235,10 @@ void WidgetRegistry::drawPanels(float width, float x, float y, const std::vector
     float& cy = right ? rightY : leftY;
     ImGui::SetNextWindowPos(ImVec2(right ? width - x : x, cy), ImGuiCond_Always,
                             ImVec2(right ? 1.0f : 0.0f, 0.0f));
+    // A focused panel's title looks like the others: a picture must not depend on the last click.
+    ImGui::PushStyleColor(ImGuiCol_TitleBgActive, ImGui::GetStyleColorVec4(ImGuiCol_TitleBg));
     ImGui::Begin(panel.c_str(), nullptr, flags);
+    ImGui::PopStyleColor();
     // Panels read at 13 px or 0.7 of the overlay font, whichever is larger.
     ImGui::SetWindowFontScale(std::min(1.0f, std::max(0.7f, 13.0f / ImGui::GetFontSize())));
     ImGui::PushItemWidth(ImGui::GetFontSize() * 9.0f);

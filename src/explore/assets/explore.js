@@ -155,7 +155,9 @@
     if (drawing) { queued = [header, jpeg]; return; }
     drawing = true;
     try {
-      const bitmap = await createImageBitmap(new Blob([jpeg], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' }));
+      // The pixels as rendered: no colour-space conversion of the untagged image.
+      const blob = new Blob([jpeg], { type: header.format === 'png' ? 'image/png' : 'image/jpeg' });
+      const bitmap = await createImageBitmap(blob, { colorSpaceConversion: 'none', premultiplyAlpha: 'none' });
       if (canvas.width !== bitmap.width || canvas.height !== bitmap.height) {
         canvas.width = bitmap.width; canvas.height = bitmap.height;
       }
