@@ -36,3 +36,4 @@ foreach(module core config env collision planning bench app render ui plot explo
     add_subdirectory(${module})
   endif()
 endforeach()
+add_subdirectory(cluster)

@@ -283,8 +283,7 @@ inline unsigned rowSpan(int lo, int hi, int b) noexcept {
 // from cell `shift` of the first) are not all clear, until it returns true; true when it did.
 // Where 2 rows or more hold a bit in a row of 3 bricks or more, only those with a bit in
 // columns() (as in rowsWithBits(): the cells the brick row's rows may touch) are visited: next to
-// a surface most bits lie outside the box's rows (geb079: 19 rows a rotated sweep hold a bit, 2 in
-// the columns). Fewer rows or bricks seldom pay for columns().
+// a surface most bits lie outside the box's rows. Fewer rows or bricks seldom pay for columns().
 template <typename Hit, typename Columns>
 VOXBENCH_ALWAYS_INLINE bool forRowsWithBits(const std::uint64_t* words, int n, int stride, int shift, int by,
                                             int j0, int j1, Columns&& columns, Hit&& hit) {
@@ -407,6 +406,7 @@ struct Footprint {
   }
 };
 
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep upright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -464,6 +464,7 @@ VOXBENCH_ALWAYS_INLINE Sweep upright(const VoxelTree& t, const Query& q, ExactCe
   return bandHits(t, band, x.p0, z.p0, z.p1, exact) ? Sweep::kHit : Sweep::kFree;
 }
 
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -527,8 +528,8 @@ VOXBENCH_ALWAYS_INLINE Sweep rotated(const VoxelTree& t, const Query& q, ExactCe
 // and its separating axes are the cells' (both are axis-aligned boxes): where the box may touch no
 // tall cell, it touches no cell. The occupied cells of the tall cells it may touch are then
 // classified one by one on every axis: separated, overlapped by more than the margin (a hit), or
-// left for FCL's test, run last. nav2 (10 layers): 15% faster than the rotated sweep, which visits
-// every layer.
+// left for FCL's test, run last.
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -558,10 +559,8 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
         for (std::uint64_t touch = touched(axes, edgesAdded, q, bounds, j, tall, bits, cLo, cHi); touch != 0;
              touch &= touch - 1) {
           const int i = x.p0 + std::countr_zero(touch);
-          // Its occupied layers in one load (VoxelTree::flatLayers(); nav2: 0.973-0.976 of the time
-          // taken when each of its bricks' eight words gave a bit), so that only its occupied cells
-          // are visited (nav2: 74% of the columns hold one to three cells, 2.9 on average; 2.5%
-          // faster than testing each layer).
+          // Its occupied layers in one load (VoxelTree::flatLayers()), so that only its occupied
+          // cells are visited.
           for (std::uint32_t layers =
                    t.flatLayers(static_cast<unsigned>(i), static_cast<unsigned>(j)) & kLayers;
                layers != 0; layers &= layers - 1) {
@@ -587,6 +586,7 @@ VOXBENCH_ALWAYS_INLINE Sweep flat(const VoxelTree& t, const Query& q, ExactCellT
 // by more than the margin where its column is on the footprint's axes and its layer is within the
 // box's z range shrunk by it: a hit; the cells of the columns it may touch in the layers it may
 // touch are otherwise left for FCL's test (within the margin of touching on one of those axes).
+template <Isa>
 VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
   const Bounds bounds(t, q);
   if (const auto e = bounds.early()) return *e;
@@ -626,40 +626,11 @@ VOXBENCH_ALWAYS_INLINE Sweep uprightFlat(const VoxelTree& t, const Query& q, Exa
 
 }  // namespace
 
-Sweep sweepFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return flat(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepFlatX86V3(const VoxelTree& t, const Query& q,
-                                            ExactCellTest& exact) noexcept {
-  return flat(t, q, exact);
-}
-
-Sweep sweepUpright(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return upright(t, q, exact);
-}
-
-Sweep sweepUprightFlat(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return uprightFlat(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepUprightFlatX86V3(const VoxelTree& t, const Query& q,
-                                                   ExactCellTest& exact) noexcept {
-  return uprightFlat(t, q, exact);
-}
-
-Sweep sweepRotated(const VoxelTree& t, const Query& q, ExactCellTest& exact) noexcept {
-  return rotated(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepUprightX86V3(const VoxelTree& t, const Query& q,
-                                               ExactCellTest& exact) noexcept {
-  return upright(t, q, exact);
-}
-
-VOXBENCH_X86_V3_TARGET Sweep sweepRotatedX86V3(const VoxelTree& t, const Query& q,
-                                               ExactCellTest& exact) noexcept {
-  return rotated(t, q, exact);
-}
+#define VOXBENCH_SWEEP_PARAMS (const VoxelTree& t, const Query& q, ExactCellTest& exact)
+VOXBENCH_ISA_COPIES(Sweep, sweepUpright, upright, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+VOXBENCH_ISA_COPIES(Sweep, sweepRotated, rotated, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+VOXBENCH_ISA_COPIES(Sweep, sweepFlat, flat, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+VOXBENCH_ISA_COPIES(Sweep, sweepUprightFlat, uprightFlat, VOXBENCH_SWEEP_PARAMS, (t, q, exact))
+#undef VOXBENCH_SWEEP_PARAMS
 
 }  // namespace voxbench::collision::detail

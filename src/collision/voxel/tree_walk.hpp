@@ -1,8 +1,7 @@
 #pragma once
-// The voxel checker's exact fallback, steps 6-8 of VoxelChecker (voxel_checker.hpp): probes inside
-// the box and a depth-first walk of the VoxelTree, each child's tight bounds classified against the
-// oriented box with the margin, and FCL's own test on the cells left undecided. Internal to the
-// collision module.
+// The voxel checker's fallback where no sweep decides: the probes inside the box and a depth-first
+// walk of the VoxelTree, with FCL's own test on the cells left undecided (docs/collision.md, "The
+// query", steps 6-8).
 #include "box_query.hpp"
 
 namespace voxbench::collision::detail {
@@ -15,13 +14,13 @@ namespace voxbench::collision::detail {
 /// The exact answer for `pose` (q: its query box; radius: the box's bounding radius in cells): no
 /// top-level node whose tight bounds reach the bounding sphere is free; then the probes (where
 /// `probes`), then the walk and FCL's test. `prefetch`: the tree's nodes and blocks are beyond
-/// the caches (VoxelTree::walkBytes()): each node's reachable children are prefetched.
+/// the caches (VoxelTree::walkBytes()): each node's reachable children are prefetched. In the code
+/// of instruction set I (isa.hpp).
+template <Isa I>
 [[nodiscard]] bool walkTree(const VoxelTree& tree, const Query& q, const core::Pose& pose,
                             const core::BoxSize& box, double radius, bool probes, bool prefetch) noexcept;
-/// The same compiled for x86-64-v3 (isa.hpp; tree_walk.cpp includes the walk's code twice): only
-/// where x86v3Supported().
-[[nodiscard]] bool walkTreeX86V3(const VoxelTree& tree, const Query& q, const core::Pose& pose,
-                                 const core::BoxSize& box, double radius, bool probes,
-                                 bool prefetch) noexcept;
+VOXBENCH_ISA_DECLARE(bool, walkTree,
+                     (const VoxelTree& tree, const Query& q, const core::Pose& pose, const core::BoxSize& box,
+                      double radius, bool probes, bool prefetch))
 
 }  // namespace voxbench::collision::detail
