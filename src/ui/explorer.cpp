@@ -90,6 +90,11 @@ core::Result<std::unique_ptr<Explorer>> Explorer::create(render::Renderer& rende
   w.addFloat("View/Camera/Yaw", -60.0, -180.0, 180.0, "azimuth of the eye, degrees from +x");
   w.addFloat("View/Camera/Pitch", 40.0, -10.0, 89.9, "elevation of the eye, degrees (positive looks down)");
   w.addFloat("View/Camera/Distance", 0.0, 0.0, 10000.0, "orbit distance in metres; 0 = fitted");
+  for (const char* axis : {"X", "Y", "Z"}) {
+    w.addFloat(std::string("View/Camera/Pan") + axis, 0.0, -100000.0, 100000.0,
+               std::string("metres the orbit's target moves along ") + axis + " from its fitted place")
+        .hidden = true;
+  }
   const double zLo = std::floor(e->mapBounds_.min.z), zHi = std::ceil(e->mapBounds_.max.z + 1e-9);
   w.addFloat("View/CutZ", zHi, zLo, zHi, "hide voxels above this height (m)");
   w.addBool("Layers/Voxels", true, "the map");
@@ -261,7 +266,19 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   framing.yawDeg = w.getFloat("View/Camera/Yaw");
   framing.pitchDeg = w.getFloat("View/Camera/Pitch");
   framing.distance = w.getFloat("View/Camera/Distance");
+  // View/Camera/Pan* move the orbit's target from the fit box's centre (top: the whole view).
+  const core::Vec3 pan{w.getFloat("View/Camera/PanX"), w.getFloat("View/Camera/PanY"),
+                       w.getFloat("View/Camera/PanZ")};
+  const core::Vec3 pannedTarget{(framing.fit.min.x + framing.fit.max.x) / 2 + pan.x,
+                                (framing.fit.min.y + framing.fit.max.y) / 2 + pan.y,
+                                (framing.fit.min.z + framing.fit.max.z) / 2 + pan.z};
+  if (pan.x != 0 || pan.y != 0 || pan.z != 0) framing.target = &pannedTarget;
   render::Camera camera = render::frameCamera(framing);
+  if (framing.mode == render::Framing::Mode::kTop) {
+    camera.eye += glm::dvec3(pan.x, pan.y, 0.0);
+    camera.target += glm::dvec3(pan.x, pan.y, 0.0);
+    if (framing.distance > 0) camera.orthoHeight = framing.distance;
+  }
   if (showLegend) {
     const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
     const glm::dvec3 right = glm::normalize(glm::cross(forward, camera.up));
@@ -273,6 +290,7 @@ core::Result<render::Image> Explorer::render(int width, int height) {
     camera.target += right * (0.15 * visibleWidth);
   }
   if (auto st = render::checkCamera(camera, sceneBox, aspect); !st) return st.error();
+  lastCamera_ = camera;
   if (scene.showMap) {
     const int lod =
         render::chooseLodLevel(tree_.getResolution(), glm::length(camera.target - camera.eye),
@@ -284,7 +302,7 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   render::FrameOptions frame;
   frame.width = width;
   frame.height = height;
-  frame.samples = 4;
+  frame.samples = samples_;
   if (auto st = renderer_.beginFrame(frame); !st) return st.error();
   renderer_.drawScene(scene, camera);
   const bool ui = w.getBool("Layers/UI");
@@ -301,6 +319,7 @@ core::Result<render::Image> Explorer::render(int width, int height) {
         const float pad = o.fontSize() * 0.5f;
         ImGui::GetStyle().Alpha = 1.0f;
         widgets_.drawPanels(static_cast<float>(width), pad, o.fontSize() * 2.2f, {"Trial"});
+        if (panelHook_) panelHook_(o, width, height);
       }
     });
     if (!st) return st.error();
