@@ -50,6 +50,11 @@ core::Result<WriterLock> WriterLock::acquire(const std::filesystem::path& db) {
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int err = errno;
       std::string holder = err == EWOULDBLOCK ? holderText(fd) : "";
+      // The holder writes who it is just after it locks: give it a moment to do so.
+      for (int wait = 0; err == EWOULDBLOCK && holder.empty() && wait < 50; ++wait) {
+        ::usleep(10000);
+        holder = holderText(fd);
+      }
       ::close(fd);
       if (err != EWOULDBLOCK) {
         return core::Error{db.string() + ": cannot lock " + path.string() + ": " + std::strerror(err)};
