@@ -123,17 +123,9 @@ class BenchClient {
 };
 
 core::Status runBenchExplore(const BenchExploreArgs& a) {
-  TrialSource src;
-  if (!a.db.empty()) {
-    auto loaded = loadTrialData(a.db, a.map);
-    if (!loaded) return loaded.error();
-    src = std::move(loaded.value());
-  } else if (!a.map.empty()) {
-    src.mapPath = a.map;
-    src.data.title = std::filesystem::path(a.map).filename().string();
-  } else {
-    return core::Error{"give a results database or --map"};
-  }
+  auto loaded = loadExploreSource(a.db, a.map);
+  if (!loaded) return loaded.error();
+  TrialSource src = std::move(loaded.value());
   auto map = env::loadMap(src.mapPath);
   if (!map) return map.error();
   explore::ServerOptions o;

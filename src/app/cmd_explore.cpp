@@ -45,17 +45,9 @@ struct ExploreArgs {
 };
 
 core::Status runExplore(const ExploreArgs& a) {
-  TrialSource src;
-  if (!a.db.empty()) {
-    auto loaded = loadTrialData(a.db, a.map);
-    if (!loaded) return loaded.error();
-    src = std::move(loaded.value());
-  } else if (!a.map.empty()) {
-    src.mapPath = a.map;
-    src.data.title = std::filesystem::path(a.map).filename().string();
-  } else {
-    return core::Error{"give a results database (voxbench explore RESULTS.db) or a map (--map FILE.bt)"};
-  }
+  auto loaded = loadExploreSource(a.db, a.map);
+  if (!loaded) return loaded.error();
+  TrialSource src = std::move(loaded.value());
   auto map = env::loadMap(src.mapPath);
   if (!map) return map.error();
   explore::ServerOptions o;
@@ -109,6 +101,17 @@ void addExploreCommand(CLI::App& app, int& exitCode) {
     }
     exitCode = kExitOk;
   });
+}
+
+core::Result<TrialSource> loadExploreSource(const std::string& db, const std::string& map) {
+  if (!db.empty()) return loadTrialData(db, map);
+  if (map.empty()) {
+    return core::Error{"give a results database (voxbench explore RESULTS.db) or a map (--map FILE.bt)"};
+  }
+  TrialSource src;
+  src.mapPath = map;
+  src.data.title = std::filesystem::path(map).filename().string();
+  return src;
 }
 
 }  // namespace voxbench::app
