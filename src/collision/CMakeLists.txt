@@ -7,6 +7,7 @@ add_library(voxbench_collision STATIC
   voxel/engine.cpp
   voxel/voxel_tree.cpp
   voxel/distance_field.cpp
+  voxel/planar_field.cpp
   voxel/hit_map.cpp
   voxel/box_sweep.cpp
   voxel/tree_walk.cpp

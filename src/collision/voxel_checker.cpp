@@ -29,6 +29,10 @@ double VoxelChecker::clearance(const core::Pose& pose) const noexcept {
   return impl_->clearance(pose);
 }
 
+double VoxelChecker::planarClearance(const core::Pose& pose) const noexcept {
+  return impl_->planarClearance(pose);
+}
+
 std::size_t VoxelChecker::memoryBytes() const noexcept {
   return impl_->memoryBytes();
 }

@@ -52,7 +52,24 @@ class FastMotionValidator::Motion {
       const auto* compound = ctx_.space->as<ob::CompoundStateSpace>();
       rotSpace_ = compound->getSubspace(1).get();
     }
-    n_ = motionSteps(ctx_, s1, s2, v.resolution_, v.boxRadius_, &travel_);
+    planar_ = type != SpaceType::SE3;
+    if (curve_ && v.options_.curveOnce && v.curveLength_) {
+      // The curve once for both the step count and the states: the space's distance() is
+      // rho * (this curve's length), and its interpolation computes this same curve on its first call.
+      double len;
+      if (dubins_ != nullptr) {
+        dubinsPath_ = dubins_->dubins(s1, s2);
+        len = dubinsPath_.length();
+      } else {
+        reedsPath_ = reeds_->reedsShepp(s1, s2);
+        len = reedsPath_.length();
+      }
+      firstTime_ = false;
+      travel_ = v.turningRadius_ * len;
+      n_ = std::max(1u, static_cast<unsigned>(std::ceil(travel_ / v.resolution_)));
+    } else {
+      n_ = motionSteps(ctx_, s1, s2, v.resolution_, v.boxRadius_, &travel_);
+    }
   }
   ~Motion() {
     if (scratch_ != nullptr) si_.freeState(scratch_);
@@ -68,7 +85,7 @@ class FastMotionValidator::Motion {
   // Prepares the skip arithmetic: for curves, computes the curve (its length bounds the travel).
   void prepare() {
     if (curve_ && n_ > 1) {
-      at(1, scratch());  // the first interpolation computes and keeps the curve
+      if (firstTime_) at(1, scratch());  // the first interpolation computes and keeps the curve
       const double len = dubins_ != nullptr ? dubinsPath_.length() : reedsPath_.length();
       if (std::isfinite(len)) {
         travel_ = std::max(travel_, v_.turningRadius_ * len);
@@ -116,7 +133,7 @@ class FastMotionValidator::Motion {
     const core::Pose pose = poseOf(ctx_, state);
     if (v_.options_.clearance) {
       ++scope_.clearances;
-      const double q = ctx_.validity->checker().clearance(pose);
+      const double q = clearanceAt(pose);
       if (q > kMargin) {
         c = q;
         return true;
@@ -131,7 +148,29 @@ class FastMotionValidator::Motion {
   [[nodiscard]] double startClearance() {
     if (!v_.options_.clearance) return 0.0;
     ++scope_.clearances;
-    return ctx_.validity->checker().clearance(poseOf(ctx_, s1_));
+    return clearanceAt(poseOf(ctx_, s1_));
+  }
+
+  // The checker's clearance for this space: planar (an upright box at the same height, any yaw:
+  // the footprint's circle against the cells in the box's z band) or the bounding sphere's.
+  [[nodiscard]] double clearanceAt(const core::Pose& pose) const {
+    const collision::CollisionChecker& c = ctx_.validity->checker();
+    return planar_ ? c.planarClearance(pose) : c.clearance(pose);
+  }
+
+  // The state the reference interpolates at fraction (i - 1) / n for a first invalid state i, into
+  // `out` (the lastValid overload's answer).
+  void lastValidState(unsigned i, ob::State* out) {
+    if (curve_ && !firstTime_ && v_.options_.curveOnce) {
+      // OMPL's interpolate copies s1 at t = 0; elsewhere it steps along the same curve.
+      if (i == 1) {
+        si_.copyState(out, s1_);
+      } else {
+        at(i - 1, out);
+      }
+      return;
+    }
+    ctx_.space->interpolate(s1_, s2_, static_cast<double>(i - 1) / n_, out);
   }
 
   // Index steps within which the centre stays closer than c to a queried centre.
@@ -209,6 +248,7 @@ class FastMotionValidator::Motion {
   double stepLength_ = 0.0;  // bound on the centre's travel per index step, m
   bool skipping_ = true;
   bool curve_ = false;
+  bool planar_ = false;
   const ob::DubinsStateSpace* dubins_ = nullptr;
   const ob::ReedsSheppStateSpace* reeds_ = nullptr;
   bool firstTime_ = true;
@@ -231,6 +271,34 @@ FastMotionValidator::FastMotionValidator(const ob::SpaceInformationPtr& si, cons
       options_(options) {
   assert(ctx.validity != nullptr && ctx.terrain == nullptr &&
          "the fast validator asks BoxValidityChecker's checker");
+  // The checker builds its planar field for a height on the first query there: here, before any
+  // planner's clock runs (and, where the parent makes a context, before a trial's process forks).
+  if (options.clearance && ctx.type != SpaceType::SE3)
+    (void)ctx.validity->checker().planarClearance({0.0, 0.0, ctx.robotZ, 0.0, 0.0, 0.0});
+  // The step count may come from the curve the validator computes anyway when the space's distance()
+  // is turningRadius * that curve's length, bit for bit: an asymmetric Dubins space (a symmetric one
+  // takes the shorter of two curves) or Reeds-Shepp, built with this turning radius.
+  const bool dubins = ctx.type == SpaceType::Dubins, reeds = ctx.type == SpaceType::Reeds;
+  if ((dubins && !ctx.space->hasSymmetricDistance()) || reeds) {
+    ob::State* a = si_->allocState();
+    ob::State* b = si_->allocState();
+    bool same = true;
+    const double probes[][6] = {{0, 0, 0, 3, 1, 2}, {1, -2, 0.5, -4, 2, -2.5}, {0.2, 0.1, 3, 0.3, -0.1, -3}};
+    for (const auto& p : probes) {
+      auto* sa = a->as<ob::SE2StateSpace::StateType>();
+      auto* sb = b->as<ob::SE2StateSpace::StateType>();
+      sa->setXY(p[0], p[1]);
+      sa->setYaw(p[2]);
+      sb->setXY(p[3], p[4]);
+      sb->setYaw(p[5]);
+      const double len = dubins ? ctx.space->as<ob::DubinsStateSpace>()->dubins(a, b).length()
+                                : ctx.space->as<ob::ReedsSheppStateSpace>()->reedsShepp(a, b).length();
+      same = same && ctx.space->distance(a, b) == turningRadius * len;
+    }
+    si_->freeState(a);
+    si_->freeState(b);
+    curveLength_ = same;
+  }
 }
 
 bool FastMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
@@ -297,7 +365,7 @@ bool FastMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   // The reference's answer when state i (1..n) is the first invalid one.
   auto invalidAt = [&](unsigned i) {
     const double lastT = static_cast<double>(i - 1) / n;
-    if (lastValid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, lastT, lastValid.first);
+    if (lastValid.first != nullptr) m.lastValidState(i, lastValid.first);
     lastValid.second = lastT;
     return false;
   };

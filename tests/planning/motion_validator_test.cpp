@@ -109,27 +109,38 @@ TEST_P(BundledMaps, FastAgreesWithStepByStepInEverySpace) {
   const collision::VoxelChecker voxel(map, box);
   const testing::ExactClearanceChecker exact(map, voxel);
   const config::BenchmarkConfig cfg = mapConfig(map, box, planning::nearSurfaceZ(map, voxel, 7));
-  constexpr std::size_t kMotions = 20000;
-  for (SpaceType type : kSpaces) {
-    const Pair p = makePair(type, cfg, exact, map.resolution());
-    const auto motions = planning::sampleMotions(*p.ctx, map, kMotions, 5.0, 11 + static_cast<int>(type));
-    ob::ScopedState<> a(p.ctx->space), b(p.ctx->space);
-    std::size_t invalid = 0, skipped = 0;
-    for (std::size_t i = 0; i < motions.size(); ++i) {
-      planning::setPose(*p.ctx, motions[i].from, a.get());
-      planning::setPose(*p.ctx, motions[i].to, b.get());
-      const std::string what = std::string(config::spaceName(type)) + " motion " + std::to_string(i) + " (" +
-                               planning::motionKindName(motions[i].kind) + ")";
-      const Outcome ref = expectSame(p, a.get(), b.get(), what);
-      if (!ref.ok) ++invalid;
-      if (::testing::Test::HasFailure()) return;
+  // The exact clearance (skipping as far as the rule allows), then the voxel checker's own.
+  for (const collision::CollisionChecker* checker :
+       {static_cast<const collision::CollisionChecker*>(&exact),
+        static_cast<const collision::CollisionChecker*>(&voxel)}) {
+    const std::size_t kMotions = checker == &exact ? 20000 : 8000;
+    for (SpaceType type : kSpaces) {
+      const Pair p = makePair(type, cfg, *checker, map.resolution());
+      const auto motions = planning::sampleMotions(*p.ctx, map, kMotions, 5.0, 11 + static_cast<int>(type));
+      ob::ScopedState<> a(p.ctx->space), b(p.ctx->space);
+      std::size_t invalid = 0, skipped = 0;
+      const std::string where =
+          std::string(config::spaceName(type)) + " with " + std::string(checker->name());
+      for (std::size_t i = 0; i < motions.size(); ++i) {
+        planning::setPose(*p.ctx, motions[i].from, a.get());
+        planning::setPose(*p.ctx, motions[i].to, b.get());
+        const std::string what =
+            where + " motion " + std::to_string(i) + " (" + planning::motionKindName(motions[i].kind) + ")";
+        const Outcome ref = expectSame(p, a.get(), b.get(), what);
+        if (!ref.ok) ++invalid;
+        if (::testing::Test::HasFailure()) return;
+      }
+      const planning::MotionStats step = p.ctx->motion->stats(), fast = p.fast->stats();
+      skipped = step.checks - fast.checks;
+      // The sample must hold both answers, and skipping must have happened.
+      EXPECT_GT(invalid, kMotions / 100) << where;
+      EXPECT_LT(invalid, kMotions - kMotions / 100) << where;
+      EXPECT_LT(fast.checks, step.checks) << where << ": " << skipped << " checks saved";
+      if (checker == &voxel && type != SpaceType::SE3) {
+        // The planar clearance skips most states of a planar motion.
+        EXPECT_LT(fast.checks * 4, step.checks) << where << ": " << fast.checks << " of " << step.checks;
+      }
     }
-    const planning::MotionStats step = p.ctx->motion->stats(), fast = p.fast->stats();
-    skipped = step.checks - fast.checks;
-    // The sample must hold both answers, and skipping must have happened.
-    EXPECT_GT(invalid, kMotions / 100) << config::spaceName(type);
-    EXPECT_LT(invalid, kMotions - kMotions / 100) << config::spaceName(type);
-    EXPECT_LT(fast.checks, step.checks) << config::spaceName(type) << ": " << skipped << " checks saved";
   }
 }
 
@@ -247,6 +258,43 @@ TEST(FastMotionValidator, FindsAWallOneVoxelThickInEverySpace) {
       }
     }
     EXPECT_LT(p.fast->stats().checks * 3, p.ctx->motion->stats().checks) << config::spaceName(type);
+  }
+}
+
+// Ground (z 0..0.1) under the whole map and a wall one voxel thick at x 0..0.1; the box at z 0.35
+// spans z 0.15..0.55, so its bounding sphere reaches the ground everywhere (no sphere clearance) and
+// the planar clearance still skips: the voxel checker's own, the same answers.
+TEST(FastMotionValidator, ThePlanarClearanceSkipsOverGroundAndStopsAtAWall) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  testing::TempDir dir;
+  const env::Map map = syntheticMap(
+      [](octomap::OcTree& t) {
+        testing::fillBox(t, -5, -5, 0, 5, 5, 0.1);
+        testing::fillBox(t, 0.0, -5, 0.1, 0.1, 5, 2);
+      },
+      dir, "ground_wall.bt");
+  const core::BoxSize box{0.6, 0.4, 0.4};
+  const collision::VoxelChecker voxel(map, box);
+  config::BenchmarkConfig cfg = smallConfig(box);
+  cfg.robotZ = 0.35;
+  EXPECT_EQ(voxel.clearance({-3, 0, 0.35, 0, 0, 0}), 0.0);
+  EXPECT_GT(voxel.planarClearance({-3, 0, 0.35, 0, 0, 0}), 2.0);
+  for (SpaceType type : {SpaceType::SE2, SpaceType::Dubins, SpaceType::Reeds}) {
+    const Pair p = makePair(type, cfg, voxel, map.resolution());
+    ob::ScopedState<> a(p.ctx->space), b(p.ctx->space);
+    for (double y : {-3.0, 0.0, 0.37, 2.5}) {
+      for (double yaw : {0.0, 0.3, -0.7}) {
+        planning::setPose(*p.ctx, {-3, y, 0.35, 0, 0, yaw}, a.get());
+        planning::setPose(*p.ctx, {3, y + 0.5, 0.35, 0, 0, yaw}, b.get());
+        const Outcome ref = expectSame(p, a.get(), b.get(), std::string(config::spaceName(type)) + " wall");
+        EXPECT_FALSE(ref.ok) << config::spaceName(type) << " y " << y << " yaw " << yaw;
+        planning::setPose(*p.ctx, {-3 + 1.5 * std::cos(yaw), y + 1.5 * std::sin(yaw), 0.35, 0, 0, yaw},
+                          b.get());
+        const Outcome free = expectSame(p, a.get(), b.get(), std::string(config::spaceName(type)) + " short");
+        EXPECT_TRUE(free.ok) << config::spaceName(type);
+      }
+    }
+    EXPECT_LT(p.fast->stats().checks * 5, p.ctx->motion->stats().checks) << config::spaceName(type);
   }
 }
 

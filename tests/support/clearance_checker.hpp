@@ -2,7 +2,9 @@
 // Test support: a collision checker whose clearance() is computed by brute force over the map's
 // occupied leaves (each an axis-aligned cube), bucketed so that maps of a few 10^5 cells stay quick.
 // collides() is another checker's (the real one); clearance() is the exact distance from the box's
-// bounding sphere to the nearest occupied cube, less 1e-9 m, up to a cap (beyond it: the cap).
+// bounding sphere to the nearest occupied cube, less 1e-9 m, up to a cap (beyond it: the cap);
+// planarClearance() the exact horizontal distance from the footprint's circle to the nearest cube
+// that meets the box's z band (grown by 1e-9 m), less 1e-9 m, up to the cap.
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -53,11 +55,50 @@ class ExactClearanceChecker final : public collision::CollisionChecker {
           if (lb < reach_) offsets_.push_back({{dx, dy, dz}, lb});
         }
     std::sort(offsets_.begin(), offsets_.end(), [](const Offset& x, const Offset& y) { return x.lb < y.lb; });
+    footprint_ = 0.5 * std::hypot(b.x, b.y);
+    const int span2 = static_cast<int>(std::ceil((footprint_ + cap_ + bucket_) / bucket_));
+    for (int dx = -span2; dx <= span2; ++dx)
+      for (int dy = -span2; dy <= span2; ++dy) {
+        auto gap = [&](int d) { return std::max(0, std::abs(d) - 2) * bucket_; };
+        const double lb = std::hypot(gap(dx), gap(dy));
+        if (lb < footprint_ + cap_) offsets2_.push_back({{dx, dy, 0}, lb});
+      }
+    std::sort(offsets2_.begin(), offsets2_.end(),
+              [](const Offset& x, const Offset& y) { return x.lb < y.lb; });
   }
 
   [[nodiscard]] bool collides(const core::Pose& pose) const override { return inner_.collides(pose); }
   [[nodiscard]] core::BoxSize box() const noexcept override { return inner_.box(); }
   [[nodiscard]] std::string_view name() const noexcept override { return "exact-clearance"; }
+
+  [[nodiscard]] double planarClearance(const core::Pose& pose) const noexcept override {
+    if (pose.roll != 0.0 || pose.pitch != 0.0) return clearance(pose);
+    const double zLo = pose.z - 0.5 * inner_.box().z - 1e-9, zHi = pose.z + 0.5 * inner_.box().z + 1e-9;
+    const double p[2] = {pose.x, pose.y};
+    double best = footprint_ + cap_;
+    auto consider = [&](const Cube& c) {
+      if (c.centre[2] + c.half < zLo || c.centre[2] - c.half > zHi) return;
+      double s = 0;
+      for (int d = 0; d < 2; ++d) {
+        const double g = std::max(0.0, std::abs(p[d] - c.centre[d]) - c.half);
+        s += g * g;
+      }
+      best = std::min(best, std::sqrt(s));
+    };
+    for (const Cube& c : big_) consider(c);
+    const int k[2] = {cell(p[0], 0), cell(p[1], 1)};
+    // Cubes in a bucket have their centres in it and halves of at most one bucket.
+    const int z0 = std::max(cell(zLo, 2) - 1, 0), z1 = std::min(cell(zHi, 2) + 1, dims_[2] - 1);
+    for (const Offset& o : offsets2_) {
+      if (o.lb >= best) break;
+      for (int z = z0; z <= z1; ++z) {
+        const long long i = index(k[0] + o.d[0], k[1] + o.d[1], z);
+        if (i < 0) continue;
+        for (const Cube& c : buckets_[static_cast<std::size_t>(i)]) consider(c);
+      }
+    }
+    return std::max(0.0, best - footprint_ - 1e-9);
+  }
 
   [[nodiscard]] double clearance(const core::Pose& pose) const noexcept override {
     const double p[3] = {pose.x, pose.y, pose.z};
@@ -106,6 +147,8 @@ class ExactClearanceChecker final : public collision::CollisionChecker {
   std::vector<std::vector<Cube>> buckets_;
   std::vector<Cube> big_;  // pruned leaves wider than a bucket, or outside the grid: always tested
   std::vector<Offset> offsets_;
+  std::vector<Offset> offsets2_;  // (dx, dy) bucket offsets for the planar search, nearest first
+  double footprint_ = 0;
 };
 
 }  // namespace voxbench::testing

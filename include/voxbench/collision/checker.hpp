@@ -41,6 +41,15 @@ class CollisionChecker {
     (void)pose;
     return 0.0;
   }
+  /// For an upright box (roll = pitch = 0): a lower bound, in metres, on the horizontal distance
+  /// from the box's footprint circle (radius hypot(box().x, box().y) / 2, at the pose's centre) to
+  /// the nearest occupied cell that meets the box's z range at pose.z (0 when unknown or touching).
+  /// The box upright at any yaw, centred at the same z within that distance of the pose's centre,
+  /// is free. Other poses: clearance(). Thread-safe. The default is clearance() (the sphere's bound
+  /// holds as well).
+  [[nodiscard]] virtual double planarClearance(const core::Pose& pose) const noexcept {
+    return clearance(pose);
+  }
 
   /// Checks made so far by all threads (relaxed counter).
   [[nodiscard]] std::uint64_t checks() const noexcept { return checks_.total(); }

@@ -95,6 +95,7 @@ struct VoxelCheckerReport {
   MapReport ball, upright, nearUpright;
   // Bytes per structure (memoryBytes() is their sum).
   std::size_t treeBytes = 0, clearBitsBytes = 0, distanceFieldBytes = 0, columnsBytes = 0;
+  std::size_t planarBytes = 0;  // the planar fields built so far (not in memoryBytes())
   std::chrono::nanoseconds buildTime{};
 };
 
@@ -116,6 +117,9 @@ class VoxelChecker final : public CollisionChecker {
   [[nodiscard]] bool collides(const core::Pose& pose) const override;
   /// From the clearance field (docs/collision.md, "Clearance"). Thread-safe; allocation-free.
   [[nodiscard]] double clearance(const core::Pose& pose) const noexcept override;
+  /// From the planar field of the box's z band (docs/collision.md, "Planar clearance"), built on the
+  /// first query at a height (a few ms; up to 8 heights, beyond them clearance()). Thread-safe.
+  [[nodiscard]] double planarClearance(const core::Pose& pose) const noexcept override;
   [[nodiscard]] core::BoxSize box() const noexcept override { return box_; }
   [[nodiscard]] std::string_view name() const noexcept override { return "voxel"; }
   [[nodiscard]] std::size_t memoryBytes() const noexcept override;

@@ -157,6 +157,7 @@ class FastMotionValidator final : public CountingMotionValidator {
   double boxRadius_;
   double turningRadius_;
   Options options_;
+  bool curveLength_ = false;  // DUBINS / REEDS: the step count from the motion's own curve
 };
 
 }  // namespace voxbench::planning

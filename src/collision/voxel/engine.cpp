@@ -62,6 +62,7 @@ VoxelEngine::VoxelEngine(const env::Map& map, const core::BoxSize& box, const Vo
   tree_ =
       VoxelTree::build(map.tree(), static_cast<int>(std::min(diagonal / map.tree().getResolution(), 256.0)));
   radius_ = 0.5 * diagonal;
+  footprintRadius_ = 0.5 * std::hypot(box.x, box.y);
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   invRes_ = 1.0 / tree_.resolution();
   const double side[3] = {box.x, box.y, box.z};
@@ -233,6 +234,47 @@ double VoxelEngine::clearance(const core::Pose& pose) const noexcept {
   return bound > 0.0 ? bound : 0.0;
 }
 
+const PlanarField* VoxelEngine::planarLayer(double z) const {
+  const double lo = z - 0.5 * box_.z, hi = z + 0.5 * box_.z;
+  const PlanarField* last = planarLast_.load(std::memory_order_acquire);
+  if (last != nullptr && last->zLo() == lo && last->zHi() == hi) return last;
+  std::lock_guard lock(planarMutex_);
+  for (const auto& f : planar_) {
+    if (f->zLo() == lo && f->zHi() == hi) {
+      planarLast_.store(f.get(), std::memory_order_release);
+      return f.get();
+    }
+  }
+  if (planar_.size() >= kPlanarLayers || !std::isfinite(lo) || !std::isfinite(hi)) return nullptr;
+  // Cells within 1e-6 m of the band count as in it: FCL's test of the box's z faces rounds far less.
+  planar_.push_back(std::make_unique<const PlanarField>(PlanarField::build(tree_, lo, hi, 1e-6)));
+  planarLast_.store(planar_.back().get(), std::memory_order_release);
+  return planar_.back().get();
+}
+
+std::size_t VoxelEngine::planarBytes() const {
+  std::lock_guard lock(planarMutex_);
+  std::size_t bytes = 0;
+  for (const auto& f : planar_) bytes += f->memoryBytes();
+  return bytes;
+}
+
+double VoxelEngine::planarClearance(const core::Pose& pose) const noexcept {
+  // Only an upright box's footprint is a disc of footprintRadius_ at every yaw.
+  if (pose.roll != 0.0 || pose.pitch != 0.0 || tree_.empty()) return clearance(pose);
+  const PlanarField* f = nullptr;
+  try {
+    f = planarLayer(pose.z);
+  } catch (...) {  // no memory for a new field: the sphere's bound holds as well
+    return clearance(pose);
+  }
+  if (f == nullptr) return clearance(pose);
+  // The slack covers FCL's cell faces against the field's bins (rounding, ~1e-14 m) and the box's
+  // corners against the footprint circle.
+  const double bound = f->distance(pose.x, pose.y) - footprintRadius_ - 1e-6;
+  return bound > 0.0 ? bound : 0.0;
+}
+
 VoxelCheckerReport VoxelEngine::report() const {
   VoxelCheckerReport r;
   r.resolution = tree_.resolution();
@@ -265,6 +307,7 @@ VoxelCheckerReport VoxelEngine::report() const {
   r.treeBytes = tree_.memoryBytes();
   r.clearBitsBytes = clear_.memoryBytes();
   r.distanceFieldBytes = field_.memoryBytes();
+  r.planarBytes = planarBytes();
   r.columnsBytes = columns_.memoryBytes();
   r.buildTime = buildTime_;
   return r;

@@ -2,12 +2,17 @@
 // The voxel checker's structures and its query (docs/collision.md, "The query"). VoxelChecker is a
 // thin public face over one VoxelEngine. Internal to the collision module (and its tests).
 #include <array>
+#include <atomic>
 #include <chrono>
+#include <memory>
+#include <mutex>
+#include <vector>
 
 #include "cell_columns.hpp"
 #include "distance_field.hpp"
 #include "hit_map.hpp"
 #include "isa.hpp"
+#include "planar_field.hpp"
 #include "voxbench/collision/voxel_checker.hpp"
 #include "voxel_tree.hpp"
 
@@ -23,6 +28,15 @@ class VoxelEngine {
   [[nodiscard]] bool collides(const core::Pose& pose) const noexcept;
   /// VoxelChecker::clearance().
   [[nodiscard]] double clearance(const core::Pose& pose) const noexcept;
+  /// VoxelChecker::planarClearance(): from the planar field of the box's z band at pose.z (built on
+  /// the first query at that height, up to kPlanarLayers heights; beyond them, clearance()).
+  [[nodiscard]] double planarClearance(const core::Pose& pose) const noexcept;
+  /// The planar field of the box at centre height z (built when not yet), or nullptr beyond
+  /// kPlanarLayers heights. Thread-safe.
+  [[nodiscard]] const PlanarField* planarLayer(double z) const;
+  static constexpr std::size_t kPlanarLayers = 8;
+  /// Bytes of the planar fields built so far.
+  [[nodiscard]] std::size_t planarBytes() const;
 
   [[nodiscard]] std::size_t memoryBytes() const noexcept {
     return tree_.memoryBytes() + field_.memoryBytes() + clear_.memoryBytes() + hitBall_.memoryBytes() +
@@ -111,6 +125,11 @@ class VoxelEngine {
   bool denseUncached_ = false;  // the dense bitmap is beyond the caches: no upright maps, prefetch
   core::BoxSize box_;
   std::chrono::nanoseconds buildTime_{};
+  // The planar fields by height, built on demand; the last one used is read without the lock.
+  mutable std::mutex planarMutex_;
+  mutable std::vector<std::unique_ptr<const PlanarField>> planar_;
+  mutable std::atomic<const PlanarField*> planarLast_{nullptr};
+  double footprintRadius_ = 0.0;  // half the footprint's diagonal, m
 };
 
 VOXBENCH_ISA_DECLARE(bool, VoxelEngine::decide, (const core::Pose& pose) const)
