@@ -1,5 +1,6 @@
-// scripts/bench-report: it reads the real `bench collision` output into docs/benchmarks.md's
-// tables, and when a command's output lacks a figure it fails and leaves the old document as it was.
+// scripts/bench-report: it reads the real `bench collision` and `bench motion` output into
+// docs/benchmarks.md's tables, and when a command's output lacks a figure it fails and leaves the
+// old document as it was.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -56,6 +57,39 @@ TEST(BenchReport, WritesTheCollisionTableFromTheRealCommandWithItsCommandAndMach
     EXPECT_NE(doc.find(expected), std::string::npos) << "no '" << expected << "' in\n" << doc;
   }
   EXPECT_EQ(doc.find("## Rendering"), std::string::npos) << "--only collision runs nothing else";
+}
+
+TEST(BenchReport, WritesTheMotionTableFromTheRealCommandWithAReducedCount) {
+  testing::TempDir dir;
+  const fs::path out = dir / "benchmarks.md";
+  const Outcome o = report("--binary " + std::string(VOXBENCH_BINARY) +
+                           " --quick --motions 400 --only motion --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string doc = slurp(out);
+  for (const char* expected :
+       {"## Motion validation: step-by-step and fast",
+        "voxbench bench motion --map assets/maps/forest_gen_forest0.bt --motions 400",
+        "| vox_nav_botanbot_f (assets/) | SE2 |", "| vox_nav_botanbot_f (assets/) | REEDS |",
+        "| checks/motion voxel step / fast |"}) {
+    EXPECT_NE(doc.find(expected), std::string::npos) << "no '" << expected << "' in\n" << doc;
+  }
+  EXPECT_EQ(doc.find("## Collision checking"), std::string::npos) << "--only motion runs nothing else";
+}
+
+TEST(BenchReport, AMissingMotionRowFails) {
+  testing::TempDir dir;
+  const fs::path fake = dir / "voxbench";
+  // `bench motion` output with the space header but without the validators' rows.
+  std::ofstream(fake)
+      << "#!/bin/sh\n"
+         "echo 'SE2: 100 motions, 20.0 states each on average (the step-by-step count), 50.0% valid'\n"
+         "echo 'disagreements: 0'\n";
+  ::chmod(fake.c_str(), 0755);
+  const fs::path out = dir / "benchmarks.md";
+  const Outcome o = report("--binary " + fake.string() + " --quick --only motion --out " + out.string());
+  EXPECT_EQ(o.code, 1) << o.output;
+  EXPECT_NE(o.output.find("no SE2 step-by-step voxel row"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(BenchReport, AMissingFigureFailsAndLeavesTheOldDocumentAsItWas) {
