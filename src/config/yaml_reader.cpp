@@ -191,20 +191,33 @@ std::optional<std::string> readString(Diagnostics& diag, const Entry& entry, std
   return std::nullopt;
 }
 
-std::size_t editDistance(std::string_view a, std::string_view b) {
-  const std::string x = lower(a), y = lower(b);
+namespace {
+
+// The edit distance, or `limit + 1` as soon as a whole row of the table exceeds `limit` (every
+// later row is at least as large). x and y are lower case.
+std::size_t boundedEditDistance(std::string_view x, std::string_view y, std::size_t limit) {
   std::vector<std::size_t> row(y.size() + 1);
   for (std::size_t j = 0; j <= y.size(); ++j) row[j] = j;
   for (std::size_t i = 1; i <= x.size(); ++i) {
     std::size_t diagonal = row[0];
     row[0] = i;
+    std::size_t rowMin = row[0];
     for (std::size_t j = 1; j <= y.size(); ++j) {
       const std::size_t above = row[j];
       row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (x[i - 1] == y[j - 1] ? 0 : 1)});
       diagonal = above;
+      rowMin = std::min(rowMin, row[j]);
     }
+    if (rowMin > limit) return limit + 1;
   }
   return row[y.size()];
+}
+
+}  // namespace
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  const std::string x = lower(a), y = lower(b);
+  return boundedEditDistance(x, y, std::numeric_limits<std::size_t>::max() - 1);
 }
 
 std::optional<std::string> closestKey(std::string_view key, const std::vector<std::string_view>& candidates) {
@@ -212,8 +225,13 @@ std::optional<std::string> closestKey(std::string_view key, const std::vector<st
   const std::size_t limit = std::clamp<std::size_t>(key.size() / 3, 1, 3);
   std::optional<std::string> best;
   std::size_t bestDistance = std::numeric_limits<std::size_t>::max();
+  const std::string lowerKey = lower(key);
   for (const auto candidate : candidates) {
-    const std::size_t d = editDistance(key, candidate);
+    // The distance is at least the difference in length: skip the candidates it rules out.
+    const std::size_t gap =
+        key.size() > candidate.size() ? key.size() - candidate.size() : candidate.size() - key.size();
+    if (gap > limit) continue;
+    const std::size_t d = boundedEditDistance(lowerKey, lower(candidate), limit);
     if (d <= limit && d < bestDistance) {
       best = std::string(candidate);
       bestDistance = d;
