@@ -10,35 +10,18 @@
 #include <sstream>
 #include <string>
 
+#include "../support/command.hpp"
 #include "../support/synthetic_map.hpp"
 
 namespace voxbench {
 namespace {
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string output;
-};
+using testing::Outcome;
+using testing::slurp;
 
 Outcome report(const std::string& args) {
-  const std::string cmd = std::string(VOXBENCH_SOURCE_DIR) + "/scripts/bench-report " + args + " 2>&1";
-  Outcome o;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.output.append(buf.data(), n);
-  const int status = ::pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return o;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return testing::runCommand(std::string(VOXBENCH_SOURCE_DIR) + "/scripts/bench-report " + args);
 }
 
 TEST(BenchReport, WritesTheCollisionTableFromTheRealCommandWithItsCommandAndMachine) {

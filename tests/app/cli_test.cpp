@@ -8,28 +8,17 @@
 #include <fstream>
 #include <string>
 
+#include "../support/command.hpp"
 #include "../support/synthetic_map.hpp"
 
 namespace voxbench {
 namespace {
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using testing::Outcome;
 
 Outcome run(const std::string& args) {
-  Outcome o;
-  const std::string cmd = std::string(VOXBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.output.append(buf.data(), n);
-  const int status = ::pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return o;
+  return testing::runCommand(std::string(VOXBENCH_BINARY) + " " + args);
 }
 
 class Cli : public ::testing::Test {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/command.hpp"
 #include "../support/synthetic_map.hpp"
 #include "voxbench/bench/writer_lock.hpp"
 
@@ -24,10 +25,7 @@ namespace voxbench {
 namespace {
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string output;
-};
+using testing::Outcome;
 
 // VOXBENCH_TEST_BINARY runs these tests against another build (e.g. one from before a fix).
 std::string binary() {
@@ -36,19 +34,11 @@ std::string binary() {
 }
 
 FILE* start(const std::string& args) {
-  const std::string cmd = "VOXBENCH_DEBUG_PLANNERS=1 " + binary() + " " + args + " 2>&1";
-  return ::popen(cmd.c_str(), "r");
+  return testing::startCommand("VOXBENCH_DEBUG_PLANNERS=1 " + binary() + " " + args);
 }
 
 Outcome finish(FILE* p) {
-  Outcome o;
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.output.append(buf.data(), n);
-  const int status = ::pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return o;
+  return testing::finishCommand(p);
 }
 
 std::int64_t count(const fs::path& db, const std::string& sql) {

@@ -9,33 +9,19 @@
 #include <iterator>
 #include <string>
 
+#include "../support/command.hpp"
 #include "../support/synthetic_map.hpp"
 
 namespace voxbench {
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string output;
-};
+using testing::Outcome;
 
 Outcome run(const std::string& args) {
-  Outcome o;
-  const std::string cmd = std::string(VOXBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.output.append(buf.data(), n);
-  const int status = ::pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return o;
+  return testing::runCommand(std::string(VOXBENCH_BINARY) + " " + args);
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::slurp;
 
 TEST(WorldCli, TheSameSeedWritesTheSameBytesAndAnotherSeedDiffers) {
   testing::TempDir dir;

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/command.hpp"
+
 #include "voxbench/plot/stats.hpp"
 #include "voxbench/render/image.hpp"
 
@@ -21,19 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exitCode;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(VOXBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[512];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+voxbench::testing::Outcome run(const std::string& args) {
+  return voxbench::testing::runCommand(std::string(VOXBENCH_BINARY) + " " + args);
 }
 
 const std::string kDb = VOXBENCH_TEST_DATA_DIR "/small.db";
@@ -49,9 +40,8 @@ fs::path outDir(const std::string& name) {
 const fs::path& figures() {
   static const fs::path dir = [] {
     const fs::path d = outDir("figures");
-    const CliRun r =
-        run("figures " + kDb + " " + kMap + " --out " + d.string() + " --width 480 --height 270");
-    EXPECT_EQ(r.exitCode, 0) << r.output;
+    const auto r = run("figures " + kDb + " " + kMap + " --out " + d.string() + " --width 480 --height 270");
+    EXPECT_EQ(r.code, 0) << r.output;
     return d;
   }();
   return dir;
@@ -182,10 +172,10 @@ TEST(FiguresGl, LengthCsvQuartilesEqualThoseOfTheExactRunsInTheDatabase) {
 
 TEST(ReplayGl, AReplayFrameMatchesItsGolden) {
   const fs::path d = outDir("replay");
-  const CliRun r =
+  const auto r =
       run("replay " + kDb + " " + kMap + " --space SE2 --problem 0 --run 1 --frames 3 --ground-truth --out " +
           d.string() + " --width 480 --height 270");
-  ASSERT_EQ(r.exitCode, 0) << r.output;
+  ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(d / "replay_SE2_p0_r1.png"));
   EXPECT_TRUE(fs::exists(d / "frames/0000.png"));
   EXPECT_TRUE(fs::exists(d / "frames/0002.png"));
@@ -195,15 +185,15 @@ TEST(ReplayGl, AReplayFrameMatchesItsGolden) {
 
 TEST(ReplayGl, AMissingProblemOrRunIsAnErrorListingWhatExists) {
   const fs::path d = outDir("replay-missing");
-  const CliRun p = run("replay " + kDb + " " + kMap + " --space SE2 --problem 7 --run 0 --out " + d.string());
-  EXPECT_EQ(p.exitCode, 1);
+  const auto p = run("replay " + kDb + " " + kMap + " --space SE2 --problem 7 --run 0 --out " + d.string());
+  EXPECT_EQ(p.code, 1);
   EXPECT_NE(p.output.find("no problem 7 in space SE2; problems: 0, 1"), std::string::npos) << p.output;
-  const CliRun r = run("replay " + kDb + " " + kMap + " --space SE2 --problem 0 --run 5 --out " + d.string());
-  EXPECT_EQ(r.exitCode, 1);
+  const auto r = run("replay " + kDb + " " + kMap + " --space SE2 --problem 0 --run 5 --out " + d.string());
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("no run 5 of problem 0 in space SE2; runs: 0, 1"), std::string::npos) << r.output;
-  const CliRun s =
+  const auto s =
       run("replay " + kDb + " " + kMap + " --space DUBINS --problem 0 --run 0 --out " + d.string());
-  EXPECT_EQ(s.exitCode, 1);
+  EXPECT_EQ(s.code, 1);
   EXPECT_NE(s.output.find("spaces: SE2, SE3"), std::string::npos) << s.output;
   EXPECT_FALSE(fs::exists(d / "frames"));
   fs::remove_all(d);
@@ -211,8 +201,8 @@ TEST(ReplayGl, AMissingProblemOrRunIsAnErrorListingWhatExists) {
 
 TEST(SceneGl, AScriptWithThePanelsShownMatchesItsGolden) {
   const fs::path d = outDir("scene");
-  const CliRun r = run("scene " VOXBENCH_SOURCE_DIR "/tests/ui/scenes/small_ui.yaml --out " + d.string());
-  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto r = run("scene " VOXBENCH_SOURCE_DIR "/tests/ui/scenes/small_ui.yaml --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.output;
   expectGolden(d / "small_ui.png", "scene_small_ui.png");
   EXPECT_TRUE(fs::exists(d / "orbit/0001.png"));
   fs::remove_all(d);
@@ -223,8 +213,8 @@ TEST(SceneGl, AScriptErrorNamesTheScriptLineAndTheValidPaths) {
   const fs::path script = d / "bad.yaml";
   std::ofstream(script) << "results: " << kDb << "\nmap: " << VOXBENCH_ASSETS_DIR
                         << "/maps/forest_gen_forest0.bt\nsteps:\n  - set: {Trial/Planners/RRTstr: true}\n";
-  const CliRun r = run("scene " + script.string() + " --out " + d.string());
-  EXPECT_EQ(r.exitCode, 1);
+  const auto r = run("scene " + script.string() + " --out " + d.string());
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("bad.yaml:4: unknown widget 'Trial/Planners/RRTstr'"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("Trial/Planners/RRTstar: bool"), std::string::npos) << r.output;

@@ -6,21 +6,12 @@
 #include <filesystem>
 #include <string>
 
+#include "../support/command.hpp"
+
 namespace {
 
-struct CliRun {
-  int exitCode;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(VOXBENCH_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[512];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+voxbench::testing::Outcome run(const std::string& args) {
+  return voxbench::testing::runCommand(std::string(VOXBENCH_BINARY) + " " + args);
 }
 
 std::filesystem::path tmpPng(const std::string& name) {
@@ -32,23 +23,23 @@ const std::string kMap = std::string("--map ") + VOXBENCH_ASSETS_DIR + "/maps/fo
 
 TEST(RenderCli, AMissingMapFailsWithItsName) {
   const auto out = tmpPng("missing");
-  const CliRun r = run("render --map /nonexistent/map.bt --out " + out.string());
-  EXPECT_EQ(r.exitCode, 1);
+  const auto r = run("render --map /nonexistent/map.bt --out " + out.string());
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("/nonexistent/map.bt"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(RenderCli, AnUnwritableOutputFailsBeforeRendering) {
-  const CliRun r = run("render " + kMap + " --out /nonexistent-dir/x.png");
-  EXPECT_EQ(r.exitCode, 1);
+  const auto r = run("render " + kMap + " --out /nonexistent-dir/x.png");
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("/nonexistent-dir"), std::string::npos) << r.output;
 }
 
 TEST(RenderCli, ZeroAndHugeSizesFail) {
   const auto out = tmpPng("size");
   for (const char* size : {"--width 0", "--height 100000"}) {
-    const CliRun r = run("render " + kMap + " --out " + out.string() + " " + size);
-    EXPECT_EQ(r.exitCode, 1) << size;
+    const auto r = run("render " + kMap + " --out " + out.string() + " " + size);
+    EXPECT_EQ(r.code, 1) << size;
     EXPECT_NE(r.output.find("image size"), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(out));
   }
@@ -56,9 +47,9 @@ TEST(RenderCli, ZeroAndHugeSizesFail) {
 
 TEST(RenderCli, ACameraLookingAwayFails) {
   const auto out = tmpPng("away");
-  const CliRun r = run("render " + kMap + " --out " + out.string() +
-                       " --camera orbit --target 500,500,0 --distance 5 --width 64 --height 48");
-  EXPECT_EQ(r.exitCode, 1);
+  const auto r = run("render " + kMap + " --out " + out.string() +
+                     " --camera orbit --target 500,500,0 --distance 5 --width 64 --height 48");
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("looks at nothing"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
@@ -66,9 +57,9 @@ TEST(RenderCli, ACameraLookingAwayFails) {
 TEST(RenderCli, ACameraInsideAnObstacleFails) {
   const auto out = tmpPng("inside");
   // The forest floor is occupied at z = 0.05 everywhere.
-  const CliRun r = run("render " + kMap + " --out " + out.string() +
-                       " --camera orbit --target 0,0,0.05 --distance 0.01 --pitch 0 --width 64 --height 48");
-  EXPECT_EQ(r.exitCode, 1);
+  const auto r = run("render " + kMap + " --out " + out.string() +
+                     " --camera orbit --target 0,0,0.05 --distance 0.01 --pitch 0 --width 64 --height 48");
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("inside an occupied voxel"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
@@ -81,17 +72,17 @@ TEST(RenderCli, ABadPathFileNamesTheLine) {
     fputs("0,0,1\n1,oops,1\n", f);
     fclose(f);
   }
-  const CliRun r = run("render " + kMap + " --out " + tmpPng("csv").string() + " --path " + csv.string());
-  EXPECT_EQ(r.exitCode, 1);
+  const auto r = run("render " + kMap + " --out " + tmpPng("csv").string() + " --path " + csv.string());
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find(csv.string() + ":2"), std::string::npos) << r.output;
   std::filesystem::remove(csv);
 }
 
 TEST(RenderCli, ASmallPictureIsWritten) {
   const auto out = tmpPng("ok");
-  const CliRun r =
+  const auto r =
       run("render " + kMap + " --out " + out.string() + " --width 96 --height 64 --start=-3,-3,1,0.5");
-  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out));
   std::filesystem::remove(out);
 }
