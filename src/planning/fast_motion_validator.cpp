@@ -51,6 +51,15 @@ class FastMotionValidator::Motion {
     } else {
       const auto* compound = ctx_.space->as<ob::CompoundStateSpace>();
       rotSpace_ = compound->getSubspace(1).get();
+      if (type == SpaceType::SE2) {
+        // OMPL's SO2 interpolation between yaws at most pi apart is from + (to - from) * t, which
+        // lies between them up to one rounding; with both at least 1e-9 inside [-pi, pi) every
+        // interpolated yaw satisfies SO2's bounds (value < pi, value >= -pi).
+        const double a = s1->as<ob::SE2StateSpace::StateType>()->getYaw(),
+                     b = s2->as<ob::SE2StateSpace::StateType>()->getYaw();
+        constexpr double kInside = M_PI - 1e-9;
+        yawsInside_ = std::abs(a) <= kInside && std::abs(b) <= kInside && std::abs(b - a) <= M_PI;
+      }
     }
     planar_ = type != SpaceType::SE3;
     if (curve_ && v.options_.curveOnce && v.curveLength_) {
@@ -187,8 +196,13 @@ class FastMotionValidator::Motion {
   // The first state in [lo, hi] (0 < lo <= hi < n) that violates the bounds, or 0. The states lie
   // within `steps` index steps of `centre` (a state of this motion, or s1; read before any other).
   [[nodiscard]] unsigned firstOutOfBounds(unsigned lo, unsigned hi, const ob::State* centre, unsigned steps) {
-    const bool positions = positionsInside(centre, static_cast<double>(steps) * stepLength_ + kMargin);
-    if (positions && curve_) return 0;  // a curve's yaw is normalised by the space (enforceBounds)
+    // A straight motion's positions lie on the segment between its ends' (up to a rounding): inside
+    // the (convex) bounds where both ends are; else within the skip radius of the queried centre.
+    const bool positions = (!curve_ && endsInside()) ||
+                           positionsInside(centre, static_cast<double>(steps) * stepLength_ + kMargin);
+    // A curve's yaw is normalised by the space (enforceBounds); a straight SE2 motion's stays in its
+    // bounds where both yaws lie well inside them (the constructor).
+    if (positions && (curve_ || yawsInside_)) return 0;
     for (unsigned j = lo; j <= hi; ++j) {
       if (positions) {
         if (!rotationInBounds(j)) return j;
@@ -203,6 +217,12 @@ class FastMotionValidator::Motion {
   }
 
  private:
+  // Both ends' positions lie inside the position bounds by the margin (asked once per motion).
+  [[nodiscard]] bool endsInside() {
+    if (endsInside_ < 0) endsInside_ = positionsInside(s1_, 0.0) && positionsInside(s2_, 0.0) ? 1 : 0;
+    return endsInside_ == 1;
+  }
+
   // The cube of half side `radius` around `centre`'s position lies inside the position bounds.
   [[nodiscard]] bool positionsInside(const ob::State* centre, double radius) const {
     double p[3];
@@ -249,6 +269,8 @@ class FastMotionValidator::Motion {
   bool skipping_ = true;
   bool curve_ = false;
   bool planar_ = false;
+  bool yawsInside_ = false;  // SE2: every interpolated yaw satisfies the bounds
+  int endsInside_ = -1;      // endsInside(), once known
   const ob::DubinsStateSpace* dubins_ = nullptr;
   const ob::ReedsSheppStateSpace* reeds_ = nullptr;
   bool firstTime_ = true;
