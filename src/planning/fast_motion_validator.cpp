@@ -203,6 +203,7 @@ class FastMotionValidator::Motion {
     // A curve's yaw is normalised by the space (enforceBounds); a straight SE2 motion's stays in its
     // bounds where both yaws lie well inside them (the constructor).
     if (positions && (curve_ || yawsInside_)) return 0;
+    if (curve_) return firstOutOnCurve(lo, hi);
     for (unsigned j = lo; j <= hi; ++j) {
       if (positions) {
         if (!rotationInBounds(j)) return j;
@@ -217,6 +218,25 @@ class FastMotionValidator::Motion {
   }
 
  private:
+  // firstOutOfBounds() on a curve, where the skip radius around the queried state leaves the
+  // bounds: the middle state of [lo, hi] is within max(mid - lo, hi - mid) steps of every state of
+  // the range, so a cube of that half side around it inside the bounds clears the whole range;
+  // otherwise each half, in order (the first state out is wanted), down to single states.
+  [[nodiscard]] unsigned firstOutOnCurve(unsigned lo, unsigned hi) {
+    if (boundsScratch_ == nullptr) boundsScratch_ = si_.allocState();
+    ob::State* s = boundsScratch_;
+    const unsigned mid = lo + (hi - lo) / 2;
+    at(mid, s);
+    if (positionsInside(s, static_cast<double>(std::max(mid - lo, hi - mid)) * stepLength_ + kMargin))
+      return 0;
+    const bool midIn = si_.satisfiesBounds(s);  // before the halves reuse the scratch state
+    if (mid > lo) {
+      if (const unsigned bad = firstOutOnCurve(lo, mid - 1); bad != 0) return bad;
+    }
+    if (!midIn) return mid;
+    return mid < hi ? firstOutOnCurve(mid + 1, hi) : 0;
+  }
+
   // Both ends' positions lie inside the position bounds by the margin (asked once per motion).
   [[nodiscard]] bool endsInside() {
     if (endsInside_ < 0) endsInside_ = positionsInside(s1_, 0.0) && positionsInside(s2_, 0.0) ? 1 : 0;
