@@ -1,5 +1,5 @@
 # One CMake target per module. The benchmark half (core..bench) never links GL.
-set(VOXBENCH_HEADLESS_MODULES core config env collision planning bench)
+set(VOXBENCH_HEADLESS_MODULES core config env collision bounds planning bench)
 set(VOXBENCH_RENDER_MODULES render ui plot explore)
 
 set(modules ${VOXBENCH_HEADLESS_MODULES})

@@ -28,7 +28,7 @@ function(voxbench_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${props})
 endfunction()
 
-foreach(module core config env collision planning bench app render ui plot explore)
+foreach(module core config env collision bounds planning bench app render ui plot explore)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     if(module MATCHES "^(render|ui|plot|explore)$" AND NOT VOXBENCH_BUILD_RENDER)
       continue()

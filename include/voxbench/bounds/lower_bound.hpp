@@ -1,0 +1,66 @@
+#pragma once
+// voxbench::bounds: a certified lower bound on the optimal path length of a planning problem.
+//
+// Index:
+//   LowerBoundOptions   - grid cell size, the motion validator's slack, memory and work limits.
+//   LowerBound          - the bound in metres, how it was obtained, what it cost.
+//   computeLowerBound() - the bound for one start/goal pair of one state space.
+//   curveDistance()     - the obstacle-free DUBINS / REEDS curve length between two poses.
+//
+// The bound is no longer than the metric length (metres travelled by the box centre: xy for
+// SE2, DUBINS and REEDS, xyz for SE3; planning::metricDistance) of any exact solution that the
+// validity checker and motion validator accept. The proof is in docs/bounds.md.
+#include <cstddef>
+#include <string>
+
+#include "voxbench/config/config.hpp"
+#include "voxbench/core/geometry.hpp"
+
+namespace voxbench::env {
+class Map;
+}
+
+namespace voxbench::bounds {
+
+/// Settings of the bound. Plain data; the defaults suit maps of a few hundred metres.
+struct LowerBoundOptions {
+  /// Grid cell side, m; 0: half the map resolution.
+  double cellSize = 0.0;
+  /// How far (m) the box centre of a validated motion may be from the nearest checked state: half
+  /// the motion-check resolution for voxbench's validators (both check states, not the sweep).
+  double motionSlack = 0.0;
+  /// Grid cells allowed before falling back to the obstacle-free distance ("too large for memory").
+  std::size_t maxCells = std::size_t{1} << 26;
+  /// Blocked-region corners allowed before the grid is coarsened (a coarse cell is blocked only
+  /// when all its cells are); after kMaxCoarsening halvings the bound falls back.
+  std::size_t maxCorners = 20000;
+  /// Grid cells the line-of-sight tests may visit in total before falling back.
+  double maxWork = 4e8;
+};
+
+/// A lower bound on the metric length of every exact solution of a problem.
+struct LowerBound {
+  double metres = 0.0;
+  /// How it was computed, for the problem's record: "visibility disc r=0.25 cell=0.05 corners=812"
+  /// or "fallback euclidean: <why>". Starts with "fallback" exactly when the grid search was not used.
+  std::string method;
+  bool fallback = false;
+  double seconds = 0.0;          // wall time of the computation
+  double freeSpaceMetres = 0.0;  // the obstacle-free part of the bound (straight line or curve)
+};
+
+/// The lower bound for `start` -> `goal` (box-centre poses, as stored in a Problem) in `space`,
+/// for `config`'s robot box, bounds, goal tolerance and ground model. Never fails: what cannot be
+/// computed (terrain ground model, too large, over budget) falls back to the obstacle-free distance
+/// minus the goal tolerance, and says so in `method`. Thread-safe (reads the map only).
+[[nodiscard]] LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig& config,
+                                           config::SpaceType space, const core::Pose& start,
+                                           const core::Pose& goal, const LowerBoundOptions& options = {});
+
+/// The shortest DUBINS (forward only) or REEDS (forward and reverse) curve from `a` to `b` with
+/// `turningRadius`, m (OMPL's DubinsStateSpace / ReedsSheppStateSpace distance). `space` must be
+/// one of the two.
+[[nodiscard]] double curveDistance(config::SpaceType space, double turningRadius, const core::Pose& a,
+                                   const core::Pose& b);
+
+}  // namespace voxbench::bounds

@@ -1,0 +1,161 @@
+#include "voxbench/bounds/lower_bound.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+
+#include "free_grid.hpp"
+#include "occupied_boxes.hpp"
+#include "visibility.hpp"
+#include "voxbench/env/map.hpp"
+
+namespace voxbench::bounds {
+namespace {
+using config::SpaceType;
+
+// Metres by which a cell must overlap a voxel before it counts: far above the checkers' rounding.
+constexpr double kMargin = 1e-4;
+// Halvings of the grid allowed when it has too many corners.
+constexpr int kMaxCoarsening = 3;
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+double freeSpaceDistance(const config::BenchmarkConfig& config, SpaceType space, const core::Pose& a,
+                         const core::Pose& b) {
+  switch (space) {
+    case SpaceType::SE3:
+      return std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
+    case SpaceType::Dubins:
+    case SpaceType::Reeds:
+      return std::max(std::hypot(b.x - a.x, b.y - a.y), curveDistance(space, config.minTurningRadius, a, b));
+    case SpaceType::SE2:
+      break;
+  }
+  return std::hypot(b.x - a.x, b.y - a.y);
+}
+
+}  // namespace
+
+double curveDistance(SpaceType space, double turningRadius, const core::Pose& a, const core::Pose& b) {
+  std::shared_ptr<ompl::base::SE2StateSpace> s;
+  if (space == SpaceType::Dubins) {
+    s = std::make_shared<ompl::base::DubinsStateSpace>(turningRadius);
+  } else {
+    s = std::make_shared<ompl::base::ReedsSheppStateSpace>(turningRadius);
+  }
+  ompl::base::ScopedState<ompl::base::SE2StateSpace> from(s), to(s);
+  from->setXY(a.x, a.y);
+  from->setYaw(a.yaw);
+  to->setXY(b.x, b.y);
+  to->setYaw(b.yaw);
+  return s->distance(from.get(), to.get());
+}
+
+LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig& config, SpaceType space,
+                             const core::Pose& start, const core::Pose& goal,
+                             const LowerBoundOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double tol = config.goalTolerance;
+  LowerBound out;
+  out.freeSpaceMetres = freeSpaceDistance(config, space, start, goal);
+  const std::string freeName =
+      space == SpaceType::Dubins || space == SpaceType::Reeds ? "curve" : "euclidean";
+  auto finish = [&](LowerBound b) {
+    b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return b;
+  };
+  auto fallback = [&](const std::string& why) {
+    out.fallback = true;
+    out.metres = std::max(0.0, out.freeSpaceMetres - tol);
+    out.method = "fallback " + freeName + ": " + why;
+    return finish(out);
+  };
+  if (config.groundModel == config::GroundModel::Terrain) return fallback("terrain ground model");
+
+  const core::BoxSize& box = config.robotBody;
+  const bool planar = config::isPlanar(space);
+  const double slack = std::max(0.0, options.motionSlack);
+  const double radius = (planar ? std::min(box.x, box.y) : std::min({box.x, box.y, box.z})) / 2 - slack;
+  const double cell = options.cellSize > 0 ? options.cellSize : map.resolution() / 2;
+  const config::Bounds& b = config.bounds;
+  // Checked states lie in the bounds; a validated motion's centre is within `slack` of one.
+  const double xmin = b.minx - slack, xmax = b.maxx + slack, ymin = b.miny - slack, ymax = b.maxy + slack;
+  const double zlo = planar ? config.robotZ - box.z / 2 : b.minz - slack;
+  const double zhi = planar ? config.robotZ + box.z / 2 : b.maxz + slack;
+  const double cells = gridCells(xmin, xmax, ymin, ymax, cell);
+  if (!(cells <= static_cast<double>(options.maxCells))) {
+    return fallback("a grid of " + fmt("%.0f", cells) + " cells of " + fmt("%g", cell) + " m exceeds " +
+                    std::to_string(options.maxCells) + " cells (too large for memory)");
+  }
+  Grid grid = makeGrid(xmin, xmax, ymin, ymax, cell);
+  const double reach = std::max(0.0, radius);
+  const core::Aabb region{{xmin - reach, ymin - reach, planar ? zlo : zlo - reach},
+                          {xmax + reach, ymax + reach, planar ? zhi : zhi + reach}};
+  const std::vector<Box> boxes = occupiedBoxes(map.tree(), region);
+  if (planar) {
+    blockCylinder(grid, boxes, radius, zlo, zhi, kMargin);
+  } else if (!blockBallColumns(grid, boxes, radius, zlo, zhi, kMargin, options.maxCells)) {
+    return fallback("the ball's height intervals exceed " + std::to_string(options.maxCells) +
+                    " entries (too large for memory)");
+  }
+  std::string notes;
+  // A valid start's cell is never blocked; free it anyway should the checker disagree.
+  {
+    const int si = static_cast<int>(std::floor(grid.gx(start.x))),
+              sj = static_cast<int>(std::floor(grid.gy(start.y)));
+    if (grid.isBlocked(si, sj)) {
+      notes += " start-cell-freed";
+      if (si >= 0 && sj >= 0 && si < grid.nx && sj < grid.ny) grid.set(si, sj, false);
+    }
+  }
+  // The path ends within the goal tolerance: the disc around the goal is free, and the straight
+  // step from the path's end to the goal (at most `tol`) is subtracted below.
+  freeDisc(grid, goal.x, goal.y, tol);
+
+  PathResult path;
+  int halvings = 0;
+  for (;; ++halvings) {
+    path = shortestPath(grid, grid.gx(start.x), grid.gy(start.y), grid.gx(goal.x), grid.gy(goal.y),
+                        options.maxCorners, options.maxWork);
+    if (!path.tooManyCorners) break;
+    if (halvings == kMaxCoarsening) {
+      return fallback(std::to_string(path.corners) + " corners at " + fmt("%g", grid.cell) +
+                      " m cells exceed " + std::to_string(options.maxCorners));
+    }
+    grid = coarsen(grid);
+  }
+  if (path.overBudget) {
+    return fallback("the visibility search exceeded its work limit (" + fmt("%.3g", options.maxWork) +
+                    " cells) with " + std::to_string(path.corners) + " corners");
+  }
+  if (!std::isfinite(path.length)) {
+    return fallback("the goal is unreachable in the relaxation (" + std::to_string(grid.blockedCount()) +
+                    " blocked cells): the checker and the bound disagree");
+  }
+  const double planarMetres = std::max(0.0, path.length * grid.cell - tol);
+  double metres = planarMetres;
+  if (!planar) {
+    // A 3D path is at least as long as sqrt(horizontal^2 + vertical^2) of its travel.
+    const double vertical = std::max(0.0, std::abs(goal.z - start.z) - tol);
+    metres = std::max(std::hypot(planarMetres, vertical), out.freeSpaceMetres - tol);
+  } else {
+    metres = std::max(metres, out.freeSpaceMetres - tol);
+  }
+  out.metres = std::max(0.0, metres);
+  out.method = std::string("visibility ") + (planar ? "disc" : "ball-column") + " r=" + fmt("%.3g", radius) +
+               " cell=" + fmt("%.3g", grid.cell) + " corners=" + std::to_string(path.corners) +
+               (halvings > 0 ? " coarsened=" + std::to_string(halvings) : "") + notes;
+  return finish(out);
+}
+
+}  // namespace voxbench::bounds
