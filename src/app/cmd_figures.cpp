@@ -3,9 +3,11 @@
 // to first solution, as PNG with the plotted numbers as CSV beside each.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "command.hpp"
@@ -41,6 +43,45 @@ core::Status writeText(const std::filesystem::path& path, const std::string& tex
   std::filesystem::rename(tmp, path, ec);
   if (ec) return core::Error{"cannot write " + path.string() + ": " + ec.message()};
   return {};
+}
+
+// The gaps (upper / lower - 1) of `space`'s problems that have both bounds.
+std::vector<double> spaceGaps(const TrialSource& src, const std::string& space) {
+  std::vector<double> out;
+  for (const auto& [key, ref] : src.references) {
+    if (key.first == space && std::isfinite(ref.bounds.gap())) out.push_back(ref.bounds.gap());
+  }
+  return out;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string csvReal(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// One row per problem of `space`: its references (ground truth, whether degraded, the bounds).
+std::string problemsCsv(const TrialSource& src, const std::string& space) {
+  std::string csv =
+      "space,problem,ground_truth_metres,reference_degraded,lower_bound_metres,lower_bound_method,"
+      "lower_bound_seconds,best_known_metres,best_known_source,gap\n";
+  for (const auto& [key, ref] : src.references) {
+    if (key.first != space) continue;
+    const bench::ProblemBounds& b = ref.bounds;
+    csv += csvField(space) + "," + std::to_string(key.second) + "," + csvReal(ref.groundTruthMetres) + "," +
+           (ref.degraded ? "1" : "0") + "," + csvReal(b.lower) + "," + csvField(b.lowerMethod) + "," +
+           csvReal(b.lowerSeconds) + "," + csvReal(b.upper) + "," + csvField(b.upperSource) + "," +
+           csvReal(b.gap()) + "\n";
+  }
+  return csv;
 }
 
 // The problem of `space` with the most exact solutions (lowest index on ties), or -1.
@@ -118,6 +159,26 @@ core::Status runFigures(const FiguresArgs& a) {
         !st) {
       return st;
     }
+    const std::vector<double> gaps = spaceGaps(*src, space);
+    const double medianGap =
+        gaps.empty() ? std::numeric_limits<double>::quiet_NaN() : plot::boxStats(gaps).median;
+    char gapText[128];
+    std::snprintf(gapText, sizeof gapText,
+                  "best known = 100 (exact solutions only); median gap to the lower bound %.1f%%",
+                  100.0 * medianGap);
+    plot::BoxChart best{"Path length against the best known path in " + space,
+                        "path length [% of the best known valid path]",
+                        plot::boxSeries(runs, plot::Metric::kNormalizedToBest),
+                        100.0,
+                        gapText,
+                        std::nullopt};
+    if (auto st = chart("length_best_" + space, plot::boxCsv(best.series),
+                        [&](ui::Overlay& o, const plot::Rect& r) { plot::drawBoxChart(o, r, best); });
+        !st) {
+      return st;
+    }
+    if (auto st = writeText(out / ("problems_" + space + ".csv"), problemsCsv(*src, space)); !st) return st;
+    ++files;
     plot::BoxChart smooth{"Path smoothness in " + space + " (lower is smoother; exact solutions)",
                           "smoothness [OMPL PathGeometric::smoothness, dimensionless]",
                           plot::boxSeries(runs, plot::Metric::kSmoothness),
@@ -223,6 +284,11 @@ plot::SpaceRuns spaceRuns(const TrialSource& src, const std::string& space) {
     s.normalizedLength = r.normalizedLength;
     s.smoothness = r.smoothness;
     s.timeToFirstSolution = r.timeToFirstSolution;
+    s.normalizedToBest = std::numeric_limits<double>::quiet_NaN();
+    if (auto ref = src.references.find({space, r.problemIndex}); ref != src.references.end()) {
+      const double best = ref->second.bounds.upper;
+      if (r.exact && best > 0) s.normalizedToBest = 100.0 * r.metricLength / best;
+    }
     auto gt = src.groundTruthCost.find({space, r.problemIndex});
     s.costReference = gt != src.groundTruthCost.end() ? gt->second : 0.0;
     for (const auto& p : r.progress) s.progress.emplace_back(p.time, p.bestCost);

@@ -33,7 +33,13 @@ core::Result<TrialSource> loadTrialData(const std::filesystem::path& dbPath,
   for (const auto& p : *problems) {
     d.problems.push_back({p.space, p.index, p.start, p.goal, p.gtPath});
     src.groundTruthCost[{p.space, p.index}] = p.gtLength;
+    ProblemReference& ref = src.references[{p.space, p.index}];
+    ref.groundTruthMetres = p.gtMetricLength;
+    ref.degraded = p.gtDegraded;
   }
+  auto bounds = store->bounds();
+  if (!bounds) return bounds.error();
+  for (const auto& b : *bounds) src.references[{b.space, b.index}].bounds = b;
   auto runs = store->runs();
   if (!runs) return runs.error();
   src.runs.reserve(runs->size());

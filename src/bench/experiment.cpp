@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "voxbench/bench/isolate.hpp"
+#include "voxbench/bench/problem_bounds.hpp"
 #include "voxbench/bench/trial.hpp"
 #include "voxbench/core/progress.hpp"
 #include "voxbench/core/seed.hpp"
@@ -727,8 +728,12 @@ Status ExperimentRunner::runSpace(SpaceType space) {
     if (auto s = importProblems(space, expId.value()); !s) return s;
   }
   if (auto s = generateProblems(space, expId.value()); !s) return s;
+  auto note = [this](const std::string& line) { progress_->message(line); };
+  if (auto s = updateBounds(store_, config_, map_, checker_, terrain_, space, note); !s) return s;
   if (options_.problemsOnly) return {};
-  return runTrials(space, expId.value());
+  if (auto s = runTrials(space, expId.value()); !s) return s;
+  return updateBounds(store_, config_, map_, checker_, terrain_, space,
+                      note);  // the best path may be a run's
 }
 
 Status ExperimentRunner::execute(std::deque<Task> queue) {

@@ -1,8 +1,10 @@
 #include "voxbench/bench/export.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -170,18 +172,39 @@ core::Status exportCsv(ResultStore& store, const fs::path& path) {
   if (!runs) return runs.error();
   auto problems = store.problems();
   if (!problems) return problems.error();
+  auto bounds = store.bounds();
+  if (!bounds) return bounds.error();
   std::map<std::int64_t, const Problem*> gt;
   for (const auto& p : problems.value()) gt[p.id] = &p;
+  std::map<std::pair<std::string, int>, const ProblemBounds*> bound;
+  for (const auto& b : bounds.value()) bound[{b.space, b.index}] = &b;
+  auto real = [](double v) { return std::isfinite(v) ? shortest(v) : std::string(); };
   std::ostringstream o;
   o << "space,planner,seed";
   for (const RunColumn& c : runColumns()) o << "," << c.column();
-  o << ",failure,ground_truth_metres,reference_degraded\n";
+  o << ",failure,ground_truth_metres,reference_degraded,lower_bound_metres,best_known_metres,gap,"
+       "normalized_length_best\n";
   for (const StoredRun& r : runs.value()) {
     o << csvEscape(r.record.space) << "," << csvEscape(r.record.planner) << "," << r.record.seed;
     for (const RunColumn& c : runColumns()) o << "," << fmtValue(c.value(r.record), c.type);
     o << "," << csvEscape(r.record.failure) << ",";
     auto it = gt.find(r.problemId);
     if (it != gt.end()) o << shortest(it->second->gtMetricLength) << "," << (it->second->gtDegraded ? 1 : 0);
+    o << ",";
+    if (it != gt.end()) {
+      auto b = bound.find({it->second->space, it->second->index});
+      if (b != bound.end()) {
+        const double best = r.record.exact && b->second->upper > 0
+                                ? 100.0 * r.record.metricLength / b->second->upper
+                                : std::numeric_limits<double>::quiet_NaN();
+        o << real(b->second->lower) << "," << real(b->second->upper) << "," << real(b->second->gap()) << ","
+          << real(best);
+      } else {
+        o << ",,";
+      }
+    } else {
+      o << ",,";
+    }
     o << "\n";
   }
   return writeAtomically(path, o.str());

@@ -1,6 +1,7 @@
 #include "voxbench/bench/merge.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <set>
@@ -70,6 +71,34 @@ bool sameProblem(const Problem& a, const Problem& b) {
 
 std::string runKey(const std::string& space, int problem, int run, const std::string& planner) {
   return space + " problem " + std::to_string(problem) + " run " + std::to_string(run) + " " + planner;
+}
+
+// Each problem's bounds: its lower bound (the same in every part that has it), and the best of the
+// parts' best known paths (each validated where it was found).
+core::Status mergeBounds(std::vector<Part>& parts, ResultStore& out) {
+  std::map<std::pair<std::string, int>, ProblemBounds> merged;
+  for (Part& p : parts) {
+    auto rows = p.store.bounds();
+    if (!rows) return rows.error();
+    for (ProblemBounds& b : rows.value()) {
+      auto [it, fresh] = merged.try_emplace({b.space, b.index}, b);
+      if (fresh) continue;
+      ProblemBounds& m = it->second;
+      if (!std::isfinite(m.lower)) {
+        m.lower = b.lower;
+        m.lowerMethod = b.lowerMethod;
+        m.lowerSeconds = b.lowerSeconds;
+      }
+      if (std::isfinite(b.upper) && !(b.upper >= m.upper)) {
+        m.upper = b.upper;
+        m.upperSource = b.upperSource;
+      }
+    }
+  }
+  for (const auto& [key, b] : merged) {
+    if (auto s = out.putBounds(b); !s) return s;
+  }
+  return {};
 }
 
 core::Result<MergeReport> mergeInto(std::vector<Part>& parts, const fs::path& out,
@@ -154,6 +183,7 @@ core::Result<MergeReport> mergeInto(std::vector<Part>& parts, const fs::path& ou
     if (!id) return id.error();
     problemIds[key] = id.value();
   }
+  if (auto s = mergeBounds(parts, *store); !s) return s.error();
   std::map<std::string, fs::path> runOwner;  // run key -> part
   std::map<std::int64_t, double> totalTime;  // experiment -> the slowest part's time
   for (Part& p : parts) {

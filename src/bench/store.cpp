@@ -83,6 +83,10 @@ CREATE TABLE IF NOT EXISTS vb_paths
   (runid INTEGER PRIMARY KEY REFERENCES runs(id) ON DELETE CASCADE, states TEXT, interpolated TEXT);
 CREATE TABLE IF NOT EXISTS vb_rejected
   (id INTEGER PRIMARY KEY AUTOINCREMENT, space TEXT, idx INTEGER, attempt INTEGER, reason TEXT);
+CREATE TABLE IF NOT EXISTS vb_bounds
+  (space TEXT NOT NULL, idx INTEGER NOT NULL, lower_bound REAL, lower_bound_method TEXT,
+   lower_bound_seconds REAL, upper_bound REAL, upper_bound_source TEXT, gap REAL,
+   PRIMARY KEY (space, idx));
 )SQL";
 
 // vb_problems' columns after id and experimentid, in table order: the schema, the insert and the
@@ -437,7 +441,8 @@ core::Result<std::int64_t> ResultStore::ensureExperiment(const ExperimentRow& ro
 
 core::Status ResultStore::clearExperiment() {
   if (auto s = exec("BEGIN IMMEDIATE; DELETE FROM progress; DELETE FROM vb_paths; DELETE FROM runs; "
-                    "DELETE FROM vb_problems; DELETE FROM vb_rejected; DELETE FROM plannerConfigs; "
+                    "DELETE FROM vb_problems; DELETE FROM vb_rejected; DELETE FROM vb_bounds; DELETE FROM "
+                    "plannerConfigs; "
                     "DELETE FROM experiments; DELETE FROM vb_meta; COMMIT;");
       !s) {
     (void)exec("ROLLBACK;");
@@ -608,6 +613,48 @@ core::Result<std::vector<Problem>> ResultStore::problems() {
   if (!q.ok()) return sqlError("cannot read vb_problems");
   std::vector<Problem> out;
   while (q.step() == SQLITE_ROW) out.push_back(readProblem(q));
+  return out;
+}
+
+core::Status ResultStore::putBounds(const ProblemBounds& b) {
+  Stmt q(
+      db_,
+      "INSERT OR REPLACE INTO vb_bounds (space, idx, lower_bound, lower_bound_method, lower_bound_seconds, "
+      "upper_bound, upper_bound_source, gap) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  if (!q.ok()) return sqlError("cannot write vb_bounds");
+  q.bind(1, b.space);
+  q.bindInt(2, b.index);
+  q.bind(3, b.lower);
+  q.bind(4, b.lowerMethod);
+  q.bind(5, b.lowerSeconds);
+  q.bind(6, b.upper);
+  q.bind(7, b.upperSource);
+  q.bind(8, b.gap());
+  if (q.step() != SQLITE_DONE) return sqlError("cannot write vb_bounds");
+  return {};
+}
+
+core::Result<std::vector<ProblemBounds>> ResultStore::bounds() {
+  std::vector<ProblemBounds> out;
+  Stmt exists(db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'vb_bounds'");
+  if (!exists.ok()) return sqlError("cannot read the schema");
+  if (exists.step() != SQLITE_ROW) return out;  // a database from before the bounds
+  Stmt q(db_,
+         "SELECT space, idx, lower_bound, lower_bound_method, lower_bound_seconds, upper_bound, "
+         "upper_bound_source "
+         "FROM vb_bounds ORDER BY space, idx");
+  if (!q.ok()) return sqlError("cannot read vb_bounds");
+  while (q.step() == SQLITE_ROW) {
+    ProblemBounds b;
+    b.space = q.text(0);
+    b.index = static_cast<int>(q.integer(1));
+    b.lower = q.real(2);
+    b.lowerMethod = q.text(3);
+    b.lowerSeconds = q.real(4);
+    b.upper = q.real(5);
+    b.upperSource = q.text(6);
+    out.push_back(std::move(b));
+  }
   return out;
 }
 

@@ -152,9 +152,11 @@ LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig&
     metres = std::max(metres, out.freeSpaceMetres - tol);
   }
   out.metres = std::max(0.0, metres);
-  out.method = std::string("visibility ") + (planar ? "disc" : "ball-column") + " r=" + fmt("%.3g", radius) +
-               " cell=" + fmt("%.3g", grid.cell) + " corners=" + std::to_string(path.corners) +
-               (halvings > 0 ? " coarsened=" + std::to_string(halvings) : "") + notes;
+  out.method =
+      std::string("visibility ") + (planar ? "disc" : "ball-column") + " r=" + fmt("%.3g", radius) +
+      " cell=" + fmt("%.3g", grid.cell) +
+      (path.expansions == 0 ? std::string(" line-of-sight") : " corners=" + std::to_string(path.corners)) +
+      (halvings > 0 ? " coarsened=" + std::to_string(halvings) : "") + notes;
   return finish(out);
 }
 

@@ -96,6 +96,9 @@ std::vector<BoxSeries> boxSeries(const SpaceRuns& data, Metric metric) {
       case Metric::kNormalizedLength:
         if (o == Outcome::kExact) v = r.normalizedLength;
         break;
+      case Metric::kNormalizedToBest:
+        if (o == Outcome::kExact) v = r.normalizedToBest;
+        break;
       case Metric::kSmoothness:
         if (o == Outcome::kExact) v = r.smoothness;
         break;

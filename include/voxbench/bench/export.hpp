@@ -15,7 +15,8 @@ namespace voxbench::bench {
     ResultStore& store, const std::filesystem::path& path);
 
 /// Writes every run as one CSV row (header first): space, planner, problem, run, seed, every
-/// run column, failure, and the problem's ground-truth metres.
+/// run column, failure, the problem's ground-truth metres and whether that reference is degraded,
+/// its lower bound, best known path (metres) and gap, and the run's length as % of the best known.
 [[nodiscard]] core::Status exportCsv(ResultStore& store, const std::filesystem::path& path);
 
 }  // namespace voxbench::bench

@@ -5,8 +5,9 @@
 // runs, progress, enums), so Planner Arena can open it, and voxbench's own tables:
 // vb_meta (resolved config, versions, machine), vb_problems (start, goal, seed, ground truth
 // with its path), vb_paths (each run's solution states), vb_rejected (candidate problems that
-// were discarded, with the reason). Writes are transactional, run by run, in WAL mode with
-// synchronous=FULL: a killed process loses no finished run. Not thread-safe; one per thread.
+// were discarded, with the reason), vb_bounds (each problem's lower bound, best known path and
+// gap). Writes are transactional, run by run, in WAL mode with synchronous=FULL: a killed
+// process loses no finished run. Not thread-safe; one per thread.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -15,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "voxbench/bench/problem_bounds.hpp"
 #include "voxbench/bench/records.hpp"
 #include "voxbench/core/error.hpp"
 
@@ -83,6 +85,9 @@ class ResultStore {
   [[nodiscard]] core::Result<std::int64_t> insertRun(std::int64_t experimentId, std::int64_t plannerId,
                                                      std::int64_t problemId, const RunRecord& run);
 
+  /// Stores (replaces) a problem's bounds row in vb_bounds, with its gap.
+  [[nodiscard]] core::Status putBounds(const ProblemBounds& bounds);
+
   // --- reading ---
   [[nodiscard]] core::Result<std::vector<ExperimentRow>> experiments();
   /// Every plannerConfigs row, by id.
@@ -95,6 +100,8 @@ class ResultStore {
   [[nodiscard]] core::Result<std::vector<StoredRun>> runs(
       std::optional<std::int64_t> experimentId = std::nullopt);
   [[nodiscard]] core::Result<std::size_t> runCount();
+  /// Every vb_bounds row, by space and index (none for a database from before the bounds).
+  [[nodiscard]] core::Result<std::vector<ProblemBounds>> bounds();
 
   /// Checkpoints the write-ahead log into the database and switches it to journal mode DELETE:
   /// one self-contained file (Planner Arena opens it from a read-only folder). A writer calls

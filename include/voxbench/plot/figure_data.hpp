@@ -38,6 +38,7 @@ struct RunSample {
   int run = 0;
   int status = 0;                                   // runs.status
   double normalizedLength = 0.0;                    // 100 = ground truth
+  double normalizedToBest = 0.0;                    // 100 = the problem's best known path (NaN: unknown)
   double smoothness = 0.0;                          // OMPL smoothness of the solution path
   double timeToFirstSolution = 0.0;                 // s
   double costReference = 0.0;                       // the problem's ground-truth cost (normalizes progress)
@@ -63,7 +64,7 @@ struct StatusRow {
 
 /// Which value a box plot shows. Length and smoothness use exact solutions only; time to
 /// first solution uses every solved run (exact or approximate).
-enum class Metric { kNormalizedLength, kSmoothness, kTimeToFirstSolution };
+enum class Metric { kNormalizedLength, kNormalizedToBest, kSmoothness, kTimeToFirstSolution };
 
 /// One planner's values of a metric and their statistics.
 struct BoxSeries {

@@ -1,0 +1,67 @@
+#pragma once
+// voxbench::bench problem bounds: each problem's certified interval on its optimal path length.
+//
+// Index:
+//   ProblemBounds   - the lower bound (bounds::computeLowerBound), the best valid path known and
+//                     its source, and the gap between them (vb_bounds).
+//   updateBounds()  - fills them for one space's stored problems and runs.
+//   validPathMetres() - a stored path checked again by the validity checker and motion validator.
+// Lengths are metric (metres the box centre travels), the basis of the normalized length.
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "voxbench/bench/records.hpp"
+#include "voxbench/config/config.hpp"
+
+namespace voxbench::collision {
+class CollisionChecker;
+}
+namespace voxbench::env {
+class Map;
+}
+namespace voxbench::planning {
+class TerrainModel;
+struct PlanningContext;
+}  // namespace voxbench::planning
+
+namespace voxbench::bench {
+
+class ResultStore;
+
+/// One row of vb_bounds. NaN where not known.
+struct ProblemBounds {
+  std::string space;
+  int index = 0;
+  double lower = std::numeric_limits<double>::quiet_NaN();  // m: no exact solution is shorter
+  std::string lowerMethod;  // bounds::LowerBound::method ("fallback ..." when not the grid search)
+  double lowerSeconds = std::numeric_limits<double>::quiet_NaN();
+  double upper = std::numeric_limits<double>::quiet_NaN();  // m: the best valid path known
+  /// "ground truth (RRTstar)" or "<planner> run <run>" (the runs.run of that planner's run).
+  std::string upperSource;
+  /// upper / lower - 1: how far the best known path may be from the optimum at most.
+  [[nodiscard]] double gap() const noexcept {
+    return lower > 0 && std::isfinite(upper) ? upper / lower - 1.0 : std::numeric_limits<double>::quiet_NaN();
+  }
+};
+
+/// The metric length of `path` when it is an exact solution of `problem` in `ctx`: it starts at
+/// the start, ends within `goalTolerance` of the goal (the space's distance), and every state and
+/// every motion between consecutive states is valid. nullopt otherwise.
+[[nodiscard]] std::optional<double> validPathMetres(const planning::PlanningContext& ctx,
+                                                    const Problem& problem,
+                                                    const std::vector<core::Pose>& path,
+                                                    double goalTolerance);
+
+/// For every stored problem of `space`: computes the lower bound when vb_bounds has none, and the
+/// best valid path among the ground truth's and every exact run's (each validated again), and
+/// stores both. `note` receives one line per problem. Runs in the calling process.
+[[nodiscard]] core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& config,
+                                        const env::Map& map, const collision::CollisionChecker& checker,
+                                        const planning::TerrainModel* terrain, config::SpaceType space,
+                                        const std::function<void(const std::string&)>& note);
+
+}  // namespace voxbench::bench
