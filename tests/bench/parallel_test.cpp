@@ -170,6 +170,28 @@ TEST_F(ParallelTest, ShardsOfOneProblemSetMergeIntoTheRunKeysOfOneRun) {
     EXPECT_EQ(merged[i].gtPath, made[i].gtPath);
   }
   EXPECT_FALSE(fs::exists(all.string() + "-wal")) << "a self-contained file";
+  // The bounds: each problem's lower bound as made with the problems, and the best of the parts'
+  // best known paths (every run is in one part only).
+  auto boundsOf = [](const fs::path& db) {
+    std::map<int, bench::ProblemBounds> out;
+    auto store = bench::ResultStore::openReadOnly(db);
+    EXPECT_TRUE(store.ok());
+    auto rows = store->bounds();
+    EXPECT_TRUE(rows.ok());
+    for (const auto& b : rows.value()) out[b.index] = b;
+    return out;
+  };
+  const auto madeBounds = boundsOf(problems), mergedBounds = boundsOf(all);
+  ASSERT_EQ(mergedBounds.size(), 2u);
+  for (const auto& [index, b] : mergedBounds) {
+    EXPECT_EQ(b.lower, madeBounds.at(index).lower);
+    EXPECT_GT(b.lower, 0.0);
+    double best = madeBounds.at(index).upper;
+    for (const fs::path& part : parts) best = std::min(best, boundsOf(part).at(index).upper);
+    EXPECT_EQ(b.upper, best) << "problem " << index;
+    EXPECT_GE(b.upper, b.lower);
+    EXPECT_FALSE(b.upperSource.empty());
+  }
 
   // A missing shard is named, and nothing is written unless --allow-partial.
   const fs::path partial = *dir_ / "partial.db";
