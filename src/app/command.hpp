@@ -60,5 +60,7 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode);
 void addBenchIsolationCommand(CLI::App& app, int& exitCode);
 /// `bench jobs`: the same seeds with 1 job and with N (cmd_bench_jobs.cpp).
 void addBenchJobsCommand(CLI::App& app, int& exitCode);
+/// `bench bounds`: the certified lower bound's time and tightness (cmd_bench_bounds.cpp).
+void addBenchBoundsCommand(CLI::App& app, int& exitCode);
 
 }  // namespace voxbench::app

@@ -86,13 +86,18 @@ LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig&
   const bool planar = config::isPlanar(space);
   const double slack = std::max(0.0, options.motionSlack);
   const double radius = (planar ? std::min(box.x, box.y) : std::min({box.x, box.y, box.z})) / 2 - slack;
-  const double cell = options.cellSize > 0 ? options.cellSize : map.resolution() / 2;
+  double cell = options.cellSize > 0 ? options.cellSize : map.resolution() / 2;
   const config::Bounds& b = config.bounds;
   // Checked states lie in the bounds; a validated motion's centre is within `slack` of one.
   const double xmin = b.minx - slack, xmax = b.maxx + slack, ymin = b.miny - slack, ymax = b.maxy + slack;
   const double zlo = planar ? config.robotZ - box.z / 2 : b.minz - slack;
   const double zhi = planar ? config.robotZ + box.z / 2 : b.maxz + slack;
-  const double cells = gridCells(xmin, xmax, ymin, ymax, cell);
+  // A large domain takes coarser cells (blocking fewer of them), while they stay below the radius.
+  double cells = gridCells(xmin, xmax, ymin, ymax, cell);
+  while (cells > static_cast<double>(options.maxCells) && 2 * cell < radius) {
+    cell *= 2;
+    cells = gridCells(xmin, xmax, ymin, ymax, cell);
+  }
   if (!(cells <= static_cast<double>(options.maxCells))) {
     return fallback("a grid of " + fmt("%.0f", cells) + " cells of " + fmt("%g", cell) + " m exceeds " +
                     std::to_string(options.maxCells) + " cells (too large for memory)");

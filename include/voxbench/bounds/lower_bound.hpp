@@ -24,7 +24,7 @@ namespace voxbench::bounds {
 
 /// Settings of the bound. Plain data; the defaults suit maps of a few hundred metres.
 struct LowerBoundOptions {
-  /// Grid cell side, m; 0: half the map resolution.
+  /// Grid cell side, m; 0: half the map resolution, doubled while the grid has more than maxCells.
   double cellSize = 0.0;
   /// How far (m) the box centre of a validated motion may be from the nearest checked state: half
   /// the motion-check resolution for voxbench's validators (both check states, not the sweep).
