@@ -336,7 +336,17 @@ TEST_F(Writer, ACrashedGroundTruthIsRetriedThenMarkedDegradedWithOneWarning) {
   std::getline(in, header);
   std::getline(in, row);
   EXPECT_NE(header.find(",reference_degraded"), std::string::npos) << header;
-  EXPECT_EQ(row.substr(row.rfind(',') + 1), "1") << row;
+  // The flag's column in the header, and the same column in the row.
+  const auto column = [](const std::string& line, std::size_t k) {
+    std::istringstream fields(line);
+    std::string f;
+    for (std::size_t i = 0; i <= k && std::getline(fields, f, ','); ++i) {
+    }
+    return f;
+  };
+  std::size_t k = 0;
+  while (column(header, k) != "reference_degraded" && k < 200) ++k;
+  EXPECT_EQ(column(row, k), "1") << row;
 }
 
 TEST_F(Writer, StaleInnerNodesAreWarnedInInfoAndRunAndRepairedOnRequest) {

@@ -246,6 +246,24 @@ TEST(LowerBound, TooManyCornersCoarsensTheGridAndStaysSound) {
   EXPECT_LE(coarse.metres, fine.metres + 1e-9);
 }
 
+// The bound sees the voxels the checkers see: none below an inner node marked free.
+TEST(OccupiedBoxes, SkipTheChildrenOfAFreeInnerNodeAsFclDoes) {
+  const env::Map map = makeMap(0.2, {{-0.2, -2, 0, 0.2, 2, 2}});
+  const core::Aabb all{{-20, -20, -20}, {20, 20, 20}};
+  const std::size_t seen = occupiedBoxes(map.tree(), all).size();
+  EXPECT_GT(seen, 0u);
+  octomap::OcTree stale(map.tree());
+  for (auto it = stale.begin_tree(), end = stale.end_tree(); it != end; ++it) {
+    if (!it.isLeaf()) it->setLogOdds(-2.0f);
+  }
+  EXPECT_EQ(occupiedBoxes(stale, all).size(), 0u);
+  stale.updateInnerOccupancy();
+  EXPECT_EQ(occupiedBoxes(stale, all).size(), seen);
+  double volume = 0;
+  for (const Box& b : occupiedBoxes(map.tree(), all)) volume += (b.x1 - b.x0) * (b.y1 - b.y0) * (b.z1 - b.z0);
+  EXPECT_NEAR(volume, 0.4 * 4 * 2, 1e-6) << "each occupied voxel once, pruned leaves whole";
+}
+
 // Line of sight through the union of free cells: along a grid line with both sides blocked is
 // blocked; through a pinch (two diagonal cells blocked) is free; into a blocked cell is blocked.
 TEST(LineOfSight, FollowsTheUnionOfFreeCells) {
