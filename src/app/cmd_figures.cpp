@@ -162,10 +162,14 @@ core::Status runFigures(const FiguresArgs& a) {
     const std::vector<double> gaps = spaceGaps(*src, space);
     const double medianGap =
         gaps.empty() ? std::numeric_limits<double>::quiet_NaN() : plot::boxStats(gaps).median;
-    char gapText[128];
-    std::snprintf(gapText, sizeof gapText,
-                  "best known = 100 (exact solutions only); median gap to the lower bound %.1f%%",
-                  100.0 * medianGap);
+    std::string gapText = "best known = 100 (exact solutions only); no bounds in this database";
+    if (std::isfinite(medianGap)) {
+      char text[128];
+      std::snprintf(text, sizeof text,
+                    "best known = 100 (exact solutions only); median gap to the lower bound %.1f%%",
+                    100.0 * medianGap);
+      gapText = text;
+    }
     plot::BoxChart best{"Path length against the best known path in " + space,
                         "path length [% of the best known valid path]",
                         plot::boxSeries(runs, plot::Metric::kNormalizedToBest),

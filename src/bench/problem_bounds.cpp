@@ -29,7 +29,8 @@ std::optional<double> validPathMetres(const planning::PlanningContext& ctx, cons
     metres += planning::metricDistance(ctx, a.get(), b.get());
     a = b;
   }
-  if (si.distance(a.get(), goal.get()) > goalTolerance + 1e-9) return std::nullopt;
+  // 1e-6: the pose round trip (SE3: rotation matrix to angles and back) moves a state by ~1e-8.
+  if (si.distance(a.get(), goal.get()) > goalTolerance + 1e-6) return std::nullopt;
   return metres;
 }
 

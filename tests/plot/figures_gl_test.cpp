@@ -103,9 +103,9 @@ std::vector<std::vector<std::string>> csv(const fs::path& p) {
   return rows;
 }
 
-std::vector<double> sqlColumn(const std::string& sql) {
+std::vector<double> sqlColumn(const std::string& sql, const std::string& file = kDb) {
   sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(kDb.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  EXPECT_EQ(sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
   EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
   std::vector<double> out;
@@ -176,6 +176,57 @@ TEST(FiguresGl, LengthCsvQuartilesEqualThoseOfTheExactRunsInTheDatabase) {
       EXPECT_NEAR(std::stod(rows[i][5]), voxbench::plot::quantile(v, 0.5), 1e-6);
       EXPECT_NEAR(std::stod(rows[i][6]), voxbench::plot::quantile(v, 0.75), 1e-6);
       EXPECT_NEAR(std::stod(rows[i][2]), v.front(), 1e-6);
+    }
+  }
+}
+
+// small.db with bounds for SE2 problem 0 (lower 5 m, best known 7 m) and SE2 problem 1 marked degraded.
+TEST(FiguresGl, TheProblemsCsvAndTheBestKnownLengthsShowTheBoundsTheGapAndTheDegradedFlag) {
+  const fs::path d = outDir("bounds");
+  const fs::path db = d / "bounds.db";
+  fs::remove(db);
+  fs::copy_file(kDb, db);
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_exec(h,
+                   "CREATE TABLE IF NOT EXISTS vb_bounds (space TEXT NOT NULL, idx INTEGER NOT NULL, "
+                   "lower_bound REAL, lower_bound_method TEXT, lower_bound_seconds REAL, upper_bound REAL, "
+                   "upper_bound_source TEXT, gap REAL, PRIMARY KEY (space, idx));"
+                   "INSERT INTO vb_bounds VALUES ('SE2', 0, 5.0, 'visibility disc', 0.01, 7.0, "
+                   "'ground truth (RRTstar)', 0.4);"
+                   "ALTER TABLE vb_problems ADD COLUMN gt_degraded INTEGER;"  // small.db is older
+                   "UPDATE vb_problems SET gt_degraded = 1 WHERE space = 'SE2' AND idx = 1;",
+                   nullptr, nullptr, nullptr),
+      SQLITE_OK)
+      << sqlite3_errmsg(h);
+  sqlite3_close(h);
+  const CliRun r = run("figures " + db.string() + " " + kMap + " --out " + d.string() +
+                       " --width 480 --height 270 --no-renders");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto problems = csv(d / "problems_SE2.csv");
+  ASSERT_EQ(problems.size(), 3u);  // header + 2 problems
+  ASSERT_EQ(problems[0].size(), 10u);
+  EXPECT_EQ(problems[0][3], "reference_degraded");
+  EXPECT_EQ(problems[0][9], "gap");
+  EXPECT_EQ(problems[1][3], "0");
+  EXPECT_DOUBLE_EQ(std::stod(problems[1][4]), 5.0);
+  EXPECT_DOUBLE_EQ(std::stod(problems[1][7]), 7.0);
+  EXPECT_EQ(problems[1][8], "ground truth (RRTstar)");
+  EXPECT_NEAR(std::stod(problems[1][9]), 0.4, 1e-9);
+  EXPECT_EQ(problems[2][3], "1") << "problem 1's reference is degraded";
+  EXPECT_EQ(problems[2][9], "") << "problem 1 has no bounds";
+  // Lengths against the best known path: problem 0's exact runs only, 100 = 7 m.
+  const auto best = csv(d / "length_best_SE2.csv");
+  ASSERT_EQ(best.size(), 4u);
+  for (std::size_t i = 1; i < best.size(); ++i) {
+    auto v = sqlColumn("SELECT 100.0 * r.solution_metres / 7.0" + kRunsOf +
+                           " WHERE e.name = 'SE2' AND p.name = '" + best[i][0] +
+                           "' AND r.status = 6 AND r.problem = 0 ORDER BY r.solution_metres",
+                       db.string());
+    EXPECT_EQ(std::stoul(best[i][1]), v.size()) << best[i][0];
+    if (!v.empty()) {
+      EXPECT_NEAR(std::stod(best[i][5]), voxbench::plot::quantile(v, 0.5), 1e-6) << best[i][0];
     }
   }
 }
