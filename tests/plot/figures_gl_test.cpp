@@ -191,9 +191,9 @@ TEST(FiguresGl, TheProblemsCsvAndTheBestKnownLengthsShowTheBoundsTheGapAndTheDeg
       SQLITE_OK)
       << sqlite3_errmsg(h);
   sqlite3_close(h);
-  const CliRun r = run("figures " + db.string() + " " + kMap + " --out " + d.string() +
-                       " --width 480 --height 270 --no-renders");
-  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto r = run("figures " + db.string() + " " + kMap + " --out " + d.string() +
+                     " --width 480 --height 270 --no-renders");
+  ASSERT_EQ(r.code, 0) << r.output;
   const auto problems = csv(d / "problems_SE2.csv");
   ASSERT_EQ(problems.size(), 3u);  // header + 2 problems
   ASSERT_EQ(problems[0].size(), 10u);
