@@ -1,7 +1,7 @@
 // `voxbench bench bounds --config CONFIG [--problems N] [--map MAP]`: the certified lower bound
 // (docs/bounds.md) on N seeded start/goal pairs per state space of a config (valid poses, no
-// planner): its time per problem, how it was computed, and how far it rises above the
-// obstacle-free distance.
+// planner): the time to build the space's grid (once) and the search's per problem, how it was
+// computed, and how far it rises above the obstacle-free distance.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -60,10 +60,11 @@ int benchBounds(const std::string& configPath, int problems, const std::string& 
   std::printf("lower bound on %s (%s), %d problems per space, cell %.3g m, motion slack %.3g m\n",
               cfg->octomapFile.filename().c_str(), configPath.c_str(), problems, map->resolution() / 2,
               options.motionSlack);
-  std::printf("%-7s %8s %9s %9s %9s %12s %12s  %s\n", "space", "problems", "fallback", "median_s", "max_s",
-              "bound/free", "max_ratio", "method of the slowest");
+  std::printf("%-7s %8s %9s %9s %9s %9s %12s %12s  %s\n", "space", "problems", "fallback", "grid_s",
+              "median_s", "max_s", "bound/free", "max_ratio", "method of the slowest");
   for (config::SpaceType space : cfg->stateSpaces) {
     std::mt19937_64 rng(bench::problemSeed(cfg.value(), space, 0));
+    const bounds::Relaxation relaxation = bounds::prepareRelaxation(map.value(), cfg.value(), space, options);
     std::vector<double> seconds, ratio;
     int fallbacks = 0;
     std::string slowest;
@@ -74,8 +75,7 @@ int benchBounds(const std::string& configPath, int problems, const std::string& 
         printError(std::string(config::spaceName(space)) + ": " + pair.error().message);
         return kExitFailure;
       }
-      const bounds::LowerBound lb =
-          bounds::computeLowerBound(map.value(), cfg.value(), space, pair->first, pair->second, options);
+      const bounds::LowerBound lb = bounds::computeLowerBound(relaxation, pair->first, pair->second);
       seconds.push_back(lb.seconds);
       if (lb.freeSpaceMetres - cfg->goalTolerance > 0)
         ratio.push_back(lb.metres / (lb.freeSpaceMetres - cfg->goalTolerance));
@@ -85,9 +85,10 @@ int benchBounds(const std::string& configPath, int problems, const std::string& 
         slowest = lb.method;
       }
     }
-    std::printf("%-7s %8d %9d %9.3f %9.3f %12.4f %12.4f  %s\n", std::string(config::spaceName(space)).c_str(),
-                problems, fallbacks, quantile(seconds, 0.5), quantile(seconds, 1.0), quantile(ratio, 0.5),
-                quantile(ratio, 1.0), slowest.c_str());
+    std::printf("%-7s %8d %9d %9.3f %9.3f %9.3f %12.4f %12.4f  %s\n",
+                std::string(config::spaceName(space)).c_str(), problems, fallbacks, relaxation.seconds(),
+                quantile(seconds, 0.5), quantile(seconds, 1.0), quantile(ratio, 0.5), quantile(ratio, 1.0),
+                slowest.c_str());
   }
   return kExitOk;
 }

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include <ompl/base/ScopedState.h>
 
@@ -51,16 +52,18 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
   auto ctx = planning::makeContext(space, config, checker, map.resolution(), terrain);
   bounds::LowerBoundOptions options;
   options.motionSlack = ctx->motionResolution / 2;
+  std::optional<bounds::Relaxation> relaxation;  // built once, for the first problem without a bound
   for (const Problem& p : problems.value()) {
     if (p.space != spaceStr) continue;
     ProblemBounds b = known.count(p.index) ? known[p.index] : ProblemBounds{};
     b.space = spaceStr;
     b.index = p.index;
     if (!std::isfinite(b.lower)) {
-      const bounds::LowerBound lb = bounds::computeLowerBound(map, config, space, p.start, p.goal, options);
+      if (!relaxation) relaxation.emplace(bounds::prepareRelaxation(map, config, space, options));
+      const bounds::LowerBound lb = bounds::computeLowerBound(*relaxation, p.start, p.goal);
       b.lower = lb.metres;
       b.lowerMethod = lb.method;
-      b.lowerSeconds = lb.seconds;
+      b.lowerSeconds = lb.seconds + relaxation->seconds();  // what it costs alone
     }
     b.upper = std::numeric_limits<double>::quiet_NaN();
     b.upperSource.clear();

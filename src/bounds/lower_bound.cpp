@@ -61,10 +61,83 @@ double curveDistance(SpaceType space, double turningRadius, const core::Pose& a,
   return s->distance(from.get(), to.get());
 }
 
-LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig& config, SpaceType space,
-                             const core::Pose& start, const core::Pose& goal,
+struct Relaxation::Impl {
+  const config::BenchmarkConfig* config = nullptr;
+  SpaceType space = SpaceType::SE2;
+  LowerBoundOptions options;
+  std::string fallback;  // why there is no grid ("" when there is one)
+  Grid grid;
+  double radius = 0;
+  double seconds = 0;
+};
+
+Relaxation::Relaxation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Relaxation::Relaxation(Relaxation&&) noexcept = default;
+Relaxation& Relaxation::operator=(Relaxation&&) noexcept = default;
+Relaxation::~Relaxation() = default;
+
+double Relaxation::seconds() const noexcept {
+  return impl_->seconds;
+}
+
+Relaxation prepareRelaxation(const env::Map& map, const config::BenchmarkConfig& config, SpaceType space,
                              const LowerBoundOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  auto r = std::make_unique<Relaxation::Impl>();
+  r->config = &config;
+  r->space = space;
+  r->options = options;
+  auto done = [&] {
+    r->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return Relaxation(std::move(r));
+  };
+  if (config.groundModel == config::GroundModel::Terrain) {
+    r->fallback = "terrain ground model";
+    return done();
+  }
+  const core::BoxSize& box = config.robotBody;
+  const bool planar = config::isPlanar(space);
+  const double slack = std::max(0.0, options.motionSlack);
+  const double radius = (planar ? std::min(box.x, box.y) : std::min({box.x, box.y, box.z})) / 2 - slack;
+  r->radius = radius;
+  double cell = options.cellSize > 0 ? options.cellSize : map.resolution() / 2;
+  const config::Bounds& b = config.bounds;
+  // Checked states lie in the bounds; a validated motion's centre is within `slack` of one.
+  const double xmin = b.minx - slack, xmax = b.maxx + slack, ymin = b.miny - slack, ymax = b.maxy + slack;
+  const double zlo = planar ? config.robotZ - box.z / 2 : b.minz - slack;
+  const double zhi = planar ? config.robotZ + box.z / 2 : b.maxz + slack;
+  // A large domain takes coarser cells (blocking fewer of them), while they stay below the radius.
+  double cells = gridCells(xmin, xmax, ymin, ymax, cell);
+  while (cells > static_cast<double>(options.maxCells) && 2 * cell < radius) {
+    cell *= 2;
+    cells = gridCells(xmin, xmax, ymin, ymax, cell);
+  }
+  if (!(cells <= static_cast<double>(options.maxCells))) {
+    r->fallback = "a grid of " + fmt("%.0f", cells) + " cells of " + fmt("%g", cell) + " m exceeds " +
+                  std::to_string(options.maxCells) + " cells (too large for memory)";
+    return done();
+  }
+  r->grid = makeGrid(xmin, xmax, ymin, ymax, cell);
+  const double reach = std::max(0.0, radius);
+  const core::Aabb region{{xmin - reach, ymin - reach, planar ? zlo : zlo - reach},
+                          {xmax + reach, ymax + reach, planar ? zhi : zhi + reach}};
+  const std::vector<Box> boxes = occupiedBoxes(map.tree(), region);
+  if (planar) {
+    blockCylinder(r->grid, boxes, radius, zlo, zhi, kMargin);
+  } else if (!blockBallColumns(r->grid, boxes, radius, zlo, zhi, kMargin, options.maxCells)) {
+    r->grid = Grid{};
+    r->fallback = "the ball's height intervals exceed " + std::to_string(options.maxCells) +
+                  " entries (too large for memory)";
+  }
+  return done();
+}
+
+LowerBound computeLowerBound(const Relaxation& relaxation, const core::Pose& start, const core::Pose& goal) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Relaxation::Impl& r = *relaxation.impl_;
+  const config::BenchmarkConfig& config = *r.config;
+  const SpaceType space = r.space;
+  const LowerBoundOptions& options = r.options;
   const double tol = config.goalTolerance;
   LowerBound out;
   out.freeSpaceMetres = freeSpaceDistance(config, space, start, goal);
@@ -80,39 +153,10 @@ LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig&
     out.method = "fallback " + freeName + ": " + why;
     return finish(out);
   };
-  if (config.groundModel == config::GroundModel::Terrain) return fallback("terrain ground model");
-
-  const core::BoxSize& box = config.robotBody;
+  if (!r.fallback.empty()) return fallback(r.fallback);
   const bool planar = config::isPlanar(space);
-  const double slack = std::max(0.0, options.motionSlack);
-  const double radius = (planar ? std::min(box.x, box.y) : std::min({box.x, box.y, box.z})) / 2 - slack;
-  double cell = options.cellSize > 0 ? options.cellSize : map.resolution() / 2;
-  const config::Bounds& b = config.bounds;
-  // Checked states lie in the bounds; a validated motion's centre is within `slack` of one.
-  const double xmin = b.minx - slack, xmax = b.maxx + slack, ymin = b.miny - slack, ymax = b.maxy + slack;
-  const double zlo = planar ? config.robotZ - box.z / 2 : b.minz - slack;
-  const double zhi = planar ? config.robotZ + box.z / 2 : b.maxz + slack;
-  // A large domain takes coarser cells (blocking fewer of them), while they stay below the radius.
-  double cells = gridCells(xmin, xmax, ymin, ymax, cell);
-  while (cells > static_cast<double>(options.maxCells) && 2 * cell < radius) {
-    cell *= 2;
-    cells = gridCells(xmin, xmax, ymin, ymax, cell);
-  }
-  if (!(cells <= static_cast<double>(options.maxCells))) {
-    return fallback("a grid of " + fmt("%.0f", cells) + " cells of " + fmt("%g", cell) + " m exceeds " +
-                    std::to_string(options.maxCells) + " cells (too large for memory)");
-  }
-  Grid grid = makeGrid(xmin, xmax, ymin, ymax, cell);
-  const double reach = std::max(0.0, radius);
-  const core::Aabb region{{xmin - reach, ymin - reach, planar ? zlo : zlo - reach},
-                          {xmax + reach, ymax + reach, planar ? zhi : zhi + reach}};
-  const std::vector<Box> boxes = occupiedBoxes(map.tree(), region);
-  if (planar) {
-    blockCylinder(grid, boxes, radius, zlo, zhi, kMargin);
-  } else if (!blockBallColumns(grid, boxes, radius, zlo, zhi, kMargin, options.maxCells)) {
-    return fallback("the ball's height intervals exceed " + std::to_string(options.maxCells) +
-                    " entries (too large for memory)");
-  }
+  const double radius = r.radius;
+  Grid grid = r.grid;
   std::string notes;
   // A valid start's cell is never blocked; free it anyway should the checker disagree.
   {
@@ -163,6 +207,15 @@ LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig&
       (path.expansions == 0 ? std::string(" line-of-sight") : " corners=" + std::to_string(path.corners)) +
       (halvings > 0 ? " coarsened=" + std::to_string(halvings) : "") + notes;
   return finish(out);
+}
+
+LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig& config, SpaceType space,
+                             const core::Pose& start, const core::Pose& goal,
+                             const LowerBoundOptions& options) {
+  const Relaxation relaxation = prepareRelaxation(map, config, space, options);
+  LowerBound b = computeLowerBound(relaxation, start, goal);
+  b.seconds += relaxation.seconds();
+  return b;
 }
 
 }  // namespace voxbench::bounds

@@ -173,6 +173,21 @@ TEST(LowerBound, AroundAPillarIsBracketedByTheDiscOptimum) {
               8.0, 1e-9);
 }
 
+TEST(LowerBound, OneRelaxationServesEveryProblemOfASpaceWithTheSameAnswers) {
+  const env::Map map = makeMap(0.1, {{-0.5, -0.5, 0, 0.5, 0.5, 2}, {2, -3, 0, 2.4, 3, 2}});
+  const config::BenchmarkConfig c = planarConfig(0.8);
+  for (SpaceType space : {SpaceType::SE2, SpaceType::SE3, SpaceType::Reeds}) {
+    const Relaxation shared = prepareRelaxation(map, c, space);
+    for (const auto& [s, g] : std::vector<std::pair<core::Pose, core::Pose>>{
+             {{-4, 0, 0.5, 0, 0, 0}, {4, 0, 0.5, 0, 0, 0}}, {{-3, 2, 0.5, 0, 0, 1}, {5, -1, 0.5, 0, 0, 2}}}) {
+      const LowerBound a = computeLowerBound(shared, s, g), b = computeLowerBound(map, c, space, s, g);
+      EXPECT_EQ(a.metres, b.metres);
+      EXPECT_EQ(a.method, b.method);
+      EXPECT_GT(a.metres, std::hypot(g.x - s.x, g.y - s.y)) << "the obstacles lengthen each problem";
+    }
+  }
+}
+
 TEST(LowerBound, TheMotionSlackShrinksTheDisc) {
   const env::Map map = makeMap(0.1, {{-0.5, -0.5, 0, 0.5, 0.5, 2}});
   const config::BenchmarkConfig c = planarConfig(0.8);

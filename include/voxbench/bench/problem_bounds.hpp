@@ -38,8 +38,8 @@ struct ProblemBounds {
   int index = 0;
   double lower = std::numeric_limits<double>::quiet_NaN();  // m: no exact solution is shorter
   std::string lowerMethod;  // bounds::LowerBound::method ("fallback ..." when not the grid search)
-  double lowerSeconds = std::numeric_limits<double>::quiet_NaN();
-  double upper = std::numeric_limits<double>::quiet_NaN();  // m: the best valid path known
+  double lowerSeconds = std::numeric_limits<double>::quiet_NaN();  // alone: the space's grid and the search
+  double upper = std::numeric_limits<double>::quiet_NaN();         // m: the best valid path known
   /// "ground truth (RRTstar)" or "<planner> run <run>" (the runs.run of that planner's run).
   std::string upperSource;
   /// upper / lower - 1: how far the best known path may be from the optimum at most.

@@ -4,6 +4,8 @@
 // Index:
 //   LowerBoundOptions   - grid cell size, the motion validator's slack, memory and work limits.
 //   LowerBound          - the bound in metres, how it was obtained, what it cost.
+//   Relaxation          - the blocked grid of one space, shared by its problems.
+//   prepareRelaxation() - builds it (the expensive part: the octree walk and the inflation).
 //   computeLowerBound() - the bound for one start/goal pair of one state space.
 //   curveDistance()     - the obstacle-free DUBINS / REEDS curve length between two poses.
 //
@@ -11,6 +13,7 @@
 // SE2, DUBINS and REEDS, xyz for SE3; planning::metricDistance) of any exact solution that the
 // validity checker and motion validator accept. The proof is in docs/bounds.md.
 #include <cstddef>
+#include <memory>
 #include <string>
 
 #include "voxbench/config/config.hpp"
@@ -49,10 +52,37 @@ struct LowerBound {
   double freeSpaceMetres = 0.0;  // the obstacle-free part of the bound (straight line or curve)
 };
 
+/// The conservative grid of one state space of a config: what every problem of the space shares.
+/// Move-only; borrows the config (which must outlive it); immutable, so thread-safe to read.
+class Relaxation {
+ public:
+  struct Impl;
+  explicit Relaxation(std::unique_ptr<Impl> impl);
+  Relaxation(Relaxation&&) noexcept;
+  Relaxation& operator=(Relaxation&&) noexcept;
+  ~Relaxation();
+  /// Wall time its construction took.
+  [[nodiscard]] double seconds() const noexcept;
+
+ private:
+  friend LowerBound computeLowerBound(const Relaxation&, const core::Pose&, const core::Pose&);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The relaxation of `space` for `config`'s box, bounds and ground model. Never fails: what cannot
+/// be built (terrain, too large for memory) makes every bound from it a fallback that says why.
+[[nodiscard]] Relaxation prepareRelaxation(const env::Map& map, const config::BenchmarkConfig& config,
+                                           config::SpaceType space, const LowerBoundOptions& options = {});
+
+/// The lower bound for `start` -> `goal` from a prepared relaxation (`seconds`: this problem's part).
+[[nodiscard]] LowerBound computeLowerBound(const Relaxation& relaxation, const core::Pose& start,
+                                           const core::Pose& goal);
+
 /// The lower bound for `start` -> `goal` (box-centre poses, as stored in a Problem) in `space`,
 /// for `config`'s robot box, bounds, goal tolerance and ground model. Never fails: what cannot be
 /// computed (terrain ground model, too large, over budget) falls back to the obstacle-free distance
-/// minus the goal tolerance, and says so in `method`. Thread-safe (reads the map only).
+/// minus the goal tolerance, and says so in `method`. Thread-safe (reads the map only). The same as
+/// prepareRelaxation() then computeLowerBound(), with `seconds` covering both.
 [[nodiscard]] LowerBound computeLowerBound(const env::Map& map, const config::BenchmarkConfig& config,
                                            config::SpaceType space, const core::Pose& start,
                                            const core::Pose& goal, const LowerBoundOptions& options = {});
