@@ -124,9 +124,9 @@ Relaxation prepareRelaxation(const env::Map& map, const config::BenchmarkConfig&
   const std::vector<Box> boxes = occupiedBoxes(map.tree(), region);
   if (planar) {
     blockCylinder(r->grid, boxes, radius, zlo, zhi, kMargin);
-  } else if (!blockBallColumns(r->grid, boxes, radius, zlo, zhi, kMargin, options.maxCells)) {
+  } else if (!blockBallColumns(r->grid, boxes, radius, zlo, zhi, kMargin, options.maxIntervals)) {
     r->grid = Grid{};
-    r->fallback = "the ball's height intervals exceed " + std::to_string(options.maxCells) +
+    r->fallback = "the ball's height intervals exceed " + std::to_string(options.maxIntervals) +
                   " entries (too large for memory)";
   }
   return done();

@@ -247,6 +247,14 @@ TEST(LowerBound, TooLargeForMemoryFallsBackToTheStraightLineAndSaysSo) {
       computeLowerBound(map, c, SpaceType::SE2, {-5, 0, 0.5, 0, 0, 0}, {5, 0, 0.5, 0, 0, 0});
   EXPECT_NE(terrain.method.find("terrain"), std::string::npos) << terrain.method;
   EXPECT_TRUE(terrain.fallback);
+  // SE3's height intervals have their own limit.
+  LowerBoundOptions fewIntervals;
+  fewIntervals.maxIntervals = 10;
+  c.groundModel = config::GroundModel::FixedZ;
+  const LowerBound se3 =
+      computeLowerBound(map, c, SpaceType::SE3, {-5, 0, 0.5, 0, 0, 0}, {5, 0, 1.0, 0, 0, 0}, fewIntervals);
+  EXPECT_NE(se3.method.find("too large for memory"), std::string::npos) << se3.method;
+  EXPECT_NEAR(se3.metres, std::hypot(10.0, 0.5) - 0.2, 1e-12);
 }
 
 TEST(LowerBound, TooManyCornersCoarsensTheGridAndStaysSound) {

@@ -34,6 +34,8 @@ struct LowerBoundOptions {
   double motionSlack = 0.0;
   /// Grid cells allowed before falling back to the obstacle-free distance ("too large for memory").
   std::size_t maxCells = std::size_t{1} << 26;
+  /// SE3: (cell, height interval) entries allowed (24 bytes each) before falling back.
+  std::size_t maxIntervals = std::size_t{1} << 24;
   /// Blocked-region corners allowed before the grid is coarsened (a coarse cell is blocked only
   /// when all its cells are); after kMaxCoarsening halvings the bound falls back.
   std::size_t maxCorners = 20000;
