@@ -9,6 +9,7 @@
 #include "gl_option.hpp"
 #include "voxbench/env/map.hpp"
 #include "voxbench/explore/server.hpp"
+#include "voxbench/explore/window.hpp"
 
 namespace voxbench::app {
 
@@ -40,7 +41,7 @@ namespace {
 struct ExploreArgs {
   std::string db, map, bind = "127.0.0.1", scenes;
   int port = 8080, maxTabs = 4;
-  bool noToken = false;
+  bool noToken = false, window = false;
   render::ContextBackend gl = render::ContextBackend::kAuto;
 };
 
@@ -50,6 +51,22 @@ core::Status runExplore(const ExploreArgs& a) {
   TrialSource src = std::move(loaded.value());
   auto map = env::loadMap(src.mapPath);
   if (!map) return map.error();
+  if (a.window) {
+    explore::WindowOptions w;
+    w.gl = a.gl;
+    w.scenesDir = a.scenes;
+    w.title = src.data.title;
+    auto st = explore::runWindow(w, exploreDataset(src, a.db), map->tree(), [&](const std::string& gl) {
+      std::printf("voxbench explore: %s in a window on %s\n", src.data.title.c_str(), gl.c_str());
+      std::printf(
+          "  drag to orbit, right- or shift-drag to pan, wheel to zoom, double-click to frame the map,\n"
+          "  Ctrl+S saves the scene; close the window or Ctrl-C stops it.\n");
+      std::fflush(stdout);
+    });
+    if (!st) return st.error();
+    std::printf("voxbench explore: stopped\n");
+    return {};
+  }
   explore::ServerOptions o;
   o.bind = a.bind;
   o.port = a.port;
@@ -90,6 +107,8 @@ void addExploreCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--no-token", a->noToken,
                 "serve without an access token (anyone who reaches the port gets in)");
   cmd->add_option("--scenes", a->scenes, "folder where \"Save scene\" also writes the scene scripts");
+  cmd->add_flag("--window", a->window,
+                "open a desktop window (GLFW) instead of serving a browser; needs a display");
   cmd->add_option("--max-tabs", a->maxTabs, "browser tabs served at once")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));

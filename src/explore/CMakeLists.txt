@@ -14,7 +14,8 @@ add_custom_command(
   COMMENT "Embedding the explorer's page"
   VERBATIM)
 
-add_library(voxbench_explore STATIC protocol.cpp scene_export.cpp panels.cpp frame_loop.cpp server.cpp ${embedded})
+add_library(voxbench_explore STATIC protocol.cpp scene_export.cpp panels.cpp frame_loop.cpp server.cpp window.cpp
+            ${embedded})
 target_include_directories(voxbench_explore PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(voxbench_explore SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_features(voxbench_explore PUBLIC cxx_std_20)
@@ -23,3 +24,11 @@ target_compile_definitions(voxbench_explore PUBLIC BOOST_BEAST_USE_STD_STRING_VI
 target_link_libraries(voxbench_explore
   PUBLIC voxbench_ui voxbench_render voxbench_plot voxbench_octomap
   PRIVATE PkgConfig::TURBOJPEG PkgConfig::STB nlohmann_json::nlohmann_json Threads::Threads voxbench_warnings)
+# The desktop window (explore --window): GLFW, where libglfw3-dev is installed (scripts/setup).
+pkg_check_modules(GLFW IMPORTED_TARGET glfw3)
+if(GLFW_FOUND)
+  target_link_libraries(voxbench_explore PRIVATE PkgConfig::GLFW)
+  target_compile_definitions(voxbench_explore PRIVATE VOXBENCH_WITH_GLFW)
+else()
+  message(STATUS "glfw3 not found: voxbench explore has no --window")
+endif()

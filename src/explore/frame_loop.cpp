@@ -18,6 +18,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <tuple>
 
 #include "voxbench/explore/panels.hpp"
 #include "voxbench/explore/scene_export.hpp"
@@ -145,6 +146,7 @@ core::Status encodePng(const render::Image& img, std::string& out) {
 struct Inbox {
   std::deque<ClientEvent> events;
   Deliver deliver;
+  bool raw = false;
   bool closed = false;
 };
 
@@ -152,6 +154,7 @@ struct Inbox {
 struct Tab {
   int id = 0;
   Deliver deliver;
+  bool raw = false;  // frames as images (the window), not JPEG / PNG
   std::unique_ptr<render::Renderer> renderer;
   std::unique_ptr<ui::Explorer> explorer;
   int width = 1280, height = 720;
@@ -192,7 +195,8 @@ struct FrameLoop::State {
   JpegEncoder encoder;
 
   void run();
-  void openOnGl(int id, Deliver deliver);
+  void openOnGl(int id, Deliver deliver, bool raw);
+  void deliverFrame(Tab& tab, json header, const char* format, std::string encoded);
   void apply(Tab& tab, const ClientEvent& e);
   void orbit(Tab& tab, double dx, double dy);
   void pan(Tab& tab, double dx, double dy);
@@ -244,10 +248,11 @@ std::string FrameLoop::glDescription() const {
   return state_->glDescription;
 }
 
-int FrameLoop::openTab(Deliver deliver) {
+int FrameLoop::openTab(Deliver deliver, bool raw) {
   std::lock_guard lock(state_->mutex);
   const int id = state_->nextId++;
   state_->inboxes[id].deliver = std::move(deliver);
+  state_->inboxes[id].raw = raw;
   state_->pending = true;
   state_->wake.notify_one();
   return id;
@@ -289,7 +294,7 @@ void FrameLoop::stop() {
 
 void FrameLoop::State::run() {
   for (;;) {
-    std::vector<std::pair<int, Deliver>> opened;
+    std::vector<std::tuple<int, Deliver, bool>> opened;
     std::vector<int> closed;
     std::map<int, std::deque<ClientEvent>> events;
     {
@@ -318,14 +323,14 @@ void FrameLoop::State::run() {
           it = inboxes.erase(it);
           continue;
         }
-        if (!tabs.count(it->first)) opened.emplace_back(it->first, it->second.deliver);
+        if (!tabs.count(it->first)) opened.emplace_back(it->first, it->second.deliver, it->second.raw);
         if (!it->second.events.empty()) events[it->first] = std::move(it->second.events);
         it->second.events.clear();
         ++it;
       }
     }
     for (int id : closed) tabs.erase(id);  // frees its renderer, explorer and ImGui context
-    for (auto& [id, deliver] : opened) openOnGl(id, std::move(deliver));
+    for (auto& [id, deliver, raw] : opened) openOnGl(id, std::move(deliver), raw);
     for (auto& [id, list] : events) {
       auto it = tabs.find(id);
       if (it == tabs.end()) continue;
@@ -353,10 +358,11 @@ void FrameLoop::State::run() {
   context.reset();
 }
 
-void FrameLoop::State::openOnGl(int id, Deliver deliver) {
+void FrameLoop::State::openOnGl(int id, Deliver deliver, bool raw) {
   Tab& tab = tabs[id];
   tab.id = id;
   tab.deliver = std::move(deliver);
+  tab.raw = raw;
   auto fail = [&](const core::Error& e) {
     sendText(tab, {{"t", "error"}, {"fatal", true}, {"message", e.describe()}});
     tabs.erase(id);
@@ -425,7 +431,7 @@ void FrameLoop::State::openOnGl(int id, Deliver deliver) {
 }
 
 void FrameLoop::State::sendText(Tab& tab, const json& j) {
-  if (tab.deliver) tab.deliver({false, std::make_shared<const std::string>(j.dump())});
+  if (tab.deliver) tab.deliver({false, std::make_shared<const std::string>(j.dump()), nullptr});
 }
 
 void FrameLoop::State::orbit(Tab& tab, double dx, double dy) {
@@ -698,17 +704,25 @@ void FrameLoop::State::renderFrame(Tab& tab) {
   // ImGui sizes auto-fitting panels over a few frames: a new tab's first frames settle them.
   if (valuesKey(tab.explorer->widgets()) != before || !tab.steps.empty() || tab.frames < 3)
     tab.needsRender = true;
+  tab.sharpDue = Clock::now() + std::chrono::milliseconds(options.settleMs);
+  if (tab.raw) return deliverFrame(tab, header(tab, "moving", 0.0), "raw", {});
   const auto e0 = Clock::now();
   std::string jpeg;
   if (auto st = encoder.encode(tab.last, options.movingQuality, jpeg); !st) {
     sendText(tab, {{"t", "error"}, {"message", st.error().message}});
     return;
   }
-  const double encodeMs = msBetween(e0, Clock::now());
-  json h = header(tab, "moving", encodeMs);
-  h["format"] = "jpeg";
-  tab.deliver({true, packFrame(h, jpeg)});
-  tab.sharpDue = Clock::now() + std::chrono::milliseconds(options.settleMs);
+  deliverFrame(tab, header(tab, "moving", msBetween(e0, Clock::now())), "jpeg", std::move(jpeg));
+}
+
+void FrameLoop::State::deliverFrame(Tab& tab, json h, const char* format, std::string encoded) {
+  h["format"] = format;
+  if (tab.raw) {
+    tab.deliver({true, std::make_shared<const std::string>(h.dump()),
+                 std::make_shared<const render::Image>(tab.last)});
+  } else {
+    tab.deliver({true, packFrame(h, encoded), nullptr});
+  }
 }
 
 void FrameLoop::State::sendSharp(Tab& tab) {
@@ -720,12 +734,11 @@ void FrameLoop::State::sendSharp(Tab& tab) {
   tab.renderMs = msBetween(t0, Clock::now());
   if (!img) return;
   tab.last = std::move(img.value());
+  if (tab.raw) return deliverFrame(tab, header(tab, "sharp", 0.0), "raw", {});
   const auto e0 = Clock::now();
   std::string png;
   if (auto st = encodePng(tab.last, png); !st) return;
-  json h = header(tab, "sharp", msBetween(e0, Clock::now()));
-  h["format"] = "png";
-  tab.deliver({true, packFrame(h, png)});
+  deliverFrame(tab, header(tab, "sharp", msBetween(e0, Clock::now())), "png", std::move(png));
 }
 
 }  // namespace voxbench::explore::detail

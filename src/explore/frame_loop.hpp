@@ -13,12 +13,15 @@
 
 #include "voxbench/explore/protocol.hpp"
 #include "voxbench/explore/server.hpp"
+#include "voxbench/render/image.hpp"
 
 namespace voxbench::explore::detail {
 
 struct Outgoing {
   bool binary = false;  // a frame; text otherwise
   std::shared_ptr<const std::string> data;
+  /// A raw tab's frame: the rendered picture itself (data is then the frame's header JSON).
+  std::shared_ptr<const render::Image> image;
 };
 /// Called on the GL thread; must not block (it posts to the io thread).
 using Deliver = std::function<void(Outgoing)>;
@@ -33,8 +36,9 @@ class FrameLoop {
   FrameLoop& operator=(const FrameLoop&) = delete;
 
   [[nodiscard]] std::string glDescription() const;
-  /// A new tab; its first frame follows its first "size" event (or 1280x720 at once).
-  [[nodiscard]] int openTab(Deliver deliver);
+  /// A new tab; its first frame follows its first "size" event. A raw tab (the window) gets
+  /// its frames as images, not encoded.
+  [[nodiscard]] int openTab(Deliver deliver, bool raw = false);
   /// Queues an event of `tab` (mouse moves and wheel turns merge with the one before).
   void push(int tab, const ClientEvent& event);
   /// Frees the tab's state on the GL thread; its Deliver is not called again.

@@ -15,3 +15,15 @@ foreach(backend egl osmesa)
   set_tests_properties(${backend}.explore.browser PROPERTIES LABELS "gl;browser" TIMEOUT 400
     ENVIRONMENT "VOXBENCH_GL=${backend}")
 endforeach()
+
+# The desktop window (label `window`): voxbench explore --window on an Xvfb display the test
+# starts and stops by pid, driven by xdotool, looked at with xwd.
+if(GLFW_FOUND)
+  foreach(backend egl osmesa)
+    add_test(NAME ${backend}.explore.window
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/window_test.py $<TARGET_FILE:voxbench>
+              ${VOXBENCH_TEST_DATA_DIR}/small.db ${CMAKE_CURRENT_BINARY_DIR}/window-${backend})
+    set_tests_properties(${backend}.explore.window PROPERTIES LABELS "gl;window" TIMEOUT 300
+      ENVIRONMENT "VOXBENCH_GL=${backend}")
+  endforeach()
+endif()

@@ -17,6 +17,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from images import GOLDEN, compare  # noqa: E402
 from server_harness import ExploreServer  # noqa: E402
 
 from PIL import Image  # noqa: E402
@@ -28,8 +29,6 @@ from selenium.webdriver.common.by import By  # noqa: E402
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync",
                   "--window-size=1200,800"]
-# tests/golden/README.md's thresholds: channel tolerance, share of differing pixels, mean difference.
-GOLDEN = (40, 0.0005, 0.5)
 
 passed, failed = 0, 0
 
@@ -52,19 +51,6 @@ def wait_for(driver, script, timeout=60, what=""):
             return value
         time.sleep(0.1)
     raise TimeoutError(f"waited {timeout} s for {what or script}")
-
-
-def compare(a, b):
-    """(differing fraction, mean abs difference) of two RGB images of one size, tolerance GOLDEN[0]."""
-    pa, pb = a.convert("RGB").tobytes(), b.convert("RGB").tobytes()
-    differing, total = 0, 0
-    for i in range(0, len(pa), 3):
-        d = max(abs(pa[i] - pb[i]), abs(pa[i + 1] - pb[i + 1]), abs(pa[i + 2] - pb[i + 2]))
-        total += abs(pa[i] - pb[i]) + abs(pa[i + 1] - pb[i + 1]) + abs(pa[i + 2] - pb[i + 2])
-        if d > GOLDEN[0]:
-            differing += 1
-    pixels = len(pa) // 3
-    return differing / pixels, total / (pixels * 3)
 
 
 def children_of(pid):
