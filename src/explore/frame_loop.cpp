@@ -17,6 +17,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 #include <tuple>
 
@@ -140,6 +141,12 @@ core::Status encodePng(const render::Image& img, std::string& out) {
   return {};
 }
 
+// A drawn path projected into a frame: pixels per state (none for a state behind the camera).
+struct ScreenPath {
+  std::string planner;
+  std::vector<std::optional<glm::dvec2>> points;
+};
+
 }  // namespace
 
 // A tab's messages waiting for the GL thread (guarded by State::mutex).
@@ -201,6 +208,7 @@ struct FrameLoop::State {
   void orbit(Tab& tab, double dx, double dy);
   void pan(Tab& tab, double dx, double dy);
   void zoom(Tab& tab, double steps);
+  [[nodiscard]] std::vector<ScreenPath> screenPaths(const Tab& tab) const;
   void pick(Tab& tab, double x, double y);
   void save(Tab& tab);
   void renderFrame(Tab& tab);
@@ -476,26 +484,37 @@ void FrameLoop::State::zoom(Tab& tab, double steps) {
   (void)w.set("View/Camera/Distance", d);
 }
 
-void FrameLoop::State::pick(Tab& tab, double x, double y) {
+std::vector<ScreenPath> FrameLoop::State::screenPaths(const Tab& tab) const {
+  std::vector<ScreenPath> out;
   auto runs = tab.explorer->selectedRuns();
-  if (!runs || !tab.explorer->widgets().getBool("Layers/Paths")) return;
+  if (!runs || !tab.explorer->widgets().getBool("Layers/Paths")) return out;
   const render::Camera& cam = tab.explorer->lastCamera();
   const glm::dmat4 vp =
       glm::dmat4(cam.projectionMatrix(double(tab.width) / tab.height)) * glm::dmat4(cam.viewMatrix());
-  auto toScreen = [&](const core::Pose& p, bool& ok) {
-    const glm::dvec4 c = vp * glm::dvec4(p.x, p.y, p.z, 1.0);
-    ok = c.w > 1e-9;
-    return glm::dvec2((c.x / c.w * 0.5 + 0.5) * tab.width, (0.5 - c.y / c.w * 0.5) * tab.height);
-  };
+  for (const ui::TrialRun* r : *runs) {
+    ScreenPath sp{r->planner, {}};
+    for (const core::Pose& p : r->path) {
+      const glm::dvec4 c = vp * glm::dvec4(p.x, p.y, p.z, 1.0);
+      if (c.w <= 1e-9) {
+        sp.points.push_back(std::nullopt);  // behind the camera
+        continue;
+      }
+      sp.points.emplace_back(
+          glm::dvec2((c.x / c.w * 0.5 + 0.5) * tab.width, (0.5 - c.y / c.w * 0.5) * tab.height));
+    }
+    out.push_back(std::move(sp));
+  }
+  return out;
+}
+
+void FrameLoop::State::pick(Tab& tab, double x, double y) {
   double best = 10.0;  // pixels
   std::string chosen;
-  for (const ui::TrialRun* r : *runs) {
-    for (std::size_t i = 1; i < r->path.size(); ++i) {
-      bool okA = false, okB = false;
-      const glm::dvec2 a = toScreen(r->path[i - 1], okA), b = toScreen(r->path[i], okB);
-      if (!okA || !okB) continue;
-      const double d = pointSegmentDistance({x, y}, a, b);
-      if (d < best) best = d, chosen = r->planner;
+  for (const ScreenPath& sp : screenPaths(tab)) {
+    for (std::size_t i = 1; i < sp.points.size(); ++i) {
+      if (!sp.points[i - 1] || !sp.points[i]) continue;
+      const double d = pointSegmentDistance({x, y}, *sp.points[i - 1], *sp.points[i]);
+      if (d < best) best = d, chosen = sp.planner;
     }
   }
   (void)tab.explorer->widgets().set("Trial/Selected", chosen.empty() ? std::string("none") : chosen);
@@ -553,6 +572,7 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
       InputStep& s = step();
       s.x = static_cast<float>(e.x), s.y = static_cast<float>(e.y);
       s.buttons[imguiButton] = true;
+      s.shift = e.shift, s.ctrl = e.ctrl, s.alt = e.alt;  // Ctrl+click turns a slider into a text field
       tab.downX = tab.lastX = e.x;
       tab.downY = tab.lastY = e.y;
       if (tab.wantsMouse) {
@@ -600,7 +620,9 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
       }
       break;
     case K::kKey: {
-      if (tab.wantsKeyboard || !tab.steps.empty()) {
+      const InputStep& now = tab.steps.empty() ? tab.io : tab.steps.back();
+      const bool modifiers = now.shift != e.shift || now.ctrl != e.ctrl || now.alt != e.alt;
+      if (tab.wantsKeyboard || !tab.steps.empty() || modifiers) {
         auto k =
             kKeys.find(e.key.size() == 1 ? std::string(1, static_cast<char>(std::tolower(e.key[0]))) : e.key);
         InputStep& s = step();
@@ -622,7 +644,8 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
       break;
     }
     case K::kText:
-      if (tab.wantsKeyboard) step().text = e.key;
+      // Queued input (a click that opens a text field) may still make ImGui want the text.
+      if (tab.wantsKeyboard || !tab.steps.empty()) step().text = e.key;
       break;
     case K::kSet:
       if (auto st = w.set(e.path, e.value); !st) {
@@ -648,6 +671,36 @@ json FrameLoop::State::header(const Tab& tab, const char* kind, double encodeMs)
   const ui::WidgetRegistry& w = tab.explorer->widgets();
   json values = json::object();
   for (const ui::Widget& widget : w.widgets()) values[widget.path] = widgetValue(widget);
+  // The point of each drawn path nearest the frame's centre where a click picks it.
+  json paths = json::object();
+  const glm::dvec2 centre(tab.width / 2.0, tab.height / 2.0);
+  const std::vector<ScreenPath> drawn = screenPaths(tab);
+  auto distanceTo = [](const ScreenPath& sp, glm::dvec2 p) {
+    double d = 1e300;
+    for (std::size_t i = 1; i < sp.points.size(); ++i) {
+      if (sp.points[i - 1] && sp.points[i])
+        d = std::min(d, pointSegmentDistance(p, *sp.points[i - 1], *sp.points[i]));
+    }
+    return d;
+  };
+  for (const ScreenPath& sp : drawn) {
+    std::optional<glm::dvec2> best;
+    for (std::size_t i = 1; i < sp.points.size(); ++i) {
+      if (!sp.points[i - 1] || !sp.points[i]) continue;
+      for (double f : {0.0, 0.25, 0.5, 0.75}) {
+        const glm::dvec2 p = glm::mix(*sp.points[i - 1], *sp.points[i], f);
+        if (p.x < 0 || p.y < 0 || p.x >= tab.width || p.y >= tab.height) continue;
+        if (best && glm::length(p - centre) >= glm::length(*best - centre)) continue;
+        // Only where a click picks this path: away from every other drawn path.
+        bool alone = true;
+        for (const ScreenPath& other : drawn) {
+          if (&other != &sp && other.planner != sp.planner && distanceTo(other, p) < 6.0) alone = false;
+        }
+        if (alone) best = p;
+      }
+    }
+    if (best) paths[sp.planner] = {std::round(best->x), std::round(best->y)};
+  }
   const render::Camera& c = tab.explorer->lastCamera();
   return {{"seq", tab.seq},
           {"kind", kind},
@@ -661,7 +714,8 @@ json FrameLoop::State::header(const Tab& tab, const char* kind, double encodeMs)
           {"values", std::move(values)},
           {"playing", tab.playing},
           {"selected", w.getEnum("Trial/Selected")},
-          {"status", tab.status}};
+          {"status", tab.status},
+          {"paths", std::move(paths)}};
 }
 
 namespace {

@@ -49,9 +49,11 @@ core::Status readPointer(const json& j, ClientEvent& e) {
   if (!y) return y.error();
   e.x = *x;
   e.y = *y;
-  auto shift = flag(j, "shift", false);
-  if (!shift) return shift.error();
-  e.shift = *shift;
+  for (auto [name, out] : {std::pair{"shift", &e.shift}, {"ctrl", &e.ctrl}, {"alt", &e.alt}}) {
+    auto f = flag(j, name, false);
+    if (!f) return f.error();
+    *out = *f;
+  }
   return {};
 }
 

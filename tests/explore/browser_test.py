@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The explorer in a real browser (Debian's Chromium through chromedriver and Selenium): open the
 page with the token and wait for the first frame, drag on the canvas and check that the camera
-moved, toggle a planner, move the replay slider, save the scene, render the saved script with
+moved, toggle a planner, move the replay slider, click a path to select its planner, orbit with one
+finger and pinch-zoom with two (Chrome DevTools touch events), save the scene, render the saved script with
 `voxbench scene` and compare it with what the page shows (golden-image tolerance), and keep a
 screenshot of the page for the log. The test starts and stops its server and browser by pid.
 Usage: browser_test.py VOXBENCH_BINARY RESULTS_DB OUT_DIR"""
@@ -81,6 +82,81 @@ def stop_browser(driver, service):
             pass
     if service.process.poll() is None:
         os.kill(pid, signal.SIGKILL)
+
+
+def settled_header(driver, what):
+    """The sharp frame the view settled in (a save, say, sends no frame: its seq is not waited for)."""
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        frames = wait_for(driver, "return vb.header && vb.header.kind === 'sharp' && vb.frames;", 60, what)
+        time.sleep(0.4)
+        h = driver.execute_script(f"return vb.frames === {frames} && vb.header;")
+        if h:
+            return h
+    raise TimeoutError(f"waited 60 s for {what}")
+
+
+def click_canvas_at(driver, canvas, x, y):
+    """A click at frame pixel (x, y): the canvas's CSS pixels are the frame's."""
+    ox, oy = int(x - canvas.size["width"] / 2), int(y - canvas.size["height"] / 2)
+    ActionChains(driver).move_to_element_with_offset(canvas, ox, oy).pause(0.1).click().perform()
+
+
+def pick_a_path(driver, canvas):
+    """Clicking a drawn path selects its planner (Trial/Selected); clicking next to none clears it."""
+    for box in driver.find_elements(By.CSS_SELECTOR, "#planners input"):
+        if not box.is_selected():
+            box.click()  # every planner's path drawn: they differ somewhere
+    wait_for(driver, "return [...document.querySelectorAll('#planners input')].every((b) => "
+             "vb.header.values[b.dataset.path] === true);", 30, "every planner shown")
+    h = settled_header(driver, "a frame before the pick")
+    paths = h.get("paths", {})
+    check("the frames tell where the drawn paths are", len(paths) >= 1, paths)
+    if not paths:
+        return
+    planner, (x, y) = sorted(paths.items())[0]
+    print(f"        clicking {planner}'s path at {x}, {y}", flush=True)
+    check("no planner is selected before the click", h["selected"] != planner, h["selected"])
+    click_canvas_at(driver, canvas, x, y)
+    picked = wait_for(driver, f"const h = vb.header; return h && h.seq >= vb.seq && h.selected === '{planner}' && h;",
+                      30, "the picked planner")
+    check(f"clicking the {planner} path selects its planner", picked["selected"] == planner, picked["selected"])
+    status = driver.find_element(By.ID, "status").text
+    check("the status line names the selected planner", planner in status, status)
+
+
+def touch_event(driver, kind, points):
+    driver.execute_cdp_cmd("Input.dispatchTouchEvent", {
+        "type": kind, "touchPoints": [{"x": x, "y": y, "id": i} for i, (x, y) in enumerate(points)]})
+
+
+def touch(driver, canvas):
+    """One finger orbits, two fingers pinching apart zoom in (Chrome DevTools touch events)."""
+    rect = driver.execute_script("const r = document.getElementById('canvas').getBoundingClientRect();"
+                                 "return [r.left, r.top, r.width, r.height];")
+    cx, cy = rect[0] + rect[2] * 0.55, rect[1] + rect[3] * 0.45
+    h = settled_header(driver, "a frame before the touch")
+    yaw0 = h["values"]["View/Camera/Yaw"]
+    touch_event(driver, "touchStart", [(cx, cy)])
+    for i in range(1, 9):
+        touch_event(driver, "touchMove", [(cx + 12 * i, cy)])
+        time.sleep(0.03)
+    touch_event(driver, "touchEnd", [])
+    h = wait_for(driver, f"const h = vb.header; return h && h.seq >= vb.seq && h.values['View/Camera/Yaw'] !== {yaw0} && h;",
+                 30, "the one-finger orbit")
+    check("a one-finger touch drag orbits the camera", abs(h["values"]["View/Camera/Yaw"] - yaw0) > 5,
+          (yaw0, h["values"]["View/Camera/Yaw"]))
+    h = settled_header(driver, "a frame before the pinch")
+    d0 = h["values"]["View/Camera/Distance"]
+    touch_event(driver, "touchStart", [(cx - 20, cy), (cx + 20, cy)])
+    for i in range(1, 9):
+        touch_event(driver, "touchMove", [(cx - 20 - 10 * i, cy), (cx + 20 + 10 * i, cy)])
+        time.sleep(0.03)
+    touch_event(driver, "touchEnd", [])
+    h = wait_for(driver, f"const h = vb.header; return h && h.seq >= vb.seq && h.values['View/Camera/Distance'] !== {d0} && h;",
+                 30, "the pinch")
+    d1 = h["values"]["View/Camera/Distance"]
+    check("pinching two fingers apart zooms in", 0 < d1 and (d0 == 0 or d1 < d0), (d0, d1))
 
 
 def main():
@@ -168,6 +244,8 @@ def main():
                 check("the saved scene re-renders the page's picture (golden tolerance)",
                       frac <= GOLDEN[1] and mean <= GOLDEN[2], (frac, mean))
         check("the page's frames reflect its events (seq)", settled["seq"] >= 1)
+        pick_a_path(driver, canvas)
+        touch(driver, canvas)
     finally:
         stop_browser(driver, service)
         code, _ = srv.interrupt()

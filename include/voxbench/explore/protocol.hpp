@@ -8,7 +8,8 @@
 //
 // Messages (every one has "t" and a client sequence number "seq" >= 0, echoed in the frames):
 //   {"t":"size","seq":0,"w":1280,"h":720}           the canvas size in pixels
-//   {"t":"down"|"up","seq":1,"x":10,"y":20,"b":0,"shift":false}   b: 0 left, 1 middle, 2 right
+//   {"t":"down"|"up","seq":1,"x":10,"y":20,"b":0,"shift":false,"ctrl":false,"alt":false}
+//                                                   b: 0 left, 1 middle, 2 right; modifiers optional
 //   {"t":"move","seq":2,"x":11,"y":20}
 //   {"t":"wheel","seq":3,"x":11,"y":20,"dy":-120}
 //   {"t":"dbl","seq":4,"x":11,"y":20}               double-click: frame the map

@@ -60,7 +60,7 @@
       if (touches.size > 2) return;
     }
     const p = pos(e);
-    send({ t: 'down', x: p.x, y: p.y, b: e.button, shift: e.shiftKey });
+    send({ t: 'down', x: p.x, y: p.y, b: e.button, shift: e.shiftKey, ctrl: e.ctrlKey, alt: e.altKey });
     e.preventDefault();
   });
   canvas.addEventListener('pointermove', (e) => {
