@@ -17,12 +17,12 @@
 //
 // Frames: a binary WebSocket message [u32 little-endian header length][header JSON][image].
 // The header tells "seq" (the last client event the frame reflects), "kind" ("moving": JPEG
-// while events arrive; "sharp": PNG, the rendered picture itself, once they stop), render and encode times,
-// the camera, the widgets' values, the selected planner, where the panels drew each widget ("rects": path ->
-// [x, y, w, h]) and a pixel on each drawn path ("paths": planner -> [x, y], the one nearest the frame's
-// centre). A tab gets a frame only when something changed; a tab that does not read gets only the newest
-// frame when it reads again (nothing queues). Text messages to the tab: {"t":"widgets",...} once,
-// {"t":"scene",...} after a save,
+// while events arrive; "sharp": PNG, the rendered picture itself, once they stop), render and
+// encode times, the camera, the widgets' values, the selected planner and, per drawn path, a
+// pixel where a click picks it ("paths": planner -> [x, y], the one nearest the frame's centre).
+// A tab gets a frame only when something changed; a tab that does not read gets only the newest
+// frame when it reads again (nothing queues). Text messages to the tab: {"t":"widgets",...}
+// once, {"t":"scene",...} after a save,
 // {"t":"error","message":...} for a widget set that failed.
 #include <cstdint>
 #include <filesystem>
