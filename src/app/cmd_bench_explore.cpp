@@ -35,7 +35,6 @@ struct BenchExploreArgs {
   std::string db, map;
   int width = 1280, height = 720, events = 200, intervalMs = 16;
   double idleSeconds = 3.0;
-  float movingScale = explore::ServerOptions{}.movingScale;
   render::ContextBackend gl = render::ContextBackend::kAuto;
 };
 
@@ -135,7 +134,6 @@ core::Status runBenchExplore(const BenchExploreArgs& a) {
   o.token = explore::makeToken();
   o.handleSignals = false;
   o.maxMessagesPerSecond = 2000;
-  o.movingScale = a.movingScale;
   auto server = explore::Server::create(o, exploreDataset(src, a.db), map->tree());
   if (!server) return server.error();
   explore::Server& srv = **server;
@@ -149,8 +147,8 @@ core::Status runBenchExplore(const BenchExploreArgs& a) {
     }
   } stop{srv, serving};
 
-  std::printf("bench explore: %s, %dx%d (scene at %.2f while moving), %s\n", src.data.title.c_str(), a.width,
-              a.height, a.movingScale, srv.glDescription().c_str());
+  std::printf("bench explore: %s, %dx%d, %s\n", src.data.title.c_str(), a.width, a.height,
+              srv.glDescription().c_str());
   BenchClient c(srv.port());
   if (auto st = c.handshake(o.token); !st) return st;
   c.send({{"t", "size"}, {"w", a.width}, {"h", a.height}});
@@ -258,10 +256,6 @@ void addBenchExploreCommand(CLI::App& bench, int& exitCode) {
   cmd->add_option("--idle", a->idleSeconds, "seconds of idle CPU measured")
       ->capture_default_str()
       ->check(CLI::Range(0.5, 60.0));
-  cmd->add_option("--moving-scale", a->movingScale,
-                  "the scene's render scale while the view moves (1 = full size)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.25, 1.0));
   cmd->callback([a, &exitCode] {
     if (auto st = runBenchExplore(*a); !st) {
       printError("bench explore: " + st.error().describe());

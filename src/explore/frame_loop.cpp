@@ -737,10 +737,7 @@ void FrameLoop::State::renderFrame(Tab& tab) {
   tab.needsRender = false;
   const std::string before = valuesKey(tab.explorer->widgets());
   const auto t0 = Clock::now();
-  // Moving frames: no multisampling and the scene at options.movingScale of the size (the panels
-  // stay sharp); the settled frame is full size with multisampling.
-  tab.explorer->setSamples(1);
-  tab.explorer->setSceneScale(options.movingScale);
+  tab.explorer->setSamples(1);  // moving frames: no multisampling (the settled one has it)
   auto img = tab.explorer->render(tab.width, tab.height);
   tab.renderMs = msBetween(t0, Clock::now());
   const bool ui = tab.explorer->widgets().getBool("Layers/UI");
@@ -787,7 +784,6 @@ void FrameLoop::State::sendSharp(Tab& tab) {
   // The settled frame is the picture `voxbench scene` makes of this view: multisampled, lossless.
   const auto t0 = Clock::now();
   tab.explorer->setSamples(4);
-  tab.explorer->setSceneScale(1.0f);
   auto img = tab.explorer->render(tab.width, tab.height);
   tab.renderMs = msBetween(t0, Clock::now());
   if (!img) return;

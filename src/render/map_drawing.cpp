@@ -101,7 +101,7 @@ void Renderer::Impl::drawMap(const Scene& scene, const Camera& camera, const glm
     p.set("uResolution", static_cast<float>(mapResolution));
     p.set("uOrigin", static_cast<float>(mapOrigin));
     p.set("uEdgeStrength", scene.style.edgeStrength);
-    p.set("uPixelScale", scale);
+    p.set("uPixelScale", static_cast<float>(scale));
     p.set("uQuads", 0);
     p.set("uRowColors", 1);
     p.set("uRowBase", rowBase);

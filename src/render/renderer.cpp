@@ -145,13 +145,13 @@ core::Status Renderer::Impl::init() {
   return gl::checkError("creating the renderer's buffers");
 }
 
-core::Status Renderer::Impl::allocateTargets(int width, int height, int samples, float superscale) {
+core::Status Renderer::Impl::allocateTargets(int width, int height, int samples, int superscale) {
   if (width == fbWidth && height == fbHeight && samples == fbSamples && superscale == fbScale && sceneFbo)
     return {};
   sceneFbo.reset(), resolveFbo.reset(), sceneColor.reset(), sceneDepth.reset(), resolveColor.reset();
   fbWidth = fbHeight = fbSamples = fbScale = 0;
-  const int sw = scaled(width, superscale), sh = scaled(height, superscale);
-  const int storageSamples = samples > 1 && superscale == 1.0f ? samples : 0;
+  const int sw = width * superscale, sh = height * superscale;
+  const int storageSamples = samples > 1 && superscale == 1 ? samples : 0;
   sceneColor = Renderbuffer::create();
   gl::BindRenderbuffer(GL_RENDERBUFFER, sceneColor.id());
   gl::RenderbufferStorageMultisample(GL_RENDERBUFFER, storageSamples, GL_RGBA8, sw, sh);
@@ -190,8 +190,8 @@ void Renderer::Impl::resolve() {
   gl::BindFramebuffer(GL_READ_FRAMEBUFFER, sceneFbo.id());
   gl::BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo.id());
   gl::Disable(GL_SCISSOR_TEST);
-  gl::BlitFramebuffer(0, 0, sceneWidth(), sceneHeight(), 0, 0, w, h, GL_COLOR_BUFFER_BIT,
-                      scale != 1.0f ? GL_LINEAR : GL_NEAREST);
+  gl::BlitFramebuffer(0, 0, w * scale, h * scale, 0, 0, w, h, GL_COLOR_BUFFER_BIT,
+                      scale > 1 ? GL_LINEAR : GL_NEAREST);
   resolved = true;
 }
 
@@ -244,12 +244,9 @@ core::Status Renderer::beginFrame(const FrameOptions& options) {
   const auto pixels = static_cast<std::size_t>(options.width) * static_cast<std::size_t>(options.height);
   int samples = std::max(1, options.samples);
   while (samples > 1 && pixels * static_cast<std::size_t>(samples) * 8 > kFramebufferBudget) samples /= 2;
-  float superscale = 1;
-  if (options.sceneScale > 0 && options.sceneScale < 1) {
-    superscale = options.sceneScale;
-    samples = 1;
-  } else if (options.antiAliasing == AntiAliasing::kSupersample && samples == 4 &&
-             2 * options.width <= limit && 2 * options.height <= limit) {
+  int superscale = 1;
+  if (options.antiAliasing == AntiAliasing::kSupersample && samples == 4 && 2 * options.width <= limit &&
+      2 * options.height <= limit) {
     superscale = 2;
   } else {
     samples = std::clamp(samples, 1, std::max(1, info.maxSamples));
@@ -260,10 +257,10 @@ core::Status Renderer::beginFrame(const FrameOptions& options) {
   m.scale = superscale;
   m.resolved = false;
   m.stats.samples = samples;
-  m.stats.supersample = superscale > 1 ? static_cast<int>(superscale) : 1;
+  m.stats.supersample = superscale;
   m.stats.gpuBytes = m.mapBytes + pixels * (static_cast<std::size_t>(samples) * 8 + 4);
   gl::BindFramebuffer(GL_FRAMEBUFFER, m.sceneFbo.id());
-  gl::Viewport(0, 0, m.sceneWidth(), m.sceneHeight());
+  gl::Viewport(0, 0, options.width * superscale, options.height * superscale);
   gl::Disable(GL_SCISSOR_TEST);
   gl::DepthMask(GL_TRUE);
   if (options.transparent) {
@@ -281,7 +278,7 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
   Impl& m = *impl_;
   assert(m.inFrame && "drawScene() outside beginFrame()/endFrame()");
   assert(!m.resolved && "drawScene() after drawImGui() in a supersampled frame");
-  const float pxScale = m.scale;
+  const float pxScale = static_cast<float>(m.scale);
   const double aspect = static_cast<double>(m.frame.width) / m.frame.height;
   const glm::mat4 viewProj = camera.projectionMatrix(aspect) * camera.viewMatrix();
   const glm::dvec3 forward = glm::normalize(camera.target - camera.eye);
@@ -348,8 +345,8 @@ void Renderer::drawScene(const Scene& scene, const Camera& camera) {
 }
 
 void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {
-  // Widths in rendered pixels (output pixels times the scene's scale).
-  const float pxScale = scale;
+  // Widths in rendered pixels (output pixels times the supersampling scale).
+  const float pxScale = static_cast<float>(scale);
   const float width =
       pxScale * (scene.style.lineWidthPx > 0 ? scene.style.lineWidthPx
                                              : std::max(2.0f, static_cast<float>(frame.height) / 220.0f));
@@ -357,7 +354,8 @@ void Renderer::Impl::drawPaths(const Scene& scene, const glm::mat4& viewProj) {
   ShaderProgram& p = lineProgram;
   p.use();
   p.set("uViewProj", viewProj);
-  p.set("uViewport", glm::vec2(static_cast<float>(sceneWidth()), static_cast<float>(sceneHeight())));
+  p.set("uViewport",
+        glm::vec2(static_cast<float>(frame.width * scale), static_cast<float>(frame.height * scale)));
   gl::BindVertexArray(lineVao.id());
   gl::Disable(GL_CULL_FACE);
   std::vector<float> xyz;
@@ -396,8 +394,8 @@ void Renderer::drawImGui(const ImDrawData& data) {
   Impl& m = *impl_;
   assert(m.inFrame && "drawImGui() outside beginFrame()/endFrame()");
   if (data.CmdListsCount == 0) return;
-  if (m.scale != 1.0f) {
-    // Supersampled or scaled down: bring the scene to output size, then draw the overlay there.
+  if (m.scale > 1) {
+    // Supersampled: average the scene down, then draw the overlay at output size.
     if (!m.resolved) m.resolve();
     gl::BindFramebuffer(GL_FRAMEBUFFER, m.resolveFbo.id());
     gl::Viewport(0, 0, m.frame.width, m.frame.height);

@@ -1,6 +1,4 @@
 #pragma once
-#include <algorithm>
-#include <cmath>
 // Renderer::Impl, the renderer's GL state, shared by renderer.cpp (programs, frame targets,
 // boxes, paths, the ImGui overlay, readback) and map_drawing.cpp (the voxel map). Internal to
 // the render module.
@@ -77,26 +75,19 @@ struct Renderer::Impl {
   Texture fontTexture;
 
   // The scene is drawn into sceneFbo: multisampled at the output size, or single-sampled at
-  // `scale` times the output size (2: supersampled; below 1: a fast interactive frame);
-  // resolve() averages or stretches it into resolveFbo (output size).
+  // `scale` times the output size; resolve() averages it into resolveFbo (output size).
   Framebuffer sceneFbo, resolveFbo;
   Renderbuffer sceneColor, sceneDepth, resolveColor;
-  int fbWidth = 0, fbHeight = 0, fbSamples = 0;
-  float fbScale = 0;
+  int fbWidth = 0, fbHeight = 0, fbSamples = 0, fbScale = 0;
 
   FrameOptions frame;
-  float scale = 1;  // rendered pixels per output pixel along each side
-  [[nodiscard]] int sceneWidth() const { return scaled(frame.width, scale); }
-  [[nodiscard]] int sceneHeight() const { return scaled(frame.height, scale); }
-  [[nodiscard]] static int scaled(int size, float s) {
-    return std::max(1, static_cast<int>(std::lround(static_cast<double>(size) * s)));
-  }
+  int scale = 1;  // rendered pixels per output pixel along each side
   bool inFrame = false;
   bool resolved = false;  // sceneFbo has been averaged into resolveFbo this frame
   FrameStats stats;
 
   core::Status init();
-  core::Status allocateTargets(int width, int height, int samples, float scale);
+  core::Status allocateTargets(int width, int height, int samples, int scale);
   void resolve();
   void drawPaths(const Scene& scene, const glm::mat4& viewProj);
   void updateRowColors(double zMin, double zMax);

@@ -80,7 +80,7 @@ ForestScene forestScene() {
 
 Image render(const VoxelMesh& mesh, const Scene& scene, const Camera& camera, bool transparent = false,
              const std::function<void(ui::Overlay&)>& overlay = {},
-             AntiAliasing antiAliasing = AntiAliasing::kMultisample, float sceneScale = 1.0f) {
+             AntiAliasing antiAliasing = AntiAliasing::kMultisample) {
   auto& r = *test::GlFixture::get().renderer;
   EXPECT_TRUE(r.setMap(mesh));
   FrameOptions o;
@@ -88,7 +88,6 @@ Image render(const VoxelMesh& mesh, const Scene& scene, const Camera& camera, bo
   o.height = kHeight;
   o.transparent = transparent;
   o.antiAliasing = antiAliasing;
-  o.sceneScale = sceneScale;
   EXPECT_TRUE(r.beginFrame(o));
   r.drawScene(scene, camera);
   if (overlay) {
@@ -186,27 +185,6 @@ TEST(Supersampling, LooksLikeTheMultisampledGolden) {
   s.scene.boxes[1].pose.x -= 0.5;
   const Image moved = render(forestMesh(2.5), s.scene, s.camera, false, {}, AntiAliasing::kSupersample);
   EXPECT_FALSE(compareImages(moved, img, goldenThresholds()).passed);
-}
-
-// The explorer's moving frames: the scene at half size, stretched, the overlay drawn at full size.
-// The picture is the full frame's, blurred: close on average, not exact; a moved box shows.
-TEST(SceneScale, HalfSizeSceneLooksLikeTheFullFrame) {
-  auto s = forestScene();
-  const auto title = [](ui::Overlay& o) { o.title("moving"); };
-  const Image full = render(forestMesh(2.5), s.scene, s.camera, false, title);
-  const Image half =
-      render(forestMesh(2.5), s.scene, s.camera, false, title, AntiAliasing::kMultisample, 0.5f);
-  ASSERT_EQ(half.width, kWidth);
-  ASSERT_EQ(half.height, kHeight);
-  EXPECT_EQ(test::GlFixture::get().renderer->stats().samples, 1);
-  const CompareResult r = compareImages(half, full, {40, 0.12, 6.0});
-  std::printf("  half-size scene vs full: %s\n", r.summary({40, 0.12, 6.0}).c_str());
-  EXPECT_TRUE(r.passed) << r.summary({40, 0.12, 6.0});
-  EXPECT_GT(r.differingPixels, 0u) << "a half-size scene cannot equal the full-size one";
-  s.scene.boxes[1].pose.x -= 0.5;
-  const Image moved =
-      render(forestMesh(2.5), s.scene, s.camera, false, title, AntiAliasing::kMultisample, 0.5f);
-  EXPECT_FALSE(compareImages(moved, half, goldenThresholds()).passed);
 }
 
 TEST(Supersampling, KeepsATransparentBackgroundAndDrawsTheOverlayOnTop) {

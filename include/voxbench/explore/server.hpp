@@ -72,7 +72,6 @@ struct ServerOptions {
   render::ContextBackend gl = render::ContextBackend::kAuto;
   double maxMessagesPerSecond = 400.0;  // per tab, burst of one second's worth
   int movingQuality = 75;               // JPEG quality while the view moves
-  float movingScale = 0.5f;             // the scene's render scale while the view moves (1 = full)
   int settleMs = 150;                   // no event for this long: send the sharp frame
   bool handleSignals = true;            // SIGINT / SIGTERM stop run()
 };

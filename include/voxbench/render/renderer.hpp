@@ -56,10 +56,6 @@ struct FrameOptions {
   Color background{1.0f, 1.0f, 1.0f, 1.0f};
   /// How the samples are taken (see AntiAliasing).
   AntiAliasing antiAliasing = AntiAliasing::kMultisample;
-  /// Below 1 (e.g. 0.5): the scene is drawn single-sampled at this fraction of the width and
-  /// height and stretched (bilinear) to the output size before the ImGui overlay, which stays
-  /// sharp. For fast interactive frames; 1 (or 0) draws at the output size.
-  float sceneScale = 1.0f;
 };
 
 /// Statistics of the map upload and the last frame.

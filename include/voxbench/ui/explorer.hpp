@@ -116,9 +116,6 @@ class Explorer {
 
   /// Multisamples of the frames render() makes (4 by default; 1 for fast interactive frames).
   void setSamples(int samples) noexcept { samples_ = samples; }
-  /// The scene's render scale (render::FrameOptions::sceneScale; 1 by default, e.g. 0.5 for
-  /// frames while the view moves: the panels stay sharp).
-  void setSceneScale(float scale) noexcept { sceneScale_ = scale; }
 
   /// The camera of the last frame rendered (a default camera before the first).
   [[nodiscard]] const render::Camera& lastCamera() const noexcept { return lastCamera_; }
@@ -142,7 +139,6 @@ class Explorer {
   std::optional<std::pair<double, int>> meshKey_;
   render::Camera lastCamera_{};
   int samples_ = 4;
-  float sceneScale_ = 1.0f;
   std::function<void(Overlay&, int, int)> panelHook_;
 };
 
