@@ -58,6 +58,21 @@ TEST(BenchReport, WritesTheCollisionTableFromTheRealCommandWithItsCommandAndMach
   EXPECT_EQ(doc.find("## Rendering"), std::string::npos) << "--only collision runs nothing else";
 }
 
+TEST(BenchReport, WritesTheExplorerTableOfBothGlBackendsFromTheRealCommand) {
+  testing::TempDir dir;
+  const fs::path out = dir / "benchmarks.md";
+  const Outcome o =
+      report("--binary " + std::string(VOXBENCH_BINARY) + " --quick --only explore --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string doc = slurp(out);
+  for (const char* expected :
+       {"## The explorer", "bench explore", "--gl egl --events 40", "--gl osmesa --events 40",
+        "| GL | frame | frames/s | latency p50 |", "| egl | 1280x720 | **", "| osmesa | 1280x720 | **"}) {
+    EXPECT_NE(doc.find(expected), std::string::npos) << "no '" << expected << "' in\n" << doc;
+  }
+  EXPECT_EQ(doc.find("## Collision"), std::string::npos) << "--only explore runs nothing else";
+}
+
 TEST(BenchReport, AMissingFigureFailsAndLeavesTheOldDocumentAsItWas) {
   testing::TempDir dir;
   const fs::path fake = dir / "voxbench";
