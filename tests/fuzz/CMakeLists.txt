@@ -1,4 +1,5 @@
-# libFuzzer targets for voxbench's readers, under AddressSanitizer and UndefinedBehaviorSanitizer.
+# libFuzzer targets for voxbench's readers and the explorer's message decoder, under
+# AddressSanitizer and UndefinedBehaviorSanitizer.
 # A project of its own (clang only): scripts/fuzz configures it into build/fuzz and runs each
 # target for a bounded time on its seed corpus (corpus/<target>/).
 cmake_minimum_required(VERSION 3.22)
@@ -8,6 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(octomap REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
@@ -26,3 +28,5 @@ target_link_libraries(fuzz_config PRIVATE yaml-cpp)
 voxbench_fuzz(fuzz_map fuzz_map.cpp ${root}/src/env/map.cpp)
 target_link_libraries(fuzz_map PRIVATE ${OCTOMAP_LIBRARIES})
 voxbench_fuzz(fuzz_pose fuzz_pose.cpp ${root}/src/collision/tools/pose_file.cpp)
+voxbench_fuzz(fuzz_message fuzz_message.cpp ${root}/src/explore/protocol.cpp)
+target_link_libraries(fuzz_message PRIVATE nlohmann_json::nlohmann_json)
