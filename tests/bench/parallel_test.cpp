@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -187,7 +188,12 @@ TEST_F(ParallelTest, ShardsOfOneProblemSetMergeIntoTheRunKeysOfOneRun) {
     EXPECT_EQ(b.lower, madeBounds.at(index).lower);
     EXPECT_GT(b.lower, 0.0);
     double best = madeBounds.at(index).upper;
-    for (const fs::path& part : parts) best = std::min(best, boundsOf(part).at(index).upper);
+    // NaN where no path is valid (a time-limited ground truth may fail validation again, at
+    // another lattice of states): a NaN never wins, as in updateBounds().
+    for (const fs::path& part : parts) {
+      const double u = boundsOf(part).at(index).upper;
+      if (std::isfinite(u) && !(u >= best)) best = u;
+    }
     EXPECT_EQ(b.upper, best) << "problem " << index;
     EXPECT_GE(b.upper, b.lower);
     EXPECT_FALSE(b.upperSource.empty());
