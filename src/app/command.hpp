@@ -50,6 +50,8 @@ void addRerunCommand(CLI::App& app, int& exitCode);
 void addBenchPlanningCommand(CLI::App& app, int& exitCode);
 /// `bench motion`: the step-by-step and the fast motion validator (cmd_bench_motion.cpp).
 void addBenchMotionCommand(CLI::App& app, int& exitCode);
+/// `bench ground-truth`: ground-truth methods, metres against seconds (cmd_bench_ground_truth.cpp).
+void addBenchGroundTruthCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);
 /// `merge PART... --out DB`: the shards of one benchmark in one database (cmd_merge.cpp).
 void addMergeCommand(CLI::App& app, int& exitCode);

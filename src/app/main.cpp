@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   voxbench::app::addBenchMotionCommand(app, exitCode);
   voxbench::app::addBenchIsolationCommand(app, exitCode);
   voxbench::app::addBenchJobsCommand(app, exitCode);
+  voxbench::app::addBenchGroundTruthCommand(app, exitCode);
 #ifdef VOXBENCH_WITH_RENDER
   voxbench::app::addRenderCommand(app, exitCode);
   voxbench::app::addSceneCommand(app, exitCode);

@@ -1,4 +1,4 @@
-add_library(voxbench_bench STATIC records.cpp run_columns.cpp isolate.cpp trial.cpp store.cpp experiment.cpp merge.cpp
+add_library(voxbench_bench STATIC records.cpp run_columns.cpp isolate.cpp trial.cpp ground_truth.cpp store.cpp experiment.cpp merge.cpp
             export.cpp debug_planner.cpp writer_lock.cpp)
 target_include_directories(voxbench_bench PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_features(voxbench_bench PUBLIC cxx_std_20)

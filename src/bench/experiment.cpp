@@ -19,6 +19,7 @@
 #include <ompl/util/Console.h>
 #include <nlohmann/json.hpp>
 
+#include "voxbench/bench/ground_truth.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/trial.hpp"
 #include "voxbench/core/progress.hpp"
@@ -162,8 +163,8 @@ std::string meaningYaml(const config::BenchmarkConfig& config) {
   for (auto& [planner, params] : c.plannerParams) {
     for (auto& p : params) p.line = 0;
   }
-  for (config::PlannerTime* t : {&c.solvability, &c.groundTruth}) {
-    for (auto& p : t->params) p.line = 0;
+  for (auto* params : {&c.solvability.params, &c.groundTruth.params}) {
+    for (auto& p : *params) p.line = 0;
   }
   return config::toYaml(c);
 }
@@ -248,7 +249,7 @@ std::function<std::string()> trialWork(const TrialSpec& spec) {
   return [&spec, fresh] {
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
     if (fresh) seedOmpl(spec.seed);
-    return toJson(runTrial(spec));
+    return toJson(spec.groundTruth ? runGroundTruth(spec) : runTrial(spec));
   };
 }
 
@@ -868,6 +869,9 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     task.spec.planner = config_.solvability.planner;
     task.spec.timeLimit = config_.solvability.time;
     task.spec.problemMakerParams = &config_.solvability.params;
+    // A candidate is solvable as soon as one path is known. The `planner` method keeps today's
+    // full-time check, whose path may still be the better reference (records as before methods).
+    task.spec.stopAtFirstExact = config_.groundTruth.method != config::GroundTruthMethod::Planner;
     task.spec.seed = core::deriveSeed(sp.seed, {static_cast<std::uint64_t>(sp.attempt), 1}) & kSeedMask;
     task.slots = trialSlots(config_, task.spec.planner, jobs_);
     task.done = [&sp, &onSolvability](RunRecord&& r, std::deque<Task>& q) {
@@ -897,6 +901,7 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     task.spec.planner = config_.groundTruth.planner;
     task.spec.timeLimit = config_.groundTruth.time;
     task.spec.problemMakerParams = &config_.groundTruth.params;
+    task.spec.groundTruth = &config_.groundTruth;
     const auto attempt = static_cast<std::uint64_t>(sp.attempt);
     task.spec.seed =
         (sp.gtRetry == 0 ? core::deriveSeed(sp.seed, {attempt, 2})
@@ -950,6 +955,10 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     problem.gtSmoothness = best.smoothness;
     problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
     problem.gtDegraded = degraded;
+    problem.gtMethod = gtBest ? std::string(config::groundTruthMethodName(config_.groundTruth.method))
+                              : std::string("solvability_check");
+    problem.gtSeconds = gt.time;
+    problem.solvabilitySeconds = solv.time;
     made.emplace(sp.index, std::move(problem));
     return storeReady();
   };

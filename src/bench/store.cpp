@@ -142,6 +142,13 @@ const std::vector<ProblemColumn>& problemColumns() {
        }},
       {"gt_degraded", "INTEGER", [](Stmt& q, int i, const Problem& p) { q.bindInt(i, p.gtDegraded ? 1 : 0); },
        [](Stmt& q, int c, Problem& p) { p.gtDegraded = q.integer(c) != 0; }},
+      {"gt_method", "TEXT", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtMethod); },
+       [](Stmt& q, int c, Problem& p) { p.gtMethod = q.text(c); }},
+      {"gt_seconds", "REAL", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtSeconds); },
+       [](Stmt& q, int c, Problem& p) { p.gtSeconds = q.real(c); }},
+      {"solvability_seconds", "REAL",
+       [](Stmt& q, int i, const Problem& p) { q.bind(i, p.solvabilitySeconds); },
+       [](Stmt& q, int c, Problem& p) { p.solvabilitySeconds = q.real(c); }},
   };
   return kColumns;
 }

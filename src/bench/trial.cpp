@@ -19,6 +19,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "solution_path.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/planning/metrics.hpp"
 #include "voxbench/planning/planners.hpp"
@@ -83,6 +84,35 @@ long long propertyValue(const ob::Planner& planner, const std::string& name) {
 
 }  // namespace
 
+void recordSolutionPath(RunRecord& rec, const planning::PlanningContext& ctx, const og::PathGeometric& path,
+                        const ob::OptimizationObjectivePtr& objective, const TrialSpec& spec) {
+  og::PathGeometric dense(ctx.si);
+  const planning::PathMetrics m = planning::computeMetrics(
+      ctx, path, static_cast<unsigned int>(spec.config->interpolationParameter), &dense);
+  rec.pathStates = static_cast<long long>(m.states);
+  rec.length = m.length;
+  rec.smoothness = m.smoothness;
+  rec.metricLength = m.metricLength;
+  rec.interpolatedStates = static_cast<long long>(m.interpolatedStates);
+  rec.interpolatedLength = m.interpolatedLength;
+  rec.interpolatedSmoothness = m.interpolatedSmoothness;
+  rec.interpolatedMetricLength = m.interpolatedMetricLength;
+  rec.bestCost = path.cost(objective).value();
+  // An approximate path stops short of the goal: its length is not comparable to the ground truth.
+  if (spec.groundTruthMetres > 0 && rec.exact) {
+    rec.normalizedLength = planning::normalizedLength(m.metricLength, spec.groundTruthMetres);
+  }
+  rec.path.clear();
+  rec.path.reserve(path.getStateCount());
+  for (std::size_t i = 0; i < path.getStateCount(); ++i)
+    rec.path.push_back(planning::poseOf(ctx, path.getState(i)));
+  rec.interpolatedPath.clear();
+  rec.interpolatedPath.reserve(dense.getStateCount());
+  for (std::size_t i = 0; i < dense.getStateCount(); ++i) {
+    rec.interpolatedPath.push_back(planning::poseOf(ctx, dense.getState(i)));
+  }
+}
+
 RunRecord emptyRecord(const TrialSpec& spec) {
   RunRecord rec;
   rec.planner = spec.planner;
@@ -128,9 +158,14 @@ RunRecord runTrial(const TrialSpec& spec) {
 
   ProgressLog progress;
   progress.points.reserve(1024);
-  pdef->setIntermediateSolutionCallback([&progress](const ob::Planner*, const std::vector<const ob::State*>&,
-                                                    const ob::Cost cost) {
+  // Planners report improved exact solutions here while they run (RRT* adds its solution to the
+  // problem definition only when solve() returns), which lets stopAtFirstExact stop at the first.
+  std::atomic<bool> exactReported{false};
+  pdef->setIntermediateSolutionCallback([&progress, &exactReported](const ob::Planner*,
+                                                                    const std::vector<const ob::State*>&,
+                                                                    const ob::Cost cost) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - progress.start).count();
+    exactReported.store(true, std::memory_order_release);
     std::lock_guard lock(progress.mutex);
     progress.points.push_back({t, cost.value()});
   });
@@ -166,7 +201,12 @@ RunRecord runTrial(const TrialSpec& spec) {
   const RunMemory memory;
   progress.start = std::chrono::steady_clock::now();
   std::thread watcher(watch);
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(spec.timeLimit));
+  const ob::PlannerTerminationCondition timed = ob::timedPlannerTerminationCondition(spec.timeLimit);
+  const ob::PlannerTerminationCondition firstExact([&exactReported, &pdef] {
+    return exactReported.load(std::memory_order_acquire) || pdef->hasExactSolution();
+  });
+  const ob::PlannerStatus status =
+      planner->solve(spec.stopAtFirstExact ? ob::plannerOrTerminationCondition(timed, firstExact) : timed);
   const auto solved0 = std::chrono::steady_clock::now();
   solving.store(false, std::memory_order_release);
   watcher.join();
@@ -196,29 +236,7 @@ RunRecord runTrial(const TrialSpec& spec) {
     if (rec.exact && rec.status != RunStatus::ExactSolution) rec.status = RunStatus::ExactSolution;
     if (!rec.exact && rec.status == RunStatus::ExactSolution) rec.status = RunStatus::ApproximateSolution;
     const auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-    og::PathGeometric dense(ctx->si);
-    const planning::PathMetrics m = planning::computeMetrics(
-        *ctx, *path, static_cast<unsigned int>(spec.config->interpolationParameter), &dense);
-    rec.pathStates = static_cast<long long>(m.states);
-    rec.length = m.length;
-    rec.smoothness = m.smoothness;
-    rec.metricLength = m.metricLength;
-    rec.interpolatedStates = static_cast<long long>(m.interpolatedStates);
-    rec.interpolatedLength = m.interpolatedLength;
-    rec.interpolatedSmoothness = m.interpolatedSmoothness;
-    rec.interpolatedMetricLength = m.interpolatedMetricLength;
-    rec.bestCost = path->cost(pdef->getOptimizationObjective()).value();
-    // An approximate path stops short of the goal: its length is not comparable to the ground truth.
-    if (spec.groundTruthMetres > 0 && rec.exact) {
-      rec.normalizedLength = planning::normalizedLength(m.metricLength, spec.groundTruthMetres);
-    }
-    rec.path.reserve(path->getStateCount());
-    for (std::size_t i = 0; i < path->getStateCount(); ++i)
-      rec.path.push_back(planning::poseOf(*ctx, path->getState(i)));
-    rec.interpolatedPath.reserve(dense.getStateCount());
-    for (std::size_t i = 0; i < dense.getStateCount(); ++i) {
-      rec.interpolatedPath.push_back(planning::poseOf(*ctx, dense.getState(i)));
-    }
+    recordSolutionPath(rec, *ctx, *path, pdef->getOptimizationObjective(), spec);
   }
   {
     std::lock_guard lock(progress.mutex);

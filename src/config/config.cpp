@@ -172,7 +172,7 @@ class ConfigReader {
     }
     number(top, "robot_z", c.robotZ, anyNumber, "a number of metres");
     plannerTime(top, "solvability_check", c.solvability);
-    plannerTime(top, "ground_truth", c.groundTruth);
+    readGroundTruth(top, c.groundTruth);
     number(top, "motion_check_resolution", c.motionCheckResolution, nonNegative,
            "a positive number of metres (or 0 for the map's resolution)");
     readPlannerParams(top, c);
@@ -449,12 +449,17 @@ class ConfigReader {
   void plannerTime(MapReader& top, std::string_view key, PlannerTime& out) {
     auto e = top.take(key);
     if (!e) return;
-    const std::vector<std::string_view> names = {"planner", "time", "params"};
     if (!e->value.IsMap()) {
       detail::reportExpected(diag_, *e, "a map with planner, time (s) and optionally params");
       return;
     }
     MapReader m(e->value, e->path, e->line, diag_);
+    plannerTimeKeys(m, out);
+    m.finish({"planner", "time", "params"}, true);
+  }
+
+  // planner, time and params of a problem-making planner's map.
+  void plannerTimeKeys(MapReader& m, PlannerTime& out) {
     if (auto p = m.take("planner")) {
       if (auto name = plannerName(p->line, p->path, p->value)) out.planner = *name;
     }
@@ -467,7 +472,39 @@ class ConfigReader {
         out.params = readOverrides(params);
       }
     }
-    m.finish(names, true);
+  }
+
+  // ground_truth: {method, planner, time, runs, params}. Without method, a map that names a
+  // planner or params is today's `planner` method (configs written before methods keep their meaning).
+  void readGroundTruth(MapReader& top, GroundTruth& out) {
+    auto e = top.take("ground_truth");
+    if (!e) return;
+    if (!e->value.IsMap()) {
+      detail::reportExpected(diag_, *e,
+                             "a map with method (planner or shortcut), time (s) and optionally "
+                             "planner, runs and params");
+      return;
+    }
+    MapReader m(e->value, e->path, e->line, diag_);
+    GroundTruthMethod method =
+        e->value["planner"] || e->value["params"] ? GroundTruthMethod::Planner : GroundTruthMethod::Shortcut;
+    choice(m, "method", {"planner", "shortcut"}, [&](const std::string& v) {
+      method = v == "planner" ? GroundTruthMethod::Planner : GroundTruthMethod::Shortcut;
+    });
+    out = defaultGroundTruth(method);
+    plannerTimeKeys(m, out);
+    if (auto r = m.take("runs")) {
+      if (method != GroundTruthMethod::Shortcut) {
+        diag_.add(r->line, r->path, "runs applies only to method: shortcut (method: planner is one run)");
+      } else if (auto v = detail::readInt(diag_, *r, 1, "an integer from 1 to 1000")) {
+        if (*v <= 1000) {
+          out.runs = *v;
+        } else {
+          detail::reportExpected(diag_, *r, "an integer from 1 to 1000");
+        }
+      }
+    }
+    m.finish({"method", "planner", "time", "runs", "params"}, true);
   }
 
   void readPlannerParams(MapReader& top, BenchmarkConfig& c) {
@@ -553,10 +590,16 @@ void emitNumber(YAML::Emitter& out, std::string_view key, double v) {
   out << YAML::Key << std::string(key) << YAML::Value << formatDouble(v);
 }
 
-void emitPlannerTime(YAML::Emitter& out, std::string_view key, const PlannerTime& t) {
+// A `planner` ground truth is written as before methods existed (no method key), so that the
+// resolved config, and with it a database's identity, stays as it was.
+void emitPlannerTime(YAML::Emitter& out, std::string_view key, const PlannerTime& t,
+                     const GroundTruth* gt = nullptr) {
   out << YAML::Key << std::string(key) << YAML::Value << YAML::BeginMap;
+  const bool method = gt && gt->method != GroundTruthMethod::Planner;
+  if (method) out << YAML::Key << "method" << YAML::Value << std::string(groundTruthMethodName(gt->method));
   out << YAML::Key << "planner" << YAML::Value << t.planner;
   emitNumber(out, "time", t.time);
+  if (method) out << YAML::Key << "runs" << YAML::Value << gt->runs;
   out << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
   for (const auto& p : t.params) out << YAML::Key << p.name << YAML::Value << p.value;
   out << YAML::EndMap;
@@ -577,6 +620,24 @@ std::string_view spaceName(SpaceType s) noexcept {
       return "REEDS";
   }
   return "?";
+}
+
+std::string_view groundTruthMethodName(GroundTruthMethod m) noexcept {
+  return m == GroundTruthMethod::Planner ? "planner" : "shortcut";
+}
+
+GroundTruth defaultGroundTruth(GroundTruthMethod m) {
+  GroundTruth gt;
+  gt.method = m;
+  if (m == GroundTruthMethod::Planner) {
+    gt.planner = "RRTstar";
+    gt.time = 500.0;
+  } else {
+    gt.planner = "InformedRRTstar";
+    gt.time = 30.0;
+    gt.runs = 3;
+  }
+  return gt;
 }
 
 std::optional<SpaceType> parseSpaceName(std::string_view name) {
@@ -725,7 +786,7 @@ std::string toYaml(const BenchmarkConfig& c) {
   out << YAML::Key << "seed" << YAML::Value << c.seed;
   emitNumber(out, "robot_z", c.robotZ);
   emitPlannerTime(out, "solvability_check", c.solvability);
-  emitPlannerTime(out, "ground_truth", c.groundTruth);
+  emitPlannerTime(out, "ground_truth", c.groundTruth, &c.groundTruth);
   emitNumber(out, "motion_check_resolution", c.motionCheckResolution);
   out << YAML::Key << "planner_params" << YAML::Value << YAML::BeginMap;
   for (const auto& [planner, params] : c.plannerParams) {
@@ -763,8 +824,8 @@ bool sameSettings(const BenchmarkConfig& a, const BenchmarkConfig& b) {
     for (auto& [planner, params] : c.plannerParams) {
       for (auto& p : params) p.line = 0;
     }
-    for (PlannerTime* t : {&c.solvability, &c.groundTruth}) {
-      for (auto& p : t->params) p.line = 0;
+    for (auto* params : {&c.solvability.params, &c.groundTruth.params}) {
+      for (auto& p : *params) p.line = 0;
     }
     return c;
   };

@@ -1,3 +1,4 @@
 voxbench_add_test(test_bench SOURCES bench_test.cpp LIBS voxbench_bench voxbench_collision SQLite::SQLite3)
 voxbench_add_test(test_isolation SOURCES isolation_test.cpp LIBS voxbench_bench voxbench_collision SQLite::SQLite3)
 voxbench_add_test(test_parallel SOURCES parallel_test.cpp LIBS voxbench_bench voxbench_collision)
+voxbench_add_test(test_ground_truth SOURCES ground_truth_test.cpp LIBS voxbench_bench voxbench_collision)

@@ -211,6 +211,66 @@ max_sample_attempts: 99
   EXPECT_EQ(r->maxSampleAttempts, 99);
 }
 
+TEST(ParseConfig, GroundTruthMethodsAndTheirDefaults) {
+  // No ground_truth, or one without planner and params: the default shortcut method.
+  const auto none = parse(minimal());
+  ASSERT_TRUE(none.ok()) << none.error().describe();
+  EXPECT_EQ(none->groundTruth, defaultGroundTruth(GroundTruthMethod::Shortcut));
+  const auto timeOnly = parse(minimal("ground_truth: {time: 12}\n"));
+  ASSERT_TRUE(timeOnly.ok());
+  EXPECT_EQ(timeOnly->groundTruth.method, GroundTruthMethod::Shortcut);
+  EXPECT_EQ(timeOnly->groundTruth.runs, defaultGroundTruth(GroundTruthMethod::Shortcut).runs);
+  // A map that names a planner or params, as every config before methods did, is `planner`,
+  // starting from the paper's RRT* for 500 s.
+  const auto legacy = parse(minimal("ground_truth: {planner: \"BIT*\"}\n"));
+  ASSERT_TRUE(legacy.ok());
+  EXPECT_EQ(legacy->groundTruth.method, GroundTruthMethod::Planner);
+  EXPECT_EQ(legacy->groundTruth, (PlannerTime{"BITstar", 500.0}));
+  const auto params = parse(minimal("ground_truth: {params: {range: 2}}\n"));
+  ASSERT_TRUE(params.ok());
+  EXPECT_EQ(params->groundTruth.method, GroundTruthMethod::Planner);
+  EXPECT_EQ(params->groundTruth.planner, "RRTstar");
+  const auto shortcut =
+      parse(minimal("ground_truth: {method: Shortcut, planner: RRTstar, time: 20, runs: 4}\n"));
+  ASSERT_TRUE(shortcut.ok()) << shortcut.error().describe();
+  EXPECT_EQ(shortcut->groundTruth.method, GroundTruthMethod::Shortcut);
+  EXPECT_EQ(shortcut->groundTruth, (PlannerTime{"RRTstar", 20.0}));
+  EXPECT_EQ(shortcut->groundTruth.runs, 4);
+  const auto planner = parse(minimal("ground_truth: {method: planner}\n"));
+  ASSERT_TRUE(planner.ok());
+  EXPECT_EQ(planner->groundTruth, defaultGroundTruth(GroundTruthMethod::Planner));
+}
+
+TEST(ConfigErrors, AnUnknownGroundTruthMethodOrRunsOfThePlannerMethodAreRefused) {
+  const auto r = parse(minimal("ground_truth:\n  method: lattice\n  time: 5\n"));
+  EXPECT_TRUE(hasError(r, 4, "ground_truth.method", "expected one of planner, shortcut, got \"lattice\""));
+  const auto runs = parse(minimal("ground_truth: {method: planner, runs: 3}\n"));
+  EXPECT_TRUE(hasError(runs, 3, "ground_truth.runs", "runs applies only to method: shortcut"));
+  const auto zero = parse(minimal("ground_truth: {method: shortcut, runs: 0}\n"));
+  EXPECT_TRUE(hasError(zero, 3, "ground_truth.runs", "expected an integer from 1 to 1000"));
+  const auto typo = parse(minimal("ground_truth: {methd: shortcut}\n"));
+  EXPECT_TRUE(hasError(typo, 3, "ground_truth.methd", "unknown key; did you mean method?"));
+}
+
+TEST(ToYaml, AShortcutGroundTruthRoundTripsAndAPlannerOneIsWrittenAsBeforeMethods) {
+  const auto s = parse(minimal("ground_truth: {method: shortcut, planner: BITstar, time: 9, runs: 2}\n"));
+  ASSERT_TRUE(s.ok());
+  const std::string yaml = toYaml(*s);
+  EXPECT_NE(yaml.find("method: shortcut"), std::string::npos) << yaml;
+  const auto back = parse(yaml);
+  ASSERT_TRUE(back.ok()) << back.error().describe();
+  EXPECT_TRUE(sameSettings(*s, *back));
+  EXPECT_EQ(back->groundTruth.runs, 2);
+  const auto p = parse(minimal("ground_truth: {method: planner, planner: RRTstar, time: 30}\n"));
+  ASSERT_TRUE(p.ok());
+  const std::string py = toYaml(*p);
+  EXPECT_EQ(py.find("method"), std::string::npos) << py;
+  EXPECT_NE(py.find("ground_truth:\n  planner: RRTstar\n  time: 30.0\n  params:"), std::string::npos) << py;
+  const auto pback = parse(py);
+  ASSERT_TRUE(pback.ok());
+  EXPECT_TRUE(sameSettings(*p, *pback));
+}
+
 TEST(ParseConfig, PlannerParamsKeepTheirYamlTextAndLineUnderTheCanonicalName) {
   const auto r =
       parse(minimal("planner_params:\n"         // line 3

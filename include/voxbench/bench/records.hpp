@@ -60,6 +60,11 @@ struct Problem {
   /// The ground-truth run failed (crashed on every retry, or found no exact solution): the
   /// reference is the solvability path, and normalized lengths against it are weaker.
   bool gtDegraded = false;
+  /// How the reference was found: a ground_truth.method ("planner", "shortcut"), or
+  /// "solvability_check" when it is the solvability path. Empty for old databases.
+  std::string gtMethod;
+  double gtSeconds = 0.0;           // s the ground-truth search took (NaN for old databases)
+  double solvabilitySeconds = 0.0;  // s the accepted candidate's solvability check took (NaN: old)
 };
 
 /// Everything measured in one run. NaN where a value does not apply (no solution).

@@ -32,6 +32,11 @@ struct TrialSpec {
   /// The planner's parameters when it makes problems (solvability_check.params,
   /// ground_truth.params), in place of config->plannerParams; nullptr for a benchmarked run.
   const std::vector<config::ParamOverride>* problemMakerParams = nullptr;
+  /// Stop at the first exact solution instead of at the time limit (the solvability check).
+  bool stopAtFirstExact = false;
+  /// Set: the run is this ground-truth search (runGroundTruth() in ground_truth.hpp), not one
+  /// plain planner run. Borrowed.
+  const config::GroundTruth* groundTruth = nullptr;
 };
 
 /// Builds the space, problem and planner, solves within the time limit and measures the run.

@@ -58,6 +58,27 @@ struct PlannerTime {
   friend bool operator==(const PlannerTime&, const PlannerTime&) = default;
 };
 
+/// How each problem's ground truth is found (`ground_truth.method`).
+enum class GroundTruthMethod {
+  Planner,   // `planner`: one run of `planner` for `time` (the paper's: RRT*, 500 s)
+  Shortcut,  // `shortcut`: `runs` runs of `planner` sharing `time`, each path shortcut; the shortest
+};
+
+/// "planner", "shortcut".
+[[nodiscard]] std::string_view groundTruthMethodName(GroundTruthMethod m) noexcept;
+
+/// The ground-truth search (`ground_truth:`): a PlannerTime with its method. Without `method`, a
+/// `ground_truth` that names a `planner` or `params` (configs from before methods) is `planner`.
+struct GroundTruth : PlannerTime {
+  GroundTruthMethod method = GroundTruthMethod::Shortcut;
+  int runs = 1;  // shortcut: seeded runs of `planner`, each time / runs seconds
+  friend bool operator==(const GroundTruth&, const GroundTruth&) = default;
+};
+
+/// The settings a method starts from when the config gives only some: `planner` is the paper's
+/// RRT* for 500 s; `shortcut` is voxbench's default (see the README's configuration reference).
+[[nodiscard]] GroundTruth defaultGroundTruth(GroundTruthMethod m);
+
 /// Where a planar state's box stands: at robot_z (the paper's) or on the map's ground.
 enum class GroundModel { FixedZ, Terrain };
 
@@ -94,12 +115,12 @@ struct BenchmarkConfig {
   std::filesystem::path resultsOutputFile{"results.db"};  // results_output_file (resolved)
 
   // --- voxbench's keys ---
-  std::filesystem::path octomapFile;          // octomap_file (resolved against the config's folder)
-  std::uint64_t seed = 1;                     // seed
-  double robotZ = 0.5;                        // robot_z, m: box-centre height in planar spaces
-  PlannerTime solvability{"RRTstar", 10.0};   // solvability_check {planner, time, params}
-  PlannerTime groundTruth{"RRTstar", 500.0};  // ground_truth {planner, time, params}
-  double motionCheckResolution = 0.0;         // motion_check_resolution, m; 0 = map resolution
+  std::filesystem::path octomapFile;         // octomap_file (resolved against the config's folder)
+  std::uint64_t seed = 1;                    // seed
+  double robotZ = 0.5;                       // robot_z, m: box-centre height in planar spaces
+  PlannerTime solvability{"RRTstar", 10.0};  // solvability_check {planner, time, params}
+  GroundTruth groundTruth = defaultGroundTruth(GroundTruthMethod::Shortcut);  // ground_truth
+  double motionCheckResolution = 0.0;  // motion_check_resolution, m; 0 = map resolution
   std::map<std::string, std::vector<ParamOverride>> plannerParams;  // planner_params
   int parallelInstances = 8;                                        // parallel_instances (CForest, APS)
   std::string collisionChecker = "voxel";    // collision_checker: voxel (default, exact) | fcl (reference)
