@@ -1,7 +1,9 @@
 # paper_se2.yaml: the paper's protocol in the SE2 state space (section IV of
 # ../shared/reference/paper.tex): all 16 optimizing planners, 1 s per run, 25 problems, 4 runs per
-# planner per problem, a 10 s RRT* solvability check and a 500 s RRT* ground truth per problem.
-# Expect about 25 x (10 + 500) s of ground truth plus 25 x 4 x 16 x 1 s of runs: ~4 h on 2 cores.
+# planner per problem, a 10 s RRT* solvability check (it stops at its first path) and a ground
+# truth per problem: a 30 s `shortcut` search where the paper ran RRT* for 500 s (whose 25 x 500 s
+# were most of its ~4 h; `{method: planner, planner: RRTstar, time: 500}` restores it). With
+# --jobs 2, about 25 x 30 / 2 s of ground truth plus 25 x 4 x 16 x 1 / 2 s of runs: scripts/paper-protocol.
 # For a reduced run: voxbench run configs/paper_se2.yaml --out results/paper_se2.db, after lowering
 # epochs / batch_size / ground_truth.time here (or copy this file).
 #
@@ -26,7 +28,7 @@ octomap_voxel_size: 0.1
 epochs: 25
 batch_size: 4
 solvability_check: {planner: RRTstar, time: 10.0}
-ground_truth: {planner: RRTstar, time: 500.0}
+ground_truth: {method: shortcut, planner: InformedRRTstar, time: 30.0, runs: 3}
 parallel_instances: 8          # RRT* instances inside CForest and APS, as in the paper
 
 state_space_boundries:

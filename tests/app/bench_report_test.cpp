@@ -81,5 +81,41 @@ TEST(BenchReport, AMissingFigureFailsAndLeavesTheOldDocumentAsItWas) {
   EXPECT_EQ(files, 2) << "no temporary file is left beside the document";
 }
 
+TEST(BenchReport, TheProtocolSectionRunsOnlyWhenNamedAndAnEarlierOneIsKept) {
+  testing::TempDir dir;
+  const fs::path out = dir / "benchmarks.md";
+  const std::string protocol =
+      "## The paper's protocol\n\nRun 2026-01-01 00:00 UTC on elsewhere at commit abc1234.\n\n"
+      "| space | runs |\n|---|---|\n| SE2 | 42.0 min |\n";
+  std::ofstream(out) << "# Benchmarks\n\nold machine table\n\n## Process isolation\n\nold figures\n\n" << protocol
+                     << "\nThe script took 300.0 min; load average at the end: 1 1 1.\n";
+  // The default set leaves the protocol out: a run of another section keeps the earlier one as it was.
+  const Outcome o = report("--binary " + std::string(VOXBENCH_BINARY) +
+                           " --quick --poses 400 --only collision --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_EQ(o.output.find("paper-protocol"), std::string::npos) << "the protocol did not run: " << o.output;
+  const std::string doc = slurp(out);
+  EXPECT_NE(doc.find(protocol), std::string::npos) << doc;
+  EXPECT_NE(doc.find("## Collision checking"), std::string::npos) << doc;
+  EXPECT_EQ(doc.find("old figures"), std::string::npos) << "sections that ran replace the old document";
+  EXPECT_LT(doc.find(protocol), doc.find("The script took")) << doc;
+}
+
+TEST(BenchReport, AFailingProtocolLeavesTheDocumentAsItWas) {
+  testing::TempDir dir;
+  const fs::path fake = dir / "voxbench";
+  // Its help works; every command fails.
+  std::ofstream(fake) << "#!/bin/sh\ncase \"$*\" in *--help*) echo 'Subcommands:'; exit 0;; esac\nexit 3\n";
+  ::chmod(fake.c_str(), 0755);
+  const fs::path out = dir / "benchmarks.md";
+  std::ofstream(out) << "the old tables\n";
+  const Outcome o = report("--binary " + fake.string() + " --only protocol --protocol-epochs 1 --protocol-runs 1 " +
+                           "--protocol-spaces se2 --out " + out.string());
+  EXPECT_EQ(o.code, 1) << o.output;
+  EXPECT_NE(o.output.find("paper-protocol"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("nothing was written"), std::string::npos) << o.output;
+  EXPECT_EQ(slurp(out), "the old tables\n");
+}
+
 }  // namespace
 }  // namespace voxbench
