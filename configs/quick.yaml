@@ -19,7 +19,7 @@ interpolation_parameter: 120  # states of the interpolated path (paper: 120)
 epochs: 2                     # problems per state space (paper: 25)
 batch_size: 1                 # runs per planner per problem (paper: 4)
 solvability_check: {planner: RRTstar, time: 2.0}   # paper: RRT*, 10 s
-ground_truth: {planner: RRTstar, time: 4.0}        # paper: RRT*, 500 s
+ground_truth: {method: shortcut, planner: InformedRRTstar, time: 4.0, runs: 1}  # paper: RRT*, 500 s
 parallel_instances: 2         # RRT* instances inside CForest / APS (paper: 8; 2 cores here)
 
 # The field spans about x -14..26, y -28..4 m; the plant rows lie at x 2..14, y -22..2.
