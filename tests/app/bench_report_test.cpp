@@ -70,8 +70,8 @@ TEST(BenchReport, TheProtocolSectionRunsOnlyWhenNamedAndAnEarlierOneIsKept) {
   const std::string protocol =
       "## The paper's protocol\n\nRun 2026-01-01 00:00 UTC on elsewhere at commit abc1234.\n\n"
       "| space | runs |\n|---|---|\n| SE2 | 42.0 min |\n";
-  std::ofstream(out) << "# Benchmarks\n\nold machine table\n\n## Process isolation\n\nold figures\n\n" << protocol
-                     << "\nThe script took 300.0 min; load average at the end: 1 1 1.\n";
+  std::ofstream(out) << "# Benchmarks\n\nold machine table\n\n## Process isolation\n\nold figures\n\n"
+                     << protocol << "\nThe script took 300.0 min; load average at the end: 1 1 1.\n";
   // The default set leaves the protocol out: a run of another section keeps the earlier one as it was.
   const Outcome o = report("--binary " + std::string(VOXBENCH_BINARY) +
                            " --quick --poses 400 --only collision --out " + out.string());
@@ -92,8 +92,9 @@ TEST(BenchReport, AFailingProtocolLeavesTheDocumentAsItWas) {
   ::chmod(fake.c_str(), 0755);
   const fs::path out = dir / "benchmarks.md";
   std::ofstream(out) << "the old tables\n";
-  const Outcome o = report("--binary " + fake.string() + " --only protocol --protocol-epochs 1 --protocol-runs 1 " +
-                           "--protocol-spaces se2 --out " + out.string());
+  const Outcome o =
+      report("--binary " + fake.string() + " --only protocol --protocol-epochs 1 --protocol-runs 1 " +
+             "--protocol-spaces se2 --out " + out.string());
   EXPECT_EQ(o.code, 1) << o.output;
   EXPECT_NE(o.output.find("paper-protocol"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("nothing was written"), std::string::npos) << o.output;
