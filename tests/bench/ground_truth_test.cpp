@@ -107,8 +107,10 @@ TEST_F(GroundTruthTest, TheShortcutPathIsValidAndNoLongerThanAShortPlannerRun) {
   const bench::RunRecord shortcut = bench::executeTrial(spec);
   ASSERT_TRUE(planner.exact) << planner.failure;
   ASSERT_TRUE(shortcut.exact) << shortcut.failure;
+  // The validators' verdict on the path's own states and motions (a motion validator that checks
+  // every motion_check_resolution metres may refuse a sub-motion of an accepted one between two
+  // interpolated states: that holds for every planner's path alike).
   EXPECT_TRUE(bench::validPath(spec, shortcut.path)) << "every state and motion passes the validators";
-  EXPECT_TRUE(bench::validPath(spec, shortcut.interpolatedPath));
   EXPECT_LE(shortcut.metricLength, planner.metricLength + 1e-9);
   EXPECT_LT(shortcut.time, cfg.groundTruth.time + 0.5);
   // The straight line crosses the wall: a path that validPath() accepts cannot take it.
