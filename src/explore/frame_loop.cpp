@@ -17,7 +17,9 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
+#include <tuple>
 
 #include "voxbench/explore/panels.hpp"
 #include "voxbench/explore/scene_export.hpp"
@@ -139,12 +141,19 @@ core::Status encodePng(const render::Image& img, std::string& out) {
   return {};
 }
 
+// A drawn path projected into a frame: pixels per state (none for a state behind the camera).
+struct ScreenPath {
+  std::string planner;
+  std::vector<std::optional<glm::dvec2>> points;
+};
+
 }  // namespace
 
 // A tab's messages waiting for the GL thread (guarded by State::mutex).
 struct Inbox {
   std::deque<ClientEvent> events;
   Deliver deliver;
+  bool raw = false;
   bool closed = false;
 };
 
@@ -152,6 +161,7 @@ struct Inbox {
 struct Tab {
   int id = 0;
   Deliver deliver;
+  bool raw = false;  // frames as images (the window), not JPEG / PNG
   std::unique_ptr<render::Renderer> renderer;
   std::unique_ptr<ui::Explorer> explorer;
   int width = 1280, height = 720;
@@ -192,11 +202,13 @@ struct FrameLoop::State {
   JpegEncoder encoder;
 
   void run();
-  void openOnGl(int id, Deliver deliver);
+  void openOnGl(int id, Deliver deliver, bool raw);
+  void deliverFrame(Tab& tab, json header, const char* format, std::string encoded);
   void apply(Tab& tab, const ClientEvent& e);
   void orbit(Tab& tab, double dx, double dy);
   void pan(Tab& tab, double dx, double dy);
   void zoom(Tab& tab, double steps);
+  [[nodiscard]] std::vector<ScreenPath> screenPaths(const Tab& tab) const;
   void pick(Tab& tab, double x, double y);
   void save(Tab& tab);
   void renderFrame(Tab& tab);
@@ -244,10 +256,11 @@ std::string FrameLoop::glDescription() const {
   return state_->glDescription;
 }
 
-int FrameLoop::openTab(Deliver deliver) {
+int FrameLoop::openTab(Deliver deliver, bool raw) {
   std::lock_guard lock(state_->mutex);
   const int id = state_->nextId++;
   state_->inboxes[id].deliver = std::move(deliver);
+  state_->inboxes[id].raw = raw;
   state_->pending = true;
   state_->wake.notify_one();
   return id;
@@ -289,7 +302,7 @@ void FrameLoop::stop() {
 
 void FrameLoop::State::run() {
   for (;;) {
-    std::vector<std::pair<int, Deliver>> opened;
+    std::vector<std::tuple<int, Deliver, bool>> opened;
     std::vector<int> closed;
     std::map<int, std::deque<ClientEvent>> events;
     {
@@ -318,14 +331,14 @@ void FrameLoop::State::run() {
           it = inboxes.erase(it);
           continue;
         }
-        if (!tabs.count(it->first)) opened.emplace_back(it->first, it->second.deliver);
+        if (!tabs.count(it->first)) opened.emplace_back(it->first, it->second.deliver, it->second.raw);
         if (!it->second.events.empty()) events[it->first] = std::move(it->second.events);
         it->second.events.clear();
         ++it;
       }
     }
     for (int id : closed) tabs.erase(id);  // frees its renderer, explorer and ImGui context
-    for (auto& [id, deliver] : opened) openOnGl(id, std::move(deliver));
+    for (auto& [id, deliver, raw] : opened) openOnGl(id, std::move(deliver), raw);
     for (auto& [id, list] : events) {
       auto it = tabs.find(id);
       if (it == tabs.end()) continue;
@@ -353,10 +366,11 @@ void FrameLoop::State::run() {
   context.reset();
 }
 
-void FrameLoop::State::openOnGl(int id, Deliver deliver) {
+void FrameLoop::State::openOnGl(int id, Deliver deliver, bool raw) {
   Tab& tab = tabs[id];
   tab.id = id;
   tab.deliver = std::move(deliver);
+  tab.raw = raw;
   auto fail = [&](const core::Error& e) {
     sendText(tab, {{"t", "error"}, {"fatal", true}, {"message", e.describe()}});
     tabs.erase(id);
@@ -425,7 +439,7 @@ void FrameLoop::State::openOnGl(int id, Deliver deliver) {
 }
 
 void FrameLoop::State::sendText(Tab& tab, const json& j) {
-  if (tab.deliver) tab.deliver({false, std::make_shared<const std::string>(j.dump())});
+  if (tab.deliver) tab.deliver({false, std::make_shared<const std::string>(j.dump()), nullptr});
 }
 
 void FrameLoop::State::orbit(Tab& tab, double dx, double dy) {
@@ -470,26 +484,37 @@ void FrameLoop::State::zoom(Tab& tab, double steps) {
   (void)w.set("View/Camera/Distance", d);
 }
 
-void FrameLoop::State::pick(Tab& tab, double x, double y) {
+std::vector<ScreenPath> FrameLoop::State::screenPaths(const Tab& tab) const {
+  std::vector<ScreenPath> out;
   auto runs = tab.explorer->selectedRuns();
-  if (!runs || !tab.explorer->widgets().getBool("Layers/Paths")) return;
+  if (!runs || !tab.explorer->widgets().getBool("Layers/Paths")) return out;
   const render::Camera& cam = tab.explorer->lastCamera();
   const glm::dmat4 vp =
       glm::dmat4(cam.projectionMatrix(double(tab.width) / tab.height)) * glm::dmat4(cam.viewMatrix());
-  auto toScreen = [&](const core::Pose& p, bool& ok) {
-    const glm::dvec4 c = vp * glm::dvec4(p.x, p.y, p.z, 1.0);
-    ok = c.w > 1e-9;
-    return glm::dvec2((c.x / c.w * 0.5 + 0.5) * tab.width, (0.5 - c.y / c.w * 0.5) * tab.height);
-  };
+  for (const ui::TrialRun* r : *runs) {
+    ScreenPath sp{r->planner, {}};
+    for (const core::Pose& p : r->path) {
+      const glm::dvec4 c = vp * glm::dvec4(p.x, p.y, p.z, 1.0);
+      if (c.w <= 1e-9) {
+        sp.points.push_back(std::nullopt);  // behind the camera
+        continue;
+      }
+      sp.points.emplace_back(
+          glm::dvec2((c.x / c.w * 0.5 + 0.5) * tab.width, (0.5 - c.y / c.w * 0.5) * tab.height));
+    }
+    out.push_back(std::move(sp));
+  }
+  return out;
+}
+
+void FrameLoop::State::pick(Tab& tab, double x, double y) {
   double best = 10.0;  // pixels
   std::string chosen;
-  for (const ui::TrialRun* r : *runs) {
-    for (std::size_t i = 1; i < r->path.size(); ++i) {
-      bool okA = false, okB = false;
-      const glm::dvec2 a = toScreen(r->path[i - 1], okA), b = toScreen(r->path[i], okB);
-      if (!okA || !okB) continue;
-      const double d = pointSegmentDistance({x, y}, a, b);
-      if (d < best) best = d, chosen = r->planner;
+  for (const ScreenPath& sp : screenPaths(tab)) {
+    for (std::size_t i = 1; i < sp.points.size(); ++i) {
+      if (!sp.points[i - 1] || !sp.points[i]) continue;
+      const double d = pointSegmentDistance({x, y}, *sp.points[i - 1], *sp.points[i]);
+      if (d < best) best = d, chosen = sp.planner;
     }
   }
   (void)tab.explorer->widgets().set("Trial/Selected", chosen.empty() ? std::string("none") : chosen);
@@ -547,6 +572,7 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
       InputStep& s = step();
       s.x = static_cast<float>(e.x), s.y = static_cast<float>(e.y);
       s.buttons[imguiButton] = true;
+      s.shift = e.shift, s.ctrl = e.ctrl, s.alt = e.alt;  // Ctrl+click turns a slider into a text field
       tab.downX = tab.lastX = e.x;
       tab.downY = tab.lastY = e.y;
       if (tab.wantsMouse) {
@@ -594,7 +620,9 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
       }
       break;
     case K::kKey: {
-      if (tab.wantsKeyboard || !tab.steps.empty()) {
+      const InputStep& now = tab.steps.empty() ? tab.io : tab.steps.back();
+      const bool modifiers = now.shift != e.shift || now.ctrl != e.ctrl || now.alt != e.alt;
+      if (tab.wantsKeyboard || !tab.steps.empty() || modifiers) {
         auto k =
             kKeys.find(e.key.size() == 1 ? std::string(1, static_cast<char>(std::tolower(e.key[0]))) : e.key);
         InputStep& s = step();
@@ -616,7 +644,8 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
       break;
     }
     case K::kText:
-      if (tab.wantsKeyboard) step().text = e.key;
+      // Queued input (a click that opens a text field) may still make ImGui want the text.
+      if (tab.wantsKeyboard || !tab.steps.empty()) step().text = e.key;
       break;
     case K::kSet:
       if (auto st = w.set(e.path, e.value); !st) {
@@ -642,6 +671,36 @@ json FrameLoop::State::header(const Tab& tab, const char* kind, double encodeMs)
   const ui::WidgetRegistry& w = tab.explorer->widgets();
   json values = json::object();
   for (const ui::Widget& widget : w.widgets()) values[widget.path] = widgetValue(widget);
+  // The point of each drawn path nearest the frame's centre where a click picks it.
+  json paths = json::object();
+  const glm::dvec2 centre(tab.width / 2.0, tab.height / 2.0);
+  const std::vector<ScreenPath> drawn = screenPaths(tab);
+  auto distanceTo = [](const ScreenPath& sp, glm::dvec2 p) {
+    double d = 1e300;
+    for (std::size_t i = 1; i < sp.points.size(); ++i) {
+      if (sp.points[i - 1] && sp.points[i])
+        d = std::min(d, pointSegmentDistance(p, *sp.points[i - 1], *sp.points[i]));
+    }
+    return d;
+  };
+  for (const ScreenPath& sp : drawn) {
+    std::optional<glm::dvec2> best;
+    for (std::size_t i = 1; i < sp.points.size(); ++i) {
+      if (!sp.points[i - 1] || !sp.points[i]) continue;
+      for (double f : {0.0, 0.25, 0.5, 0.75}) {
+        const glm::dvec2 p = glm::mix(*sp.points[i - 1], *sp.points[i], f);
+        if (p.x < 0 || p.y < 0 || p.x >= tab.width || p.y >= tab.height) continue;
+        if (best && glm::length(p - centre) >= glm::length(*best - centre)) continue;
+        // Only where a click picks this path: away from every other drawn path.
+        bool alone = true;
+        for (const ScreenPath& other : drawn) {
+          if (&other != &sp && other.planner != sp.planner && distanceTo(other, p) < 6.0) alone = false;
+        }
+        if (alone) best = p;
+      }
+    }
+    if (best) paths[sp.planner] = {std::round(best->x), std::round(best->y)};
+  }
   const render::Camera& c = tab.explorer->lastCamera();
   return {{"seq", tab.seq},
           {"kind", kind},
@@ -655,7 +714,8 @@ json FrameLoop::State::header(const Tab& tab, const char* kind, double encodeMs)
           {"values", std::move(values)},
           {"playing", tab.playing},
           {"selected", w.getEnum("Trial/Selected")},
-          {"status", tab.status}};
+          {"status", tab.status},
+          {"paths", std::move(paths)}};
 }
 
 namespace {
@@ -698,17 +758,25 @@ void FrameLoop::State::renderFrame(Tab& tab) {
   // ImGui sizes auto-fitting panels over a few frames: a new tab's first frames settle them.
   if (valuesKey(tab.explorer->widgets()) != before || !tab.steps.empty() || tab.frames < 3)
     tab.needsRender = true;
+  tab.sharpDue = Clock::now() + std::chrono::milliseconds(options.settleMs);
+  if (tab.raw) return deliverFrame(tab, header(tab, "moving", 0.0), "raw", {});
   const auto e0 = Clock::now();
   std::string jpeg;
   if (auto st = encoder.encode(tab.last, options.movingQuality, jpeg); !st) {
     sendText(tab, {{"t", "error"}, {"message", st.error().message}});
     return;
   }
-  const double encodeMs = msBetween(e0, Clock::now());
-  json h = header(tab, "moving", encodeMs);
-  h["format"] = "jpeg";
-  tab.deliver({true, packFrame(h, jpeg)});
-  tab.sharpDue = Clock::now() + std::chrono::milliseconds(options.settleMs);
+  deliverFrame(tab, header(tab, "moving", msBetween(e0, Clock::now())), "jpeg", std::move(jpeg));
+}
+
+void FrameLoop::State::deliverFrame(Tab& tab, json h, const char* format, std::string encoded) {
+  h["format"] = format;
+  if (tab.raw) {
+    tab.deliver({true, std::make_shared<const std::string>(h.dump()),
+                 std::make_shared<const render::Image>(tab.last)});
+  } else {
+    tab.deliver({true, packFrame(h, encoded), nullptr});
+  }
 }
 
 void FrameLoop::State::sendSharp(Tab& tab) {
@@ -720,12 +788,11 @@ void FrameLoop::State::sendSharp(Tab& tab) {
   tab.renderMs = msBetween(t0, Clock::now());
   if (!img) return;
   tab.last = std::move(img.value());
+  if (tab.raw) return deliverFrame(tab, header(tab, "sharp", 0.0), "raw", {});
   const auto e0 = Clock::now();
   std::string png;
   if (auto st = encodePng(tab.last, png); !st) return;
-  json h = header(tab, "sharp", msBetween(e0, Clock::now()));
-  h["format"] = "png";
-  tab.deliver({true, packFrame(h, png)});
+  deliverFrame(tab, header(tab, "sharp", msBetween(e0, Clock::now())), "png", std::move(png));
 }
 
 }  // namespace voxbench::explore::detail
