@@ -33,7 +33,9 @@ void addCollideCommand(CLI::App& app, int& exitCode) {
     }
     auto poses = collision::readPoseFile(opt->poses);
     if (!poses) return (void)std::fprintf(stderr, "error: %s\n", poses.error().describe().c_str());
-    auto map = env::loadMap(opt->map);
+    env::LoadOptions load;
+    load.keepTree = opt->checker != "voxel";  // the voxel checker reads the occupied leaves alone
+    auto map = env::loadMap(opt->map, load);
     if (!map) return (void)std::fprintf(stderr, "error: %s\n", map.error().describe().c_str());
     auto checker = collision::makeChecker(opt->checker, map.value(), box.value());
     if (!checker)

@@ -123,7 +123,10 @@ int run(const RunArgs& args) {
         args.config.c_str(), params.empty() ? 0 : params.front().line, planner.c_str(), planner.c_str());
   }
 
-  auto map = env::loadMap(config.octomapFile, {config.repairInnerNodes});
+  env::LoadOptions load;
+  load.updateInnerOccupancy = config.repairInnerNodes;
+  load.keepTree = config.collisionChecker != "voxel";  // the voxel checker reads the occupied leaves alone
+  auto map = env::loadMap(config.octomapFile, load);
   if (!map) {
     printError(map.error().describe());
     return kExitFailure;

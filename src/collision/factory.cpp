@@ -12,7 +12,14 @@ const char* checkerNames() noexcept {
 
 core::Result<std::unique_ptr<CollisionChecker>> makeChecker(std::string_view kind, const env::Map& map,
                                                             const core::BoxSize& box) {
-  if (kind == "fcl") return std::unique_ptr<CollisionChecker>(std::make_unique<FclChecker>(map, box));
+  if (kind == "fcl") {
+    if (!map.hasTree()) {
+      return core::Error{
+          map.source().string() +
+          ": the fcl checker needs the map's OcTree, and it was loaded without it (leaves only)"};
+    }
+    return std::unique_ptr<CollisionChecker>(std::make_unique<FclChecker>(map, box));
+  }
   if (kind == "voxel") return std::unique_ptr<CollisionChecker>(std::make_unique<VoxelChecker>(map, box));
   return core::Error{"unknown collision checker '" + std::string(kind) + "' (valid: " + checkerNames() + ")"};
 }

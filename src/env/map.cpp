@@ -16,9 +16,6 @@ using core::Error;
 
 namespace {
 
-constexpr const char* kBinaryHeader = "# Octomap OcTree binary file";
-constexpr const char* kTextHeader = "# Octomap OcTree file";
-
 // Occupied leaves under `node` that have a non-occupied ancestor (`hidden`) or are below one.
 std::size_t hiddenOccupied(const octomap::OcTree& tree, const octomap::OcTreeNode* node, bool hidden) {
   if (!tree.nodeHasChildren(node)) return hidden && tree.isNodeOccupied(node) ? 1 : 0;
@@ -55,33 +52,6 @@ MapStats computeStats(const octomap::OcTree& tree, std::string headerId) {
   if (any) s.bounds = {lo, hi};
   if (tree.getRoot() != nullptr) s.hiddenOccupiedLeaves = hiddenOccupied(tree, tree.getRoot(), false);
   return s;
-}
-
-// Reads the header block of a .bt file: returns the `id` value, or an error.
-core::Result<std::string> readBinaryHeader(std::istream& in, const std::string& name) {
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind(kBinaryHeader, 0) != 0) {
-    return Error{name + ": not an OctoMap binary file (first line is not '" + kBinaryHeader + "')"};
-  }
-  std::string id;
-  while (in.good()) {
-    const auto pos = in.tellg();
-    std::getline(in, line);
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string token;
-    words >> token;
-    if (token == "id") {
-      words >> id;
-    } else if (token == "data") {
-      (void)pos;
-      break;
-    }
-  }
-  if (!in.good()) return Error{name + ": truncated OctoMap header (no 'data' line)"};
-  if (id.empty()) return Error{name + ": OctoMap header has no 'id' line"};
-  return id;
 }
 
 // octomap prints its complaints to stderr (both std::cerr and fprintf). While loading, capture
@@ -138,16 +108,13 @@ std::string reasonFrom(const std::string& text) {
   return last;
 }
 
-core::Result<std::shared_ptr<octomap::OcTree>> loadBinary(const fs::path& path, const std::string& name) {
+core::Result<std::shared_ptr<octomap::OcTree>> loadBinary(const fs::path& path, const std::string& name,
+                                                          const std::string& id) {
+  if (id != "OcTree" && id != "ColorOcTree" && id != "OcTreeStamped") {
+    return Error{name + ": unsupported tree type '" + id + "' (expected OcTree or ColorOcTree)"};
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{name + ": cannot open for reading"};
-  auto id = readBinaryHeader(in, name);
-  if (!id) return id.error();
-  if (id.value() != "OcTree" && id.value() != "ColorOcTree" && id.value() != "OcTreeStamped") {
-    return Error{name + ": unsupported tree type '" + id.value() + "' (expected OcTree or ColorOcTree)"};
-  }
-  in.clear();
-  in.seekg(0);
   auto tree = std::make_shared<octomap::OcTree>(0.1);
   CaptureStderr capture;
   // readBinary re-reads the header; the .bt format has no colour, so a ColorOcTree header
@@ -172,15 +139,10 @@ core::Result<std::shared_ptr<octomap::OcTree>> toOcTree(const octomap::AbstractO
   return out;
 }
 
-core::Result<std::shared_ptr<octomap::OcTree>> loadText(const fs::path& path, const std::string& name) {
+core::Result<std::shared_ptr<octomap::OcTree>> loadText(const fs::path& path, const std::string& name,
+                                                        std::size_t declared) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{name + ": cannot open for reading"};
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind(kTextHeader, 0) != 0) {
-    return Error{name + ": not an OctoMap .ot file (first line is not '" + kTextHeader + "')"};
-  }
-  in.seekg(0);
   CaptureStderr capture;
   std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(in));
   if (!abstract) {
@@ -188,14 +150,6 @@ core::Result<std::shared_ptr<octomap::OcTree>> loadText(const fs::path& path, co
     return Error{name + ": truncated or corrupt OctoMap data" + (why.empty() ? "" : " (" + why + ")")};
   }
   // The reader does not notice data that ends early: compare with the header's node count.
-  std::size_t declared = 0;
-  {
-    std::ifstream header(path, std::ios::binary);
-    std::string l;
-    while (std::getline(header, l) && l != "data") {
-      if (l.rfind("size ", 0) == 0) declared = std::strtoul(l.c_str() + 5, nullptr, 10);
-    }
-  }
   if (declared != 0 && abstract->size() != declared) {
     return Error{name + ": truncated or corrupt OctoMap data (read " + std::to_string(abstract->size()) +
                  " nodes, the header declares " + std::to_string(declared) + ")"};
@@ -219,29 +173,96 @@ Map::Map(std::shared_ptr<const octomap::OcTree> tree, fs::path source, std::stri
   stats_.innerRepaired = innerRepaired;
 }
 
+Map::Map(std::shared_ptr<const OccupiedLeaves> leaves, fs::path source, MapStats stats)
+    : leaves_(std::move(leaves)), source_(std::move(source)), stats_(std::move(stats)) {}
+
 bool Map::occupiedAt(const core::Vec3& p) const {
+  assert(tree_ != nullptr);
   const octomap::OcTreeNode* node = tree_->search(p.x, p.y, p.z);
   return node != nullptr && tree_->isNodeOccupied(node);
 }
 
+std::shared_ptr<const OccupiedLeaves> occupiedLeaves(const Map& map) {
+  if (map.heldLeaves()) return map.heldLeaves();
+  return std::make_shared<const OccupiedLeaves>(collectOccupiedLeaves(map.tree()));
+}
+
+std::size_t estimateLoadBytes(std::size_t nodes, std::uint64_t dataBytes, bool keepTree) noexcept {
+  const double n = static_cast<double>(nodes);
+  // Without the tree: the data read at once, and at most one occupied leaf per node.
+  const double bytes = keepTree ? n * kBytesPerTreeNode
+                                : static_cast<double>(std::min<std::uint64_t>(dataBytes, 2 * nodes)) +
+                                      n * static_cast<double>(sizeof(OccupiedLeaf));
+  return bytes >= 1.8e19 ? ~std::size_t{0} : static_cast<std::size_t>(bytes);
+}
+
+std::size_t availableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key, unit;
+  double kb = 0.0;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return static_cast<std::size_t>(kb * 1024.0);
+  }
+  return 0;
+}
+
 core::Result<Map> loadMap(const fs::path& path, LoadOptions options) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return Error{name + ": map file not found"};
-  if (fs::is_directory(path, ec)) return Error{name + ": is a directory, expected a .bt or .ot map file"};
-  const std::string ext = path.extension().string();
+  const bool binary = path.extension() != ".ot";
+  auto header = readMapHeader(path, binary);
+  if (!header) return header.error();
+  const MapHeader& h = header.value();
+  const std::uint64_t dataBytes = h.fileBytes - std::min(h.fileBytes, h.dataOffset);
+  // A .bt node's two bytes create at most 8 nodes; an .ot node takes at least 5 bytes.
+  if (binary && h.nodes > 1 + 4 * dataBytes) {
+    return Error{name + ": truncated or corrupt OctoMap data (the header declares " +
+                 std::to_string(h.nodes) + " nodes; its " + std::to_string(dataBytes) +
+                 " bytes of data hold at most " + std::to_string(1 + 4 * dataBytes) + ")"};
+  }
+  const std::size_t nodes =
+      binary ? h.nodes : static_cast<std::size_t>(std::max<std::uint64_t>(h.nodes, dataBytes / 5));
+  const bool streamed = binary && !options.keepTree;
+  const std::size_t estimate = estimateLoadBytes(nodes, dataBytes, !streamed);
+  const std::size_t limit = options.memoryLimitBytes != 0 ? options.memoryLimitBytes : availableMemoryBytes();
+  if (limit != 0 && estimate > limit) {
+    std::ostringstream e;
+    e << name << ": loading its " << nodes << " nodes needs about " << (estimate >> 20) << " MiB ("
+      << (streamed ? "occupied leaves decoded from the file" : "an OcTree") << "), more than the "
+      << (limit >> 20) << " MiB " << (options.memoryLimitBytes != 0 ? "allowed" : "available now");
+    return Error{e.str()};
+  }
+  if (streamed) {
+    auto stream = streamBinaryLeaves(path);
+    if (!stream) return stream.error();
+    LeafStream& s = stream.value();
+    MapStats stats;
+    stats.resolution = s.occupied.resolution;
+    stats.bounds = s.bounds;
+    stats.nodes = s.nodes;
+    stats.leaves = s.leaves;
+    stats.occupiedLeaves = s.occupiedLeaves;
+    stats.freeLeaves = s.leaves - s.occupiedLeaves;
+    stats.occupiedVolume = s.occupiedVolume;
+    stats.memoryBytes = s.occupied.memoryBytes();
+    stats.headerId = s.headerId;
+    stats.innerRepaired = options.updateInnerOccupancy;  // a .bt's inner nodes are recomputed as read
+    stats.treeKept = false;
+    return Map(std::make_shared<const OccupiedLeaves>(std::move(s.occupied)), path, std::move(stats));
+  }
   core::Result<std::shared_ptr<octomap::OcTree>> tree =
-      ext == ".ot" ? loadText(path, name) : loadBinary(path, name);
+      binary ? loadBinary(path, name, h.id) : loadText(path, name, h.nodes);
   if (!tree) return tree.error();
   if (tree.value()->size() == 0) return Error{name + ": the OctoMap is empty (no nodes)"};
-  std::string headerId = ext == ".ot" ? std::string(tree.value()->getTreeType()) : std::string();
-  if (ext != ".ot") {
-    std::ifstream in(path, std::ios::binary);
-    auto id = readBinaryHeader(in, name);
-    headerId = id ? id.value() : "OcTree";
-  }
+  const std::string headerId = binary ? h.id : std::string(tree.value()->getTreeType());
   if (options.updateInnerOccupancy) tree.value()->updateInnerOccupancy();
-  return Map(std::move(tree.value()), path, headerId, options.updateInnerOccupancy);
+  Map map(std::move(tree.value()), path, headerId, options.updateInnerOccupancy);
+  if (options.keepTree) return map;
+  // An .ot without its tree: its leaves and statistics, then the tree is freed.
+  auto leaves = std::make_shared<const OccupiedLeaves>(collectOccupiedLeaves(map.tree()));
+  MapStats stats = map.stats();
+  stats.memoryBytes = leaves->memoryBytes();
+  stats.treeKept = false;
+  return Map(std::move(leaves), path, std::move(stats));
 }
 
 std::string staleInnerWarning(const Map& map) {
@@ -269,7 +290,8 @@ std::string describe(const Map& map) {
     << "occupied leaves: " << s.occupiedLeaves << "\n"
     << "free leaves:     " << s.freeLeaves << "\n"
     << "occupied volume: " << s.occupiedVolume << " m^3\n"
-    << "memory:          " << static_cast<double>(s.memoryBytes) / (1024.0 * 1024.0) << " MiB\n";
+    << "memory:          " << static_cast<double>(s.memoryBytes) / (1024.0 * 1024.0) << " MiB"
+    << (s.treeKept ? "" : " (occupied leaves only, no OcTree)") << "\n";
   if (s.innerRepaired) o << "inner nodes:     recomputed from their children (map_repair)\n";
   if (const std::string w = staleInnerWarning(map); !w.empty()) o << "warning: " << w << "\n";
   return o.str();

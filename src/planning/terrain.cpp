@@ -129,8 +129,8 @@ core::Result<std::unique_ptr<TerrainModel>> makeTerrain(const env::Map& map,
                                                         const config::BenchmarkConfig& config) {
   const config::Bounds& b = config.bounds;
   const double margin = 0.5 * std::hypot(config.robotBody.x, config.robotBody.y);
-  auto elevation = env::ElevationMap::build(map.tree(), b.minx - margin, b.miny - margin, b.maxx + margin,
-                                            b.maxy + margin);
+  auto elevation =
+      env::ElevationMap::build(map, b.minx - margin, b.miny - margin, b.maxx + margin, b.maxy + margin);
   const std::size_t columns = static_cast<std::size_t>(elevation.cellsX()) * elevation.cellsY();
   if (elevation.holes() == columns) {
     const core::Aabb& m = map.bounds();

@@ -3,7 +3,8 @@
 //
 // Index:
 //   ElevationMap          - a grid of ground heights aligned with the OctoMap's columns.
-//   ElevationMap::build() - scans the occupied leaves in an xy region of the tree.
+//   ElevationMap::build() - scans the occupied leaves over an xy region: of a tree, a leaf list or
+//                           a map (either).
 //   kNoGround             - the height of a column with no occupied cell (a hole or unknown).
 #include <cmath>
 #include <cstddef>
@@ -16,6 +17,9 @@ class OcTree;
 }
 
 namespace voxbench::env {
+
+class Map;
+struct OccupiedLeaves;
 
 /// Height of a column without ground (NaN).
 inline constexpr float kNoGround = std::numeric_limits<float>::quiet_NaN();
@@ -30,6 +34,11 @@ class ElevationMap {
   /// Reads every occupied leaf in the region (pruned leaves cover all their columns).
   [[nodiscard]] static ElevationMap build(const octomap::OcTree& tree, double minx, double miny, double maxx,
                                           double maxy);
+  /// The same from the occupied leaves alone (every one, as the tree's own leaves): the same map.
+  [[nodiscard]] static ElevationMap build(const OccupiedLeaves& leaves, double minx, double miny, double maxx,
+                                          double maxy);
+  /// From the map's tree, or its leaves when it holds no tree.
+  [[nodiscard]] static ElevationMap build(const Map& map, double minx, double miny, double maxx, double maxy);
 
   [[nodiscard]] double resolution() const noexcept { return resolution_; }
   [[nodiscard]] int cellsX() const noexcept { return nx_; }
@@ -61,6 +70,10 @@ class ElevationMap {
   [[nodiscard]] std::size_t memoryBytes() const noexcept { return heights_.size() * sizeof(float); }
 
  private:
+  static ElevationMap grid(double resolution, double minx, double miny, double maxx, double maxy);
+  void stamp(const int key[3], int size) noexcept;  // an occupied leaf: its lowest key, cells per side
+  void finish() noexcept;
+
   double resolution_ = 0.0;
   int i0_ = 0, j0_ = 0;  // cell index of column 0 (cell i spans [i res, (i + 1) res))
   int nx_ = 0, ny_ = 0;

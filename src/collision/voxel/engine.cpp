@@ -7,8 +7,6 @@
 #include <random>
 #include <vector>
 
-#include <octomap/OcTree.h>
-
 #include "box_query.hpp"
 #include "box_sweep.hpp"
 #include "tree_walk.hpp"
@@ -59,8 +57,8 @@ VoxelEngine::VoxelEngine(const env::Map& map, const core::BoxSize& box, const Vo
     : box_(box) {
   const auto start = std::chrono::steady_clock::now();
   const double diagonal = std::sqrt(box.x * box.x + box.y * box.y + box.z * box.z);
-  tree_ =
-      VoxelTree::build(map.tree(), static_cast<int>(std::min(diagonal / map.tree().getResolution(), 256.0)));
+  tree_ = VoxelTree::build(*env::occupiedLeaves(map),
+                           static_cast<int>(std::min(diagonal / map.resolution(), 256.0)));
   radius_ = 0.5 * diagonal;
   slack_ = 1e-6 * tree_.resolution() + 1e-9;
   invRes_ = 1.0 / tree_.resolution();

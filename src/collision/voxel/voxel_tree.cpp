@@ -1,7 +1,5 @@
 #include "voxel_tree.hpp"
 
-#include <octomap/OcTree.h>
-
 #include <algorithm>
 #include <bit>
 #include <climits>
@@ -16,24 +14,9 @@ struct Leaf {
   int size;                // cells per side
 };
 
-// FCL's OcTreeShapeIntersectRecurse without cost sources: descends occupied inner nodes only and
-// reports the occupied leaves it reaches.
-void collectLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, std::array<int, 3> key,
-                   int size, double occupiedLogOdds, std::vector<Leaf>& out) {
-  const double logOdds = node->getLogOdds();
-  if (!tree.nodeHasChildren(node)) {
-    if (logOdds >= occupiedLogOdds) out.push_back({key, size});
-    return;
-  }
-  if (logOdds <= 0.0) return;             // free inner node: FCL stops
-  if (logOdds < occupiedLogOdds) return;  // uncertain inner node: FCL stops (no cost query)
-  const int half = size / 2;
-  for (unsigned i = 0; i < 8; ++i) {
-    if (!tree.nodeChildExists(node, i)) continue;
-    const std::array<int, 3> child{key[0] + ((i & 1) ? half : 0), key[1] + ((i & 2) ? half : 0),
-                                   key[2] + ((i & 4) ? half : 0)};
-    collectLeaves(tree, tree.getNodeChild(node, i), child, half, occupiedLogOdds, out);
-  }
+// A leaf FCL's traversal reaches (env::collectOccupiedLeaves() and the .bt stream mark them).
+Leaf leafOf(const env::OccupiedLeaf& l) noexcept {
+  return {{l.key[0], l.key[1], l.key[2]}, l.size()};
 }
 
 // FCL's computeChildBV: the faces of every cell along one axis, bit-identical.
@@ -72,10 +55,12 @@ std::uint64_t packCell(int i, int j, int k) noexcept {
 // build()'s phases, in the order it runs them, and what they pass on to each other.
 class VoxelTree::Builder {
  public:
-  Builder(VoxelTree& t, std::vector<Leaf> leaves) : t_(t), leaves_(std::move(leaves)) {
+  Builder(VoxelTree& t, const std::vector<env::OccupiedLeaf>& leaves) : t_(t), leaves_(leaves) {
     lo_ = {INT_MAX, INT_MAX, INT_MAX};
     hi_ = {INT_MIN, INT_MIN, INT_MIN};
-    for (const Leaf& l : leaves_) {
+    for (const env::OccupiedLeaf& o : leaves_) {
+      if (!o.fclVisible) continue;
+      const Leaf l = leafOf(o);
       for (int a = 0; a < 3; ++a) {
         lo_[a] = std::min(lo_[a], l.key[a]);
         hi_[a] = std::max(hi_[a], l.key[a] + l.size - 1);
@@ -115,7 +100,9 @@ class VoxelTree::Builder {
 
   // Level 0 words and full nodes, keyed by node coordinates, from the leaves.
   void stampLeaves() {
-    for (const Leaf& l : leaves_) {
+    for (const env::OccupiedLeaf& o : leaves_) {
+      if (!o.fclVisible) continue;
+      const Leaf l = leafOf(o);
       const int c[3] = {l.key[0] - t_.keyOrigin_[0], l.key[1] - t_.keyOrigin_[1],
                         l.key[2] - t_.keyOrigin_[2]};
       t_.occupiedCells_ += static_cast<std::size_t>(l.size) * static_cast<std::size_t>(l.size) *
@@ -376,24 +363,22 @@ class VoxelTree::Builder {
   }
 
   VoxelTree& t_;
-  std::vector<Leaf> leaves_;
+  const std::vector<env::OccupiedLeaf>& leaves_;
   std::array<int, 3> lo_{}, hi_{};                                  // the leaves' key bounds
   std::unordered_map<std::uint64_t, std::uint64_t> words_;          // level 0 words by block key
   std::array<std::vector<std::uint64_t>, kMaxLevels + 1> full_;     // full_[L]: full nodes of level L >= 1
   std::array<std::vector<std::uint64_t>, kMaxLevels + 1> ordered_;  // every level's keys, top-down order
 };
 
-VoxelTree VoxelTree::build(const octomap::OcTree& tree, int minTopSide) {
+VoxelTree VoxelTree::build(const env::OccupiedLeaves& leaves, int minTopSide) {
   VoxelTree t;
-  t.resolution_ = tree.getResolution();
-  const int keys = 1 << static_cast<int>(tree.getTreeDepth());
-  std::vector<Leaf> leaves;
-  if (tree.getRoot() != nullptr) {
-    collectLeaves(tree, tree.getRoot(), {0, 0, 0}, keys, static_cast<double>(tree.getOccupancyThresLog()),
-                  leaves);
+  t.resolution_ = leaves.resolution;
+  constexpr int keys = 1 << env::kTreeDepth;
+  if (std::none_of(leaves.leaves.begin(), leaves.leaves.end(),
+                   [](const env::OccupiedLeaf& l) { return l.fclVisible; })) {
+    return t;
   }
-  if (leaves.empty()) return t;
-  Builder b(t, std::move(leaves));
+  Builder b(t, leaves.leaves);
   b.chooseTop(minTopSide);
   b.computeBoundaries(keys);
   b.stampLeaves();

@@ -11,10 +11,7 @@
 #include <vector>
 
 #include "voxbench/core/huge_pages.hpp"
-
-namespace octomap {
-class OcTree;
-}
+#include "voxbench/env/leaves.hpp"
 
 namespace voxbench::collision {
 
@@ -47,10 +44,14 @@ class VoxelTree {
 
   VoxelTree() = default;
 
-  /// The occupied cells of `tree` as FCL sees them. The top level is the lowest whose nodes are at
-  /// least `minTopSide` cells wide (queries then start from few root nodes), raised while the root
-  /// table would exceed 2^21 entries.
-  [[nodiscard]] static VoxelTree build(const octomap::OcTree& tree, int minTopSide = 1);
+  /// The occupied cells of `leaves` as FCL sees them (the fclVisible ones). The top level is the
+  /// lowest whose nodes are at least `minTopSide` cells wide (queries then start from few root
+  /// nodes), raised while the root table would exceed 2^21 entries.
+  [[nodiscard]] static VoxelTree build(const env::OccupiedLeaves& leaves, int minTopSide = 1);
+  /// The same from a tree's leaves (env::collectOccupiedLeaves()).
+  [[nodiscard]] static VoxelTree build(const octomap::OcTree& tree, int minTopSide = 1) {
+    return build(env::collectOccupiedLeaves(tree), minTopSide);
+  }
 
   [[nodiscard]] bool empty() const noexcept { return occupiedCells_ == 0; }
   [[nodiscard]] double resolution() const noexcept { return resolution_; }
