@@ -35,7 +35,7 @@ goal_tolerance: 0.5
 min_euclidean_dist_start_to_goal: 500.0
 motion_check_resolution: 0.2
 max_memory: 2048
-collision_checker: fcl            # the voxel checker's structures take 0.5 GiB more here (see README)
+collision_checker: voxel          # built from the .bt's leaves, no OcTree held (docs/benchmarks.md)
 isolation: process
 ground_model: terrain
 terrain: {clearance: 0.2, max_slope: 20, max_step: 0.3, ground_band: 0.5}

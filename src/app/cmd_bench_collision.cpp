@@ -325,6 +325,9 @@ void addBenchCollisionCommand(CLI::App& app, int& exitCode) {
                 size.x, size.y, size.z, s.resolution, s.occupiedLeaves, mib(s.memoryBytes));
     std::printf("box:              %.3f x %.3f x %.3f m\n", box->x, box->y, box->z);
 
+    if (auto fits = collision::checkVoxelBuild(*map, box.value()); !fits) {
+      return (void)std::fprintf(stderr, "error: %s\n", fits.error().describe().c_str());
+    }
     auto built = std::make_unique<collision::VoxelChecker>(*map, box.value());
     if (opt->baselineCode && built->strategy().code == collision::Code::kX86V3) {  // the same, other code
       collision::VoxelStrategy st = built->strategy();

@@ -20,7 +20,10 @@ core::Result<std::unique_ptr<CollisionChecker>> makeChecker(std::string_view kin
     }
     return std::unique_ptr<CollisionChecker>(std::make_unique<FclChecker>(map, box));
   }
-  if (kind == "voxel") return std::unique_ptr<CollisionChecker>(std::make_unique<VoxelChecker>(map, box));
+  if (kind == "voxel") {
+    if (auto fits = checkVoxelBuild(map, box); !fits) return fits.error();
+    return std::unique_ptr<CollisionChecker>(std::make_unique<VoxelChecker>(map, box));
+  }
   return core::Error{"unknown collision checker '" + std::string(kind) + "' (valid: " + checkerNames() + ")"};
 }
 

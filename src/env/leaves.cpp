@@ -236,8 +236,9 @@ core::Result<LeafStream> streamBinaryLeaves(const fs::path& path, std::size_t ma
   }
   if (maxLeafBytes != 0 && h.nodes * sizeof(OccupiedLeaf) > maxLeafBytes) {
     return Error{name + ": its " + std::to_string(h.nodes) + " nodes would take up to " +
-                 std::to_string((h.nodes * sizeof(OccupiedLeaf)) >> 20) + " MiB as occupied leaves, more than the " +
-                 std::to_string(maxLeafBytes >> 20) + " MiB allowed"};
+                 std::to_string((h.nodes * sizeof(OccupiedLeaf)) >> 20) +
+                 " MiB as occupied leaves, more than the " + std::to_string(maxLeafBytes >> 20) +
+                 " MiB allowed"};
   }
   // The records of `size` nodes take at most 2 bytes each: read no more.
   std::ifstream in(path, std::ios::binary);

@@ -87,7 +87,7 @@ TEST(StreamedBuild, TheBundledMapsGiveTheSameCheckerWithoutTheirTree) {
 TEST(StreamedBuild, ASyntheticMapWithPrunedAndScatteredLeavesGivesTheSameChecker) {
   testing::TempDir dir;
   octomap::OcTree tree(0.1);
-  testing::fillBox(tree, 0, 0, 0, 1.6, 1.6, 0.8);  // pruned into coarse leaves
+  testing::fillBox(tree, 0, 0, 0, 1.6, 1.6, 0.8);   // pruned into coarse leaves
   testing::fillBox(tree, -2, -1, 0, -1.9, 1, 1.5);  // a thin wall
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
@@ -107,6 +107,26 @@ TEST(StreamedBuild, TheFclCheckerOnAMapWithoutItsTreeIsAClearError) {
             std::string::npos)
       << fcl.error().message;
   EXPECT_TRUE(makeChecker("voxel", leaves, {1, 1, 1}).ok());
+}
+
+TEST(VoxelBuildBounds, ABoxOfTooManyCellsOrABuildBeyondTheMemoryLimitIsRefusedBeforeBuilding) {
+  const env::Map map = load(kMaps / "forest_gen_forest0.bt", false);  // 0.1 m cells
+  EXPECT_TRUE(checkVoxelBuild(map, {1.5, 1.5, 0.5}).ok());
+  const auto wide = checkVoxelBuild(map, {150, 150, 1});
+  ASSERT_FALSE(wide.ok());
+  EXPECT_NE(wide.error().message.find("spans 2121.34 cells of 0.1 m across its diagonal, more than 2048"),
+            std::string::npos)
+      << wide.error().message;
+  auto viaFactory = makeChecker("voxel", map, {150, 150, 1});
+  ASSERT_FALSE(viaFactory.ok());
+  EXPECT_NE(viaFactory.error().message.find("more than 2048"), std::string::npos);
+
+  const auto memory = checkVoxelBuild(map, {1, 1, 1}, std::size_t{32} << 20);
+  ASSERT_FALSE(memory.ok());
+  EXPECT_NE(memory.error().message.find("the voxel checker for its 79378 occupied leaves needs about 65 MiB, "
+                                        "more than the 32 MiB allowed"),
+            std::string::npos)
+      << memory.error().message;
 }
 
 }  // namespace

@@ -24,11 +24,12 @@ const fs::path kMaps = fs::path(VOXBENCH_ASSETS_DIR) / "maps";
 // region, and scattered cells, with inner nodes left as the updates made them.
 octomap::OcTree mixedTree() {
   octomap::OcTree tree(0.25);
-  testing::fillBox(tree, 0, 0, 0, 1, 1, 1);        // 4^3 cells: prunes to one leaf
+  testing::fillBox(tree, 0, 0, 0, 1, 1, 1);            // 4^3 cells: prunes to one leaf
   testing::fillBox(tree, -2, -2, 0, -1.5, -1.5, 0.5);  // 2^3 cells
   const double r = tree.getResolution();
   for (double x = -3 + r / 2; x < 3; x += r)
-    for (double y = 2 + r / 2; y < 3; y += r) tree.updateNode(octomap::point3d(float(x), float(y), 0.1f), false);
+    for (double y = 2 + r / 2; y < 3; y += r)
+      tree.updateNode(octomap::point3d(float(x), float(y), 0.1f), false);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-6.0, 6.0);
   for (int n = 0; n < 400; ++n) {
@@ -184,8 +185,9 @@ TEST(LoadBounds, AHeaderLineWithoutEndIsRefusedAfterFourKilobytes) {
 TEST(LoadBounds, AHeaderThatPromisesMoreNodesThanTheFileCanHoldIsRefused) {
   testing::TempDir dir;
   const fs::path path = dir / "liar.bt";
-  std::ofstream(path, std::ios::binary) << "# Octomap OcTree binary file\nid OcTree\nsize 4000000000\nres 0.1\ndata\n"
-                                        << std::string(10, '\xff');
+  std::ofstream(path, std::ios::binary)
+      << "# Octomap OcTree binary file\nid OcTree\nsize 4000000000\nres 0.1\ndata\n"
+      << std::string(10, '\xff');
   for (const bool keepTree : {true, false}) {
     env::LoadOptions o;
     o.keepTree = keepTree;
@@ -219,7 +221,8 @@ TEST(LoadBounds, AMapBeyondTheMemoryLimitIsRefusedWithTheEstimateBeforeBuilding)
   auto map = env::loadMap(path, o);
   ASSERT_FALSE(map.ok());
   EXPECT_EQ(map.error().message,
-            path.string() + ": loading its 223453 nodes needs about 11 MiB (an OcTree), more than the 4 MiB allowed");
+            path.string() +
+                ": loading its 223453 nodes needs about 11 MiB (an OcTree), more than the 4 MiB allowed");
   o.keepTree = false;  // the leaves alone fit
   auto leaves = env::loadMap(path, o);
   ASSERT_TRUE(leaves.ok()) << leaves.error().describe();

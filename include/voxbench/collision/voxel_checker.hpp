@@ -133,4 +133,21 @@ class VoxelChecker final : public CollisionChecker {
   core::BoxSize box_;
 };
 
+/// The largest box diagonal, in cells of the map, that the voxel checker builds for: its hit maps'
+/// stamps grow with the box in cells (a 99 m box took 3 s at 0.1 m, 34 s at 0.05 m).
+inline constexpr double kMaxVoxelBoxCells = 2048.0;
+/// The voxel checker's build memory: its fixed tables, and bytes per occupied leaf (the 1000 x
+/// 1000 m world at 0.2 m took 11 B per leaf beyond the leaves).
+inline constexpr std::size_t kVoxelFixedBytes = std::size_t{64} << 20;
+inline constexpr double kVoxelBytesPerLeaf = 16.0;
+
+/// The voxel checker's estimated build memory for `map` (bytes).
+[[nodiscard]] std::size_t estimateVoxelBytes(const env::Map& map) noexcept;
+
+/// Refuses, before building, a voxel checker whose box spans more than kMaxVoxelBoxCells cells of
+/// `map`, or whose estimated memory exceeds `limitBytes` (0: the memory available now); the error
+/// gives the figure and the limit.
+[[nodiscard]] core::Status checkVoxelBuild(const env::Map& map, const core::BoxSize& box,
+                                           std::size_t limitBytes = 0);
+
 }  // namespace voxbench::collision

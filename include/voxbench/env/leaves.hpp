@@ -57,9 +57,9 @@ struct OccupiedLeaves {
 
 /// An OctoMap file's header.
 struct MapHeader {
-  std::string id;              // `id` (the deprecated "1" read as "OcTree")
-  std::size_t nodes = 0;       // `size`
-  double resolution = 0.0;     // `res`, m
+  std::string id;                // `id` (the deprecated "1" read as "OcTree")
+  std::size_t nodes = 0;         // `size`
+  double resolution = 0.0;       // `res`, m
   std::uint64_t dataOffset = 0;  // where the data begins
   std::uint64_t fileBytes = 0;
 };
@@ -73,13 +73,13 @@ struct MapHeader {
 /// What streamBinaryLeaves() read.
 struct LeafStream {
   OccupiedLeaves occupied;
-  std::size_t nodes = 0;            // every node, as OcTree::size() counts them
-  std::size_t leaves = 0;           // every leaf, free ones included
-  std::size_t occupiedLeaves = 0;   // == occupied.leaves.size()
-  double occupiedVolume = 0.0;      // m^3, summed in the leaf iterator's order
-  core::Aabb bounds{};              // every leaf's cube, as octomap's leaf iterator gives it
-  std::string headerId;             // the header's `id`
-  std::size_t declaredNodes = 0;    // the header's `size`
+  std::size_t nodes = 0;           // every node, as OcTree::size() counts them
+  std::size_t leaves = 0;          // every leaf, free ones included
+  std::size_t occupiedLeaves = 0;  // == occupied.leaves.size()
+  double occupiedVolume = 0.0;     // m^3, summed in the leaf iterator's order
+  core::Aabb bounds{};             // every leaf's cube, as octomap's leaf iterator gives it
+  std::string headerId;            // the header's `id`
+  std::size_t declaredNodes = 0;   // the header's `size`
 };
 
 /// The occupied leaves of the .bt file at `path`, decoded as OcTree::readBinary() decodes them
