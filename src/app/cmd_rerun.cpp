@@ -87,7 +87,10 @@ int rerun(const RerunArgs& a) {
     return kExitFailure;
   }
   if (!a.map.empty()) cfg->octomapFile = a.map;
-  auto map = env::loadMap(cfg->octomapFile, {cfg->repairInnerNodes});
+  env::LoadOptions load;
+  load.updateInnerOccupancy = cfg->repairInnerNodes;
+  load.keepTree = cfg->collisionChecker != "voxel";  // the voxel checker reads the occupied leaves alone
+  auto map = env::loadMap(cfg->octomapFile, load);
   if (!map) {
     printError(map.error().describe());
     return kExitFailure;

@@ -58,6 +58,31 @@ TEST(BenchReport, WritesTheCollisionTableFromTheRealCommandWithItsCommandAndMach
   EXPECT_EQ(doc.find("## Rendering"), std::string::npos) << "--only collision runs nothing else";
 }
 
+// The world section on a small generated world (--quick), updated alone into an older document:
+// every phase's wall time and peak RSS, the other sections and the trailer kept.
+TEST(BenchReport, UpdateReplacesOnlyTheWorldSectionWithEachPhasesWallTimeAndPeakRss) {
+  testing::TempDir dir;
+  const fs::path out = dir / "benchmarks.md";
+  std::ofstream(out)
+      << "# Benchmarks\n\nthe old header\n\n## Collision checking: FCL and the voxel checker\n\n"
+         "the old collision table\n\n## A 1 x 1 m world\n\nthe stale world table\n\n"
+         "The script took 9.9 min; load average at the end: 1 1 1.\n";
+  const Outcome o = report("--binary " + std::string(VOXBENCH_BINARY) +
+                           " --quick --only world --update --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string doc = slurp(out);
+  for (const char* expected :
+       {"the old header", "the old collision table", "## A 200 x 100 m world",
+        "This section alone was updated by", "| phase | command | wall | peak RSS |",
+        "| world generation | `voxbench world --seed 1 --size 200x100", "| load + voxel checker |",
+        "| load + FCL checker |", "| run (problem, ground truth, run) |", "Highest peak: **",
+        "The script took 9.9 min"}) {
+    EXPECT_NE(doc.find(expected), std::string::npos) << "no '" << expected << "' in\n" << doc;
+  }
+  EXPECT_EQ(doc.find("the stale world table"), std::string::npos) << doc;
+  EXPECT_LT(doc.find("the old collision table"), doc.find("## A 200 x 100 m world"));
+}
+
 TEST(BenchReport, AMissingFigureFailsAndLeavesTheOldDocumentAsItWas) {
   testing::TempDir dir;
   const fs::path fake = dir / "voxbench";

@@ -23,6 +23,6 @@ endfunction()
 voxbench_fuzz(fuzz_config fuzz_config.cpp ${root}/src/config/config.cpp ${root}/src/config/yaml_reader.cpp
               ${root}/src/config/planner_names.cpp)
 target_link_libraries(fuzz_config PRIVATE yaml-cpp)
-voxbench_fuzz(fuzz_map fuzz_map.cpp ${root}/src/env/map.cpp)
+voxbench_fuzz(fuzz_map fuzz_map.cpp ${root}/src/env/map.cpp ${root}/src/env/leaves.cpp)
 target_link_libraries(fuzz_map PRIVATE ${OCTOMAP_LIBRARIES})
 voxbench_fuzz(fuzz_pose fuzz_pose.cpp ${root}/src/collision/tools/pose_file.cpp)
