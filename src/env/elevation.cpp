@@ -80,9 +80,32 @@ ElevationMap ElevationMap::build(const OccupiedLeaves& leaves, double minx, doub
   return m;
 }
 
+namespace {
+
+// The region within the map's known cells (beyond them no column holds ground); false when none.
+bool clampToMap(const Map& map, double& minx, double& miny, double& maxx, double& maxy) noexcept {
+  const core::Aabb& b = map.bounds();
+  minx = std::max(minx, b.min.x);
+  miny = std::max(miny, b.min.y);
+  maxx = std::min(maxx, b.max.x);
+  maxy = std::min(maxy, b.max.y);
+  return minx <= maxx && miny <= maxy;
+}
+
+}  // namespace
+
 ElevationMap ElevationMap::build(const Map& map, double minx, double miny, double maxx, double maxy) {
+  if (!clampToMap(map, minx, miny, maxx, maxy)) return ElevationMap{};
   if (map.hasTree()) return build(map.tree(), minx, miny, maxx, maxy);
   return build(*map.heldLeaves(), minx, miny, maxx, maxy);
+}
+
+std::size_t ElevationMap::estimateBytes(const Map& map, double minx, double miny, double maxx, double maxy) {
+  if (!clampToMap(map, minx, miny, maxx, maxy)) return 0;
+  const double res = map.resolution();
+  const double cells = (std::floor(maxx / res) - std::floor(minx / res) + 1) *
+                       (std::floor(maxy / res) - std::floor(miny / res) + 1);
+  return static_cast<std::size_t>(cells * sizeof(float));
 }
 
 }  // namespace voxbench::env

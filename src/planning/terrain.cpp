@@ -129,6 +129,14 @@ core::Result<std::unique_ptr<TerrainModel>> makeTerrain(const env::Map& map,
                                                         const config::BenchmarkConfig& config) {
   const config::Bounds& b = config.bounds;
   const double margin = 0.5 * std::hypot(config.robotBody.x, config.robotBody.y);
+  const std::size_t bytes = env::ElevationMap::estimateBytes(map, b.minx - margin, b.miny - margin,
+                                                             b.maxx + margin, b.maxy + margin);
+  if (const std::size_t limit = env::availableMemoryBytes(); limit != 0 && bytes > limit) {
+    return core::Error{map.source().string() +
+                       ": ground_model: terrain: the elevation map under the bounds needs " +
+                       std::to_string(bytes >> 20) + " MiB, more than the " + std::to_string(limit >> 20) +
+                       " MiB available now"};
+  }
   auto elevation =
       env::ElevationMap::build(map, b.minx - margin, b.miny - margin, b.maxx + margin, b.maxy + margin);
   const std::size_t columns = static_cast<std::size_t>(elevation.cellsX()) * elevation.cellsY();

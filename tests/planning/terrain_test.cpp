@@ -150,6 +150,21 @@ TEST(Terrain, NoGroundUnderTheBoundsIsAnErrorThatSaysWhere) {
   EXPECT_NE(m.find("span x 10 .. 12"), std::string::npos) << m;
 }
 
+TEST(Terrain, BoundsFarLargerThanTheMapTakeOnlyTheMapsColumns) {
+  const env::Map map = groundMap(0.1, -2, 2, -2, 2, [](double, double) { return 0.0; });
+  // 2e7 columns a side at 0.1 m: 1.6e15 bytes for the whole region.
+  EXPECT_LT(env::ElevationMap::estimateBytes(map, -1e6, -1e6, 1e6, 1e6), std::size_t{1} << 20);
+  config::BenchmarkConfig cfg;
+  cfg.groundModel = config::GroundModel::Terrain;
+  cfg.terrain = settings(20, 0.2);
+  cfg.bounds = {-1e6, 1e6, -1e6, 1e6, 0, 2, -M_PI, M_PI};
+  cfg.robotBody = {1.0, 0.6, 0.4};
+  auto t = planning::makeTerrain(map, cfg);
+  ASSERT_TRUE(t.ok()) << t.error().describe();
+  EXPECT_EQ((*t)->place(0.0, 0.0, 0.0).verdict, planning::GroundVerdict::Ok);
+  EXPECT_EQ((*t)->place(50.0, 0.0, 0.0).verdict, planning::GroundVerdict::NoGround);
+}
+
 // A ridge across the whole width: ramps of 11 degrees up to a 0.8 m plateau and down again.
 double ridge(double x, double) {
   const double u = std::abs(x);

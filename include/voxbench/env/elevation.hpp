@@ -37,8 +37,12 @@ class ElevationMap {
   /// The same from the occupied leaves alone (every one, as the tree's own leaves): the same map.
   [[nodiscard]] static ElevationMap build(const OccupiedLeaves& leaves, double minx, double miny, double maxx,
                                           double maxy);
-  /// From the map's tree, or its leaves when it holds no tree.
+  /// From the map's tree, or its leaves when it holds no tree, over the region's part within the
+  /// map's known cells (outside them, as outside the grid, there is no ground).
   [[nodiscard]] static ElevationMap build(const Map& map, double minx, double miny, double maxx, double maxy);
+  /// The bytes build(map, ...) takes for the region, known before building.
+  [[nodiscard]] static std::size_t estimateBytes(const Map& map, double minx, double miny, double maxx,
+                                                 double maxy);
 
   [[nodiscard]] double resolution() const noexcept { return resolution_; }
   [[nodiscard]] int cellsX() const noexcept { return nx_; }
