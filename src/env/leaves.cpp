@@ -67,8 +67,13 @@ bool headerLine(std::istream& in, std::string& line, bool& tooLong) {
 // order.
 class Decoder {
  public:
-  Decoder(const std::vector<unsigned char>& data, double resolution, LeafStream& out)
-      : p_(data.data()), end_(data.data() + data.size()), scratch_(resolution), out_(out) {}
+  // `collect` false: the records are only walked (counts, no leaves, no bounds).
+  Decoder(const std::vector<unsigned char>& data, double resolution, LeafStream& out, bool collect)
+      : p_(data.data()),
+        end_(data.data() + data.size()),
+        scratch_(resolution),
+        out_(out),
+        collect_(collect) {}
 
   // Reads the record of the node at `key`, `depth`; false when the data ends early or nests too
   // deep. Sets `hasChildren`.
@@ -104,6 +109,7 @@ class Decoder {
   // log-odds), so FCL reaches every occupied leaf.
   void leaf(const std::uint16_t key[3], int depth, bool occupied) {
     ++out_.leaves;
+    if (!collect_) return;
     const double half = scratch_.getNodeSize(static_cast<unsigned>(depth)) / 2.0;
     double c[3];
     for (int a = 0; a < 3; ++a) {
@@ -137,6 +143,7 @@ class Decoder {
   const unsigned char* end_;
   octomap::OcTree scratch_;  // no nodes: its key-to-coordinate arithmetic only
   LeafStream& out_;
+  bool collect_ = true;
   core::Vec3 lo_{1e300, 1e300, 1e300}, hi_{-1e300, -1e300, -1e300};
   std::string error_;
 };
@@ -213,7 +220,9 @@ OccupiedLeaves collectOccupiedLeaves(const octomap::OcTree& tree) {
   return out;
 }
 
-core::Result<LeafStream> streamBinaryLeaves(const fs::path& path, std::size_t maxLeafBytes) {
+namespace {
+
+core::Result<LeafStream> decodeBinary(const fs::path& path, std::size_t maxLeafBytes, bool collect) {
   const std::string name = path.string();
   auto header = readMapHeader(path, true);
   if (!header) return header.error();
@@ -248,7 +257,7 @@ core::Result<LeafStream> streamBinaryLeaves(const fs::path& path, std::size_t ma
   in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
   data.resize(static_cast<std::size_t>(in.gcount()));
 
-  Decoder decoder(data, h.resolution, out);
+  Decoder decoder(data, h.resolution, out, collect);
   out.nodes = 1;  // the root
   const std::uint16_t root[3] = {0, 0, 0};
   bool hasChildren = false;
@@ -264,6 +273,18 @@ core::Result<LeafStream> streamBinaryLeaves(const fs::path& path, std::size_t ma
   }
   out.occupied.leaves.shrink_to_fit();
   return out;
+}
+
+}  // namespace
+
+core::Result<LeafStream> streamBinaryLeaves(const fs::path& path, std::size_t maxLeafBytes) {
+  return decodeBinary(path, maxLeafBytes, true);
+}
+
+core::Status checkBinaryData(const fs::path& path) {
+  auto walked = decodeBinary(path, 0, false);
+  if (!walked) return walked.error();
+  return {};
 }
 
 }  // namespace voxbench::env

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <bit>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -113,6 +114,7 @@ core::Result<std::shared_ptr<octomap::OcTree>> loadBinary(const fs::path& path, 
   if (id != "OcTree" && id != "ColorOcTree" && id != "OcTreeStamped") {
     return Error{name + ": unsupported tree type '" + id + "' (expected OcTree or ColorOcTree)"};
   }
+  if (auto st = checkBinaryData(path); !st) return st.error();
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{name + ": cannot open for reading"};
   auto tree = std::make_shared<octomap::OcTree>(0.1);
@@ -139,8 +141,52 @@ core::Result<std::shared_ptr<octomap::OcTree>> toOcTree(const octomap::AbstractO
   return out;
 }
 
+// octomap's .ot reader recurses once per level without a bound and reads on past the end of the
+// data: walk the records first (each the node's payload, then a byte of child bits), refusing
+// children below depth 16 and data that ends early.
+core::Status checkTextNodes(const fs::path& path, const MapHeader& h, const std::string& name) {
+  std::size_t payload = 0;
+  if (h.id == "OcTree") {
+    payload = 4;  // log-odds
+  } else if (h.id == "ColorOcTree") {
+    payload = 7;  // log-odds, rgb
+  } else if (h.id == "OcTreeStamped") {
+    payload = 8;  // log-odds, time stamp
+  } else {
+    return Error{name + ": unsupported tree type '" + h.id + "' (expected OcTree or ColorOcTree)"};
+  }
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(h.dataOffset));
+  std::vector<unsigned char> data(
+      static_cast<std::size_t>(h.fileBytes - std::min(h.fileBytes, h.dataOffset)));
+  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
+  data.resize(static_cast<std::size_t>(in.gcount()));
+  std::size_t at = 0;
+  std::vector<int> pending{1};  // per open level, the records still to read (the root)
+  while (!pending.empty()) {
+    if (pending.back() == 0) {
+      pending.pop_back();
+      continue;
+    }
+    --pending.back();
+    if (data.size() - at < payload + 1) {
+      return Error{name + ": truncated or corrupt OctoMap data (the data ends before the last node)"};
+    }
+    at += payload;
+    const int children = std::popcount(static_cast<unsigned>(data[at++]));
+    if (children == 0) continue;
+    if (pending.size() > static_cast<std::size_t>(kTreeDepth)) {
+      return Error{name + ": truncated or corrupt OctoMap data (a node below the tree's depth of 16)"};
+    }
+    pending.push_back(children);
+  }
+  return {};
+}
+
 core::Result<std::shared_ptr<octomap::OcTree>> loadText(const fs::path& path, const std::string& name,
-                                                        std::size_t declared) {
+                                                        const MapHeader& header) {
+  if (auto st = checkTextNodes(path, header, name); !st) return st.error();
+  const std::size_t declared = header.nodes;
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{name + ": cannot open for reading"};
   CaptureStderr capture;
@@ -250,7 +296,7 @@ core::Result<Map> loadMap(const fs::path& path, LoadOptions options) {
     return Map(std::make_shared<const OccupiedLeaves>(std::move(s.occupied)), path, std::move(stats));
   }
   core::Result<std::shared_ptr<octomap::OcTree>> tree =
-      binary ? loadBinary(path, name, h.id) : loadText(path, name, h.nodes);
+      binary ? loadBinary(path, name, h.id) : loadText(path, name, h);
   if (!tree) return tree.error();
   if (tree.value()->size() == 0) return Error{name + ": the OctoMap is empty (no nodes)"};
   const std::string headerId = binary ? h.id : std::string(tree.value()->getTreeType());

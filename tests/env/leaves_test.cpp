@@ -200,6 +200,33 @@ TEST(LoadBounds, AHeaderThatPromisesMoreNodesThanTheFileCanHoldIsRefused) {
   }
 }
 
+// octomap's .ot reader recurses per level without a bound and reads on past the data's end (a
+// stack overflow found by fuzz_map): the records are walked before it reads them.
+TEST(LoadBounds, AnOtFileNestedBelowDepthSixteenOrCutShortIsRefusedBeforeOctomapReadsIt) {
+  testing::TempDir dir;
+  const std::string header = "# Octomap OcTree file\nid OcTree\nsize 18\nres 0.1\ndata\n";
+  const std::string chain = std::string(4, '\0') + '\x01';  // log-odds 0, one child
+  std::ofstream(dir / "deep.ot", std::ios::binary) << header;
+  {
+    std::ofstream out(dir / "deep.ot", std::ios::binary | std::ios::app);
+    for (int d = 0; d < 17; ++d) out << chain;
+    out << std::string(4, '\0') << '\0';
+  }
+  auto deep = env::loadMap(dir / "deep.ot");
+  ASSERT_FALSE(deep.ok());
+  EXPECT_NE(
+      deep.error().message.find("deep.ot: truncated or corrupt OctoMap data (a node below the tree's depth"),
+      std::string::npos)
+      << deep.error().message;
+  std::ofstream(dir / "cut.ot", std::ios::binary) << header << chain << chain << std::string(3, '\0');
+  auto cut = env::loadMap(dir / "cut.ot");
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.error().message.find(
+                "cut.ot: truncated or corrupt OctoMap data (the data ends before the last node)"),
+            std::string::npos)
+      << cut.error().message;
+}
+
 TEST(LoadBounds, AResolutionOutsideTheKeySpacesRangeIsRefused) {
   testing::TempDir dir;
   for (const char* res : {"1e-30", "1e30", "0", "nan"}) {

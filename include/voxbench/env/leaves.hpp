@@ -8,6 +8,7 @@
 //   MapHeader, readMapHeader() - a .bt or .ot file's header, read with every line bounded.
 //   LeafStream              - what streamBinaryLeaves() read: the leaves and the tree's statistics.
 //   streamBinaryLeaves()    - the occupied leaves of a .bt file, read straight from its bytes.
+//   checkBinaryData()       - the same walk, keeping nothing (before octomap reads the file).
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -91,5 +92,10 @@ struct LeafStream {
 /// error gives the estimate.
 [[nodiscard]] core::Result<LeafStream> streamBinaryLeaves(const std::filesystem::path& path,
                                                           std::size_t maxLeafBytes = 0);
+
+/// The .bt file's records walked as streamBinaryLeaves() walks them, keeping nothing: the same
+/// errors. OcTree::readBinary() reads on past the end of the data with whatever its bytes held
+/// and nests without a bound, so the loader checks the data this way first.
+[[nodiscard]] core::Status checkBinaryData(const std::filesystem::path& path);
 
 }  // namespace voxbench::env
