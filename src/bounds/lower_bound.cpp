@@ -121,7 +121,8 @@ Relaxation prepareRelaxation(const env::Map& map, const config::BenchmarkConfig&
   const double reach = std::max(0.0, radius);
   const core::Aabb region{{xmin - reach, ymin - reach, planar ? zlo : zlo - reach},
                           {xmax + reach, ymax + reach, planar ? zhi : zhi + reach}};
-  const std::vector<Box> boxes = occupiedBoxes(map.tree(), region);
+  const std::vector<Box> boxes =
+      map.hasTree() ? occupiedBoxes(map.tree(), region) : occupiedBoxes(*map.heldLeaves(), region);
   if (planar) {
     blockCylinder(r->grid, boxes, radius, zlo, zhi, kMargin);
   } else if (!blockBallColumns(r->grid, boxes, radius, zlo, zhi, kMargin, options.maxIntervals)) {

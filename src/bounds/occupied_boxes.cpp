@@ -47,4 +47,26 @@ std::vector<Box> occupiedBoxes(const octomap::OcTree& tree, const core::Aabb& re
   return out;
 }
 
+std::vector<Box> occupiedBoxes(const env::OccupiedLeaves& leaves, const core::Aabb& region) {
+  std::vector<Box> out;
+  const octomap::OcTree scratch(leaves.resolution);  // no nodes: its key arithmetic only
+  for (const env::OccupiedLeaf& l : leaves.leaves) {
+    if (!l.fclVisible) continue;
+    // The walk above reaches the leaf when the cube of every node on its way intersects the region.
+    bool reached = true;
+    Box b;
+    for (unsigned depth = 0; depth <= l.depth && reached; ++depth) {
+      const double half = scratch.getNodeSize(depth) / 2;
+      const octomap::point3d c(static_cast<float>(scratch.keyToCoord(l.key[0], depth)),
+                               static_cast<float>(scratch.keyToCoord(l.key[1], depth)),
+                               static_cast<float>(scratch.keyToCoord(l.key[2], depth)));
+      b = {c.x() - half, c.y() - half, c.z() - half, c.x() + half, c.y() + half, c.z() + half};
+      reached = !(b.x1 < region.min.x || b.x0 > region.max.x || b.y1 < region.min.y || b.y0 > region.max.y ||
+                  b.z1 < region.min.z || b.z0 > region.max.z);
+    }
+    if (reached) out.push_back(b);
+  }
+  return out;
+}
+
 }  // namespace voxbench::bounds

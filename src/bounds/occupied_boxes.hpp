@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "voxbench/core/geometry.hpp"
+#include "voxbench/env/leaves.hpp"
 
 namespace octomap {
 class OcTree;
@@ -20,5 +21,8 @@ struct Box {
 /// Every occupied cube (leaf or pruned leaf) that FCL's traversal reaches and that intersects
 /// `region`. Reads the tree only.
 [[nodiscard]] std::vector<Box> occupiedBoxes(const octomap::OcTree& tree, const core::Aabb& region);
+/// The same from a map's occupied leaves (a map loaded without its tree): the same cubes, in the
+/// same order.
+[[nodiscard]] std::vector<Box> occupiedBoxes(const env::OccupiedLeaves& leaves, const core::Aabb& region);
 
 }  // namespace voxbench::bounds

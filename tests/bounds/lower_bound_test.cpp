@@ -356,5 +356,27 @@ TEST(Inflation, BlocksOnlyCellsWhereTheBoxAlwaysCollides) {
   EXPECT_GT(columnsTested, 0);
 }
 
+// A map loaded without its tree (the voxel checker's runs) gives the walk's cubes, in its order.
+TEST(OccupiedBoxes, FromTheLeavesAreTheTreeWalksOwn) {
+  const std::filesystem::path path =
+      std::filesystem::path(VOXBENCH_ASSETS_DIR) / "maps/forest_gen_forest0.bt";
+  auto tree = env::loadMap(path);
+  env::LoadOptions leavesOnly;
+  leavesOnly.keepTree = false;
+  auto leaves = env::loadMap(path, leavesOnly);
+  ASSERT_TRUE(tree.ok() && leaves.ok());
+  for (const core::Aabb region : {core::Aabb{{-1.03, -2.21, 0.4}, {2.57, 1.19, 1.33}}, tree->bounds()}) {
+    const auto a = bounds::occupiedBoxes(tree->tree(), region);
+    const auto b = bounds::occupiedBoxes(*leaves->heldLeaves(), region);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_GT(a.size(), 10u);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_TRUE(a[i].x0 == b[i].x0 && a[i].y0 == b[i].y0 && a[i].z0 == b[i].z0 && a[i].x1 == b[i].x1 &&
+                  a[i].y1 == b[i].y1 && a[i].z1 == b[i].z1)
+          << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace voxbench::bounds
