@@ -51,8 +51,34 @@ class FastMotionValidator::Motion {
     } else {
       const auto* compound = ctx_.space->as<ob::CompoundStateSpace>();
       rotSpace_ = compound->getSubspace(1).get();
+      if (type == SpaceType::SE2) {
+        // OMPL's SO2 interpolation between yaws at most pi apart is from + (to - from) * t, which
+        // lies between them up to one rounding; with both at least 1e-9 inside [-pi, pi) every
+        // interpolated yaw satisfies SO2's bounds (value < pi, value >= -pi).
+        const double a = s1->as<ob::SE2StateSpace::StateType>()->getYaw(),
+                     b = s2->as<ob::SE2StateSpace::StateType>()->getYaw();
+        constexpr double kInside = M_PI - 1e-9;
+        yawsInside_ = std::abs(a) <= kInside && std::abs(b) <= kInside && std::abs(b - a) <= M_PI;
+      }
     }
-    n_ = motionSteps(ctx_, s1, s2, v.resolution_, v.boxRadius_, &travel_);
+    planar_ = type != SpaceType::SE3;
+    if (curve_ && v.options_.curveOnce && v.curveLength_) {
+      // The curve once for both the step count and the states: the space's distance() is
+      // rho * (this curve's length), and its interpolation computes this same curve on its first call.
+      double len;
+      if (dubins_ != nullptr) {
+        dubinsPath_ = dubins_->dubins(s1, s2);
+        len = dubinsPath_.length();
+      } else {
+        reedsPath_ = reeds_->reedsShepp(s1, s2);
+        len = reedsPath_.length();
+      }
+      firstTime_ = false;
+      travel_ = v.turningRadius_ * len;
+      n_ = std::max(1u, static_cast<unsigned>(std::ceil(travel_ / v.resolution_)));
+    } else {
+      n_ = motionSteps(ctx_, s1, s2, v.resolution_, v.boxRadius_, &travel_);
+    }
   }
   ~Motion() {
     if (scratch_ != nullptr) si_.freeState(scratch_);
@@ -68,7 +94,7 @@ class FastMotionValidator::Motion {
   // Prepares the skip arithmetic: for curves, computes the curve (its length bounds the travel).
   void prepare() {
     if (curve_ && n_ > 1) {
-      at(1, scratch());  // the first interpolation computes and keeps the curve
+      if (firstTime_) at(1, scratch());  // the first interpolation computes and keeps the curve
       const double len = dubins_ != nullptr ? dubinsPath_.length() : reedsPath_.length();
       if (std::isfinite(len)) {
         travel_ = std::max(travel_, v_.turningRadius_ * len);
@@ -116,7 +142,7 @@ class FastMotionValidator::Motion {
     const core::Pose pose = poseOf(ctx_, state);
     if (v_.options_.clearance) {
       ++scope_.clearances;
-      const double q = ctx_.validity->checker().clearance(pose);
+      const double q = clearanceAt(pose);
       if (q > kMargin) {
         c = q;
         return true;
@@ -131,7 +157,29 @@ class FastMotionValidator::Motion {
   [[nodiscard]] double startClearance() {
     if (!v_.options_.clearance) return 0.0;
     ++scope_.clearances;
-    return ctx_.validity->checker().clearance(poseOf(ctx_, s1_));
+    return clearanceAt(poseOf(ctx_, s1_));
+  }
+
+  // The checker's clearance for this space: planar (an upright box at the same height, any yaw:
+  // the footprint's circle against the cells in the box's z band) or the bounding sphere's.
+  [[nodiscard]] double clearanceAt(const core::Pose& pose) const {
+    const collision::CollisionChecker& c = ctx_.validity->checker();
+    return planar_ ? c.planarClearance(pose) : c.clearance(pose);
+  }
+
+  // The state the reference interpolates at fraction (i - 1) / n for a first invalid state i, into
+  // `out` (the lastValid overload's answer).
+  void lastValidState(unsigned i, ob::State* out) {
+    if (curve_ && !firstTime_ && v_.options_.curveOnce) {
+      // OMPL's interpolate copies s1 at t = 0; elsewhere it steps along the same curve.
+      if (i == 1) {
+        si_.copyState(out, s1_);
+      } else {
+        at(i - 1, out);
+      }
+      return;
+    }
+    ctx_.space->interpolate(s1_, s2_, static_cast<double>(i - 1) / n_, out);
   }
 
   // Index steps within which the centre stays closer than c to a queried centre.
@@ -148,8 +196,14 @@ class FastMotionValidator::Motion {
   // The first state in [lo, hi] (0 < lo <= hi < n) that violates the bounds, or 0. The states lie
   // within `steps` index steps of `centre` (a state of this motion, or s1; read before any other).
   [[nodiscard]] unsigned firstOutOfBounds(unsigned lo, unsigned hi, const ob::State* centre, unsigned steps) {
-    const bool positions = positionsInside(centre, static_cast<double>(steps) * stepLength_ + kMargin);
-    if (positions && curve_) return 0;  // a curve's yaw is normalised by the space (enforceBounds)
+    // A straight motion's positions lie on the segment between its ends' (up to a rounding): inside
+    // the (convex) bounds where both ends are; else within the skip radius of the queried centre.
+    const bool positions = (!curve_ && endsInside()) ||
+                           positionsInside(centre, static_cast<double>(steps) * stepLength_ + kMargin);
+    // A curve's yaw is normalised by the space (enforceBounds); a straight SE2 motion's stays in its
+    // bounds where both yaws lie well inside them (the constructor).
+    if (positions && (curve_ || yawsInside_)) return 0;
+    if (curve_) return firstOutOnCurve(lo, hi);
     for (unsigned j = lo; j <= hi; ++j) {
       if (positions) {
         if (!rotationInBounds(j)) return j;
@@ -164,6 +218,31 @@ class FastMotionValidator::Motion {
   }
 
  private:
+  // firstOutOfBounds() on a curve, where the skip radius around the queried state leaves the
+  // bounds: the middle state of [lo, hi] is within max(mid - lo, hi - mid) steps of every state of
+  // the range, so a cube of that half side around it inside the bounds clears the whole range;
+  // otherwise each half, in order (the first state out is wanted), down to single states.
+  [[nodiscard]] unsigned firstOutOnCurve(unsigned lo, unsigned hi) {
+    if (boundsScratch_ == nullptr) boundsScratch_ = si_.allocState();
+    ob::State* s = boundsScratch_;
+    const unsigned mid = lo + (hi - lo) / 2;
+    at(mid, s);
+    if (positionsInside(s, static_cast<double>(std::max(mid - lo, hi - mid)) * stepLength_ + kMargin))
+      return 0;
+    const bool midIn = si_.satisfiesBounds(s);  // before the halves reuse the scratch state
+    if (mid > lo) {
+      if (const unsigned bad = firstOutOnCurve(lo, mid - 1); bad != 0) return bad;
+    }
+    if (!midIn) return mid;
+    return mid < hi ? firstOutOnCurve(mid + 1, hi) : 0;
+  }
+
+  // Both ends' positions lie inside the position bounds by the margin (asked once per motion).
+  [[nodiscard]] bool endsInside() {
+    if (endsInside_ < 0) endsInside_ = positionsInside(s1_, 0.0) && positionsInside(s2_, 0.0) ? 1 : 0;
+    return endsInside_ == 1;
+  }
+
   // The cube of half side `radius` around `centre`'s position lies inside the position bounds.
   [[nodiscard]] bool positionsInside(const ob::State* centre, double radius) const {
     double p[3];
@@ -209,6 +288,9 @@ class FastMotionValidator::Motion {
   double stepLength_ = 0.0;  // bound on the centre's travel per index step, m
   bool skipping_ = true;
   bool curve_ = false;
+  bool planar_ = false;
+  bool yawsInside_ = false;  // SE2: every interpolated yaw satisfies the bounds
+  int endsInside_ = -1;      // endsInside(), once known
   const ob::DubinsStateSpace* dubins_ = nullptr;
   const ob::ReedsSheppStateSpace* reeds_ = nullptr;
   bool firstTime_ = true;
@@ -231,6 +313,34 @@ FastMotionValidator::FastMotionValidator(const ob::SpaceInformationPtr& si, cons
       options_(options) {
   assert(ctx.validity != nullptr && ctx.terrain == nullptr &&
          "the fast validator asks BoxValidityChecker's checker");
+  // The checker builds its planar field for a height on the first query there: here, before any
+  // planner's clock runs (and, where the parent makes a context, before a trial's process forks).
+  if (options.clearance && ctx.type != SpaceType::SE3)
+    (void)ctx.validity->checker().planarClearance({0.0, 0.0, ctx.robotZ, 0.0, 0.0, 0.0});
+  // The step count may come from the curve the validator computes anyway when the space's distance()
+  // is turningRadius * that curve's length, bit for bit: an asymmetric Dubins space (a symmetric one
+  // takes the shorter of two curves) or Reeds-Shepp, built with this turning radius.
+  const bool dubins = ctx.type == SpaceType::Dubins, reeds = ctx.type == SpaceType::Reeds;
+  if ((dubins && !ctx.space->hasSymmetricDistance()) || reeds) {
+    ob::State* a = si_->allocState();
+    ob::State* b = si_->allocState();
+    bool same = true;
+    const double probes[][6] = {{0, 0, 0, 3, 1, 2}, {1, -2, 0.5, -4, 2, -2.5}, {0.2, 0.1, 3, 0.3, -0.1, -3}};
+    for (const auto& p : probes) {
+      auto* sa = a->as<ob::SE2StateSpace::StateType>();
+      auto* sb = b->as<ob::SE2StateSpace::StateType>();
+      sa->setXY(p[0], p[1]);
+      sa->setYaw(p[2]);
+      sb->setXY(p[3], p[4]);
+      sb->setYaw(p[5]);
+      const double len = dubins ? ctx.space->as<ob::DubinsStateSpace>()->dubins(a, b).length()
+                                : ctx.space->as<ob::ReedsSheppStateSpace>()->reedsShepp(a, b).length();
+      same = same && ctx.space->distance(a, b) == turningRadius * len;
+    }
+    si_->freeState(a);
+    si_->freeState(b);
+    curveLength_ = same;
+  }
 }
 
 bool FastMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
@@ -297,7 +407,7 @@ bool FastMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   // The reference's answer when state i (1..n) is the first invalid one.
   auto invalidAt = [&](unsigned i) {
     const double lastT = static_cast<double>(i - 1) / n;
-    if (lastValid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, lastT, lastValid.first);
+    if (lastValid.first != nullptr) m.lastValidState(i, lastValid.first);
     lastValid.second = lastT;
     return false;
   };
