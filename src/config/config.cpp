@@ -649,8 +649,8 @@ std::optional<SpaceType> parseSpaceName(std::string_view name) {
 }
 
 // The line (1-based) of a ',' that starts a token outside any [list] or {map}, or 0. yaml-cpp
-// 0.7 loops allocating memory on such text (found by tests/fuzz: ",", " ,", "- a\n,"), so it is
-// refused before yaml-cpp reads it.
+// 0.7 loops allocating memory on such text (found by tests/fuzz: ",", " ,", "- a\n,", and after
+// a node's tag or anchor: "!,", "&a ,"), so it is refused before yaml-cpp reads it.
 int strayComma(std::string_view text) {
   int line = 1, depth = 0;
   char quote = 0;
@@ -682,6 +682,10 @@ int strayComma(std::string_view text) {
       tokenStart = false;
     } else if (c == ',' && depth == 0 && tokenStart) {
       return line;
+    } else if ((c == '!' || c == '&') && tokenStart) {
+      // A tag or an anchor: the node's content, which starts a token, follows it.
+      while (i + 1 < text.size() && std::string_view(" \t\r\n,").find(text[i + 1]) == std::string_view::npos)
+        ++i;
     } else if (c == '-' || c == '?' || c == ':') {
       tokenStart = true;
     } else if (c != ' ' && c != '\t' && c != '\r') {

@@ -319,13 +319,15 @@ TEST(ConfigErrors, ValuesBeyondTheirSaneBoundsAreRefused) {
 // Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 loops allocating memory on a ',' that starts a
 // token outside a flow collection; the reader refuses it first, naming the line.
 TEST(ConfigErrors, AStrayCommaIsMalformedYamlNotAnEndlessLoop) {
-  for (const std::string text : {",# smal#l.", ",", " ,", "#c\n,", "- a\n,", "? ,", "- ,"}) {
+  for (const std::string text : {",# smal#l.", ",", " ,", "#c\n,", "- a\n,", "? ,", "- ,", "!,", "! ,",
+                                 "&a ,", "--- !,", "!!str ,", "!<a> ,", "&a !b ,", "- a\n!,"}) {
     const auto r = parse(text);
     ASSERT_FALSE(r.ok()) << text;
     EXPECT_NE(r.error().describe().find("malformed YAML"), std::string::npos) << r.error().describe();
   }
   EXPECT_TRUE(parse(minimal("state_spaces: [SE2, SE3]\nseed: 3 # a, b\n")).ok());
   EXPECT_TRUE(parse(minimal("results_output_file: \"a,b.db\"\n")).ok());
+  EXPECT_TRUE(parse(minimal("seed: !!int 3\nresults_output_file: &f wow!,a&b.db\n")).ok());
 }
 
 TEST(ConfigErrors, ANegativeTimeoutNamesFileLineKeyAndExpectation) {
