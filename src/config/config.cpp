@@ -6,11 +6,13 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include "voxbench/config/planner_names.hpp"
 #include "yaml_reader.hpp"
@@ -695,11 +697,32 @@ int strayComma(std::string_view text) {
   return 0;
 }
 
+// The line (1-based) and byte of the first control character that YAML does not allow in a
+// stream (C0 other than tab, line feed and carriage return, and DEL), or {0, 0}. yaml-cpp 0.7
+// skips a NUL and then loops on what follows it (found by tests/fuzz: "\0,").
+std::pair<int, unsigned char> controlCharacter(std::string_view text) {
+  int line = 1;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') ++line;
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) return {line, c};
+  }
+  return {0, 0};
+}
+
 core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::string& sourceName,
                                           const std::filesystem::path& baseDir, ParseOptions options) {
   Diagnostics diag(sourceName);
   BenchmarkConfig config;
   try {
+    if (const auto [line, c] = controlCharacter(yamlText); line > 0) {
+      YAML::Mark mark;
+      mark.line = line - 1;
+      char what[64];
+      std::snprintf(what, sizeof what, "control character 0x%02x (YAML allows none but tab and line ends)",
+                    c);
+      throw YAML::ParserException(mark, what);
+    }
     if (const int line = strayComma(yamlText); line > 0) {
       YAML::Mark mark;
       mark.line = line - 1;

@@ -316,6 +316,20 @@ TEST(ConfigErrors, ValuesBeyondTheirSaneBoundsAreRefused) {
   }
 }
 
+// Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 skips a NUL and loops on what follows; YAML
+// allows no control character but tab and line ends, so the reader refuses them, naming the line.
+TEST(ConfigErrors, AControlCharacterIsMalformedYamlNamingItsLine) {
+  for (const std::string& text :
+       {std::string("\0,\x02\0009#P:\0 ", 10), std::string("seed: 3\n\x01"), std::string("seed: 3\x7f\n")}) {
+    const auto r = parse(text);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().describe().find("control character"), std::string::npos) << r.error().describe();
+  }
+  const auto r = parse(std::string("seed: 3\n\x01"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().describe().find(":2:"), std::string::npos) << r.error().describe();
+}
+
 // Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 loops allocating memory on a ',' that starts a
 // token outside a flow collection; the reader refuses it first, naming the line.
 TEST(ConfigErrors, AStrayCommaIsMalformedYamlNotAnEndlessLoop) {
