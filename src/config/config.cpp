@@ -651,8 +651,9 @@ std::optional<SpaceType> parseSpaceName(std::string_view name) {
 }
 
 // The line (1-based) of a ',' that starts a token outside any [list] or {map}, or 0. yaml-cpp
-// 0.7 loops allocating memory on such text (found by tests/fuzz: ",", " ,", "- a\n,", and after
-// a node's tag or anchor: "!,", "&a ,"), so it is refused before yaml-cpp reads it.
+// 0.7 loops allocating memory on such text (found by tests/fuzz: ",", " ,", "- a\n,"; after a
+// node's tag or anchor: "!,", "&a ,"; after a quoted scalar or a flow collection: "\"\",",
+// "[a],"), so it is refused before yaml-cpp reads it.
 int strayComma(std::string_view text) {
   int line = 1, depth = 0;
   char quote = 0;
@@ -668,7 +669,10 @@ int strayComma(std::string_view text) {
     }
     if (comment) continue;
     if (quote != 0) {
-      if (c == quote && (quote == '\'' || i == 0 || text[i - 1] != '\\')) quote = 0;
+      if (c == quote && (quote == '\'' || i == 0 || text[i - 1] != '\\')) {
+        quote = 0;
+        tokenStart = depth == 0;  // a ',' right after a quoted scalar loops too ("\"\",")
+      }
       continue;
     }
     if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
@@ -681,7 +685,7 @@ int strayComma(std::string_view text) {
       tokenStart = false;
     } else if (c == ']' || c == '}') {
       depth = std::max(0, depth - 1);
-      tokenStart = false;
+      tokenStart = depth == 0;  // and after a flow collection ("[a],")
     } else if (c == ',' && depth == 0 && tokenStart) {
       return line;
     } else if ((c == '!' || c == '&') && tokenStart) {

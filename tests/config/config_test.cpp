@@ -333,8 +333,10 @@ TEST(ConfigErrors, AControlCharacterIsMalformedYamlNamingItsLine) {
 // Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 loops allocating memory on a ',' that starts a
 // token outside a flow collection; the reader refuses it first, naming the line.
 TEST(ConfigErrors, AStrayCommaIsMalformedYamlNotAnEndlessLoop) {
-  for (const std::string text : {",# smal#l.", ",", " ,", "#c\n,", "- a\n,", "? ,", "- ,", "!,", "! ,",
-                                 "&a ,", "--- !,", "!!str ,", "!<a> ,", "&a !b ,", "- a\n!,"}) {
+  for (const std::string text :
+       {",# smal#l.", ",",     " ,",   "#c\n,",    "- a\n,",  "? ,",      "- ,",
+        "!,",         "! ,",   "&a ,", "--- !,",   "!!str ,", "!<a> ,",   "&a !b ,",
+        "- a\n!,",    "\"\",", "'' ,", "\"\"&a ,", "[a],",    "{a: 1} ,", "a: [1],"}) {
     const auto r = parse(text);
     ASSERT_FALSE(r.ok()) << text;
     EXPECT_NE(r.error().describe().find("malformed YAML"), std::string::npos) << r.error().describe();
