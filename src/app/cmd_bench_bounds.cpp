@@ -9,6 +9,7 @@
 #include <random>
 
 #include "command.hpp"
+#include "planning_world.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bounds/lower_bound.hpp"
 #include "voxbench/collision/checker.hpp"
@@ -36,41 +37,30 @@ int benchBounds(const std::string& configPath, int problems, const std::string& 
     return kExitFailure;
   }
   if (!mapOverride.empty()) cfg->octomapFile = mapOverride;
-  auto map = env::loadMap(cfg->octomapFile, {cfg->repairInnerNodes});
-  if (!map) {
-    printError(map.error().describe());
+  auto world = loadPlanningWorld(cfg.value());
+  if (!world) {
+    printError(world.error().describe());
     return kExitFailure;
   }
-  auto checker = collision::makeChecker(cfg->collisionChecker, map.value(), cfg->robotBody);
-  if (!checker) {
-    printError(checker.error().describe());
-    return kExitFailure;
-  }
-  std::unique_ptr<planning::TerrainModel> terrain;
-  if (cfg->groundModel == config::GroundModel::Terrain) {
-    auto made = planning::makeTerrain(map.value(), cfg.value());
-    if (!made) {
-      printError(made.error().describe());
-      return kExitFailure;
-    }
-    terrain = std::move(made.value());
-  }
+  const env::Map& map = world.value()->map;
+  const collision::CollisionChecker& checker = *world.value()->checker;
+  const planning::TerrainModel* terrain = world.value()->terrain.get();
   bounds::LowerBoundOptions options;
-  options.motionSlack = (cfg->motionCheckResolution > 0 ? cfg->motionCheckResolution : map->resolution()) / 2;
+  options.motionSlack = (cfg->motionCheckResolution > 0 ? cfg->motionCheckResolution : map.resolution()) / 2;
   std::printf("lower bound on %s (%s), %d problems per space, cell %.3g m, motion slack %.3g m\n",
-              cfg->octomapFile.filename().c_str(), configPath.c_str(), problems, map->resolution() / 2,
+              cfg->octomapFile.filename().c_str(), configPath.c_str(), problems, map.resolution() / 2,
               options.motionSlack);
   std::printf("%-7s %8s %9s %9s %9s %9s %12s %12s  %s\n", "space", "problems", "fallback", "grid_s",
               "median_s", "max_s", "bound/free", "max_ratio", "method of the slowest");
   for (config::SpaceType space : cfg->stateSpaces) {
     std::mt19937_64 rng(bench::problemSeed(cfg.value(), space, 0));
-    const bounds::Relaxation relaxation = bounds::prepareRelaxation(map.value(), cfg.value(), space, options);
+    const bounds::Relaxation relaxation = bounds::prepareRelaxation(map, cfg.value(), space, options);
     std::vector<double> seconds, ratio;
     int fallbacks = 0;
     std::string slowest;
     double slowestSeconds = -1;
     for (int k = 0; k < problems; ++k) {
-      auto pair = bench::sampleCandidate(cfg.value(), *checker.value(), space, rng, terrain.get());
+      auto pair = bench::sampleCandidate(cfg.value(), checker, space, rng, terrain);
       if (!pair) {
         printError(std::string(config::spaceName(space)) + ": " + pair.error().message);
         return kExitFailure;

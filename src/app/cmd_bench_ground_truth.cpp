@@ -18,6 +18,7 @@
 #include <ompl/util/Console.h>
 
 #include "command.hpp"
+#include "planning_world.hpp"
 #include "voxbench/bench/ground_truth.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/store.hpp"
@@ -110,25 +111,14 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
     printError(problems.error().describe());
     return kExitFailure;
   }
-  auto map = env::loadMap(cfg->octomapFile, {cfg->repairInnerNodes});
-  if (!map) {
-    printError(map.error().describe());
+  auto world = loadPlanningWorld(cfg.value());
+  if (!world) {
+    printError(world.error().describe());
     return kExitFailure;
   }
-  auto checker = collision::makeChecker(cfg->collisionChecker, map.value(), cfg->robotBody);
-  if (!checker) {
-    printError(checker.error().describe());
-    return kExitFailure;
-  }
-  std::unique_ptr<planning::TerrainModel> terrain;
-  if (cfg->groundModel == config::GroundModel::Terrain) {
-    auto made = planning::makeTerrain(map.value(), cfg.value());
-    if (!made) {
-      printError(made.error().describe());
-      return kExitFailure;
-    }
-    terrain = std::move(made.value());
-  }
+  const env::Map& map = world.value()->map;
+  const collision::CollisionChecker& checker = *world.value()->checker;
+  const planning::TerrainModel* terrain = world.value()->terrain.get();
 
   std::FILE* csv = csvPath.empty() ? nullptr : std::fopen(csvPath.c_str(), "w");
   if (!csvPath.empty() && !csv) {
@@ -150,9 +140,9 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
     for (const Method& m : methods) {
       bench::TrialSpec spec;
       spec.config = &cfg.value();
-      spec.checker = checker.value().get();
-      spec.mapResolution = map->resolution();
-      spec.terrain = terrain.get();
+      spec.checker = &checker;
+      spec.mapResolution = map.resolution();
+      spec.terrain = terrain;
       spec.space = *space;
       spec.planner = m.gt.planner;
       spec.timeLimit = m.gt.time;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "command.hpp"
+#include "planning_world.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bench/store.hpp"
 #include "voxbench/collision/checker.hpp"
@@ -88,32 +89,20 @@ int rerun(const RerunArgs& a) {
   }
   if (!a.map.empty()) cfg->octomapFile = a.map;
   env::LoadOptions load;
-  load.updateInnerOccupancy = cfg->repairInnerNodes;
   load.keepTree = cfg->collisionChecker != "voxel";  // the voxel checker reads the occupied leaves alone
-  auto map = env::loadMap(cfg->octomapFile, load);
-  if (!map) {
-    printError(map.error().describe());
+  auto world = loadPlanningWorld(cfg.value(), load);
+  if (!world) {
+    printError(world.error().describe());
     return kExitFailure;
   }
-  auto checker = collision::makeChecker(cfg->collisionChecker, map.value(), cfg->robotBody);
-  if (!checker) {
-    printError(checker.error().describe());
-    return kExitFailure;
-  }
-  std::unique_ptr<planning::TerrainModel> terrain;
-  if (cfg->groundModel == config::GroundModel::Terrain) {
-    auto made = planning::makeTerrain(map.value(), cfg.value());
-    if (!made) {
-      printError(made.error().describe());
-      return kExitFailure;
-    }
-    terrain = std::move(made.value());
-  }
+  const env::Map& map = world.value()->map;
+  const collision::CollisionChecker& checker = *world.value()->checker;
+  const planning::TerrainModel* terrain = world.value()->terrain.get();
   bench::TrialSpec spec;
   spec.config = &cfg.value();
-  spec.checker = checker.value().get();
-  spec.mapResolution = map->resolution();
-  spec.terrain = terrain.get();
+  spec.checker = &checker;
+  spec.mapResolution = map.resolution();
+  spec.terrain = terrain;
   spec.space = *space;
   spec.planner = *planner;
   spec.timeLimit = cfg->plannerTimeout;
