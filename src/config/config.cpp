@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "voxbench/config/planner_names.hpp"
+#include "voxbench/core/bounded.hpp"
 #include "yaml_reader.hpp"
 
 namespace voxbench::config {
@@ -714,6 +715,26 @@ std::pair<int, unsigned char> controlCharacter(std::string_view text) {
   return {0, 0};
 }
 
+namespace {
+
+std::string_view unfinishedParse(core::BoundedEnd end) {
+  switch (end) {
+    case core::BoundedEnd::TimedOut:
+      return "the YAML reader (yaml-cpp 0.7) did not finish within 3 s: it loops on some malformed "
+             "text, such as a ',' or a tag ('!') where no value may follow; check the quoting and "
+             "the [lists] and {maps}";
+    case core::BoundedEnd::OutOfMemory:
+      return "the YAML reader (yaml-cpp 0.7) ran out of memory (512 MiB) on this text";
+    case core::BoundedEnd::Crashed:
+      return "the YAML reader (yaml-cpp 0.7) crashed on this text";
+    case core::BoundedEnd::Finished:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
+
 core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::string& sourceName,
                                           const std::filesystem::path& baseDir, ParseOptions options) {
   Diagnostics diag(sourceName);
@@ -732,17 +753,23 @@ core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::
       mark.line = line - 1;
       throw YAML::ParserException(mark, "a ',' outside a [list] or {map}");
     }
-    const std::vector<YAML::Node> docs = YAML::LoadAll(std::string(yamlText));
-    const YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
-    if (docs.size() > 1) {
-      diag.add(detail::lineOf(docs[1]), "",
-               "expected a single YAML document, got " + std::to_string(docs.size()));
-    }
-    if (root.IsMap() || root.IsNull()) {
-      ConfigReader(diag, absoluteBase(baseDir), options.requireFiles).read(root, config);
+    const std::string text(yamlText);
+    if (const core::BoundedEnd end = core::runBounded([&text] { (void)YAML::LoadAll(text); });
+        end != core::BoundedEnd::Finished) {
+      diag.addRaw(1, sourceName + ": malformed YAML: " + std::string(unfinishedParse(end)));
     } else {
-      detail::reportExpected(diag, detail::lineOf(root), "", root,
-                             "a map of configuration keys at the top level");
+      const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+      const YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
+      if (docs.size() > 1) {
+        diag.add(detail::lineOf(docs[1]), "",
+                 "expected a single YAML document, got " + std::to_string(docs.size()));
+      }
+      if (root.IsMap() || root.IsNull()) {
+        ConfigReader(diag, absoluteBase(baseDir), options.requireFiles).read(root, config);
+      } else {
+        detail::reportExpected(diag, detail::lineOf(root), "", root,
+                               "a map of configuration keys at the top level");
+      }
     }
   } catch (const YAML::Exception& e) {
     // ParserException (malformed YAML) and anything else yaml-cpp throws.

@@ -23,7 +23,7 @@ function(voxbench_fuzz name)
 endfunction()
 
 voxbench_fuzz(fuzz_config fuzz_config.cpp ${root}/src/config/config.cpp ${root}/src/config/yaml_reader.cpp
-              ${root}/src/config/planner_names.cpp)
+              ${root}/src/config/planner_names.cpp ${root}/src/core/bounded.cpp)
 target_link_libraries(fuzz_config PRIVATE yaml-cpp)
 voxbench_fuzz(fuzz_map fuzz_map.cpp ${root}/src/env/map.cpp ${root}/src/env/leaves.cpp)
 target_link_libraries(fuzz_map PRIVATE ${OCTOMAP_LIBRARIES})
@@ -33,7 +33,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(glm REQUIRED)
 voxbench_fuzz(fuzz_scene fuzz_scene.cpp ${root}/src/ui/scene_script.cpp ${root}/src/ui/widgets.cpp
-              ${root}/src/render/image.cpp)
+              ${root}/src/render/image.cpp ${root}/src/core/bounded.cpp)
 target_link_libraries(fuzz_scene PRIVATE yaml-cpp PkgConfig::IMGUI PkgConfig::STB glm::glm)
 voxbench_fuzz(fuzz_message fuzz_message.cpp ${root}/src/explore/protocol.cpp)
 target_link_libraries(fuzz_message PRIVATE nlohmann_json::nlohmann_json)
