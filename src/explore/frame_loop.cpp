@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <ctime>
 #include <deque>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include <optional>
 #include <thread>
 #include <tuple>
+#include <utility>
 
 #include "voxbench/explore/panels.hpp"
 #include "voxbench/explore/scene_export.hpp"
@@ -145,6 +147,98 @@ core::Status encodePng(const render::Image& img, std::string& out) {
 struct ScreenPath {
   std::string planner;
   std::vector<std::optional<glm::dvec2>> points;
+};
+
+// The segments of drawn paths binned by the cells of a frame they pass through, to find the
+// segments near a point without visiting every segment of every path.
+class SegmentGrid {
+ public:
+  static constexpr double kCell = 16.0;  // pixels
+
+  SegmentGrid(const std::vector<ScreenPath>& paths, int width, int height, double reach)
+      : cols_(std::max(1, static_cast<int>(std::ceil(width / kCell)))),
+        rows_(std::max(1, static_cast<int>(std::ceil(height / kCell)))),
+        cells_(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_)) {
+    // A segment within `reach` of a point in the frame has its part near the point inside
+    // the frame grown by `reach` (plus a margin): clip to it, then bin the clipped part in
+    // pieces of at most a cell, each under every cell its bounding box touches.
+    const double m = reach + 2.0;
+    const glm::dvec2 lo(-m, -m), hi(width + m, height + m);
+    for (std::size_t p = 0; p < paths.size(); ++p) {
+      const auto& pts = paths[p].points;
+      for (std::size_t i = 1; i < pts.size(); ++i) {
+        if (!pts[i - 1] || !pts[i]) continue;
+        glm::dvec2 a = *pts[i - 1], b = *pts[i];
+        if (!clip(a, b, lo, hi)) continue;
+        const int pieces = std::max(1, static_cast<int>(std::ceil(glm::length(b - a) / kCell)));
+        for (int k = 0; k < pieces; ++k) {
+          const glm::dvec2 u = glm::mix(a, b, double(k) / pieces), v = glm::mix(a, b, double(k + 1) / pieces);
+          forCells(glm::min(u, v), glm::max(u, v), [&](std::vector<Entry>& cell) {
+            const Entry e{static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(i)};
+            if (cell.empty() || !(cell.back().path == e.path && cell.back().segment == e.segment))
+              cell.push_back(e);
+          });
+        }
+      }
+    }
+  }
+
+  // Calls f(path, segment) (segment i joins points i - 1 and i) for each binned segment that
+  // may pass within `reach` of p (a superset; a segment may come more than once).
+  template <typename F>
+  void near(glm::dvec2 p, double reach, F&& f) {
+    forCells(p - (reach + 1.0), p + (reach + 1.0), [&](std::vector<Entry>& cell) {
+      for (const Entry& e : cell) f(e.path, e.segment);
+    });
+  }
+
+ private:
+  struct Entry {
+    std::uint32_t path, segment;
+  };
+
+  // Liang-Barsky: clips segment ab to the box [lo, hi]; false when nothing is left.
+  static bool clip(glm::dvec2& a, glm::dvec2& b, glm::dvec2 lo, glm::dvec2 hi) {
+    double t0 = 0.0, t1 = 1.0;
+    const glm::dvec2 d = b - a;
+    for (int axis = 0; axis < 2; ++axis) {
+      for (const auto& [q, r] :
+           {std::pair{-d[axis], a[axis] - lo[axis]}, std::pair{d[axis], hi[axis] - a[axis]}}) {
+        if (q == 0.0) {
+          if (r < 0.0) return false;
+          continue;
+        }
+        const double t = r / q;
+        if (q < 0.0) {
+          if (t > t1) return false;
+          t0 = std::max(t0, t);
+        } else {
+          if (t < t0) return false;
+          t1 = std::min(t1, t);
+        }
+      }
+    }
+    const glm::dvec2 start = a + t0 * d;
+    b = a + t1 * d;
+    a = start;
+    return true;
+  }
+
+  template <typename F>
+  void forCells(glm::dvec2 lo, glm::dvec2 hi, F&& f) {
+    auto index = [](double v, int n) {
+      return std::clamp(static_cast<int>(std::floor(v / kCell)), 0, n - 1);
+    };
+    for (int y = index(lo.y, rows_), y1 = index(hi.y, rows_); y <= y1; ++y) {
+      for (int x = index(lo.x, cols_), x1 = index(hi.x, cols_); x <= x1; ++x) {
+        f(cells_[static_cast<std::size_t>(y) * static_cast<std::size_t>(cols_) +
+                 static_cast<std::size_t>(x)]);
+      }
+    }
+  }
+
+  int cols_, rows_;
+  std::vector<std::vector<Entry>> cells_;
 };
 
 }  // namespace
@@ -675,14 +769,8 @@ json FrameLoop::State::header(const Tab& tab, const char* kind, double encodeMs)
   json paths = json::object();
   const glm::dvec2 centre(tab.width / 2.0, tab.height / 2.0);
   const std::vector<ScreenPath> drawn = screenPaths(tab);
-  auto distanceTo = [](const ScreenPath& sp, glm::dvec2 p) {
-    double d = 1e300;
-    for (std::size_t i = 1; i < sp.points.size(); ++i) {
-      if (sp.points[i - 1] && sp.points[i])
-        d = std::min(d, pointSegmentDistance(p, *sp.points[i - 1], *sp.points[i]));
-    }
-    return d;
-  };
+  constexpr double kApart = 6.0;  // pixels from every other planner's path
+  SegmentGrid grid(drawn, tab.width, tab.height, kApart);
   for (const ScreenPath& sp : drawn) {
     std::optional<glm::dvec2> best;
     for (std::size_t i = 1; i < sp.points.size(); ++i) {
@@ -693,9 +781,12 @@ json FrameLoop::State::header(const Tab& tab, const char* kind, double encodeMs)
         if (best && glm::length(p - centre) >= glm::length(*best - centre)) continue;
         // Only where a click picks this path: away from every other drawn path.
         bool alone = true;
-        for (const ScreenPath& other : drawn) {
-          if (&other != &sp && other.planner != sp.planner && distanceTo(other, p) < 6.0) alone = false;
-        }
+        grid.near(p, kApart, [&](std::size_t o, std::size_t s) {
+          const ScreenPath& other = drawn[o];
+          if (alone && &other != &sp && other.planner != sp.planner &&
+              pointSegmentDistance(p, *other.points[s - 1], *other.points[s]) < kApart)
+            alone = false;
+        });
         if (alone) best = p;
       }
     }
