@@ -829,6 +829,7 @@ void FrameLoop::State::renderFrame(Tab& tab) {
   const std::string before = valuesKey(tab.explorer->widgets());
   const auto t0 = Clock::now();
   tab.explorer->setSamples(1);  // moving frames: no multisampling (the settled one has it)
+  tab.explorer->setKeepOverlay(true);
   auto img = tab.explorer->render(tab.width, tab.height);
   tab.renderMs = msBetween(t0, Clock::now());
   const bool ui = tab.explorer->widgets().getBool("Layers/UI");
@@ -875,6 +876,7 @@ void FrameLoop::State::sendSharp(Tab& tab) {
   // The settled frame is the picture `voxbench scene` makes of this view: multisampled, lossless.
   const auto t0 = Clock::now();
   tab.explorer->setSamples(4);
+  tab.explorer->setKeepOverlay(false);
   auto img = tab.explorer->render(tab.width, tab.height);
   tab.renderMs = msBetween(t0, Clock::now());
   if (!img) return;

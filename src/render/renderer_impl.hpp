@@ -2,6 +2,7 @@
 // Renderer::Impl, the renderer's GL state, shared by renderer.cpp (programs, frame targets,
 // boxes, paths, the ImGui overlay, readback) and map_drawing.cpp (the voxel map). Internal to
 // the render module.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -74,6 +75,34 @@ struct Renderer::Impl {
   Buffer imguiVbo, imguiIbo;
   Texture fontTexture;
 
+  // The kept overlay (FrameOptions::keepOverlay): its own framebuffer, the draw lists it
+  // holds (each as bytes: vertices, indices, commands) with their pixel boxes, and its pixels
+  // read back (premultiplied RGBA, top row first).
+  struct Box {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1), top-left origin
+    [[nodiscard]] bool empty() const { return x1 <= x0 || y1 <= y0; }
+    void add(const Box& b) {
+      if (b.empty()) return;
+      if (empty()) {
+        *this = b;
+        return;
+      }
+      x0 = std::min(x0, b.x0), y0 = std::min(y0, b.y0), x1 = std::max(x1, b.x1), y1 = std::max(y1, b.y1);
+    }
+  };
+  struct OverlayList {
+    std::vector<unsigned char> bytes;
+    Box box;
+  };
+  Framebuffer overlayFbo;
+  Renderbuffer overlayColor;
+  int overlayWidth = 0, overlayHeight = 0;
+  bool overlayValid = false;  // overlayLists are what overlayFbo and overlayPixels hold
+  std::vector<OverlayList> overlayLists;
+  std::vector<std::uint8_t> overlayPixels;
+  Box overlayBox;  // of every list drawn this frame
+  bool overlayThisFrame = false;
+
   // The scene is drawn into sceneFbo: multisampled at the output size, or single-sampled at
   // `scale` times the output size; resolve() averages it into resolveFbo (output size).
   Framebuffer sceneFbo, resolveFbo;
@@ -90,6 +119,11 @@ struct Renderer::Impl {
   core::Status allocateTargets(int width, int height, int samples, int scale);
   void resolve();
   void drawPaths(const Scene& scene, const glm::mat4& viewProj);
+  // Draws ImGui's lists into the bound framebuffer (frame.width x frame.height), clipped to
+  // `clip` as well as each command's rectangle.
+  void drawImGuiLists(const ImDrawData& data, const Box& clip);
+  void drawKeptOverlay(const ImDrawData& data);
+  void compositeOverlay(Image& image) const;
   void updateRowColors(double zMin, double zMax);
   void drawMap(const Scene& scene, const Camera& camera, const glm::mat4& viewProj,
                const glm::vec3& lightDir);

@@ -303,6 +303,7 @@ core::Result<render::Image> Explorer::render(int width, int height) {
   frame.width = width;
   frame.height = height;
   frame.samples = samples_;
+  frame.keepOverlay = keepOverlay_;
   if (auto st = renderer_.beginFrame(frame); !st) return st.error();
   renderer_.drawScene(scene, camera);
   const bool ui = w.getBool("Layers/UI");

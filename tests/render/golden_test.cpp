@@ -151,6 +151,52 @@ TEST(Golden, ForestTopDownWithOverlay) {
   expectMatchesGolden(img, "forest_top_ui");
 }
 
+// The overlay kept between interactive frames (FrameOptions::keepOverlay) looks like the one
+// drawn on the scene, after its first frame, after a panel changed, after it changed back, and
+// over a scene seen from elsewhere with the overlay unchanged.
+TEST(KeptOverlay, LooksLikeTheOverlayDrawnOnTheScene) {
+  auto& r = *test::GlFixture::get().renderer;
+  static auto ui = ui::Overlay::create(r);
+  ASSERT_TRUE(ui) << ui.error().describe();
+  Scene scene;
+  scene.paths.push_back({"RRT*", {{-3, -3, 1}, {-1, -2, 1.5}, {1, 0, 1.2}, {3, 3, 1}}, okabeIto(0), true});
+  scene.boxes.push_back({{-3.0, -3.0, 1.0, 0.0, 0.0, 0.7}, {1.5, 0.9, 0.5}, kStartColor});
+  const OrbitView view = fitOrbit(forestMesh(1.5).bounds, double(kWidth) / kHeight, -70.0, 45.0, 40.0);
+  auto frame = [&](bool keep, const Camera& camera, const std::string& length) {
+    EXPECT_TRUE(r.setMap(forestMesh(1.5)));
+    FrameOptions o;
+    o.width = kWidth;
+    o.height = kHeight;
+    o.samples = 1;
+    o.keepOverlay = keep;
+    EXPECT_TRUE(r.beginFrame(o));
+    r.drawScene(scene, camera);
+    EXPECT_TRUE((*ui)->draw(kWidth, kHeight, [&](ui::Overlay& u) {
+      u.title("forest0, cut at 1.5 m");
+      u.legend({{"RRT*", okabeIto(0)}, {"start", kStartColor, true}}, ui::Corner::kTopLeft);
+      u.metrics({{"planner", "length"}, {{"RRT*", length}}}, ui::Corner::kBottomRight);
+    }));
+    auto img = r.endFrame();
+    EXPECT_TRUE(img);
+    return std::move(img.value());
+  };
+  // Blending into the layer and then over the scene rounds twice: a level or two apart.
+  const CompareOptions close{3, 0.0, 0.1};
+  auto expectClose = [&](const Image& kept, const Image& direct, const char* what) {
+    const CompareResult c = compareImages(kept, direct, close);
+    std::printf("  kept vs drawn on the scene, %s: %s\n", what, c.summary(close).c_str());
+    EXPECT_TRUE(c.passed) << what;
+  };
+  const Camera a = orbitCamera(view, 10.0), b = orbitCamera(view, 8.0);
+  const Image first = frame(true, a, "9.1 m");
+  expectClose(first, frame(false, a, "9.1 m"), "first frame");
+  const Image changed = frame(true, a, "12.3 m");
+  expectClose(changed, frame(false, a, "12.3 m"), "a panel changed");
+  EXPECT_FALSE(compareImages(changed, first, close).passed) << "the changed panel must be redrawn";
+  expectClose(frame(true, a, "9.1 m"), frame(false, a, "9.1 m"), "changed back");
+  expectClose(frame(true, b, "9.1 m"), frame(false, b, "9.1 m"), "another view, the same overlay");
+}
+
 TEST(Golden, SyntheticCoarseLeavesAndRotatedBoxOnTransparent) {
   Scene scene;
   // Pitched and rolled: R = Rz(0.5) Ry(0.3) Rx(0.4); the light front face shows the heading.

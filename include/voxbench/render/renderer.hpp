@@ -56,6 +56,11 @@ struct FrameOptions {
   Color background{1.0f, 1.0f, 1.0f, 1.0f};
   /// How the samples are taken (see AntiAliasing).
   AntiAliasing antiAliasing = AntiAliasing::kMultisample;
+  /// Interactive frames: drawImGui() draws into an overlay layer kept between frames, redrawn
+  /// only where its draw lists changed, and endFrame() blends it over the read-back scene on
+  /// the CPU (premultiplied "over": within a level or two of drawing the overlay on the scene).
+  /// Ignored for transparent and supersampled frames.
+  bool keepOverlay = false;
 };
 
 /// Statistics of the map upload and the last frame.

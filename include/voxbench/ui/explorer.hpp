@@ -116,6 +116,9 @@ class Explorer {
 
   /// Multisamples of the frames render() makes (4 by default; 1 for fast interactive frames).
   void setSamples(int samples) noexcept { samples_ = samples; }
+  /// Keep the panels' overlay between frames, redrawn only where it changed
+  /// (render::FrameOptions::keepOverlay; off by default, on for fast interactive frames).
+  void setKeepOverlay(bool keep) noexcept { keepOverlay_ = keep; }
 
   /// The camera of the last frame rendered (a default camera before the first).
   [[nodiscard]] const render::Camera& lastCamera() const noexcept { return lastCamera_; }
@@ -139,6 +142,7 @@ class Explorer {
   std::optional<std::pair<double, int>> meshKey_;
   render::Camera lastCamera_{};
   int samples_ = 4;
+  bool keepOverlay_ = false;
   std::function<void(Overlay&, int, int)> panelHook_;
 };
 
