@@ -136,7 +136,10 @@ core::Status encodePng(const render::Image& img, std::string& out) {
     static_cast<std::string*>(context)->append(static_cast<const char*>(data),
                                                static_cast<std::size_t>(size));
   };
+  // No row filter: the heuristic tries all five on every row, which doubles the time and,
+  // on flat-shaded frames, gives larger files (render::writePng makes the same choice).
   stbi_write_png_compression_level = 1;
+  stbi_write_force_png_filter = 0;
   if (!stbi_write_png_to_func(append, &out, img.width, img.height, 4, img.pixels.data(), img.width * 4)) {
     return core::Error{"PNG encoding failed"};
   }
