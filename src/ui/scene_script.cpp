@@ -10,7 +10,7 @@
 #include <regex>
 #include <sstream>
 
-#include "voxbench/core/bounded.hpp"
+#include "voxbench/config/yaml_guard.hpp"
 #include "voxbench/render/image.hpp"
 
 namespace voxbench::ui {
@@ -175,10 +175,10 @@ core::Result<SceneScript> parseSceneScriptText(const std::string& textIn, const 
                                                const std::filesystem::path& baseDir) {
   Ctx c{name, baseDir, {}};
   YAML::Node root;
-  if (core::runBounded([&textIn] { (void)YAML::Load(textIn); }) != core::BoundedEnd::Finished)
-    return core::Error{name +
-                       ": YAML syntax error: the YAML reader (yaml-cpp 0.7) did not finish on "
-                       "this text within 3 s and 512 MiB"};
+  if (const auto refusal = config::refuseUnreadableYaml(textIn)) {
+    return core::Error{name + (refusal->line > 0 ? ":" + std::to_string(refusal->line) : "") +
+                       ": YAML syntax error: " + refusal->message};
+  }
   try {
     root = YAML::Load(textIn);
   } catch (const YAML::Exception& e) {

@@ -348,26 +348,20 @@ TEST(ConfigErrors, AStrayCommaIsMalformedYamlNotAnEndlessLoop) {
   EXPECT_TRUE(parse(minimal("seed: !!int 3\nresults_output_file: &f wow!,a&b.db\n")).ok());
 }
 
-// Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 never returns on this text, which no pre-check
-// recognises. The reader runs yaml-cpp in a child bounded in time and memory first, and refuses
-// the text.
-TEST(ConfigErrors, TextOnWhichTheYamlParserNeverReturnsIsRefusedInBoundedTime) {
+// Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 never returns on this text, which no character
+// pre-check recognises: it produces values without reading further. The reader counts the parser's
+// events and stops it, naming the line where it loops.
+TEST(ConfigErrors, TextOnWhichTheYamlParserNeverReturnsIsRefusedNamingTheLine) {
   std::ifstream in(std::string(VOXBENCH_TEST_DATA_DIR) + "/yaml_cpp_loops.yaml", std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(text.size(), 1000u);
-  const auto t0 = std::chrono::steady_clock::now();
   const auto r = parse(text);
   ASSERT_FALSE(r.ok());
-  // It loops allocating: the memory bound (512 MiB) or the time bound (3 s) stops it.
-  const std::string text2 = r.error().describe();
-  EXPECT_TRUE(
-      text2.find(
-          "configs/x.yaml: malformed YAML: the YAML reader (yaml-cpp 0.7) did not finish within 3 s") !=
-          std::string::npos ||
-      text2.find("configs/x.yaml: malformed YAML: the YAML reader (yaml-cpp 0.7) ran out of memory") !=
-          std::string::npos)
-      << text2;
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+  EXPECT_NE(
+      r.error().describe().find("configs/x.yaml:17: malformed YAML: the YAML reader (yaml-cpp 0.7) loops "
+                                "here without reading further"),
+      std::string::npos)
+      << r.error().describe();
 }
 
 TEST(ConfigErrors, ANegativeTimeoutNamesFileLineKeyAndExpectation) {

@@ -12,7 +12,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+# FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION (the libFuzzer/OSS-Fuzz convention): readers skip what only
+# guards production, e.g. reading YAML in a forked child first, so that the fuzzer sees the loop itself.
+set(sanitize -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 function(voxbench_fuzz name)
   add_executable(${name} ${ARGN})
@@ -23,7 +25,7 @@ function(voxbench_fuzz name)
 endfunction()
 
 voxbench_fuzz(fuzz_config fuzz_config.cpp ${root}/src/config/config.cpp ${root}/src/config/yaml_reader.cpp
-              ${root}/src/config/planner_names.cpp ${root}/src/core/bounded.cpp)
+              ${root}/src/config/planner_names.cpp ${root}/src/config/yaml_guard.cpp)
 target_link_libraries(fuzz_config PRIVATE yaml-cpp)
 voxbench_fuzz(fuzz_map fuzz_map.cpp ${root}/src/env/map.cpp ${root}/src/env/leaves.cpp)
 target_link_libraries(fuzz_map PRIVATE ${OCTOMAP_LIBRARIES})
@@ -33,7 +35,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(glm REQUIRED)
 voxbench_fuzz(fuzz_scene fuzz_scene.cpp ${root}/src/ui/scene_script.cpp ${root}/src/ui/widgets.cpp
-              ${root}/src/render/image.cpp ${root}/src/core/bounded.cpp)
+              ${root}/src/render/image.cpp ${root}/src/config/yaml_guard.cpp)
 target_link_libraries(fuzz_scene PRIVATE yaml-cpp PkgConfig::IMGUI PkgConfig::STB glm::glm)
 voxbench_fuzz(fuzz_message fuzz_message.cpp ${root}/src/explore/protocol.cpp)
 target_link_libraries(fuzz_message PRIVATE nlohmann_json::nlohmann_json)

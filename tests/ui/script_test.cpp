@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "voxbench/ui/explorer.hpp"
 #include "voxbench/ui/scene_script.hpp"
@@ -24,6 +27,23 @@ core::Status check(const std::string& text) {
   auto s = parseSceneScriptText(text, "s.yaml", "/tmp");
   if (!s) return s.error();
   return validateSceneScript(*s, registry());
+}
+
+// yaml-cpp 0.7 loops on some malformed text (tests/data/yaml_cpp_loops.yaml, found by the config
+// fuzzer); a scene script goes through the same guard as a config and is refused, naming the line.
+TEST(SceneScript, TextOnWhichTheYamlParserLoopsIsRefusedNamingTheLine) {
+  for (const std::string& text : {std::string("!,"), std::string("width: 3\n\"\",")}) {
+    auto s = parseSceneScriptText(text, "s.yaml", "/tmp");
+    ASSERT_FALSE(s.ok()) << text;
+    EXPECT_NE(s.error().describe().find("s.yaml:"), std::string::npos) << s.error().describe();
+  }
+  std::ifstream in(std::string(VOXBENCH_TEST_DATA_DIR) + "/yaml_cpp_loops.yaml", std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto s = parseSceneScriptText(text, "s.yaml", "/tmp");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().describe().find("s.yaml:17: YAML syntax error: the YAML reader (yaml-cpp 0.7) loops"),
+            std::string::npos)
+      << s.error().describe();
 }
 
 TEST(SceneScript, AValidScriptParsesItsStepsAndResolvesPathsAgainstItsFolder) {
