@@ -577,13 +577,13 @@ void Renderer::Impl::compositeOverlay(Image& image) const {
       done = x1;
       const std::uint8_t* o = overlayPixels.data() + (row + static_cast<std::size_t>(x0)) * 4;
       std::uint8_t* d = image.pixels.data() + (row + static_cast<std::size_t>(x0)) * 4;
+      // Branch-free (vectorizable): x / 255 rounded is (t + (t >> 8)) >> 8 with t = x + 128,
+      // exact for x < 65536; a pixel the overlay left empty (all zero) keeps the scene.
       for (int x = x0; x < x1; ++x, o += 4, d += 4) {
-        std::uint32_t packed = 0;
-        std::memcpy(&packed, o, 4);
-        if (packed == 0) continue;  // nothing drawn here
         const unsigned keep = 255u - o[3];
         for (int c = 0; c < 4; ++c) {
-          d[c] = static_cast<std::uint8_t>(std::min(255u, o[c] + (d[c] * keep + 127u) / 255u));
+          const unsigned t = d[c] * keep + 128u;
+          d[c] = static_cast<std::uint8_t>(std::min(255u, o[c] + ((t + (t >> 8)) >> 8)));
         }
       }
     }
