@@ -1,5 +1,5 @@
 add_library(voxbench_bench STATIC records.cpp run_columns.cpp isolate.cpp trial.cpp ground_truth.cpp store.cpp
-            experiment.cpp merge.cpp export.cpp debug_planner.cpp writer_lock.cpp problem_bounds.cpp)
+            experiment.cpp experiment_meta.cpp runner.cpp merge.cpp export.cpp debug_planner.cpp writer_lock.cpp problem_bounds.cpp)
 target_include_directories(voxbench_bench PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_features(voxbench_bench PUBLIC cxx_std_20)
 target_compile_definitions(voxbench_bench PRIVATE VOXBENCH_VERSION="${PROJECT_VERSION}")
