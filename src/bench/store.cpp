@@ -65,6 +65,34 @@ class Stmt {
   int rc_ = SQLITE_ERROR;
 };
 
+// A write transaction, rolled back on scope exit unless commit() succeeded: no early return or
+// exception leaves it open. An error built before the return reads the failed statement's message.
+class Transaction {
+ public:
+  explicit Transaction(ResultStore& store) : store_(store) {}
+  ~Transaction() {
+    if (open_) (void)store_.exec("ROLLBACK;");
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+
+  /// Starts it with `sql` ("BEGIN IMMEDIATE;" takes the write lock at once).
+  [[nodiscard]] core::Status begin(const char* sql = "BEGIN IMMEDIATE;") {
+    core::Status s = store_.exec(sql);
+    open_ = s.ok();
+    return s;
+  }
+  [[nodiscard]] core::Status commit() {
+    core::Status s = store_.exec("COMMIT;");
+    if (s) open_ = false;
+    return s;
+  }
+
+ private:
+  ResultStore& store_;
+  bool open_ = false;
+};
+
 constexpr const char* kSchema = R"SQL(
 CREATE TABLE IF NOT EXISTS experiments
   (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512),
@@ -333,54 +361,43 @@ core::Result<ResultStore> ResultStore::openReadOnly(const std::filesystem::path&
 }
 
 core::Status ResultStore::createSchema() {
-  if (auto s = exec(std::string("BEGIN;") + kSchema + problemsTableSql() + runsTableSql()); !s) {
-    (void)exec("ROLLBACK;");
-    return core::Error{path_.string() + ": cannot create the results schema: " + s.error().message};
-  }
+  Transaction tx(*this);
+  core::Status schema = tx.begin("BEGIN;");
+  if (schema) schema = exec(std::string(kSchema) + problemsTableSql() + runsTableSql());
+  if (!schema)
+    return core::Error{path_.string() + ": cannot create the results schema: " + schema.error().message};
   // Databases from before vb_paths.interpolated and runs.cores get the columns (empty for their runs).
   for (const auto& [table, column] : {std::pair<const char*, const char*>{"vb_paths", "interpolated"},
                                       std::pair<const char*, const char*>{"runs", "cores"}}) {
     if (hasColumn(table, column)) continue;
     if (auto s = exec(std::string("ALTER TABLE ") + table + " ADD COLUMN " + column + " TEXT;"); !s) {
-      (void)exec("ROLLBACK;");
       return s.error();
     }
   }
   // Databases from before a vb_problems column get it (NULL for their problems).
   for (const ProblemColumn& c : problemColumns()) {
     if (hasColumn("vb_problems", c.name)) continue;
-    if (auto s = exec("ALTER TABLE vb_problems ADD COLUMN " + c.name + " " + c.type + ";"); !s) {
-      (void)exec("ROLLBACK;");
+    if (auto s = exec("ALTER TABLE vb_problems ADD COLUMN " + c.name + " " + c.type + ";"); !s)
       return s.error();
-    }
   }
   // Databases from before a run column was added get it (NULL for their runs).
   for (const RunColumn& c : runColumns()) {
     if (hasColumn("runs", c.column())) continue;
-    if (auto s = exec("ALTER TABLE runs ADD COLUMN " + c.column() + " " + c.type + ";"); !s) {
-      (void)exec("ROLLBACK;");
-      return s.error();
-    }
+    if (auto s = exec("ALTER TABLE runs ADD COLUMN " + c.column() + " " + c.type + ";"); !s) return s.error();
   }
   // Databases from before runs.vb_stderr get the column (empty for their runs).
   if (!hasColumn("runs", "vb_stderr")) {
-    if (auto s = exec("ALTER TABLE runs ADD COLUMN vb_stderr TEXT;"); !s) {
-      (void)exec("ROLLBACK;");
-      return s.error();
-    }
+    if (auto s = exec("ALTER TABLE runs ADD COLUMN vb_stderr TEXT;"); !s) return s.error();
   }
   // OMPL's status enum, plus voxbench's out-of-memory value.
   Stmt ins(db_, "INSERT OR IGNORE INTO enums VALUES ('status', ?, ?)");
   for (int v = 0; v < kRunStatusCount; ++v) {
     ins.bindInt(1, v);
     ins.bind(2, std::string(statusName(static_cast<RunStatus>(v))));
-    if (ins.step() != SQLITE_DONE) {
-      (void)exec("ROLLBACK;");
-      return sqlError("cannot write enums");
-    }
+    if (ins.step() != SQLITE_DONE) return sqlError("cannot write enums");
     ins.reset();
   }
-  return exec("COMMIT;");
+  return tx.commit();
 }
 
 core::Result<std::vector<std::pair<std::string, std::string>>> ResultStore::metaEntries() {
@@ -411,16 +428,12 @@ core::Status ResultStore::setMeta(const std::string& key, const std::string& val
 
 core::Result<std::int64_t> ResultStore::ensureExperiment(const ExperimentRow& row) {
   // The check and the insert in one write transaction: two writers cannot both insert.
-  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
-  auto fail = [this](const std::string& what) -> core::Error {
-    core::Error e = sqlError(what);
-    (void)exec("ROLLBACK;");
-    return e;
-  };
+  Transaction tx(*this);
+  if (auto s = tx.begin(); !s) return s.error();
   std::int64_t id = 0;
   {
     Stmt q(db_, "SELECT id FROM experiments WHERE name = ?");
-    if (!q.ok()) return fail("cannot read experiments");
+    if (!q.ok()) return sqlError("cannot read experiments");
     q.bind(1, row.name);
     if (q.step() == SQLITE_ROW) id = q.integer(0);
   }
@@ -439,23 +452,23 @@ core::Result<std::int64_t> ResultStore::ensureExperiment(const ExperimentRow& ro
     q.bind(9, row.date);
     q.bind(10, row.seed);
     q.bind(11, row.setup);
-    if (!q.ok() || q.step() != SQLITE_DONE) return fail("cannot write experiments");
+    if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write experiments");
     id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
   }
-  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit experiments");
+  if (auto s = tx.commit(); !s) return sqlError("cannot commit experiments");
   return id;
 }
 
 core::Status ResultStore::clearExperiment() {
-  if (auto s = exec("BEGIN IMMEDIATE; DELETE FROM progress; DELETE FROM vb_paths; DELETE FROM runs; "
-                    "DELETE FROM vb_problems; DELETE FROM vb_rejected; DELETE FROM vb_bounds; DELETE FROM "
-                    "plannerConfigs; "
-                    "DELETE FROM experiments; DELETE FROM vb_meta; COMMIT;");
+  Transaction tx(*this);
+  if (auto s = tx.begin(); !s) return s.error();
+  if (auto s = exec("DELETE FROM progress; DELETE FROM vb_paths; DELETE FROM runs; DELETE FROM vb_problems; "
+                    "DELETE FROM vb_rejected; DELETE FROM vb_bounds; DELETE FROM plannerConfigs; "
+                    "DELETE FROM experiments; DELETE FROM vb_meta;");
       !s) {
-    (void)exec("ROLLBACK;");
     return s.error();
   }
-  return {};
+  return tx.commit();
 }
 
 core::Status ResultStore::setExperimentTotalTime(std::int64_t experimentId, double seconds) {
@@ -467,16 +480,12 @@ core::Status ResultStore::setExperimentTotalTime(std::int64_t experimentId, doub
 }
 
 core::Result<std::int64_t> ResultStore::ensurePlanner(const std::string& name, const std::string& settings) {
-  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
-  auto fail = [this](const std::string& what) -> core::Error {
-    core::Error e = sqlError(what);
-    (void)exec("ROLLBACK;");
-    return e;
-  };
+  Transaction tx(*this);
+  if (auto s = tx.begin(); !s) return s.error();
   std::int64_t id = 0;
   {
     Stmt q(db_, "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?");
-    if (!q.ok()) return fail("cannot read plannerConfigs");
+    if (!q.ok()) return sqlError("cannot read plannerConfigs");
     q.bind(1, name);
     q.bind(2, settings);
     if (q.step() == SQLITE_ROW) id = q.integer(0);
@@ -485,10 +494,10 @@ core::Result<std::int64_t> ResultStore::ensurePlanner(const std::string& name, c
     Stmt q(db_, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
     q.bind(1, name);
     q.bind(2, settings);
-    if (!q.ok() || q.step() != SQLITE_DONE) return fail("cannot write plannerConfigs");
+    if (!q.ok() || q.step() != SQLITE_DONE) return sqlError("cannot write plannerConfigs");
     id = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
   }
-  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit plannerConfigs");
+  if (auto s = tx.commit(); !s) return sqlError("cannot commit plannerConfigs");
   return id;
 }
 
@@ -528,16 +537,12 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     values += ",?";
   }
   sql += ", seed, vb_problem_id, failure, vb_stderr, cores) VALUES (" + values + ",?,?,?,?,?)";
-  if (auto s = exec("BEGIN IMMEDIATE;"); !s) return s.error();
-  auto fail = [this](const std::string& what) -> core::Error {
-    core::Error e = sqlError(what);
-    (void)exec("ROLLBACK;");
-    return e;
-  };
+  Transaction tx(*this);
+  if (auto s = tx.begin(); !s) return s.error();
   std::int64_t runId = 0;
   {
     Stmt q(db_, sql);
-    if (!q.ok()) return fail("cannot prepare the runs insert");
+    if (!q.ok()) return sqlError("cannot prepare the runs insert");
     int i = 1;
     q.bindInt(i++, experimentId);
     q.bindInt(i++, plannerId);
@@ -547,7 +552,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     q.bind(i++, run.failure);
     q.bind(i++, run.stderrText);
     q.bind(i++, run.cores);
-    if (q.step() != SQLITE_DONE) return fail("cannot write runs");
+    if (q.step() != SQLITE_DONE) return sqlError("cannot write runs");
     runId = static_cast<std::int64_t>(sqlite3_last_insert_rowid(db_));
   }
   {
@@ -556,7 +561,7 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
       q.bindInt(1, runId);
       q.bind(2, p.time);
       q.bind(3, p.bestCost);
-      if (q.step() != SQLITE_DONE) return fail("cannot write progress");
+      if (q.step() != SQLITE_DONE) return sqlError("cannot write progress");
       q.reset();
     }
   }
@@ -565,9 +570,9 @@ core::Result<std::int64_t> ResultStore::insertRun(std::int64_t experimentId, std
     q.bindInt(1, runId);
     q.bind(2, posesToJson(run.path));
     q.bind(3, posesToJson(run.interpolatedPath));
-    if (q.step() != SQLITE_DONE) return fail("cannot write vb_paths");
+    if (q.step() != SQLITE_DONE) return sqlError("cannot write vb_paths");
   }
-  if (auto s = exec("COMMIT;"); !s) return fail("cannot commit the run");
+  if (auto s = tx.commit(); !s) return sqlError("cannot commit the run");
   return runId;
 }
 

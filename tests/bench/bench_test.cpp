@@ -243,6 +243,10 @@ TEST_F(BenchTest, ARunRecordRoundTripsThroughTheStore) {
   ASSERT_TRUE(found.ok() && found.value());
   EXPECT_EQ(found.value()->goal, p.goal);
   EXPECT_EQ(found.value()->gtPath.size(), 2u);
+  // The refused insert rolled its transaction back: the next write begins one of its own.
+  r.runIndex = 0;
+  ASSERT_TRUE(store->insertRun(exp.value(), pid.value(), p.id, r).ok());
+  EXPECT_EQ(store->runCount().value(), 2u);
 }
 
 TEST_F(BenchTest, TheChildsWireFormatAndTheStoreKeepTheSameFieldsOfARunAndAProblem) {
