@@ -10,6 +10,7 @@
 
 #include "command.hpp"
 #include "planning_world.hpp"
+#include "sample_stats.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bounds/lower_bound.hpp"
 #include "voxbench/collision/checker.hpp"
@@ -19,12 +20,6 @@
 
 namespace voxbench::app {
 namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
-}
 
 int benchBounds(const std::string& configPath, int problems, const std::string& mapOverride) {
   if (problems < 1 || problems > 100000) {
@@ -77,8 +72,8 @@ int benchBounds(const std::string& configPath, int problems, const std::string& 
     }
     std::printf("%-7s %8d %9d %9.3f %9.3f %9.3f %12.4f %12.4f  %s\n",
                 std::string(config::spaceName(space)).c_str(), problems, fallbacks, relaxation.seconds(),
-                quantile(seconds, 0.5), quantile(seconds, 1.0), quantile(ratio, 0.5), quantile(ratio, 1.0),
-                slowest.c_str());
+                nearestRankQuantile(seconds, 0.5), maxOf(seconds), nearestRankQuantile(ratio, 0.5),
+                maxOf(ratio), slowest.c_str());
   }
   return kExitOk;
 }

@@ -19,6 +19,7 @@
 
 #include "command.hpp"
 #include "planning_world.hpp"
+#include "sample_stats.hpp"
 #include "voxbench/bench/ground_truth.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/store.hpp"
@@ -72,13 +73,6 @@ struct Outcome {
   bool exact = false, valid = false;
   double metres = std::numeric_limits<double>::quiet_NaN(), seconds = 0.0;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& methodTexts,
                      const std::string& spaceFilter, const std::string& csvPath) {
@@ -214,9 +208,7 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
       }
       std::printf("%-7s %-36s %2d/%-2zu %8.2f %8.2f %8.2f %8.2f %8.2f %7d\n", space.c_str(),
                   methods[k].text.c_str(), exact, byProblem.size(), median(vsRef), median(vsBest),
-                  vsBest.empty() ? std::nan("") : *std::max_element(vsBest.begin(), vsBest.end()),
-                  median(secs), secs.empty() ? std::nan("") : *std::max_element(secs.begin(), secs.end()),
-                  bad);
+                  maxOf(vsBest), median(secs), maxOf(secs), bad);
     }
   }
   if (invalid > 0) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "sample_stats.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/store.hpp"
@@ -29,20 +30,6 @@ struct Reached {
   std::vector<double> reach, normalized;  // iterations (graph states where none), normalized length
 };
 using Table = std::map<std::string, std::map<std::string, Reached>>;  // space -> planner
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string fmt(double v, const char* f) {
-  if (!std::isfinite(v)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 struct Pass {
   Table table;
@@ -153,17 +140,19 @@ int benchJobs(const std::string& configPath, int jobs, const std::string& keep) 
       const double r1 = median(f.reach), rn = median(g.reach);
       const double ratio = r1 > 0 ? rn / r1 : std::nan("");
       if (std::isfinite(ratio)) worst = std::min(worst, ratio);
-      std::printf("  %-22s | %10s %10s %6s | %6s %6s | %7s %7s\n", name.c_str(), fmt(r1, "%.0f").c_str(),
-                  fmt(rn, "%.0f").c_str(), fmt(ratio, "%.2f").c_str(),
-                  fmt(f.runs ? 100.0 * f.exact / f.runs : NAN, "%.0f").c_str(),
-                  fmt(g.runs ? 100.0 * g.exact / g.runs : NAN, "%.0f").c_str(),
-                  fmt(median(f.normalized), "%.1f").c_str(), fmt(median(g.normalized), "%.1f").c_str());
+      std::printf("  %-22s | %10s %10s %6s | %6s %6s | %7s %7s\n", name.c_str(),
+                  formatOrDash(r1, "%.0f").c_str(), formatOrDash(rn, "%.0f").c_str(),
+                  formatOrDash(ratio, "%.2f").c_str(),
+                  formatOrDash(f.runs ? 100.0 * f.exact / f.runs : NAN, "%.0f").c_str(),
+                  formatOrDash(g.runs ? 100.0 * g.exact / g.runs : NAN, "%.0f").c_str(),
+                  formatOrDash(median(f.normalized), "%.1f").c_str(),
+                  formatOrDash(median(g.normalized), "%.1f").c_str());
     }
   }
   std::printf(
       "\nreach = median iterations (graph states where a planner reports none) within the time limit;\n"
       "len = median normalized length (exact solutions). Lowest N/1 ratio: %s. Databases: %s\n",
-      fmt(worst, "%.2f").c_str(), dir.c_str());
+      formatOrDash(worst, "%.2f").c_str(), dir.c_str());
   if (keep.empty()) fs::remove_all(dir, ec);
   return kExitOk;
 }

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "command.hpp"
+#include "sample_stats.hpp"
 #include "voxbench/bench/experiment.hpp"
 #include "voxbench/bench/store.hpp"
 #include "voxbench/bench/writer_lock.hpp"
@@ -29,13 +30,6 @@ struct Figures {
   std::vector<double> iterations, graphStates, normalized, checks;
   std::vector<double> checksPerMotion, secondsPerMotion;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // space -> planner -> figures
 using Table = std::map<std::string, std::map<std::string, Figures>>;
@@ -88,13 +82,6 @@ core::Result<Table> runWith(const config::BenchmarkConfig& base, const std::stri
   auto summary = bench::runExperiment(cfg, map, *checker.value(), store.value(), opt);
   if (!summary) return summary.error();
   return collect(store.value());
-}
-
-std::string fmt(double v, const char* f = "%.0f") {
-  if (!std::isfinite(v)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 int benchPlanning(const std::string& configPath, const std::string& keep) {
@@ -157,11 +144,12 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
       const double ef = f.runs ? 100.0 * f.exact / f.runs : std::nan("");
       const double ev = v.runs ? 100.0 * v.exact / v.runs : std::nan("");
       std::printf("  %-22s | %10s %10s | %9s %9s | %11s %11s | %6s %6s | %7s %7s\n", name.c_str(),
-                  fmt(median(f.iterations)).c_str(), fmt(median(v.iterations)).c_str(),
-                  fmt(median(f.graphStates)).c_str(), fmt(median(v.graphStates)).c_str(),
-                  fmt(median(f.checks)).c_str(), fmt(median(v.checks)).c_str(), fmt(ef).c_str(),
-                  fmt(ev).c_str(), fmt(median(f.normalized), "%.1f").c_str(),
-                  fmt(median(v.normalized), "%.1f").c_str());
+                  formatOrDash(median(f.iterations)).c_str(), formatOrDash(median(v.iterations)).c_str(),
+                  formatOrDash(median(f.graphStates)).c_str(), formatOrDash(median(v.graphStates)).c_str(),
+                  formatOrDash(median(f.checks)).c_str(), formatOrDash(median(v.checks)).c_str(),
+                  formatOrDash(ef).c_str(), formatOrDash(ev).c_str(),
+                  formatOrDash(median(f.normalized), "%.1f").c_str(),
+                  formatOrDash(median(v.normalized), "%.1f").c_str());
     }
   }
   // No '|' and no bare space name in this part: scripts/bench-report reads the table above by them.
@@ -174,10 +162,10 @@ int benchPlanning(const std::string& configPath, const std::string& keep) {
       const Figures& v = voxel.value()[space][name];
       const double usF = 1e6 * median(f.secondsPerMotion), usV = 1e6 * median(v.secondsPerMotion);
       std::printf("  %-22s   %12s %12s   %10s %10s   %8s   %9s\n", name.c_str(),
-                  fmt(median(f.checksPerMotion), "%.1f").c_str(),
-                  fmt(median(v.checksPerMotion), "%.1f").c_str(), fmt(usF, "%.2f").c_str(),
-                  fmt(usV, "%.2f").c_str(), fmt(usF / usV, "%.1f").c_str(),
-                  fmt(median(v.iterations) / median(f.iterations), "%.1f").c_str());
+                  formatOrDash(median(f.checksPerMotion), "%.1f").c_str(),
+                  formatOrDash(median(v.checksPerMotion), "%.1f").c_str(), formatOrDash(usF, "%.2f").c_str(),
+                  formatOrDash(usV, "%.2f").c_str(), formatOrDash(usF / usV, "%.1f").c_str(),
+                  formatOrDash(median(v.iterations) / median(f.iterations), "%.1f").c_str());
     }
   }
   std::printf("\nlen = median normalized length (100 = ground truth, exact solutions); databases: %s\n",
