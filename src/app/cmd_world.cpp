@@ -4,11 +4,11 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "command.hpp"
+#include "voxbench/env/map.hpp"
 #include "voxbench/env/world.hpp"
 
 namespace voxbench::app {
@@ -36,18 +36,6 @@ bool parseSize(const std::string& text, double& x, double& y) {
   }
 }
 
-// MemAvailable from /proc/meminfo, in bytes (0 when unknown).
-double availableBytes() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  double kb = 0.0;
-  std::string unit;
-  while (in >> key >> kb >> unit) {
-    if (key == "MemAvailable:") return kb * 1024.0;
-  }
-  return 0.0;
-}
-
 std::string mib(double bytes) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.0f MiB", bytes / (1024.0 * 1024.0));
@@ -61,7 +49,8 @@ int runWorld(const WorldOptions& o) {
     return kExitFailure;
   }
   const env::WorldEstimate est = env::estimateWorld(spec);
-  const double limit = o.maxMemoryMb > 0 ? o.maxMemoryMb * 1024.0 * 1024.0 : availableBytes();
+  const double limit =
+      o.maxMemoryMb > 0 ? o.maxMemoryMb * 1024.0 * 1024.0 : static_cast<double>(env::availableMemoryBytes());
   if (limit > 0 && static_cast<double>(est.treeBytes) > limit) {
     std::ostringstream m;
     m << "a world of " << spec.sizeX << " x " << spec.sizeY << " m at " << spec.resolution
