@@ -18,6 +18,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, summary  # noqa: E402
 from images import GOLDEN, compare  # noqa: E402
 from server_harness import ExploreServer  # noqa: E402
 
@@ -30,18 +31,6 @@ from selenium.webdriver.common.by import By  # noqa: E402
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync",
                   "--window-size=1200,800"]
-
-passed, failed = 0, 0
-
-
-def check(name, ok, detail=""):
-    global passed, failed
-    if ok:
-        passed += 1
-        print(f"ok      {name}", flush=True)
-    else:
-        failed += 1
-        print(f"FAILED  {name} {detail}", flush=True)
 
 
 def wait_for(driver, script, timeout=60, what=""):
@@ -251,8 +240,7 @@ def main():
         code, _ = srv.interrupt()
         shutil.rmtree(profile, ignore_errors=True)
     check("the server stops cleanly", code == 0, code)
-    print(f"{passed} passed, {failed} failed")
-    return 0 if failed == 0 else 1
+    return summary()
 
 
 if __name__ == "__main__":

@@ -10,20 +10,9 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, summary  # noqa: E402
 import wsclient  # noqa: E402
 from server_harness import ExploreServer  # noqa: E402
-
-passed, failed = 0, 0
-
-
-def check(name, ok, detail=""):
-    global passed, failed
-    if ok:
-        passed += 1
-        print(f"ok      {name}")
-    else:
-        failed += 1
-        print(f"FAILED  {name} {detail}")
 
 
 def answers(srv):
@@ -213,8 +202,7 @@ def main():
         check("Ctrl-C stops it cleanly (exit 0)", code == 0 and "stopped" in rest, (code, rest))
     finally:
         srv.kill()
-    print(f"{passed} passed, {failed} failed")
-    return 0 if failed == 0 else 1
+    return summary()
 
 
 if __name__ == "__main__":

@@ -17,21 +17,10 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, summary  # noqa: E402
 from images import GOLDEN, compare, read_xwd  # noqa: E402
 
 from PIL import Image  # noqa: E402
-
-passed, failed = 0, 0
-
-
-def check(name, ok, detail=""):
-    global passed, failed
-    if ok:
-        passed += 1
-        print(f"ok      {name}", flush=True)
-    else:
-        failed += 1
-        print(f"FAILED  {name} {detail}", flush=True)
 
 
 def start_xvfb():
@@ -214,8 +203,7 @@ def main():
             xvfb.wait(timeout=10)
         except subprocess.TimeoutExpired:
             xvfb.kill()
-    print(f"{passed} passed, {failed} failed")
-    return 0 if failed == 0 else 1
+    return summary()
 
 
 if __name__ == "__main__":
