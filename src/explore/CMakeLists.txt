@@ -11,6 +11,7 @@ add_custom_command(
   OUTPUT ${embedded}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} -DASSET_DIR=${asset_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
   DEPENDS ${asset_dir}/index.html ${asset_dir}/explore.js ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+          ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding the explorer's page"
   VERBATIM)
 

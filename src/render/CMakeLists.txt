@@ -22,7 +22,7 @@ add_custom_command(
   OUTPUT ${embedded}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${embedded} -DSHADER_DIR=${shader_dir} "-DSHADERS=${shader_list}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
-  DEPENDS ${shader_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  DEPENDS ${shader_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding GLSL shaders"
   VERBATIM)
 
