@@ -6,6 +6,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -14,7 +15,7 @@
 #include <utility>
 
 #include "voxbench/config/planner_names.hpp"
-#include "yaml_guard.hpp"
+#include "voxbench/config/yaml_guard.hpp"
 #include "yaml_reader.hpp"
 
 namespace voxbench::config {
@@ -655,12 +656,12 @@ core::Result<BenchmarkConfig> parseConfig(std::string_view yamlText, const std::
   Diagnostics diag(sourceName);
   BenchmarkConfig config;
   try {
-    detail::checkYamlText(yamlText);
-    const std::string text(yamlText);
-    if (const std::string_view unfinished = detail::unfinishedYamlParse(text); !unfinished.empty()) {
-      diag.addRaw(1, sourceName + ": malformed YAML: " + std::string(unfinished));
+    if (const auto refusal = refuseUnreadableYaml(yamlText)) {
+      diag.addRaw(std::max(1, refusal->line),
+                  sourceName + (refusal->line > 0 ? ":" + std::to_string(refusal->line) : "") +
+                      ": malformed YAML: " + refusal->message);
     } else {
-      const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+      const std::vector<YAML::Node> docs = YAML::LoadAll(std::string(yamlText));
       const YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
       if (docs.size() > 1) {
         diag.add(detail::lineOf(docs[1]), "",
