@@ -15,8 +15,8 @@ add_custom_command(
   COMMENT "Embedding the explorer's page"
   VERBATIM)
 
-add_library(voxbench_explore STATIC protocol.cpp scene_export.cpp panels.cpp frame_loop.cpp server.cpp window.cpp
-            ${embedded})
+add_library(voxbench_explore STATIC protocol.cpp scene_export.cpp panels.cpp frame_loop.cpp frame_input.cpp
+            frame_header.cpp frame_encoding.cpp server.cpp window.cpp ${embedded})
 target_include_directories(voxbench_explore PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(voxbench_explore SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_features(voxbench_explore PUBLIC cxx_std_20)

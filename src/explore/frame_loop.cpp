@@ -1,10 +1,9 @@
-// The GL thread: tabs' events -> widgets, camera and ImGui input -> frames -> JPEG.
+// The GL thread: tabs' events -> widgets, camera and ImGui input -> frames, encoded
+// (frame_encoding.cpp) behind their headers (frame_header.cpp).
 #include "frame_loop.hpp"
 
 #include <imgui.h>
 #include <octomap/OcTree.h>
-#include <stb_image_write.h>
-#include <turbojpeg.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +22,9 @@
 #include <tuple>
 #include <utility>
 
+#include "frame_encoding.hpp"
+#include "frame_header.hpp"
+#include "frame_input.hpp"
 #include "voxbench/explore/panels.hpp"
 #include "voxbench/explore/scene_export.hpp"
 #include "voxbench/render/renderer.hpp"
@@ -37,54 +39,8 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// One ImGui input step: the io state of one ImGui frame (ImGui 1.86 reads state, not events,
-// so a click's press and release must fall in different frames).
-struct InputStep {
-  float x = -FLT_MAX, y = -FLT_MAX;
-  bool buttons[3] = {false, false, false};  // ImGui order: left, right, middle
-  float wheel = 0.0f;
-  int key = -1;  // index into io.KeysDown, with keyDown
-  bool keyDown = false;
-  bool shift = false, ctrl = false, alt = false;
-  std::string text;
-};
-
-// Our own key indices for io.KeyMap.
-const std::map<std::string, ImGuiKey_> kKeys = {{"Tab", ImGuiKey_Tab},
-                                                {"ArrowLeft", ImGuiKey_LeftArrow},
-                                                {"ArrowRight", ImGuiKey_RightArrow},
-                                                {"ArrowUp", ImGuiKey_UpArrow},
-                                                {"ArrowDown", ImGuiKey_DownArrow},
-                                                {"PageUp", ImGuiKey_PageUp},
-                                                {"PageDown", ImGuiKey_PageDown},
-                                                {"Home", ImGuiKey_Home},
-                                                {"End", ImGuiKey_End},
-                                                {"Delete", ImGuiKey_Delete},
-                                                {"Backspace", ImGuiKey_Backspace},
-                                                {"Enter", ImGuiKey_Enter},
-                                                {"Escape", ImGuiKey_Escape},
-                                                {"a", ImGuiKey_A},
-                                                {"c", ImGuiKey_C},
-                                                {"v", ImGuiKey_V},
-                                                {"x", ImGuiKey_X},
-                                                {"z", ImGuiKey_Z}};
-
 std::string widgetJsonType(ui::WidgetType t) {
   return ui::widgetTypeName(t);
-}
-
-json widgetValue(const ui::Widget& w) {
-  switch (w.type) {
-    case ui::WidgetType::kBool:
-      return w.boolValue;
-    case ui::WidgetType::kInt:
-      return w.intValue;
-    case ui::WidgetType::kFloat:
-      return w.floatValue;
-    case ui::WidgetType::kEnum:
-      return w.choices[w.enumIndex];
-  }
-  return nullptr;
 }
 
 // The widgets' values as one comparable string (to notice edits made through the panels).
@@ -93,156 +49,6 @@ std::string valuesKey(const ui::WidgetRegistry& widgets) {
   for (const auto& w : widgets.widgets()) key += widgetValue(w).dump() + ";";
   return key;
 }
-
-double pointSegmentDistance(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b) {
-  const glm::dvec2 ab = b - a;
-  const double len2 = glm::dot(ab, ab);
-  const double t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-  return glm::length(p - (a + t * ab));
-}
-
-class JpegEncoder {
- public:
-  JpegEncoder() : handle_(tjInitCompress()) {}
-  ~JpegEncoder() {
-    if (handle_) tjDestroy(handle_);
-  }
-  JpegEncoder(const JpegEncoder&) = delete;
-  JpegEncoder& operator=(const JpegEncoder&) = delete;
-
-  // Appends the JPEG of `img` to `out`.
-  core::Status encode(const render::Image& img, int quality, std::string& out) {
-    if (!handle_) return core::Error{"libturbojpeg could not start"};
-    unsigned char* buf = nullptr;
-    unsigned long size = 0;
-    const int rc = tjCompress2(handle_, img.pixels.data(), img.width, 0, img.height, TJPF_RGBA, &buf, &size,
-                               TJSAMP_420, quality, TJFLAG_FASTDCT);
-    if (rc != 0) {
-      if (buf) tjFree(buf);
-      return core::Error{std::string("JPEG encoding failed: ") + tjGetErrorStr2(handle_)};
-    }
-    out.append(reinterpret_cast<const char*>(buf), size);
-    tjFree(buf);
-    return {};
-  }
-
- private:
-  tjhandle handle_;
-};
-
-// Appends the PNG of `img` to `out` (the settled frame: lossless, so it is the rendered picture).
-core::Status encodePng(const render::Image& img, std::string& out) {
-  auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
-                                               static_cast<std::size_t>(size));
-  };
-  // No row filter: the heuristic tries all five on every row, which doubles the time and,
-  // on flat-shaded frames, gives larger files (render::writePng makes the same choice).
-  stbi_write_png_compression_level = 1;
-  stbi_write_force_png_filter = 0;
-  if (!stbi_write_png_to_func(append, &out, img.width, img.height, 4, img.pixels.data(), img.width * 4)) {
-    return core::Error{"PNG encoding failed"};
-  }
-  return {};
-}
-
-// A drawn path projected into a frame: pixels per state (none for a state behind the camera).
-struct ScreenPath {
-  std::string planner;
-  std::vector<std::optional<glm::dvec2>> points;
-};
-
-// The segments of drawn paths binned by the cells of a frame they pass through, to find the
-// segments near a point without visiting every segment of every path.
-class SegmentGrid {
- public:
-  static constexpr double kCell = 16.0;  // pixels
-
-  SegmentGrid(const std::vector<ScreenPath>& paths, int width, int height, double reach)
-      : cols_(std::max(1, static_cast<int>(std::ceil(width / kCell)))),
-        rows_(std::max(1, static_cast<int>(std::ceil(height / kCell)))),
-        cells_(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_)) {
-    // A segment within `reach` of a point in the frame has its part near the point inside
-    // the frame grown by `reach` (plus a margin): clip to it, then bin the clipped part in
-    // pieces of at most a cell, each under every cell its bounding box touches.
-    const double m = reach + 2.0;
-    const glm::dvec2 lo(-m, -m), hi(width + m, height + m);
-    for (std::size_t p = 0; p < paths.size(); ++p) {
-      const auto& pts = paths[p].points;
-      for (std::size_t i = 1; i < pts.size(); ++i) {
-        if (!pts[i - 1] || !pts[i]) continue;
-        glm::dvec2 a = *pts[i - 1], b = *pts[i];
-        if (!clip(a, b, lo, hi)) continue;
-        const int pieces = std::max(1, static_cast<int>(std::ceil(glm::length(b - a) / kCell)));
-        for (int k = 0; k < pieces; ++k) {
-          const glm::dvec2 u = glm::mix(a, b, double(k) / pieces), v = glm::mix(a, b, double(k + 1) / pieces);
-          forCells(glm::min(u, v), glm::max(u, v), [&](std::vector<Entry>& cell) {
-            const Entry e{static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(i)};
-            if (cell.empty() || !(cell.back().path == e.path && cell.back().segment == e.segment))
-              cell.push_back(e);
-          });
-        }
-      }
-    }
-  }
-
-  // Calls f(path, segment) (segment i joins points i - 1 and i) for each binned segment that
-  // may pass within `reach` of p (a superset; a segment may come more than once).
-  template <typename F>
-  void near(glm::dvec2 p, double reach, F&& f) {
-    forCells(p - (reach + 1.0), p + (reach + 1.0), [&](std::vector<Entry>& cell) {
-      for (const Entry& e : cell) f(e.path, e.segment);
-    });
-  }
-
- private:
-  struct Entry {
-    std::uint32_t path, segment;
-  };
-
-  // Liang-Barsky: clips segment ab to the box [lo, hi]; false when nothing is left.
-  static bool clip(glm::dvec2& a, glm::dvec2& b, glm::dvec2 lo, glm::dvec2 hi) {
-    double t0 = 0.0, t1 = 1.0;
-    const glm::dvec2 d = b - a;
-    for (int axis = 0; axis < 2; ++axis) {
-      for (const auto& [q, r] :
-           {std::pair{-d[axis], a[axis] - lo[axis]}, std::pair{d[axis], hi[axis] - a[axis]}}) {
-        if (q == 0.0) {
-          if (r < 0.0) return false;
-          continue;
-        }
-        const double t = r / q;
-        if (q < 0.0) {
-          if (t > t1) return false;
-          t0 = std::max(t0, t);
-        } else {
-          if (t < t0) return false;
-          t1 = std::min(t1, t);
-        }
-      }
-    }
-    const glm::dvec2 start = a + t0 * d;
-    b = a + t1 * d;
-    a = start;
-    return true;
-  }
-
-  template <typename F>
-  void forCells(glm::dvec2 lo, glm::dvec2 hi, F&& f) {
-    auto index = [](double v, int n) {
-      return std::clamp(static_cast<int>(std::floor(v / kCell)), 0, n - 1);
-    };
-    for (int y = index(lo.y, rows_), y1 = index(hi.y, rows_); y <= y1; ++y) {
-      for (int x = index(lo.x, cols_), x1 = index(hi.x, cols_); x <= x1; ++x) {
-        f(cells_[static_cast<std::size_t>(y) * static_cast<std::size_t>(cols_) +
-                 static_cast<std::size_t>(x)]);
-      }
-    }
-  }
-
-  int cols_, rows_;
-  std::vector<std::vector<Entry>> cells_;
-};
 
 }  // namespace
 
@@ -305,7 +111,6 @@ struct FrameLoop::State {
   void orbit(Tab& tab, double dx, double dy);
   void pan(Tab& tab, double dx, double dy);
   void zoom(Tab& tab, double steps);
-  [[nodiscard]] std::vector<ScreenPath> screenPaths(const Tab& tab) const;
   void pick(Tab& tab, double x, double y);
   void save(Tab& tab);
   void renderFrame(Tab& tab);
@@ -481,31 +286,7 @@ void FrameLoop::State::openOnGl(int id, Deliver deliver, bool raw) {
   (void)tab.explorer->widgets().set("Layers/UI", true);
   (void)tab.explorer->widgets().set("View/CutZ", tab.explorer->suggestedCutZ());
   Tab* t = &tab;
-  tab.explorer->overlay().setInputHook([t] {
-    ImGuiIO& io = ImGui::GetIO();
-    if (io.KeyMap[ImGuiKey_Tab] != ImGuiKey_Tab) {
-      for (int k = 0; k < ImGuiKey_COUNT; ++k) io.KeyMap[k] = k;
-    }
-    if (!t->steps.empty()) {
-      t->io = t->steps.front();
-      t->steps.pop_front();
-    } else {
-      t->io.wheel = 0.0f;
-      t->io.text.clear();
-      t->io.key = -1;
-    }
-    io.MousePos = ImVec2(t->io.x, t->io.y);
-    for (int b = 0; b < 3; ++b) io.MouseDown[b] = t->io.buttons[b];
-    io.MouseWheel = t->io.wheel;
-    io.KeyShift = t->io.shift;
-    io.KeyCtrl = t->io.ctrl;
-    io.KeyAlt = t->io.alt;
-    if (t->io.key >= 0) io.KeysDown[t->io.key] = t->io.keyDown;
-    if (!t->io.text.empty()) io.AddInputCharactersUTF8(t->io.text.c_str());
-    // A key's press is seen by this frame; later frames keep it down until its release.
-    t->io.text.clear();
-    t->io.wheel = 0.0f;
-  });
+  tab.explorer->overlay().setInputHook([t] { feedImGui(t->steps, t->io); });
   addAnalysisWidgets(tab.explorer->widgets(), dataset.trials.planners);
   if (!dataset.metrics.empty()) (void)tab.explorer->widgets().set("Layers/Metrics", true);
   if (!dataset.charts.empty()) (void)tab.explorer->widgets().set("Layers/Charts", std::string("status"));
@@ -581,39 +362,8 @@ void FrameLoop::State::zoom(Tab& tab, double steps) {
   (void)w.set("View/Camera/Distance", d);
 }
 
-std::vector<ScreenPath> FrameLoop::State::screenPaths(const Tab& tab) const {
-  std::vector<ScreenPath> out;
-  auto runs = tab.explorer->selectedRuns();
-  if (!runs || !tab.explorer->widgets().getBool("Layers/Paths")) return out;
-  const render::Camera& cam = tab.explorer->lastCamera();
-  const glm::dmat4 vp =
-      glm::dmat4(cam.projectionMatrix(double(tab.width) / tab.height)) * glm::dmat4(cam.viewMatrix());
-  for (const ui::TrialRun* r : *runs) {
-    ScreenPath sp{r->planner, {}};
-    for (const core::Pose& p : r->path) {
-      const glm::dvec4 c = vp * glm::dvec4(p.x, p.y, p.z, 1.0);
-      if (c.w <= 1e-9) {
-        sp.points.push_back(std::nullopt);  // behind the camera
-        continue;
-      }
-      sp.points.emplace_back(
-          glm::dvec2((c.x / c.w * 0.5 + 0.5) * tab.width, (0.5 - c.y / c.w * 0.5) * tab.height));
-    }
-    out.push_back(std::move(sp));
-  }
-  return out;
-}
-
 void FrameLoop::State::pick(Tab& tab, double x, double y) {
-  double best = 10.0;  // pixels
-  std::string chosen;
-  for (const ScreenPath& sp : screenPaths(tab)) {
-    for (std::size_t i = 1; i < sp.points.size(); ++i) {
-      if (!sp.points[i - 1] || !sp.points[i]) continue;
-      const double d = pointSegmentDistance({x, y}, *sp.points[i - 1], *sp.points[i]);
-      if (d < best) best = d, chosen = sp.planner;
-    }
-  }
+  const std::string chosen = pickPath(screenPaths(*tab.explorer, tab.width, tab.height), {x, y});
   (void)tab.explorer->widgets().set("Trial/Selected", chosen.empty() ? std::string("none") : chosen);
 }
 
@@ -720,12 +470,11 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
       const InputStep& now = tab.steps.empty() ? tab.io : tab.steps.back();
       const bool modifiers = now.shift != e.shift || now.ctrl != e.ctrl || now.alt != e.alt;
       if (tab.wantsKeyboard || !tab.steps.empty() || modifiers) {
-        auto k =
-            kKeys.find(e.key.size() == 1 ? std::string(1, static_cast<char>(std::tolower(e.key[0]))) : e.key);
+        const int key = imguiKey(e.key);
         InputStep& s = step();
         s.shift = e.shift, s.ctrl = e.ctrl, s.alt = e.alt;
-        if (k != kKeys.end()) {
-          s.key = k->second;
+        if (key >= 0) {
+          s.key = key;
           s.keyDown = e.down;
         }
       }
@@ -765,67 +514,18 @@ void FrameLoop::State::apply(Tab& tab, const ClientEvent& e) {
 }
 
 json FrameLoop::State::header(const Tab& tab, const char* kind, double encodeMs) const {
-  const ui::WidgetRegistry& w = tab.explorer->widgets();
-  json values = json::object();
-  for (const ui::Widget& widget : w.widgets()) values[widget.path] = widgetValue(widget);
-  // The point of each drawn path nearest the frame's centre where a click picks it.
-  json paths = json::object();
-  const glm::dvec2 centre(tab.width / 2.0, tab.height / 2.0);
-  const std::vector<ScreenPath> drawn = screenPaths(tab);
-  constexpr double kApart = 6.0;  // pixels from every other planner's path
-  SegmentGrid grid(drawn, tab.width, tab.height, kApart);
-  for (const ScreenPath& sp : drawn) {
-    std::optional<glm::dvec2> best;
-    for (std::size_t i = 1; i < sp.points.size(); ++i) {
-      if (!sp.points[i - 1] || !sp.points[i]) continue;
-      for (double f : {0.0, 0.25, 0.5, 0.75}) {
-        const glm::dvec2 p = glm::mix(*sp.points[i - 1], *sp.points[i], f);
-        if (p.x < 0 || p.y < 0 || p.x >= tab.width || p.y >= tab.height) continue;
-        if (best && glm::length(p - centre) >= glm::length(*best - centre)) continue;
-        // Only where a click picks this path: away from every other drawn path.
-        bool alone = true;
-        grid.near(p, kApart, [&](std::size_t o, std::size_t s) {
-          const ScreenPath& other = drawn[o];
-          if (alone && &other != &sp && other.planner != sp.planner &&
-              pointSegmentDistance(p, *other.points[s - 1], *other.points[s]) < kApart)
-            alone = false;
-        });
-        if (alone) best = p;
-      }
-    }
-    if (best) paths[sp.planner] = {std::round(best->x), std::round(best->y)};
-  }
-  const render::Camera& c = tab.explorer->lastCamera();
-  return {{"seq", tab.seq},
-          {"kind", kind},
-          {"frame", tab.frames},
-          {"w", tab.last.width},
-          {"h", tab.last.height},
-          {"renderMs", tab.renderMs},
-          {"encodeMs", encodeMs},
-          {"eye", {c.eye.x, c.eye.y, c.eye.z}},
-          {"target", {c.target.x, c.target.y, c.target.z}},
-          {"values", std::move(values)},
-          {"playing", tab.playing},
-          {"selected", w.getEnum("Trial/Selected")},
-          {"status", tab.status},
-          {"paths", std::move(paths)}};
+  return frameHeader(*tab.explorer, {.seq = tab.seq,
+                                     .kind = kind,
+                                     .frame = tab.frames,
+                                     .viewWidth = tab.width,
+                                     .viewHeight = tab.height,
+                                     .imageWidth = tab.last.width,
+                                     .imageHeight = tab.last.height,
+                                     .renderMs = tab.renderMs,
+                                     .encodeMs = encodeMs,
+                                     .playing = tab.playing,
+                                     .status = tab.status});
 }
-
-namespace {
-
-std::shared_ptr<const std::string> packFrame(const json& header, const std::string& jpeg) {
-  const std::string h = header.dump();
-  auto out = std::make_shared<std::string>();
-  out->reserve(4 + h.size() + jpeg.size());
-  const auto n = static_cast<std::uint32_t>(h.size());
-  for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((n >> (8 * i)) & 0xff));
-  out->append(h);
-  out->append(jpeg);
-  return out;
-}
-
-}  // namespace
 
 void FrameLoop::State::renderFrame(Tab& tab) {
   tab.needsRender = false;

@@ -71,7 +71,7 @@ extern "C" void onGlfwError(int, const char* description) {
   gGlfwError = description ? description : "unknown error";
 }
 
-// The browser's KeyboardEvent.key names of the keys the frame loop knows (frame_loop.cpp's kKeys).
+// The browser's KeyboardEvent.key names of the keys the frame loop knows (frame_input.cpp's kKeys).
 std::string keyName(int key, int scancode) {
   switch (key) {
     case GLFW_KEY_TAB:
