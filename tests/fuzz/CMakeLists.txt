@@ -24,8 +24,8 @@ function(voxbench_fuzz name)
   target_link_options(${name} PRIVATE ${sanitize})
 endfunction()
 
-voxbench_fuzz(fuzz_config fuzz_config.cpp ${root}/src/config/config.cpp ${root}/src/config/yaml_reader.cpp
-              ${root}/src/config/planner_names.cpp ${root}/src/config/yaml_guard.cpp)
+voxbench_fuzz(fuzz_config fuzz_config.cpp ${root}/src/config/config.cpp ${root}/src/config/config_writer.cpp
+              ${root}/src/config/yaml_reader.cpp ${root}/src/config/planner_names.cpp ${root}/src/config/yaml_guard.cpp)
 target_link_libraries(fuzz_config PRIVATE yaml-cpp)
 voxbench_fuzz(fuzz_map fuzz_map.cpp ${root}/src/env/map.cpp ${root}/src/env/leaves.cpp)
 target_link_libraries(fuzz_map PRIVATE ${OCTOMAP_LIBRARIES})
