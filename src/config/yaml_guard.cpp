@@ -3,65 +3,19 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
+#include <sys/mman.h>
+
+#include <atomic>
 #include <cstdio>
+#include <new>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "voxbench/core/bounded.hpp"
 
 namespace voxbench::config {
 namespace {
-
-// The line (1-based) of a ',' that starts a token outside any [list] or {map}, or 0. yaml-cpp
-// 0.7 loops on such text (",", " ,", "- a\n,"; after a node's tag or anchor: "!,", "&a ,"; after
-// a quoted scalar or a flow collection: "\"\",", "[a],"); refusing it here names its line.
-int strayComma(std::string_view text) {
-  int line = 1, depth = 0;
-  char quote = 0;
-  bool comment = false, tokenStart = true;  // at a line's start, or after '-', '?' or ':' and spaces
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-      comment = false;
-      tokenStart = true;
-      if (quote == '\'') quote = 0;  // a broken single-quoted scalar: yaml-cpp reports it
-      continue;
-    }
-    if (comment) continue;
-    if (quote != 0) {
-      if (c == quote && (quote == '\'' || i == 0 || text[i - 1] != '\\')) {
-        quote = 0;
-        tokenStart = depth == 0;  // a ',' right after a quoted scalar loops too ("\"\",")
-      }
-      continue;
-    }
-    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
-      comment = true;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-      tokenStart = false;
-    } else if (c == '[' || c == '{') {
-      ++depth;
-      tokenStart = false;
-    } else if (c == ']' || c == '}') {
-      depth = std::max(0, depth - 1);
-      tokenStart = depth == 0;  // and after a flow collection ("[a],")
-    } else if (c == ',' && depth == 0 && tokenStart) {
-      return line;
-    } else if ((c == '!' || c == '&') && tokenStart) {
-      // A tag or an anchor: the node's content, which starts a token, follows it.
-      while (i + 1 < text.size() && std::string_view(" \t\r\n,").find(text[i + 1]) == std::string_view::npos)
-        ++i;
-    } else if (c == '-' || c == '?' || c == ':') {
-      tokenStart = true;
-    } else if (c != ' ' && c != '\t' && c != '\r') {
-      tokenStart = false;
-    }
-  }
-  return 0;
-}
 
 // The line (1-based) and byte of the first control character that YAML does not allow in a
 // stream (C0 other than tab, line feed and carriage return, and DEL), or {0, 0}. yaml-cpp 0.7
@@ -80,15 +34,20 @@ std::pair<int, unsigned char> controlCharacter(std::string_view text) {
 // per byte (":" alone, the densest, yields 6 for 1 byte: document, map, two nulls, their ends), so
 // more than 4 per byte plus 16 means the parser produces values without reading: yaml-cpp 0.7's
 // endless loops do exactly that.
+// What a scan left behind, in memory the forked child shares with the caller: the line of the
+// parser's last event (1-based; 0 before the first) and whether the budget stopped it.
+struct ScanTrace {
+  std::atomic<int> line{0};
+  std::atomic<bool> looped{false};
+};
+
 class EventBudget : public YAML::EventHandler {
  public:
-  struct Exceeded {
-    YAML::Mark mark;
-  };
-  explicit EventBudget(std::size_t limit) : limit_(limit) {}
+  struct Exceeded {};
+  EventBudget(std::size_t limit, ScanTrace& trace) : limit_(limit), trace_(trace) {}
 
   void OnDocumentStart(const YAML::Mark& m) override { tick(m); }
-  void OnDocumentEnd() override { tick(last_); }
+  void OnDocumentEnd() override { tick(); }
   void OnNull(const YAML::Mark& m, YAML::anchor_t) override { tick(m); }
   void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { tick(m); }
   void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override {
@@ -98,22 +57,43 @@ class EventBudget : public YAML::EventHandler {
                        YAML::EmitterStyle::value) override {
     tick(m);
   }
-  void OnSequenceEnd() override { tick(last_); }
+  void OnSequenceEnd() override { tick(); }
   void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
                   YAML::EmitterStyle::value) override {
     tick(m);
   }
-  void OnMapEnd() override { tick(last_); }
+  void OnMapEnd() override { tick(); }
 
  private:
   void tick(const YAML::Mark& m) {
-    last_ = m;
-    if (++count_ > limit_) throw Exceeded{m};
+    if (!m.is_null()) trace_.line.store(m.line + 1, std::memory_order_relaxed);
+    tick();
+  }
+  void tick() {
+    if (++count_ > limit_) throw Exceeded{};
   }
   std::size_t limit_;
   std::size_t count_ = 0;
-  YAML::Mark last_ = YAML::Mark::null_mark();
+  ScanTrace& trace_;
 };
+
+// Counts the parser's events over `text` (no nodes built) and stops it past the budget: a YAML
+// text yields at most a few events per byte (":" alone yields 6 for 1 byte: document, map, two
+// nulls, their ends; "[:]" repeated, the densest found, 2.7), so more than 4 per byte plus 16
+// means the parser produces values without reading, as yaml-cpp 0.7's endless loops do.
+void scan(const std::string& text, ScanTrace& trace) {
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    EventBudget budget(4 * text.size() + 16, trace);
+    while (parser.HandleNextDocument(budget)) {
+    }
+  } catch (const EventBudget::Exceeded&) {
+    trace.looped.store(true);
+  } catch (...) {
+    // A syntax error: the caller's own read reports it with its line.
+  }
+}
 
 }  // namespace
 
@@ -123,37 +103,49 @@ std::optional<YamlRefusal> refuseUnreadableYaml(std::string_view text) {
     std::snprintf(what, sizeof what, "control character 0x%02x (YAML allows none but tab and line ends)", c);
     return YamlRefusal{line, what};
   }
-  if (const int line = strayComma(text); line > 0)
-    return YamlRefusal{line, "a ',' outside a [list] or {map}"};
   const std::string copy(text);
-  try {
-    std::istringstream in(copy);
-    YAML::Parser parser(in);
-    EventBudget budget(4 * copy.size() + 16);
-    while (parser.HandleNextDocument(budget)) {
-    }
-  } catch (const EventBudget::Exceeded& e) {
-    return YamlRefusal{e.mark.is_null() ? 0 : e.mark.line + 1,
-                       "the YAML reader (yaml-cpp 0.7) loops here without reading further; check the "
-                       "quoting, tags ('!'), anchors ('&') and the [lists] and {maps} on this line"};
-  } catch (...) {
-    // A syntax error: the caller's own read reports it with its line.
-  }
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+  // The fuzz targets scan in the process: a loop the budget misses is a finding there.
+  ScanTrace local;
+  ScanTrace* trace = &local;
+  scan(copy, *trace);
+  const core::BoundedEnd end = core::BoundedEnd::Finished;
+#else
+  // The scan and a full read run in a forked child bounded in time and memory, for any way of not
+  // finishing that the budget misses; the trace lives in memory both share.
+  void* shared =
+      ::mmap(nullptr, sizeof(ScanTrace), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) shared = nullptr;
+  ScanTrace local;
+  ScanTrace* trace = shared ? new (shared) ScanTrace : &local;
+  const core::BoundedEnd end = core::runBounded([&copy, trace] {
+    scan(copy, *trace);
+    if (!trace->looped.load()) (void)YAML::LoadAll(copy);
+  });
+#endif
+  const int line = trace->line.load();
+  const bool looped = trace->looped.load();
 #ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
-  // The fuzz targets run the rest in the process: a loop the budget misses is a finding there.
-  switch (core::runBounded([&copy] { (void)YAML::LoadAll(copy); })) {
+  if (shared) ::munmap(shared, sizeof(ScanTrace));
+#endif
+  if (looped) {
+    return YamlRefusal{line,
+                       "the YAML reader (yaml-cpp 0.7) loops here without reading further; check the "
+                       "quoting, tags ('!'), anchors ('&'), commas and the [lists] and {maps} on this "
+                       "line"};
+  }
+  switch (end) {
     case core::BoundedEnd::Finished:
       break;
     case core::BoundedEnd::TimedOut:
-      return YamlRefusal{0,
-                         "the YAML reader (yaml-cpp 0.7) did not finish within 3 s; check the quoting, "
-                         "tags ('!'), anchors ('&') and the [lists] and {maps}"};
+      return YamlRefusal{line,
+                         "the YAML reader (yaml-cpp 0.7) did not finish within 3 s; check the quoting, tags "
+                         "('!'), anchors ('&') and the [lists] and {maps}"};
     case core::BoundedEnd::OutOfMemory:
-      return YamlRefusal{0, "the YAML reader (yaml-cpp 0.7) ran out of memory (512 MiB) on this text"};
+      return YamlRefusal{line, "the YAML reader (yaml-cpp 0.7) ran out of memory (512 MiB) on this text"};
     case core::BoundedEnd::Crashed:
-      return YamlRefusal{0, "the YAML reader (yaml-cpp 0.7) crashed on this text"};
+      return YamlRefusal{line, "the YAML reader (yaml-cpp 0.7) crashed on this text"};
   }
-#endif
   return std::nullopt;
 }
 

@@ -7,6 +7,7 @@
 #include <new>
 
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -24,6 +25,7 @@ namespace voxbench::core {
 namespace {
 
 constexpr int kOutOfMemory = 3;
+constexpr int kParentGone = 4;
 
 // The bytes of address space this process maps now (/proc/self/statm's first field), or 0.
 std::size_t mappedBytes() {
@@ -33,7 +35,15 @@ std::size_t mappedBytes() {
   return pages * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
 }
 
-[[noreturn]] void childMain(const std::function<void()>& work, const Bounds& bounds) {
+[[noreturn]] void childMain(const std::function<void()>& work, const Bounds& bounds, pid_t parent) {
+  // Tied to the caller: a killed caller takes the child with it, the caller's signal handlers
+  // and files (a writer's lock among them) are not the child's, and a crash dumps no core.
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(kParentGone);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGALRM}) ::signal(sig, SIG_DFL);
+  ::close_range(3, ~0U, 0);
+  const rlimit noCore{0, 0};
+  ::setrlimit(RLIMIT_CORE, &noCore);
 #ifndef VOXBENCH_ASAN
   // AddressSanitizer reserves terabytes of shadow memory: an address-space limit would stop it
   // at once, so under it only the time limit holds.
@@ -62,7 +72,7 @@ bool waitFor(pid_t pid, std::chrono::milliseconds ms, int& status) {
     const pid_t r = ::waitpid(pid, &status, WNOHANG);
     if (r == pid) break;
     if (r < 0 && errno != EINTR) {
-      status = 0;
+      status = -1;  // the child is no longer ours to wait for: its ending is unknown
       break;
     }
     const auto left =
@@ -86,6 +96,7 @@ bool waitFor(pid_t pid, std::chrono::milliseconds ms, int& status) {
 
 BoundedEnd runBounded(const std::function<void()>& work, const Bounds& bounds) {
   std::fflush(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     try {
@@ -94,7 +105,7 @@ BoundedEnd runBounded(const std::function<void()>& work, const Bounds& bounds) {
     }
     return BoundedEnd::Finished;
   }
-  if (pid == 0) childMain(work, bounds);
+  if (pid == 0) childMain(work, bounds, parent);
   int status = 0;
   if (!waitFor(pid, bounds.time, status)) {
     ::kill(pid, SIGKILL);
@@ -102,7 +113,7 @@ BoundedEnd runBounded(const std::function<void()>& work, const Bounds& bounds) {
     }
     return BoundedEnd::TimedOut;
   }
-  if (WIFSIGNALED(status)) return BoundedEnd::Crashed;
+  if (status == -1 || WIFSIGNALED(status)) return BoundedEnd::Crashed;
   if (WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemory) return BoundedEnd::OutOfMemory;
   return BoundedEnd::Finished;
 }

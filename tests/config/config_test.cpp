@@ -333,7 +333,7 @@ TEST(ConfigErrors, AControlCharacterIsMalformedYamlNamingItsLine) {
 }
 
 // Found by tests/fuzz (fuzz_config): yaml-cpp 0.7 loops allocating memory on a ',' that starts a
-// token outside a flow collection; the reader refuses it first, naming the line.
+// token outside a flow collection; the event budget stops it and the reader refuses the text.
 TEST(ConfigErrors, AStrayCommaIsMalformedYamlNotAnEndlessLoop) {
   for (const std::string text :
        {",# smal#l.", ",",     " ,",   "#c\n,",    "- a\n,",  "? ,",      "- ,",
@@ -362,6 +362,30 @@ TEST(ConfigErrors, TextOnWhichTheYamlParserNeverReturnsIsRefusedNamingTheLine) {
                                 "here without reading further"),
       std::string::npos)
       << r.error().describe();
+}
+
+// Commas inside plain scalars are ordinary text: yaml-cpp reads them, so the reader must too
+// (a character pre-check once refused these as "a ',' outside a [list] or {map}").
+TEST(ConfigErrors, CommasInsidePlainScalarsAreText) {
+  for (const std::string value :
+       {"say \"hi\", bob.db", "see [1], page 2.db", "sets {a}, b.db", "a:,b.db", "a -,b.db", "a [b], c.db"}) {
+    const auto r = parse(minimal("results_output_file: " + value + "\n"));
+    ASSERT_TRUE(r.ok()) << value << "\n" << r.error().describe();
+    EXPECT_EQ(r.value().resultsOutputFile.filename().string(), value.substr(value.rfind('/') + 1)) << value;
+  }
+}
+
+// The densest valid YAML stays far under the event budget (4 events a byte): it reaches the
+// config reader, which reports what it is, never "loops".
+TEST(ConfigErrors, DenseValidYamlIsReadNotTakenForALoop) {
+  std::string flow = "extra: [", many = "extra:\n";
+  for (int i = 0; i < 2000; ++i) flow += "[:],{},";
+  for (int i = 0; i < 2000; ++i) many += "  - ~\n  - *a\n  - &a []\n";
+  for (const std::string& text : {minimal(flow + "]\n"), minimal(many), minimal(std::string(3000, '\n'))}) {
+    const auto r = parse(text);
+    const std::string said = r.ok() ? "" : r.error().describe();
+    EXPECT_EQ(said.find("loops"), std::string::npos) << said.substr(0, 400);
+  }
 }
 
 TEST(ConfigErrors, ANegativeTimeoutNamesFileLineKeyAndExpectation) {

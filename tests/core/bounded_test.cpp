@@ -8,6 +8,9 @@
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "voxbench/core/bounded.hpp"
 
 namespace voxbench::core {
@@ -36,6 +39,9 @@ TEST(Bounded, ACrashIsReportedAndTheCallerLives) {
 }
 
 TEST(Bounded, AnAllocationLoopStopsAtTheMemoryLimit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory leaves no room for an address-space limit";
+#endif
   const auto end = runBounded(
       [] {
         std::vector<std::unique_ptr<char[]>> blocks;
@@ -52,6 +58,20 @@ TEST(Bounded, TheChildChangesNothingInTheCaller) {
   int value = 1;
   EXPECT_EQ(runBounded([&value] { value = 2; }), BoundedEnd::Finished);
   EXPECT_EQ(value, 1);
+}
+
+// The child holds none of the caller's files (a writer's lock among them) beyond stdin, stdout and
+// stderr: a caller's pipe reaches end-of-file when the caller closes its end.
+TEST(Bounded, TheChildHoldsNoneOfTheCallersFiles) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const int w = fds[1];
+  EXPECT_EQ(runBounded([w] {
+              if (::fcntl(w, F_GETFD) != -1) std::abort();
+            }),
+            BoundedEnd::Finished);
+  ::close(fds[0]);
+  ::close(fds[1]);
 }
 
 }  // namespace

@@ -46,6 +46,12 @@ TEST(SceneScript, TextOnWhichTheYamlParserLoopsIsRefusedNamingTheLine) {
       << s.error().describe();
 }
 
+TEST(SceneScript, ATitleWithQuotesAndCommasIsText) {
+  auto s = parseSceneScriptText("map: m.bt\ntitle: Figure 3 \"RRT*\", SE2 [left], {b}\n", "s.yaml", "/tmp");
+  ASSERT_TRUE(s.ok()) << s.error().describe();
+  EXPECT_EQ(s->title, "Figure 3 \"RRT*\", SE2 [left], {b}");
+}
+
 TEST(SceneScript, AValidScriptParsesItsStepsAndResolvesPathsAgainstItsFolder) {
   auto s = parseSceneScriptText(
       "results: ../data/small.db\nwidth: 480\nheight: 270\nsteps:\n  - set: {View/Camera/Yaw: 30, Layers/UI: "

@@ -14,10 +14,12 @@ struct YamlRefusal {
   std::string message;
 };
 
-/// In order: a control character YAML does not allow; a ',' where yaml-cpp loops on it; more
-/// parser events than any YAML text of this size can produce (a loop, stopped in the process at
-/// the line it loops on); and, outside fuzzing builds, a read in a forked child bounded to 3 s and
-/// 512 MiB (core::runBounded) for any other way it may not finish or crash.
+/// A control character YAML does not allow is refused, naming its line. Then, in a forked child
+/// bounded to 3 s and 512 MiB (core::runBounded), the parser's events are counted (no nodes
+/// built): past more than any YAML text of this size can produce, the parser is looping, and the
+/// refusal names the line it loops on; else the text is read in full there, for any other way it
+/// may not finish or crash. The line is then the last one the parser reached. Fuzzing builds
+/// (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION) count in the process and skip the child.
 [[nodiscard]] std::optional<YamlRefusal> refuseUnreadableYaml(std::string_view text);
 
 }  // namespace voxbench::config
