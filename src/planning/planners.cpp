@@ -5,6 +5,8 @@
 #include <map>
 #include <mutex>
 
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/planners/AnytimePathShortening.h>
 #include <ompl/geometric/planners/cforest/CForest.h>
 #include <ompl/geometric/planners/fmt/FMT.h>
@@ -22,6 +24,8 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/geometric/planners/sst/SST.h>
 
+#include "nearest/install.hpp"
+#include "nearest/planar_neighbors.hpp"
 #include "voxbench/config/planner_names.hpp"
 
 namespace voxbench::planning {
@@ -40,35 +44,43 @@ std::mutex& extraMutex() {
 }
 
 ob::PlannerPtr construct(const std::string& name, const ob::SpaceInformationPtr& si, int instances) {
-  if (name == "PRMstar") return std::make_shared<og::PRMstar>(si);
-  if (name == "LazyPRMstar") return std::make_shared<og::LazyPRMstar>(si);
-  if (name == "RRTstar") return std::make_shared<og::RRTstar>(si);
-  if (name == "RRTsharp") return std::make_shared<og::RRTsharp>(si);
-  if (name == "RRTXstatic") return std::make_shared<og::RRTXstatic>(si);
-  if (name == "InformedRRTstar") return std::make_shared<og::InformedRRTstar>(si);
-  if (name == "BITstar") return std::make_shared<og::BITstar>(si);
-  if (name == "ABITstar") return std::make_shared<og::ABITstar>(si);
-  if (name == "AITstar") return std::make_shared<og::AITstar>(si);
-  if (name == "LBTRRT") return std::make_shared<og::LBTRRT>(si);
-  if (name == "SST") return std::make_shared<og::SST>(si);
-  if (name == "SPARS") return std::make_shared<og::SPARS>(si);
-  if (name == "SPARStwo") return std::make_shared<og::SPARStwo>(si);
-  if (name == "FMT") return std::make_shared<og::FMT>(si);
-  if (name == "CForest") {
-    // CForest hands its problem definition to instances when they are added, so instances
-    // added now (before setProblemDefinition) would plan without one and throw in their
-    // threads. Its setup() adds num_threads RRT* instances once the problem is set.
-    auto p = std::make_shared<og::CForest>(si);
-    p->setNumThreads(static_cast<unsigned int>(instances));
-    return p;
-  }
-  if (name == "AnytimePathShortening") {
-    auto p = std::make_shared<og::AnytimePathShortening>(si);
-    for (int i = 0; i < instances; ++i) {
-      ob::PlannerPtr rrt = std::make_shared<og::RRTstar>(si);
-      p->addPlanner(rrt);
+  ob::PlannerPtr made = [&]() -> ob::PlannerPtr {
+    if (name == "PRMstar") return std::make_shared<og::PRMstar>(si);
+    if (name == "LazyPRMstar") return std::make_shared<og::LazyPRMstar>(si);
+    if (name == "RRTstar") return std::make_shared<og::RRTstar>(si);
+    if (name == "RRTsharp") return std::make_shared<og::RRTsharp>(si);
+    if (name == "RRTXstatic") return std::make_shared<og::RRTXstatic>(si);
+    if (name == "InformedRRTstar") return std::make_shared<og::InformedRRTstar>(si);
+    if (name == "BITstar") return std::make_shared<og::BITstar>(si);
+    if (name == "ABITstar") return std::make_shared<og::ABITstar>(si);
+    if (name == "AITstar") return std::make_shared<og::AITstar>(si);
+    if (name == "LBTRRT") return std::make_shared<og::LBTRRT>(si);
+    if (name == "SST") return std::make_shared<og::SST>(si);
+    if (name == "SPARS") return std::make_shared<og::SPARS>(si);
+    if (name == "SPARStwo") return std::make_shared<og::SPARStwo>(si);
+    if (name == "FMT") return std::make_shared<og::FMT>(si);
+    if (name == "CForest") {
+      // CForest hands its problem definition to instances when they are added, so instances
+      // added now (before setProblemDefinition) would plan without one and throw in their
+      // threads. Its setup() adds num_threads RRT* instances once the problem is set.
+      auto p = std::make_shared<og::CForest>(si);
+      p->setNumThreads(static_cast<unsigned int>(instances));
+      return p;
     }
-    return p;
+    if (name == "AnytimePathShortening") {
+      auto p = std::make_shared<og::AnytimePathShortening>(si);
+      for (int i = 0; i < instances; ++i) {
+        ob::PlannerPtr rrt = std::make_shared<og::RRTstar>(si);
+        installPlanarNeighbors(*rrt);
+        p->addPlanner(rrt);
+      }
+      return p;
+    }
+    return nullptr;
+  }();
+  if (made) {
+    installPlanarNeighbors(*made);
+    return made;
   }
   std::lock_guard lock(extraMutex());
   auto it = extraPlanners().find(name);
@@ -167,6 +179,21 @@ core::Status validatePlannerParams(const config::BenchmarkConfig& config, const 
   if (errors.empty()) return {};
   const std::string file = config.sourceFile.empty() ? std::string("<config>") : config.sourceFile.string();
   return core::Error{file + ": " + std::to_string(errors.size()) + " error(s) in planner_params", errors};
+}
+
+bool installPlanarNeighbors(ob::Planner& planner) {
+  const ob::StateSpacePtr& space = planner.getSpaceInformation()->getStateSpace();
+  const auto* se2 = dynamic_cast<const ob::SE2StateSpace*>(space.get());  // and Dubins, Reeds-Shepp
+  if (se2 == nullptr || planner.getSpecs().multithreaded) return false;
+  // OMPL's SelfConfig gives a metric space (SE2, Reeds-Shepp) GNAT, whose answers are Linear's but
+  // for the order among equal distances, and Dubins NearestNeighborsSqrtApprox. Plain SE2's
+  // distance is w0 |dxy| + w1 |dyaw|: the Euclidean bound needs w0 >= 1.
+  if (space->isMetricSpace()) {
+    const bool curve = dynamic_cast<const ob::ReedsSheppStateSpace*>(se2) != nullptr;
+    if (!curve && !(se2->getSubspaceWeight(0) >= 1.0)) return false;
+    return installNeighbors<PlanarNeighborsExact>(planner);
+  }
+  return installNeighbors<PlanarNeighborsSqrtApprox>(planner);
 }
 
 void registerExtraPlanner(const std::string& name, PlannerFactory factory) {
