@@ -50,6 +50,8 @@ void addRerunCommand(CLI::App& app, int& exitCode);
 void addBenchPlanningCommand(CLI::App& app, int& exitCode);
 /// `bench motion`: the step-by-step and the fast motion validator (cmd_bench_motion.cpp).
 void addBenchMotionCommand(CLI::App& app, int& exitCode);
+/// `bench neighbors`: OMPL's nearest-neighbour structure against voxbench's (cmd_bench_neighbors.cpp).
+void addBenchNeighborsCommand(CLI::App& app, int& exitCode);
 /// `bench ground-truth`: ground-truth methods, metres against seconds (cmd_bench_ground_truth.cpp).
 void addBenchGroundTruthCommand(CLI::App& app, int& exitCode);
 void addExportCommand(CLI::App& app, int& exitCode);

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   voxbench::app::addBenchCollisionCommand(app, exitCode);
   voxbench::app::addBenchPlanningCommand(app, exitCode);
   voxbench::app::addBenchMotionCommand(app, exitCode);
+  voxbench::app::addBenchNeighborsCommand(app, exitCode);
   voxbench::app::addBenchIsolationCommand(app, exitCode);
   voxbench::app::addBenchJobsCommand(app, exitCode);
   voxbench::app::addBenchBoundsCommand(app, exitCode);

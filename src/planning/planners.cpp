@@ -5,8 +5,10 @@
 #include <map>
 #include <mutex>
 
+#include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
-#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+#include <ompl/datastructures/NearestNeighborsSqrtApprox.h>
 #include <ompl/geometric/planners/AnytimePathShortening.h>
 #include <ompl/geometric/planners/cforest/CForest.h>
 #include <ompl/geometric/planners/fmt/FMT.h>
@@ -183,17 +185,25 @@ core::Status validatePlannerParams(const config::BenchmarkConfig& config, const 
 
 bool installPlanarNeighbors(ob::Planner& planner) {
   const ob::StateSpacePtr& space = planner.getSpaceInformation()->getStateSpace();
-  const auto* se2 = dynamic_cast<const ob::SE2StateSpace*>(space.get());  // and Dubins, Reeds-Shepp
-  if (se2 == nullptr || planner.getSpecs().multithreaded) return false;
-  // OMPL's SelfConfig gives a metric space (SE2, Reeds-Shepp) GNAT, whose answers are Linear's but
-  // for the order among equal distances, and Dubins NearestNeighborsSqrtApprox. Plain SE2's
-  // distance is w0 |dxy| + w1 |dyaw|: the Euclidean bound needs w0 >= 1.
-  if (space->isMetricSpace()) {
-    const bool curve = dynamic_cast<const ob::ReedsSheppStateSpace*>(se2) != nullptr;
-    if (!curve && !(se2->getSubspaceWeight(0) >= 1.0)) return false;
+  if (planner.getSpecs().multithreaded) return false;
+  // OMPL's SelfConfig gives Reeds-Shepp (metric for OMPL) GNAT, whose answers are Linear's but for
+  // the order among equal distances, and Dubins NearestNeighborsSqrtApprox. Plain SE2 keeps GNAT:
+  // its distance is cheap and RRT*'s k nearest are hundreds, so the grid saves nothing there.
+  if (dynamic_cast<const ob::ReedsSheppStateSpace*>(space.get()) != nullptr) {
     return installNeighbors<PlanarNeighborsExact>(planner);
   }
-  return installNeighbors<PlanarNeighborsSqrtApprox>(planner);
+  if (dynamic_cast<const ob::DubinsStateSpace*>(space.get()) != nullptr) {
+    return installNeighbors<PlanarNeighborsSqrtApprox>(planner);
+  }
+  return false;
+}
+
+bool installOmplNeighbors(ob::Planner& planner) {
+  if (planner.getSpecs().multithreaded) return false;
+  if (planner.getSpaceInformation()->getStateSpace()->isMetricSpace()) {
+    return installNeighbors<ompl::NearestNeighborsGNATNoThreadSafety>(planner);
+  }
+  return installNeighbors<ompl::NearestNeighborsSqrtApprox>(planner);
 }
 
 void registerExtraPlanner(const std::string& name, PlannerFactory factory) {

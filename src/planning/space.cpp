@@ -1,6 +1,11 @@
 #include "voxbench/planning/space.hpp"
 
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
@@ -13,6 +18,58 @@
 namespace voxbench::planning {
 namespace ob = ompl::base;
 using config::SpaceType;
+
+namespace {
+
+// A Dubins or Reeds-Shepp space whose distance() remembers its recent answers, per thread: the
+// same value for the same two states, without solving the curve again. RRT* asks for a pair
+// more than once an iteration (the nearest-neighbour search, then the motion cost of each of the
+// k nearest, the steering distance). The key is both states' x, y, yaw and the space's turning
+// radius (and Dubins' symmetry), bit for bit.
+template <typename Base>
+class RememberingSpace final : public Base {
+ public:
+  using Base::Base;
+
+  double distance(const ob::State* a, const ob::State* b) const override {
+    const auto* sa = a->as<ob::SE2StateSpace::StateType>();
+    const auto* sb = b->as<ob::SE2StateSpace::StateType>();
+    Key k{{sa->getX(), sa->getY(), sa->getYaw(), sb->getX(), sb->getY(), sb->getYaw(), this->rho_,
+           symmetric()}};
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (double v : k.v) h = (h ^ std::bit_cast<std::uint64_t>(v)) * 0xff51afd7ed558ccdull;
+    Entry& e = table()[(h ^ (h >> 29)) % kEntries];
+    if (e.used && std::memcmp(e.key.v.data(), k.v.data(), sizeof k.v) == 0) return e.distance;
+    e.key = k;
+    e.distance = Base::distance(a, b);
+    e.used = true;
+    return e.distance;
+  }
+
+ private:
+  static constexpr std::size_t kEntries = 1024;
+  struct Key {
+    std::array<double, 8> v;
+  };
+  struct Entry {
+    Key key{};
+    double distance = 0.0;
+    bool used = false;
+  };
+  double symmetric() const {
+    if constexpr (std::is_same_v<Base, ob::DubinsStateSpace>) {
+      return this->isSymmetric_ ? 1.0 : 0.0;
+    } else {
+      return 0.0;
+    }
+  }
+  static std::array<Entry, kEntries>& table() {
+    thread_local std::array<Entry, kEntries> t{};
+    return t;
+  }
+};
+
+}  // namespace
 
 std::uint64_t PlanningContext::checks() const noexcept {
   return (validity ? validity->checks() : 0) + (terrainValidity ? terrainValidity->checks() : 0);
@@ -50,9 +107,9 @@ std::unique_ptr<PlanningContext> makeContext(SpaceType type, const config::Bench
   } else {
     std::shared_ptr<ob::SE2StateSpace> se2;
     if (type == SpaceType::Dubins) {
-      se2 = std::make_shared<ob::DubinsStateSpace>(config.minTurningRadius);
+      se2 = std::make_shared<RememberingSpace<ob::DubinsStateSpace>>(config.minTurningRadius);
     } else if (type == SpaceType::Reeds) {
-      se2 = std::make_shared<ob::ReedsSheppStateSpace>(config.minTurningRadius);
+      se2 = std::make_shared<RememberingSpace<ob::ReedsSheppStateSpace>>(config.minTurningRadius);
     } else {
       se2 = std::make_shared<ob::SE2StateSpace>();
     }

@@ -193,6 +193,18 @@ TEST_F(Cli, BenchMotionComparesBothValidatorsWithBothCheckersInEverySpace) {
   expectCleanFailure(run("bench motion --map " + (dir_ / "missing.bt").string()));
 }
 
+TEST_F(Cli, BenchNeighborsRunsBothStructuresWithBothCheckersForAFixedNumberOfIterations) {
+  const fs::path cfg = write("nn.yaml", config("min_turning_radius: 1.0\n"));
+  const Outcome o = run("bench neighbors --config " + cfg.string() + " --iterations 60");
+  EXPECT_EQ(o.code, 0) << o.output;
+  for (const char* row : {"  SE2    fcl    ompl      |         60", "  DUBINS voxel  planar    |         60",
+                          "  REEDS  fcl    planar    |         60"}) {
+    EXPECT_NE(o.output.find(row), std::string::npos) << row << "\n" << o.output;
+  }
+  expectCleanFailure(run("bench neighbors --config " + cfg.string() + " --space SE3"));
+  expectCleanFailure(run("bench neighbors --config " + cfg.string() + " --planner PRMstar --iterations 5"));
+}
+
 TEST_F(Cli, UsageErrorsExitWithCodeTwo) {
   EXPECT_EQ(run("run").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);

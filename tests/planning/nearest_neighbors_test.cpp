@@ -317,7 +317,11 @@ std::string growTree(const std::string& planner, SpaceType type, Structure struc
         config::BenchmarkConfig cfg = smallConfig();
         auto ctx = planning::makeContext(type, cfg, checker, resolution);
         ob::PlannerPtr p = makeRaw(planner, ctx->si);
-        if (structure == Structure::Ours && !planning::installPlanarNeighbors(*p)) return "not installed";
+        // Plain SE2 keeps OMPL's GNAT in makePlanner(); the exact rule is tested there all the same.
+        if (structure == Structure::Ours && !planning::installPlanarNeighbors(*p) &&
+            (type != SpaceType::SE2 || !planning::installNeighbors<planning::PlanarNeighborsExact>(*p))) {
+          return "not installed";
+        }
         if (structure == Structure::Linear && !planning::installNeighbors<ompl::NearestNeighborsLinear>(*p)) {
           return "not installed";
         }
@@ -444,14 +448,15 @@ TEST_F(PlannersWithPlanarNeighbors, PlannersQueryTheInstalledStructureAfterTheir
   }
 }
 
-TEST_F(PlannersWithPlanarNeighbors, MakePlannerInstallsThemInPlanarSpacesOnly) {
+TEST_F(PlannersWithPlanarNeighbors, MakePlannerInstallsThemInTheCurveSpacesOnly) {
   const config::BenchmarkConfig cfg = smallConfig();
   for (SpaceType t : {SpaceType::SE2, SpaceType::SE3, SpaceType::Dubins, SpaceType::Reeds}) {
     auto ctx = planning::makeContext(t, cfg, *checker_, map_->resolution());
     for (const char* p : {"RRTstar", "FMT", "PRMstar", "BITstar", "AITstar"}) {
       auto made = planning::makePlanner(p, ctx->si, cfg);
       ASSERT_TRUE(made.ok());
-      const bool expected = (std::string(p) == "RRTstar" || std::string(p) == "FMT") && t != SpaceType::SE3;
+      const bool curve = t == SpaceType::Dubins || t == SpaceType::Reeds;
+      const bool expected = (std::string(p) == "RRTstar" || std::string(p) == "FMT") && curve;
       EXPECT_EQ(planning::installPlanarNeighbors(*made.value()), expected) << p << " in " << name(t);
     }
   }

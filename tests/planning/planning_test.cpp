@@ -8,6 +8,7 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include <cmath>
+#include <random>
 
 #include <ompl/util/Console.h>
 #include "../support/synthetic_map.hpp"
@@ -193,6 +194,38 @@ TEST_F(PlanningTest, DubinsMetricLengthIsTheCurveLength) {
   planning::setPose(*ctx, {0, 0, 1, 0, 0, 0}, a.get());
   planning::setPose(*ctx, {1, 1, 1, 0, 0, M_PI / 2}, b.get());  // a quarter circle of radius 1
   EXPECT_NEAR(planning::metricDistance(*ctx, a.get(), b.get()), M_PI / 2, 1e-9);
+}
+
+TEST_F(PlanningTest, CurveSpacesRememberDistancesWithoutChangingThem) {
+  // The contexts' Dubins and Reeds-Shepp spaces remember recent distances: every answer, asked
+  // once or again, in either order, from spaces of two turning radii in turn (one thread-local
+  // memory), is OMPL's own space's, bit for bit.
+  auto cfg = smallConfig();
+  collision::FclChecker checker(*map_, cfg.robotBody);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (SpaceType t : {SpaceType::Dubins, SpaceType::Reeds}) {
+    std::vector<std::unique_ptr<planning::PlanningContext>> ctxs;
+    std::vector<ob::StateSpacePtr> plain;
+    for (double radius : {1.0, 2.5}) {
+      cfg.minTurningRadius = radius;
+      ctxs.push_back(planning::makeContext(t, cfg, checker, map_->resolution()));
+      plain.push_back(t == SpaceType::Dubins
+                          ? ob::StateSpacePtr(std::make_shared<ob::DubinsStateSpace>(radius))
+                          : std::make_shared<ob::ReedsSheppStateSpace>(radius));
+    }
+    std::vector<ob::ScopedState<>> states;
+    for (int i = 0; i < 40; ++i) {
+      states.emplace_back(ctxs[0]->space);
+      planning::setPose(*ctxs[0], {8 * u(rng), 8 * u(rng), 1, 0, 0, M_PI * u(rng)}, states.back().get());
+    }
+    for (int i = 0; i < 20000; ++i) {
+      const std::size_t c = rng() % 2;
+      const ob::State* a = states[rng() % states.size()].get();
+      const ob::State* b = states[rng() % states.size()].get();
+      ASSERT_EQ(ctxs[c]->space->distance(a, b), plain[c]->distance(a, b)) << config::spaceName(t) << " " << i;
+    }
+  }
 }
 
 TEST_F(PlanningTest, AnUnknownPlannerParameterIsRejectedWithItsLineAndTheValidNames) {

@@ -25,12 +25,17 @@ namespace voxbench::planning {
                                                  const ompl::base::SpaceInformationPtr& si);
 
 /// Gives `planner` voxbench's PlanarNeighbors (src/planning/nearest/planar_neighbors.hpp) in place
-/// of OMPL's default nearest-neighbour structure: in SE2, Dubins and Reeds-Shepp, for RRT*,
-/// Informed RRT*, RRT#, RRTX, LBT-RRT, SST and FMT*. Its answers are NearestNeighborsLinear's
-/// (Dubins: nearest() is NearestNeighborsSqrtApprox's, OMPL's default there), from far fewer
-/// distance computations. Returns whether it did. makePlanner() calls it, for either checker.
-/// Call it before the planner's setup().
+/// of OMPL's default nearest-neighbour structure: in Dubins and Reeds-Shepp, for RRT*, Informed
+/// RRT*, RRT#, RRTX, LBT-RRT, SST and FMT*. Its answers are NearestNeighborsLinear's (Dubins:
+/// nearest() is NearestNeighborsSqrtApprox's, OMPL's default there), from far fewer distance
+/// computations. Returns whether it did. makePlanner() calls it, for either checker. Call it
+/// before the planner's setup().
 bool installPlanarNeighbors(ompl::base::Planner& planner);
+
+/// Puts back the structure OMPL's SelfConfig gives a single-threaded planner (GNAT in a metric
+/// space, SqrtApprox otherwise) in the planners installPlanarNeighbors() serves, for comparisons
+/// (`voxbench bench neighbors`). Returns whether it did; call it before the planner's setup().
+bool installOmplNeighbors(ompl::base::Planner& planner);
 
 /// A factory for an extra planner (e.g. the test-only crash planner), registered by name.
 using PlannerFactory = std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)>;
