@@ -47,7 +47,7 @@ class RememberingSpace final : public Base {
   }
 
  private:
-  static constexpr std::size_t kEntries = 1024;
+  static constexpr std::size_t kEntries = 4096;
   struct Key {
     std::array<double, 8> v;
   };
