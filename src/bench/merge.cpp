@@ -66,7 +66,8 @@ core::Result<Part> openPart(const fs::path& path) {
 
 bool sameProblem(const Problem& a, const Problem& b) {
   return a.space == b.space && a.index == b.index && a.seed == b.seed && a.start == b.start &&
-         a.goal == b.goal && a.gtMetricLength == b.gtMetricLength && a.gtPath == b.gtPath;
+         a.goal == b.goal && a.gtMetricLength == b.gtMetricLength && a.gtPath == b.gtPath &&
+         a.gtRawPath == b.gtRawPath;
 }
 
 std::string runKey(const std::string& space, int problem, int run, const std::string& planner) {

@@ -67,7 +67,9 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
     }
     b.upper = std::numeric_limits<double>::quiet_NaN();
     b.upperSource.clear();
-    if (auto m = validPathMetres(*ctx, p, p.gtPath, config.goalTolerance)) {
+    // The raw path: the motions the ground-truth validator accepted (old databases: the drawn one).
+    const std::vector<core::Pose>& gtPath = p.gtRawPath.empty() ? p.gtPath : p.gtRawPath;
+    if (auto m = validPathMetres(*ctx, p, gtPath, config.goalTolerance)) {
       b.upper = *m;
       b.upperSource = "ground truth (" + p.gtPlanner + ")";
     }

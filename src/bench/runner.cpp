@@ -413,6 +413,7 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     problem.gtMetricLength = best.metricLength;
     problem.gtSmoothness = best.smoothness;
     problem.gtPath = best.interpolatedPath.empty() ? best.path : best.interpolatedPath;
+    problem.gtRawPath = best.path;
     problem.gtDegraded = degraded;
     problem.gtMethod = gtBest ? std::string(config::groundTruthMethodName(config_.groundTruth.method))
                               : std::string("solvability_check");

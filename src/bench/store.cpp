@@ -172,6 +172,11 @@ const std::vector<ProblemColumn>& problemColumns() {
          auto path = posesFromJson(q.text(c));
          if (path) p.gtPath = std::move(path.value());
        }},
+      {"gt_raw_path", "TEXT", [](Stmt& q, int i, const Problem& p) { q.bind(i, posesToJson(p.gtRawPath)); },
+       [](Stmt& q, int c, Problem& p) {
+         auto path = posesFromJson(q.text(c));
+         if (path) p.gtRawPath = std::move(path.value());
+       }},
       {"gt_degraded", "INTEGER", [](Stmt& q, int i, const Problem& p) { q.bindInt(i, p.gtDegraded ? 1 : 0); },
        [](Stmt& q, int c, Problem& p) { p.gtDegraded = q.integer(c) != 0; }},
       {"gt_method", "TEXT", [](Stmt& q, int i, const Problem& p) { q.bind(i, p.gtMethod); },

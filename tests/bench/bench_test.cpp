@@ -271,6 +271,7 @@ TEST_F(BenchTest, TheChildsWireFormatAndTheStoreKeepTheSameFieldsOfARunAndAProbl
   p.gtMetricLength = 11.5;
   p.gtSmoothness = 0.125;
   p.gtPath = {p.start, p.goal};
+  p.gtRawPath = {p.start, {2, 3, 4, 0.1, 0.2, 0.3}, p.goal};
   ASSERT_TRUE(store->insertProblem(exp.value(), p).ok());
   const bench::Problem q = store->findProblem("REEDS", 3).value().value();
   EXPECT_EQ(q.id, p.id);
@@ -285,6 +286,7 @@ TEST_F(BenchTest, TheChildsWireFormatAndTheStoreKeepTheSameFieldsOfARunAndAProbl
   EXPECT_EQ(q.gtMetricLength, p.gtMetricLength);
   EXPECT_EQ(q.gtSmoothness, p.gtSmoothness);
   EXPECT_EQ(q.gtPath, p.gtPath);
+  EXPECT_EQ(q.gtRawPath, p.gtRawPath);
 
   bench::RunRecord r;
   r.planner = "BITstar";

@@ -67,6 +67,16 @@ TEST(BoundsProperty, NoExactPathOfAnyPlannerInAnySpaceIsShorterThanTheLowerBound
     EXPECT_GE(b.gap(), 0.0);
     EXPECT_FALSE(b.upperSource.empty());
   }
+  // The ground truth's own path passes the upper bound's re-check: the best known path is never
+  // longer than the ground truth.
+  auto problems = store->problems();
+  ASSERT_TRUE(problems.ok());
+  for (const bench::Problem& p : problems.value()) {
+    if (p.gtStatus != bench::RunStatus::ExactSolution) continue;
+    ASSERT_FALSE(p.gtRawPath.empty()) << p.space << " problem " << p.index;
+    EXPECT_LE(bounds.at({p.space, p.index}).upper, p.gtMetricLength * (1 + 1e-9))
+        << p.space << " problem " << p.index << ": the ground truth's path fails the re-check";
+  }
   std::map<std::string, int> exact;
   auto runs = store->runs();
   ASSERT_TRUE(runs.ok());

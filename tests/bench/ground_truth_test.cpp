@@ -90,6 +90,7 @@ TEST_F(GroundTruthTest, MethodPlannerStoresTheRunTodaysSeedFormulaGivesAndItsRes
   EXPECT_EQ(p.gtMetricLength, best.metricLength);
   EXPECT_EQ(p.gtLength, best.length);
   EXPECT_EQ(p.gtPath, best.interpolatedPath);
+  EXPECT_EQ(p.gtRawPath, best.path);
   EXPECT_EQ(p.gtMethod, &best == &today ? "planner" : "solvability_check");
 }
 

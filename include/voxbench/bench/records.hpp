@@ -56,7 +56,11 @@ struct Problem {
   double gtLength = 0.0;        // OMPL length
   double gtMetricLength = 0.0;  // metres: the basis of the normalized length
   double gtSmoothness = 0.0;
-  std::vector<core::Pose> gtPath;
+  std::vector<core::Pose> gtPath;  // interpolated, for drawing
+  /// The ground-truth planner's own path (its vertices): the motions its validator accepted. The
+  /// upper bound re-checks these; re-checking `gtPath` would test other motions. Empty for old
+  /// databases.
+  std::vector<core::Pose> gtRawPath;
   /// The ground-truth run failed (crashed on every retry, or found no exact solution): the
   /// reference is the solvability path, and normalized lengths against it are weaker.
   bool gtDegraded = false;
