@@ -1,9 +1,11 @@
-// `voxbench bench ground-truth --problems DB --method M... [--space S] [--csv FILE]`: the
+// `voxbench bench ground-truth --problems DB --method M... [--space S] [--first N] [--csv FILE]`: the
 // ground-truth methods measured on the problems of a problems database (`run --problems-only`).
-// Each METHOD:PLANNER:SECONDS[:RUNS] (e.g. shortcut:InformedRRTstar:16:4) runs on every problem
-// in its own seeded child; the path is checked again by the validators. Per state space and method
+// Each METHOD:PLANNER:SECONDS[:RUNS][:CHECKER] (e.g. shortcut:InformedRRTstar:16:4:voxel) runs on
+// every problem in its own seeded child, planning with CHECKER (default: the database's); the path
+// is checked again by the validators with the database's checker. Per state space and method
 // it prints the median metres as 100 x metres / the database's ground truth and / the best path
-// any method (or the database) found, the seconds it took, and paths found invalid (exit 1 on any).
+// any method (or the database) found, the median gap to the certified lower bound (vb_bounds), the
+// seconds it took, and paths found invalid (exit 1 on any).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,10 +46,15 @@ core::Result<Method> parseMethod(const std::string& text) {
   std::stringstream in(text);
   for (std::string part; std::getline(in, part, ':');) parts.push_back(part);
   const std::string expected = "--method " + text +
-                               ": expected METHOD:PLANNER:SECONDS[:RUNS], METHOD planner or "
-                               "shortcut (e.g. shortcut:InformedRRTstar:16:4)";
-  if (parts.size() < 3 || parts.size() > 4) return core::Error{expected};
+                               ": expected METHOD:PLANNER:SECONDS[:RUNS][:CHECKER], METHOD planner or "
+                               "shortcut, CHECKER fcl or voxel (e.g. shortcut:InformedRRTstar:16:4:voxel)";
   Method m{text, {}};
+  if (!parts.empty() && (parts.back() == "fcl" || parts.back() == "voxel")) {
+    m.gt.checker = parts.back();
+    parts.pop_back();
+  }
+  if (parts.size() < 3 || parts.size() > 4) return core::Error{expected};
+  const std::string checkerName = m.gt.checker;
   if (parts[0] == "planner") {
     m.gt = config::defaultGroundTruth(config::GroundTruthMethod::Planner);
   } else if (parts[0] == "shortcut") {
@@ -66,6 +73,7 @@ core::Result<Method> parseMethod(const std::string& text) {
   }
   if (!(m.gt.time > 0) || m.gt.runs < 1 || (parts.size() == 4 && parts[0] == "planner"))
     return core::Error{expected};
+  m.gt.checker = checkerName;
   return m;
 }
 
@@ -75,7 +83,11 @@ struct Outcome {
 };
 
 int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& methodTexts,
-                     const std::string& spaceFilter, const std::string& csvPath) {
+                     const std::string& spaceFilter, const std::string& csvPath, int first) {
+  if (first < 0) {
+    printError("--first must be at least 0 (0: every problem)");
+    return kExitFailure;
+  }
   std::vector<Method> methods;
   for (const std::string& t : methodTexts) {
     auto m = parseMethod(t);
@@ -105,6 +117,11 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
     printError(problems.error().describe());
     return kExitFailure;
   }
+  // The certified lower bounds, where the database has them: the gap of each method's path.
+  std::map<std::pair<std::string, int>, double> lower;
+  if (auto stored = store->bounds()) {
+    for (const bench::ProblemBounds& b : stored.value()) lower[{b.space, b.index}] = b.lower;
+  }
   auto world = loadPlanningWorld(cfg.value());
   if (!world) {
     printError(world.error().describe());
@@ -113,6 +130,18 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
   const env::Map& map = world.value()->map;
   const collision::CollisionChecker& checker = *world.value()->checker;
   const planning::TerrainModel* terrain = world.value()->terrain.get();
+  // The checkers the methods plan with, other than the database's.
+  std::map<std::string, std::unique_ptr<collision::CollisionChecker>> searchCheckers;
+  for (const Method& m : methods) {
+    if (m.gt.checker.empty() || m.gt.checker == cfg->collisionChecker || searchCheckers.count(m.gt.checker))
+      continue;
+    auto made = collision::makeChecker(m.gt.checker, map, cfg->robotBody);
+    if (!made) {
+      printError(made.error().describe());
+      return kExitFailure;
+    }
+    searchCheckers[m.gt.checker] = std::move(made.value());
+  }
 
   std::FILE* csv = csvPath.empty() ? nullptr : std::fopen(csvPath.c_str(), "w");
   if (!csvPath.empty() && !csv) {
@@ -128,6 +157,7 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
               "s");
   for (const bench::Problem& p : problems.value()) {
     if (!spaceFilter.empty() && spaceFilter != "all" && p.space != spaceFilter) continue;
+    if (first > 0 && p.index >= first) continue;
     const auto space = config::parseSpaceName(p.space);
     if (!space) continue;
     reference[p.space][p.index] = p.gtMetricLength;
@@ -147,11 +177,16 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
       spec.seed = core::deriveSeed(p.seed, {core::hashName(m.text.c_str())}) & 0x7FFFFFFFFFFFFFFFull;
       spec.problemMakerParams = &m.gt.params;
       spec.groundTruth = &m.gt;
+      const auto own = searchCheckers.find(m.gt.checker);
+      const collision::CollisionChecker* searchChecker =
+          own == searchCheckers.end() ? &checker : own->second.get();
       // Seeded, searched and checked in a fresh child: this process never creates an OMPL RNG.
-      auto work = [&spec] {
+      auto work = [&spec, searchChecker] {
         ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
         bench::seedOmpl(spec.seed);
-        const bench::RunRecord rec = bench::runGroundTruth(spec);
+        bench::TrialSpec search = spec;
+        search.checker = searchChecker;
+        const bench::RunRecord rec = bench::runGroundTruth(search);
         const bool valid = rec.exact && bench::validPath(spec, rec.path);
         return std::string(valid ? "1" : "0") + bench::toJson(rec);
       };
@@ -183,12 +218,13 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
 
   std::printf(
       "\nper space and method: median of 100 x metres / the database's ground truth (vs ref) and / the "
-      "shortest valid path of any method or the database (vs best); seconds per problem\n");
-  std::printf("%-7s %-36s %5s %8s %8s %8s %8s %8s %7s\n", "space", "method", "exact", "vs_ref", "vs_best",
-              "max_best", "med_s", "max_s", "invalid");
+      "shortest valid path of any method or the database (vs best); gap: 100 x (metres / the certified lower "
+      "bound - 1); seconds per problem\n");
+  std::printf("%-7s %-36s %5s %8s %8s %8s %8s %8s %8s %7s\n", "space", "method", "exact", "vs_ref", "vs_best",
+              "max_best", "gap_%", "med_s", "max_s", "invalid");
   for (const auto& [space, byProblem] : results) {
     for (std::size_t k = 0; k < methods.size(); ++k) {
-      std::vector<double> vsRef, vsBest, secs;
+      std::vector<double> vsRef, vsBest, secs, gaps;
       int exact = 0, bad = 0;
       for (const auto& [index, outcomes] : byProblem) {
         double best = reference[space][index];
@@ -205,10 +241,12 @@ int benchGroundTruth(const std::string& dbPath, const std::vector<std::string>& 
         }
         vsRef.push_back(100.0 * o.metres / reference[space][index]);
         vsBest.push_back(100.0 * o.metres / best);
+        if (const auto lb = lower.find({space, index}); lb != lower.end() && lb->second > 0)
+          gaps.push_back(100.0 * (o.metres / lb->second - 1));
       }
-      std::printf("%-7s %-36s %2d/%-2zu %8.2f %8.2f %8.2f %8.2f %8.2f %7d\n", space.c_str(),
+      std::printf("%-7s %-36s %2d/%-2zu %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %7d\n", space.c_str(),
                   methods[k].text.c_str(), exact, byProblem.size(), median(vsRef), median(vsBest),
-                  maxOf(vsBest), median(secs), maxOf(secs), bad);
+                  maxOf(vsBest), median(gaps), median(secs), maxOf(secs), bad);
     }
   }
   if (invalid > 0) {
@@ -229,13 +267,17 @@ void addBenchGroundTruthCommand(CLI::App& app, int& exitCode) {
   auto csv = std::make_shared<std::string>();
   cmd->add_option("--problems", *db, "Problems database (voxbench run CONFIG --problems-only)")->required();
   cmd->add_option("--method", *methods,
-                  "METHOD:PLANNER:SECONDS[:RUNS], METHOD planner or shortcut; repeatable")
+                  "METHOD:PLANNER:SECONDS[:RUNS][:CHECKER], METHOD planner or shortcut, CHECKER fcl or "
+                  "voxel; repeatable")
       ->required();
   cmd->add_option("--space", *space, "Only this state space (SE2, SE3, DUBINS, REEDS, all)");
   cmd->add_option("--csv", *csv, "Also write one row per problem and method to this CSV file");
-  cmd->callback([db, methods, space, csv, &exitCode] {
+  auto first = std::make_shared<int>(0);
+  cmd->add_option("--first", *first, "Only the first N problems of each space (0: all)")
+      ->capture_default_str();
+  cmd->callback([db, methods, space, csv, first, &exitCode] {
     bench::stopOnTerminationSignals();
-    exitCode = benchGroundTruth(*db, *methods, *space, *csv);
+    exitCode = benchGroundTruth(*db, *methods, *space, *csv, *first);
   });
 }
 

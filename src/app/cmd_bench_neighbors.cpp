@@ -4,7 +4,9 @@
 // planning/planners.hpp), with the FCL and the voxel checker, in SE2, DUBINS and REEDS. Each run plans one
 // start-goal pair (drawn from the config's seed within its bounds: both valid, at least
 // min_euclidean_dist_start_to_goal apart) in its own child seeded from the config, for planner_timeout
-// seconds or for --iterations iterations. Per space, checker and structure it prints the median iterations,
+// seconds or for --iterations iterations. `--checker free` plans the same start and goal with every
+// pose free at no cost: what the planner's own work per iteration is at that tree size (in open space,
+// where every sample connects and rewires, it is not less than among obstacles). Per space, checker and structure it prints the median iterations,
 // microseconds an iteration and graph states, then the iteration gain voxel / FCL per structure. With
 // --iterations (and one space, checker and structure) a callgrind run counts the instructions of a fixed
 // amount of planning.
@@ -50,6 +52,23 @@ struct Outcome {
   double iterations = 0, seconds = 0, states = 0;
 };
 
+// Every pose free, at no cost, with unbounded clearance (the fast validator skips every state of a
+// motion): what is left of an iteration is the planner's own work.
+class FreeChecker final : public collision::CollisionChecker {
+ public:
+  explicit FreeChecker(core::BoxSize box) : box_(box) {}
+  [[nodiscard]] bool collides(const core::Pose& /*pose*/) const override {
+    countCheck();
+    return false;
+  }
+  [[nodiscard]] core::BoxSize box() const noexcept override { return box_; }
+  [[nodiscard]] std::string_view name() const noexcept override { return "free"; }
+  [[nodiscard]] double clearance(const core::Pose& /*pose*/) const noexcept override { return 1e6; }
+
+ private:
+  core::BoxSize box_;
+};
+
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -79,15 +98,20 @@ bool drawProblem(const planning::PlanningContext& ctx, const config::BenchmarkCo
 }
 
 // One run in a fresh child seeded from the config: "iterations seconds graph-states", or an error.
+// `drawWith` draws the start and goal (the map's checker, also for the free one: the same problem).
 core::Result<Outcome> runOnce(const config::BenchmarkConfig& cfg, const Options& opt, SpaceType space,
-                              const collision::CollisionChecker& checker, double mapResolution, bool planar,
+                              const collision::CollisionChecker& checker,
+                              const collision::CollisionChecker& drawWith, double mapResolution, bool planar,
                               int run) {
   const bench::ChildOutcome out = bench::runInChild(
       [&]() -> std::string {
         ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
         if (!bench::seedOmpl(cfg.seed + static_cast<std::uint64_t>(run)))
           return "error: OMPL's RNG was seeded";
-        auto ctx = planning::makeContext(space, cfg, checker, mapResolution);
+        auto ctx = planning::makeContext(
+            space, cfg, checker, mapResolution, nullptr,
+            checker.name() == "free" ? planning::MotionCheck::Fast : planning::MotionCheck::Auto);
+        auto drawCtx = planning::makeContext(space, cfg, drawWith, mapResolution);
         auto made = planning::makePlanner(opt.planner, ctx->si, cfg);
         if (!made) return "error: " + made.error().describe();
         ob::PlannerPtr planner = made.value();
@@ -95,8 +119,13 @@ core::Result<Outcome> runOnce(const config::BenchmarkConfig& cfg, const Options&
           return "error: " + opt.planner + " takes no nearest-neighbour structure from voxbench";
         }
         ob::ScopedState<> start(ctx->space), goal(ctx->space);
-        if (!drawProblem(*ctx, cfg, cfg.seed + static_cast<std::uint64_t>(space), start.get(), goal.get())) {
-          return "error: no valid start and goal far enough apart";
+        {
+          ob::ScopedState<> a(drawCtx->space), b(drawCtx->space);
+          if (!drawProblem(*drawCtx, cfg, cfg.seed + static_cast<std::uint64_t>(space), a.get(), b.get())) {
+            return "error: no valid start and goal far enough apart";
+          }
+          planning::setPose(*ctx, planning::poseOf(*drawCtx, a.get()), start.get());
+          planning::setPose(*ctx, planning::poseOf(*drawCtx, b.get()), goal.get());
         }
         auto pdef = std::make_shared<ob::ProblemDefinition>(ctx->si);
         pdef->setStartAndGoalStates(start, goal, cfg.goalTolerance);
@@ -160,10 +189,12 @@ int benchNeighbors(const Options& opt) {
   std::vector<std::string> checkers;
   if (opt.checker == "both") {
     checkers = {"fcl", "voxel"};
-  } else if (opt.checker == "fcl" || opt.checker == "voxel") {
+  } else if (opt.checker == "all") {
+    checkers = {"fcl", "voxel", "free"};
+  } else if (opt.checker == "fcl" || opt.checker == "voxel" || opt.checker == "free") {
     checkers = {opt.checker};
   } else {
-    printError("--checker '" + opt.checker + "': expected fcl, voxel or both");
+    printError("--checker '" + opt.checker + "': expected fcl, voxel, free, both (fcl and voxel) or all");
     return kExitFailure;
   }
   std::vector<bool> structures;
@@ -186,6 +217,10 @@ int benchNeighbors(const Options& opt) {
   }
   std::map<std::string, std::unique_ptr<collision::CollisionChecker>> made;
   for (const std::string& c : checkers) {
+    if (c == "free") {
+      made[c] = std::make_unique<FreeChecker>(cfg->robotBody);
+      continue;
+    }
     auto checker = collision::makeChecker(c, map.value(), cfg->robotBody);
     if (!checker) {
       printError(checker.error().describe());
@@ -201,13 +236,29 @@ int benchNeighbors(const Options& opt) {
               opt.runs);
   std::printf("  %-6s %-6s %-9s | %10s %10s %10s\n", "space", "check", "structure", "iterations", "us/iter",
               "states");
+  // The problems are drawn with the voxel checker when there is one (the same answers as FCL's).
+  std::unique_ptr<collision::CollisionChecker> drawOwn;
+  const collision::CollisionChecker* drawWith = nullptr;
+  if (made.count("voxel")) {
+    drawWith = made["voxel"].get();
+  } else if (made.count("fcl")) {
+    drawWith = made["fcl"].get();
+  } else {
+    auto voxel = collision::makeChecker("voxel", map.value(), cfg->robotBody);
+    if (!voxel) {
+      printError(voxel.error().describe());
+      return kExitFailure;
+    }
+    drawOwn = std::move(voxel.value());
+    drawWith = drawOwn.get();
+  }
   for (SpaceType space : spaces) {
     std::map<std::pair<std::string, bool>, double> iterations;
     for (const std::string& c : checkers) {
       for (bool planar : structures) {
         std::vector<double> its, us, states;
         for (int r = 0; r < opt.runs; ++r) {
-          auto one = runOnce(cfg.value(), o, space, *made[c], map->resolution(), planar, r);
+          auto one = runOnce(cfg.value(), o, space, *made[c], *drawWith, map->resolution(), planar, r);
           if (!one) {
             printError(std::string(config::spaceName(space)) + " " + c + ": " + one.error().describe());
             return kExitFailure;
@@ -222,11 +273,18 @@ int benchNeighbors(const Options& opt) {
                     fmt(median(us), "%.1f").c_str(), fmt(median(states)).c_str());
       }
     }
-    if (checkers.size() == 2 && opt.iterations == 0) {
+    if (made.count("fcl") && made.count("voxel") && opt.iterations == 0) {
       for (bool planar : structures) {
         std::printf("  %-6s iteration gain voxel / fcl with %s: %sx\n",
                     std::string(config::spaceName(space)).c_str(), planar ? "planar" : "ompl",
                     fmt(iterations[{"voxel", planar}] / iterations[{"fcl", planar}], "%.1f").c_str());
+      }
+    }
+    if (made.count("fcl") && made.count("free") && opt.iterations == 0) {
+      for (bool planar : structures) {
+        std::printf("  %-6s iteration gain free (no obstacles, no checking cost) / fcl with %s: %sx\n",
+                    std::string(config::spaceName(space)).c_str(), planar ? "planar" : "ompl",
+                    fmt(iterations[{"free", planar}] / iterations[{"fcl", planar}], "%.1f").c_str());
       }
     }
   }
@@ -243,7 +301,9 @@ void addBenchNeighborsCommand(CLI::App& app, int& exitCode) {
       ->required();
   cmd->add_option("--planner", opt->planner, "Planner (one that takes the structure)")->capture_default_str();
   cmd->add_option("--space", opt->space, "SE2, DUBINS, REEDS or all")->capture_default_str();
-  cmd->add_option("--checker", opt->checker, "fcl, voxel or both")->capture_default_str();
+  cmd->add_option("--checker", opt->checker,
+                  "fcl, voxel, free (every pose free at no cost: the planner's own work), both (fcl and voxel) or all")
+      ->capture_default_str();
   cmd->add_option("--structure", opt->structure, "ompl, planar or both")->capture_default_str();
   cmd->add_option("--iterations", opt->iterations, "Iterations a run (0: planner_timeout seconds)")
       ->capture_default_str();

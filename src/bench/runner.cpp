@@ -13,9 +13,11 @@
 
 #include "experiment_internal.hpp"
 #include "voxbench/bench/experiment.hpp"
+#include "voxbench/bench/ground_truth.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/problem_bounds.hpp"
 #include "voxbench/bench/trial.hpp"
+#include "voxbench/collision/checker.hpp"
 #include "voxbench/core/progress.hpp"
 #include "voxbench/core/seed.hpp"
 #include "voxbench/planning/terrain.hpp"
@@ -42,10 +44,12 @@ class ExperimentRunner {
  public:
   ExperimentRunner(const config::BenchmarkConfig& config, const env::Map& map,
                    const collision::CollisionChecker& checker, ResultStore& store,
-                   const ExperimentOptions& options, const planning::TerrainModel* terrain)
+                   const ExperimentOptions& options, const planning::TerrainModel* terrain,
+                   const collision::CollisionChecker* gtChecker)
       : config_(config),
         map_(map),
         checker_(checker),
+        gtChecker_(gtChecker),
         terrain_(terrain),
         store_(store),
         options_(options),
@@ -94,7 +98,8 @@ class ExperimentRunner {
   const config::BenchmarkConfig& config_;
   const env::Map& map_;
   const collision::CollisionChecker& checker_;
-  const planning::TerrainModel* terrain_;  // ground_model: terrain, else null
+  const collision::CollisionChecker* gtChecker_;  // ground_truth.checker's, when not checker_'s
+  const planning::TerrainModel* terrain_;         // ground_model: terrain, else null
   ResultStore& store_;
   const ExperimentOptions& options_;
   const std::string resolved_;        // the resolved config, stored with the results
@@ -361,6 +366,7 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
     task.spec.timeLimit = config_.groundTruth.time;
     task.spec.problemMakerParams = &config_.groundTruth.params;
     task.spec.groundTruth = &config_.groundTruth;
+    if (gtChecker_ != nullptr) task.spec.checker = gtChecker_;
     const auto attempt = static_cast<std::uint64_t>(sp.attempt);
     task.spec.seed =
         (sp.gtRetry == 0 ? core::deriveSeed(sp.seed, {attempt, 2})
@@ -376,6 +382,13 @@ Status ExperimentRunner::generateProblems(SpaceType space, std::int64_t experime
   };
   onGroundTruth = [&](Search& sp, RunRecord&& gt, std::deque<Task>& queue) -> Status {
     const RunRecord& solv = sp.solvability;
+    // A path found with ground_truth.checker counts only if the config's own checker accepts it.
+    if (gtChecker_ != nullptr && gt.status == RunStatus::ExactSolution &&
+        !validPath(trialSpec(space, sp.candidate.first, sp.candidate.second, sp.index), gt.path)) {
+      gt.status = RunStatus::Unknown;
+      gt.failure = "its path, found with the " + config_.groundTruth.checker + " checker, fails the " +
+                   config_.collisionChecker + " checker";
+    }
     if (gt.status != RunStatus::ExactSolution) {
       sp.lastReason = "ground truth (" + config_.groundTruth.planner + ", seed " + std::to_string(gt.seed) +
                       ") ended with " + std::string(statusName(gt.status)) +
@@ -573,7 +586,14 @@ core::Result<ExperimentSummary> runExperiment(const config::BenchmarkConfig& con
     if (!made) return made.error();
     terrain = std::move(made.value());
   }
-  ExperimentRunner runner(config, map, checker, store, options, terrain.get());
+  // ground_truth.checker, when it differs from the config's: built once, shared by every search.
+  std::unique_ptr<collision::CollisionChecker> gtChecker;
+  if (!config.groundTruth.checker.empty() && config.groundTruth.checker != config.collisionChecker) {
+    auto made = collision::makeChecker(config.groundTruth.checker, map, config.robotBody);
+    if (!made) return made.error();
+    gtChecker = std::move(made.value());
+  }
+  ExperimentRunner runner(config, map, checker, store, options, terrain.get(), gtChecker.get());
   if (auto s = runner.checkAndRecordMeta(); !s) return s.error();
   if (config.isolation == config::Isolation::None) {
     seedOmpl(config.seed);  // once per process, before any RNG: in-process runs depend on their order

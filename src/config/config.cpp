@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -476,7 +475,7 @@ class ConfigReader {
     if (!e->value.IsMap()) {
       detail::reportExpected(diag_, *e,
                              "a map with method (planner or shortcut), time (s) and optionally "
-                             "planner, runs and params");
+                             "planner, runs, checker and params");
       return;
     }
     MapReader m(e->value, e->path, e->line, diag_);
@@ -487,6 +486,7 @@ class ConfigReader {
     });
     out = defaultGroundTruth(method);
     plannerTimeKeys(m, out);
+    choice(m, "checker", {"fcl", "voxel"}, [&](const std::string& v) { out.checker = v; });
     if (auto r = m.take("runs")) {
       if (method != GroundTruthMethod::Shortcut) {
         diag_.add(r->line, r->path, "runs applies only to method: shortcut (method: planner is one run)");
@@ -498,7 +498,7 @@ class ConfigReader {
         }
       }
     }
-    m.finish({"method", "planner", "time", "runs", "params"}, true);
+    m.finish({"method", "planner", "time", "runs", "checker", "params"}, true);
   }
 
   void readPlannerParams(MapReader& top, BenchmarkConfig& c) {

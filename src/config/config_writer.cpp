@@ -41,6 +41,8 @@ void emitPlannerTime(YAML::Emitter& out, std::string_view key, const PlannerTime
   out << YAML::Key << "planner" << YAML::Value << t.planner;
   emitNumber(out, "time", t.time);
   if (method) out << YAML::Key << "runs" << YAML::Value << gt->runs;
+  // Written only when set, so that configs without it keep their resolved text (and identity).
+  if (gt && !gt->checker.empty()) out << YAML::Key << "checker" << YAML::Value << gt->checker;
   out << YAML::Key << "params" << YAML::Value << YAML::BeginMap;
   for (const auto& p : t.params) out << YAML::Key << p.name << YAML::Value << p.value;
   out << YAML::EndMap;

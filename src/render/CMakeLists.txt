@@ -35,6 +35,7 @@ add_library(voxbench_render STATIC
   image.cpp
   map_drawing.cpp
   osmesa_context.cpp
+  overlay_drawing.cpp
   renderer.cpp
   scene.cpp
   shader_program.cpp

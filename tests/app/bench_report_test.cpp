@@ -138,14 +138,18 @@ TEST(BenchReport, AMissingFigureFailsAndLeavesTheOldDocumentAsItWas) {
   EXPECT_EQ(files, 2) << "no temporary file is left beside the document";
 }
 
-TEST(BenchReport, TheProtocolSectionRunsOnlyWhenNamedAndAnEarlierOneIsKept) {
+TEST(BenchReport, TheProtocolSectionsRunOnlyWhenNamedAndEarlierOnesAreKept) {
   testing::TempDir dir;
   const fs::path out = dir / "benchmarks.md";
   const std::string protocol =
       "## The paper's protocol\n\nRun 2026-01-01 00:00 UTC on elsewhere at commit abc1234.\n\n"
       "| space | runs |\n|---|---|\n| SE2 | 42.0 min |\n";
+  const std::string world =
+      "## The paper's findings in the paper world\n\nRun 2026-01-02 00:00 UTC at commit def5678.\n\n"
+      "| finding | agrees |\n|---|---|\n| FMT* fails | yes |\n";
   std::ofstream(out) << "# Benchmarks\n\nold machine table\n\n## Process isolation\n\nold figures\n\n"
-                     << protocol << "\nThe script took 300.0 min; load average at the end: 1 1 1.\n";
+                     << protocol << "\n"
+                     << world << "\nThe script took 300.0 min; load average at the end: 1 1 1.\n";
   // The default set leaves the protocol out: a run of another section keeps the earlier one as it was.
   const Outcome o = report("--binary " + std::string(VOXBENCH_BINARY) +
                            " --quick --poses 400 --only collision --out " + out.string());
@@ -153,6 +157,7 @@ TEST(BenchReport, TheProtocolSectionRunsOnlyWhenNamedAndAnEarlierOneIsKept) {
   EXPECT_EQ(o.output.find("paper-protocol"), std::string::npos) << "the protocol did not run: " << o.output;
   const std::string doc = slurp(out);
   EXPECT_NE(doc.find(protocol), std::string::npos) << doc;
+  EXPECT_NE(doc.find(world), std::string::npos) << "the paper world's section is kept too: " << doc;
   EXPECT_NE(doc.find("## Collision checking"), std::string::npos) << doc;
   EXPECT_EQ(doc.find("old figures"), std::string::npos) << "sections that ran replace the old document";
   EXPECT_LT(doc.find(protocol), doc.find("The script took")) << doc;

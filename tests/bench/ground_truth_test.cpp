@@ -119,6 +119,22 @@ TEST_F(GroundTruthTest, TheShortcutPathIsValidAndNoLongerThanAShortPlannerRun) {
   EXPECT_GT(shortcut.metricLength, std::hypot(12.0, 8.0));
 }
 
+TEST_F(GroundTruthTest, AGroundTruthPlannedWithTheVoxelCheckerIsAcceptedByFclAndRecordedAsTheReference) {
+  // An FCL config whose ground truth plans with the voxel checker: the path is re-checked by FCL.
+  const auto cfg = parse("{method: shortcut, planner: RRTstar, time: 1.0, runs: 1, checker: voxel}",
+                         "{planner: RRTstar, time: 2}\ncollision_checker: fcl");
+  ASSERT_EQ(cfg.collisionChecker, "fcl");
+  ASSERT_EQ(cfg.groundTruth.checker, "voxel");
+  collision::FclChecker checker(*map_, cfg.robotBody);
+  const bench::Problem p = makeProblem(cfg, checker, "voxel-gt");
+  ASSERT_EQ(p.gtStatus, RunStatus::ExactSolution);
+  EXPECT_FALSE(p.gtDegraded);
+  EXPECT_EQ(p.gtMethod, "shortcut") << "the voxel search's path is the reference, not the solvability path";
+  auto spec = trial(cfg, checker, "RRTstar", 1.0, p.start, p.goal);
+  EXPECT_TRUE(bench::validPath(spec, p.gtRawPath)) << "FCL accepts every state and motion of the reference";
+  EXPECT_GE(p.gtMetricLength, cfg.minStartGoalDistance);
+}
+
 TEST_F(GroundTruthTest, TheSolvabilityCheckStopsAtItsFirstExactSolution) {
   // The `planner` method keeps today's check, which spends its whole time; any other stops early.
   const auto fast = parse("{method: shortcut, planner: RRTstar, time: 0.5}", "{planner: RRTstar, time: 8}");

@@ -254,6 +254,29 @@ TEST(ConfigErrors, AnUnknownGroundTruthMethodOrRunsOfThePlannerMethodAreRefused)
   EXPECT_TRUE(hasError(typo, 3, "ground_truth.methd", "unknown key; did you mean method?"));
 }
 
+TEST(ConfigErrors, AGroundTruthCheckerMustBeFclOrVoxel) {
+  const auto r = parse(minimal("ground_truth:\n  method: shortcut\n  checker: gpu\n"));
+  EXPECT_TRUE(hasError(r, 5, "ground_truth.checker", "expected one of fcl, voxel, got \"gpu\""));
+}
+
+TEST(ToYaml, AGroundTruthCheckerRoundTripsAndIsWrittenOnlyWhenGiven) {
+  const auto s = parse(minimal("collision_checker: fcl\nground_truth: {method: shortcut, checker: voxel}\n"));
+  ASSERT_TRUE(s.ok()) << s.error().describe();
+  EXPECT_EQ(s->groundTruth.checker, "voxel");
+  EXPECT_EQ(s->collisionChecker, "fcl");
+  const std::string yaml = toYaml(*s);
+  EXPECT_NE(yaml.find("  checker: voxel\n"), std::string::npos) << yaml;
+  const auto back = parse(yaml);
+  ASSERT_TRUE(back.ok()) << back.error().describe();
+  EXPECT_TRUE(sameSettings(*s, *back));
+  const auto plain = parse(minimal("collision_checker: fcl\nground_truth: {method: shortcut}\n"));
+  ASSERT_TRUE(plain.ok());
+  EXPECT_TRUE(plain->groundTruth.checker.empty());
+  EXPECT_EQ(toYaml(*plain).find("  checker:"), std::string::npos);
+  EXPECT_FALSE(sameSettings(*s, *plain))
+      << "a database made with one ground-truth checker is not the other's";
+}
+
 TEST(ToYaml, AShortcutGroundTruthRoundTripsAndAPlannerOneIsWrittenAsBeforeMethods) {
   const auto s = parse(minimal("ground_truth: {method: shortcut, planner: BITstar, time: 9, runs: 2}\n"));
   ASSERT_TRUE(s.ok());

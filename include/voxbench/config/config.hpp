@@ -72,6 +72,9 @@ enum class GroundTruthMethod {
 struct GroundTruth : PlannerTime {
   GroundTruthMethod method = GroundTruthMethod::Shortcut;
   int runs = 1;  // shortcut: seeded runs of `planner`, each time / runs seconds
+  /// The collision checker the search plans with ("fcl" or "voxel"); empty: `collision_checker`.
+  /// Its path is accepted only if the config's own checker validates it too.
+  std::string checker;
   friend bool operator==(const GroundTruth&, const GroundTruth&) = default;
 };
 
