@@ -1,15 +1,15 @@
 // `voxbench bench neighbors --config CONFIG [--planner P] [--space S] [--checker C] [--structure S]
 // [--iterations N] [--runs R]`: OMPL's default nearest-neighbour structure ("ompl") against what
 // makePlanner() installs ("planar": PlanarNeighbors in DUBINS and REEDS, GNAT still in SE2; see
-// planning/planners.hpp), with the FCL and the voxel checker, in SE2, DUBINS and REEDS. Each run plans one
-// start-goal pair (drawn from the config's seed within its bounds: both valid, at least
+// planning/planners.hpp), with the FCL and the voxel checker, in SE2, DUBINS and REEDS. Each run plans
+// one start-goal pair (drawn from the config's seed within its bounds: both valid, at least
 // min_euclidean_dist_start_to_goal apart) in its own child seeded from the config, for planner_timeout
 // seconds or for --iterations iterations. `--checker free` plans the same start and goal with every
-// pose free at no cost: what the planner's own work per iteration is at that tree size (in open space,
-// where every sample connects and rewires, it is not less than among obstacles). Per space, checker and structure it prints the median iterations,
-// microseconds an iteration and graph states, then the iteration gain voxel / FCL per structure. With
-// --iterations (and one space, checker and structure) a callgrind run counts the instructions of a fixed
-// amount of planning.
+// pose free at no cost: the planner's own work per iteration at that tree size (in open space, where
+// every sample connects and rewires, it is not less than among obstacles). Per space, checker and
+// structure it prints the median iterations, microseconds an iteration and graph states, then the
+// iteration gain voxel / FCL per structure. With --iterations (and one space, checker and structure) a
+// callgrind run counts the instructions of a fixed amount of planning.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -301,8 +301,9 @@ void addBenchNeighborsCommand(CLI::App& app, int& exitCode) {
       ->required();
   cmd->add_option("--planner", opt->planner, "Planner (one that takes the structure)")->capture_default_str();
   cmd->add_option("--space", opt->space, "SE2, DUBINS, REEDS or all")->capture_default_str();
-  cmd->add_option("--checker", opt->checker,
-                  "fcl, voxel, free (every pose free at no cost: the planner's own work), both (fcl and voxel) or all")
+  cmd->add_option(
+         "--checker", opt->checker,
+         "fcl, voxel, free (every pose free at no cost: the planner's own work), both (fcl and voxel) or all")
       ->capture_default_str();
   cmd->add_option("--structure", opt->structure, "ompl, planar or both")->capture_default_str();
   cmd->add_option("--iterations", opt->iterations, "Iterations a run (0: planner_timeout seconds)")
