@@ -28,6 +28,7 @@
 #include <ompl/util/Console.h>
 
 #include "command.hpp"
+#include "sample_stats.hpp"
 #include "voxbench/bench/isolate.hpp"
 #include "voxbench/bench/trial.hpp"
 #include "voxbench/collision/checker.hpp"
@@ -68,13 +69,6 @@ class FreeChecker final : public collision::CollisionChecker {
  private:
   core::BoxSize box_;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // A valid start and goal of `ctx`'s space at least cfg's distance apart, drawn from `seed`.
 bool drawProblem(const planning::PlanningContext& ctx, const config::BenchmarkConfig& cfg, std::uint64_t seed,
