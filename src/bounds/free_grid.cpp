@@ -14,21 +14,23 @@ double gapTo(double v, double lo, double hi) noexcept {
   return std::max({0.0, lo - v, v - hi});
 }
 
-// The cells whose centres lie within `reach` of the footprint [x0, x1] x [y0, y1], each given
-// with that distance.
+// The cells every point of which lies within `reach` of the footprint [x0, x1] x [y0, y1], each
+// given with the distance of its farthest point. The distance to a box is convex, so over a cell it
+// is largest at a corner; per axis the farther corner coordinate is the one farther from the box.
 template <typename F>
-void cellsNear(const Grid& g, double x0, double y0, double x1, double y1, double reach, F&& f) {
-  const int i0 = std::max(0, static_cast<int>(std::floor((x0 - reach - g.x0) / g.cell - 0.5)));
-  const int i1 = std::min(g.nx - 1, static_cast<int>(std::ceil((x1 + reach - g.x0) / g.cell - 0.5)));
-  const int j0 = std::max(0, static_cast<int>(std::floor((y0 - reach - g.y0) / g.cell - 0.5)));
-  const int j1 = std::min(g.ny - 1, static_cast<int>(std::ceil((y1 + reach - g.y0) / g.cell - 0.5)));
+void cellsWithin(const Grid& g, double x0, double y0, double x1, double y1, double reach, F&& f) {
+  const int i0 = std::max(0, static_cast<int>(std::floor((x0 - reach - g.x0) / g.cell)));
+  const int i1 = std::min(g.nx - 1, static_cast<int>(std::ceil((x1 + reach - g.x0) / g.cell)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((y0 - reach - g.y0) / g.cell)));
+  const int j1 = std::min(g.ny - 1, static_cast<int>(std::ceil((y1 + reach - g.y0) / g.cell)));
   for (int j = j0; j <= j1; ++j) {
-    const double cy = g.y0 + (j + 0.5) * g.cell;
-    const double dy = gapTo(cy, y0, y1);
+    const double cy0 = g.y0 + j * g.cell;
+    const double dy = std::max(gapTo(cy0, y0, y1), gapTo(cy0 + g.cell, y0, y1));
     if (dy >= reach) continue;
     for (int i = i0; i <= i1; ++i) {
-      const double cx = g.x0 + (i + 0.5) * g.cell;
-      const double d = std::hypot(gapTo(cx, x0, x1), dy);
+      const double cx0 = g.x0 + i * g.cell;
+      const double dx = std::max(gapTo(cx0, x0, x1), gapTo(cx0 + g.cell, x0, x1));
+      const double d = std::hypot(dx, dy);
       if (d < reach) f(i, j, d);
     }
   }
@@ -58,21 +60,18 @@ Grid makeGrid(double xmin, double xmax, double ymin, double ymax, double cell) {
 
 void blockCylinder(Grid& grid, const std::vector<Box>& boxes, double radius, double zlo, double zhi,
                    double margin) {
-  // Every point of a cell is within half its diagonal of the centre.
-  const double reach = radius - grid.cell * std::sqrt(0.5) - margin;
+  const double reach = radius - margin;
   if (reach <= 0) return;
   for (const Box& b : boxes) {
     if (!(b.z1 > zlo + margin && b.z0 < zhi - margin)) continue;
-    cellsNear(grid, b.x0, b.y0, b.x1, b.y1, reach, [&](int i, int j, double) { grid.set(i, j, true); });
+    cellsWithin(grid, b.x0, b.y0, b.x1, b.y1, reach, [&](int i, int j, double) { grid.set(i, j, true); });
   }
 }
 
 bool blockBallColumns(Grid& grid, const std::vector<Box>& boxes, double radius, double zlo, double zhi,
                       double margin, std::size_t maxIntervals) {
-  const double halfDiagonal = grid.cell * std::sqrt(0.5);
   const double r = radius - margin;
-  const double reach = r - halfDiagonal;
-  if (reach <= 0) return true;
+  if (r <= 0) return true;
   // The boxes' z extents merged per footprint (a column of voxels is one interval).
   std::map<std::tuple<double, double, double, double>, std::vector<std::pair<double, double>>> columns;
   for (const Box& b : boxes) columns[{b.x0, b.y0, b.x1, b.y1}].emplace_back(b.z0, b.z1);
@@ -93,11 +92,10 @@ bool blockBallColumns(Grid& grid, const std::vector<Box>& boxes, double radius, 
     }
     const auto& [x0, y0, x1, y1] = footprint;
     bool full = false;
-    cellsNear(grid, x0, y0, x1, y1, reach, [&](int i, int j, double d) {
+    cellsWithin(grid, x0, y0, x1, y1, r, [&](int i, int j, double d) {
       // The ball at every point of the cell and height z overlaps the box when its centre is
-      // closer than r to it: horizontally at most d + halfDiagonal, so vertically within w.
-      const double dh = d + halfDiagonal;
-      const double w = std::sqrt(std::max(0.0, r * r - dh * dh));
+      // closer than r to it: horizontally at most d away, so vertically within w.
+      const double w = std::sqrt(std::max(0.0, r * r - d * d));
       for (const auto& [z0, z1] : merged) {
         if (intervals.size() >= maxIntervals) {
           full = true;

@@ -32,8 +32,8 @@ struct Grid {
 [[nodiscard]] double gridCells(double xmin, double xmax, double ymin, double ymax, double cell);
 
 /// Blocks the cells where an upright cylinder of `radius` spanning heights [zlo, zhi] overlaps a
-/// box (by more than `margin`, m) at every point of the cell: the cell centre is closer than
-/// radius - half the cell diagonal - margin to the box's footprint, and the box overlaps the band.
+/// box (by more than `margin`, m) at every point of the cell: every corner of the cell is closer
+/// than radius - margin to the box's footprint, and the box overlaps the band.
 void blockCylinder(Grid& grid, const std::vector<Box>& boxes, double radius, double zlo, double zhi,
                    double margin);
 

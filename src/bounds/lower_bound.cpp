@@ -46,6 +46,30 @@ double freeSpaceDistance(const config::BenchmarkConfig& config, SpaceType space,
 
 }  // namespace
 
+double validatedMotionRadius(SpaceType space, double r, double slack, double turningRadius) {
+  const double nearest = r - slack;  // inside the nearer checked state's disc
+  if (slack <= 0 || slack >= r) return nearest;
+  // Between two checked states on a straight segment, the disc of sqrt(r^2 - slack^2) lies inside
+  // the union of theirs.
+  const double between = std::sqrt(r * r - slack * slack);
+  switch (space) {
+    case SpaceType::SE2:
+    case SpaceType::SE3:
+      return between;
+    case SpaceType::Dubins: {
+      // A forward curve of curvature <= 1 / R and length L = 2 slack <= pi R has a chord of at
+      // least 2 R sin(L / 2R) (Schur), so it stays within sqrt(slack^2 - (R sin(slack / R))^2) of it.
+      if (!(turningRadius > 0) || 2 * slack > M_PI * turningRadius) return nearest;
+      const double half = turningRadius * std::sin(slack / turningRadius);
+      const double off = std::sqrt(std::max(0.0, slack * slack - half * half));
+      return std::max(nearest, between - off);
+    }
+    case SpaceType::Reeds:
+      break;  // a cusp can lie slack away from both checked states
+  }
+  return nearest;
+}
+
 double curveDistance(SpaceType space, double turningRadius, const core::Pose& a, const core::Pose& b) {
   std::shared_ptr<ompl::base::SE2StateSpace> s;
   if (space == SpaceType::Dubins) {
@@ -98,7 +122,9 @@ Relaxation prepareRelaxation(const env::Map& map, const config::BenchmarkConfig&
   const core::BoxSize& box = config.robotBody;
   const bool planar = config::isPlanar(space);
   const double slack = std::max(0.0, options.motionSlack);
-  const double radius = (planar ? std::min(box.x, box.y) : std::min({box.x, box.y, box.z})) / 2 - slack;
+  const double radius =
+      validatedMotionRadius(space, (planar ? std::min(box.x, box.y) : std::min({box.x, box.y, box.z})) / 2,
+                            slack, config.minTurningRadius);
   r->radius = radius;
   double cell = options.cellSize > 0 ? options.cellSize : map.resolution() / 2;
   const config::Bounds& b = config.bounds;

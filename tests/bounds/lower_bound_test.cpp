@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -193,9 +194,78 @@ TEST(LowerBound, TheMotionSlackShrinksTheDisc) {
   const config::BenchmarkConfig c = planarConfig(0.8);
   const core::Pose s{-4, 0, 0.5, 0, 0, 0}, g{4, 0, 0.5, 0, 0, 0};
   LowerBoundOptions tight, slack;
-  slack.motionSlack = 0.05;
-  EXPECT_LT(computeLowerBound(map, c, SpaceType::SE2, s, g, slack).metres,
-            computeLowerBound(map, c, SpaceType::SE2, s, g, tight).metres);
+  slack.motionSlack = 0.2;
+  const double se2 = computeLowerBound(map, c, SpaceType::SE2, s, g, slack).metres;
+  EXPECT_LT(se2, computeLowerBound(map, c, SpaceType::SE2, s, g, tight).metres);
+  // REEDS keeps r - slack (a cusp), a smaller disc than SE2's sqrt(r^2 - slack^2).
+  EXPECT_LT(computeLowerBound(map, c, SpaceType::Reeds, s, g, slack).metres, se2);
+}
+
+// Every point of a validated motion lies between two checked states at most 2 * slack of travel
+// apart; the disc (ball) of validatedMotionRadius() around it lies inside their two discs (balls).
+TEST(LowerBound, TheDiscAroundAPointBetweenCheckedStatesLiesInsideTheirDiscs) {
+  const double r = 0.25, slack = 0.05, turning = 1.5;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1), angle(-M_PI, M_PI);
+  auto unit3 = [&] {
+    const double z = 2 * u(rng) - 1, a = angle(rng), s = std::sqrt(1 - z * z);
+    return std::array<double, 3>{s * std::cos(a), s * std::sin(a), z};
+  };
+  auto dist3 = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                     (a[2] - b[2]) * (a[2] - b[2]));
+  };
+  // Straight motions (SE2 in the plane, SE3 in space): the ball's surface around any point of the
+  // segment, the tightest case included (the midpoint of a 2 * slack segment, perpendicular).
+  const double straight = validatedMotionRadius(SpaceType::SE3, r, slack, turning);
+  EXPECT_EQ(straight, validatedMotionRadius(SpaceType::SE2, r, slack, turning));
+  EXPECT_GT(straight, r - slack + 0.04);
+  for (int n = 0; n < 200000; ++n) {
+    const auto d = unit3(), e = unit3();
+    const double len = n % 4 == 0 ? 2 * slack : 2 * slack * u(rng), t = n % 4 == 0 ? 0.5 : u(rng);
+    const std::array<double, 3> s1{0, 0, 0}, s2{len * d[0], len * d[1], len * d[2]};
+    const std::array<double, 3> p{t * s2[0], t * s2[1], t * s2[2]};
+    const std::array<double, 3> q{p[0] + straight * e[0], p[1] + straight * e[1], p[2] + straight * e[2]};
+    ASSERT_LE(std::min(dist3(q, s1), dist3(q, s2)), r + 1e-12) << n;
+  }
+  {  // 1% more and the midpoint's perpendicular point leaves both balls.
+    const std::array<double, 3> s1{-slack, 0, 0}, s2{slack, 0, 0}, q{0, 1.01 * straight, 0};
+    EXPECT_GT(std::min(dist3(q, s1), dist3(q, s2)), r);
+  }
+  // DUBINS: forward curves of two pieces of curvature at most 1 / turning, 2 * slack long at most.
+  const double dubins = validatedMotionRadius(SpaceType::Dubins, r, slack, turning);
+  EXPECT_GT(dubins, r - slack + 0.04);
+  EXPECT_LT(dubins, straight);
+  auto along = [&](double k1, double l1, double k2, double s) {  // the point at arc length s
+    double x = 0, y = 0, h = 0;
+    auto arc = [&](double k, double ds) {  // exact for constant curvature k
+      if (std::abs(k) < 1e-12) {
+        x += ds * std::cos(h);
+        y += ds * std::sin(h);
+      } else {
+        x += (std::sin(h + k * ds) - std::sin(h)) / k;
+        y -= (std::cos(h + k * ds) - std::cos(h)) / k;
+      }
+      h += k * ds;
+    };
+    arc(k1, std::min(s, l1));
+    if (s > l1) arc(k2, s - l1);
+    return std::array<double, 3>{x, y, 0};
+  };
+  for (int n = 0; n < 20000; ++n) {
+    const double k1 = (2 * u(rng) - 1) / turning, k2 = n % 2 ? k1 : (2 * u(rng) - 1) / turning;
+    const double len = n % 3 == 0 ? 2 * slack : 2 * slack * u(rng), l1 = len * u(rng);
+    const auto s2 = along(k1, l1, k2, len), p = along(k1, l1, k2, len * u(rng));
+    const double a = angle(rng);
+    const std::array<double, 3> q{p[0] + dubins * std::cos(a), p[1] + dubins * std::sin(a), 0};
+    ASSERT_LE(std::min(dist3(q, {0, 0, 0}), dist3(q, s2)), r + 1e-9) << n;
+  }
+  // REEDS: at a cusp both checked states can lie slack behind the point, so only r - slack holds.
+  EXPECT_EQ(validatedMotionRadius(SpaceType::Reeds, r, slack, turning), r - slack);
+  {
+    const std::array<double, 3> s{-slack, 0, 0}, q{straight, 0, 0};
+    EXPECT_GT(dist3(q, s), r) << "the straight radius would be unsound at a cusp";
+  }
 }
 
 TEST(LowerBound, InSe3ABallFliesOverALowObstacleButNotThroughATallOne) {

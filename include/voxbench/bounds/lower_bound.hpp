@@ -8,6 +8,7 @@
 //   prepareRelaxation() - builds it (the expensive part: the octree walk and the inflation).
 //   computeLowerBound() - the bound for one start/goal pair of one state space.
 //   curveDistance()     - the obstacle-free DUBINS / REEDS curve length between two poses.
+//   validatedMotionRadius() - the disc (ball) free around every point of a validated motion.
 //
 // The bound is no longer than the metric length (metres travelled by the box centre: xy for
 // SE2, DUBINS and REEDS, xyz for SE3; planning::metricDistance) of any exact solution that the
@@ -29,8 +30,8 @@ namespace voxbench::bounds {
 struct LowerBoundOptions {
   /// Grid cell side, m; 0: half the map resolution, doubled while the grid has more than maxCells.
   double cellSize = 0.0;
-  /// How far (m) the box centre of a validated motion may be from the nearest checked state: half
-  /// the motion-check resolution for voxbench's validators (both check states, not the sweep).
+  /// Half the largest centre travel (m) between consecutive checked states of a validated motion:
+  /// half the motion-check resolution for voxbench's validators (both check states, not the sweep).
   double motionSlack = 0.0;
   /// Grid cells allowed before falling back to the obstacle-free distance ("too large for memory").
   std::size_t maxCells = std::size_t{1} << 26;
@@ -94,5 +95,14 @@ class Relaxation {
 /// one of the two.
 [[nodiscard]] double curveDistance(config::SpaceType space, double turningRadius, const core::Pose& a,
                                    const core::Pose& b);
+
+/// The radius of the disc (planar spaces) or ball (SE3) around every point of a validated motion
+/// that lies inside the union of the inscribed discs (balls) of radius `inscribed` at the checked
+/// states, which are at most 2 * `slack` of centre travel apart along the motion: sqrt(r^2 -
+/// slack^2) where the centre moves straight between them (SE2, SE3), less the curve's offset from
+/// its chord for DUBINS (curvature at most 1 / `turningRadius`), r - slack for REEDS (a cusp). The
+/// proof is in docs/bounds.md.
+[[nodiscard]] double validatedMotionRadius(config::SpaceType space, double inscribed, double slack,
+                                           double turningRadius);
 
 }  // namespace voxbench::bounds
