@@ -6,7 +6,8 @@
 # epochs / batch_size / ground_truth.time for a reduced run).
 #
 # The world (assets/maps/paper_world.bt, 0.4 MB) was written by
-#   voxbench world --seed 1 --size 200x100 --resolution 0.2 --out assets/maps/paper_world.bt
+#   voxbench world --seed 1 --size 204x104 --resolution 0.2 --out assets/maps/paper_world.bt
+# (2 m wider on each side than the bounds, so that the box at their edge stands on ground);
 # uneven ground with ramped platforms, houses, lamp posts, rows of plants and trees.
 # The box stands on the ground (ground_model: terrain) and keeps within ground_band of it.
 octomap_file: ../assets/maps/paper_world.bt
@@ -28,10 +29,10 @@ ground_truth: {planner: RRTstar, time: 500.0}
 parallel_instances: 8          # RRT* instances inside CForest and APS, as in the paper
 
 state_space_boundries:
-  minx: -98.0
-  maxx: 98.0
-  miny: -48.0
-  maxy: 48.0
+  minx: -100.0
+  maxx: 100.0
+  miny: -50.0
+  maxy: 50.0
   minz: -1.5
   maxz: 4.0
   minyaw: -3.14

@@ -4,7 +4,9 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "voxbench/env/map.hpp"
@@ -115,10 +117,33 @@ GroundPose TerrainModel::place(double x, double y, double yaw) const {
 }
 
 GroundVerdict TerrainModel::judge(const core::Pose& pose) const {
-  const auto h = elevation_.heightAt(pose.x, pose.y);
-  if (!h) return GroundVerdict::NoGround;
-  const double underside = pose.z - box_.z / 2;
-  if (std::abs(underside - *h) > settings_.groundBand) return GroundVerdict::OutOfBand;
+  if (!elevation_.heightAt(pose.x, pose.y)) return GroundVerdict::NoGround;
+  // The face that looks most downwards: the axis whose world z component is largest.
+  const std::array<double, 9> r = core::rotation(pose);
+  const double half[3] = {box_.x / 2, box_.y / 2, box_.z / 2};
+  int down = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(r[6 + k]) > std::abs(r[6 + down])) down = k;
+  const int a = (down + 1) % 3, b = (down + 2) % 3;
+  const double face = r[6 + down] > 0 ? -half[down] : half[down];
+  // Its four corners: the box is in the band when its lowest point above the ground under them is
+  // within ground_band of it; a corner over no ground is NoGround.
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const double sa : {-1.0, 1.0}) {
+    for (const double sb : {-1.0, 1.0}) {
+      double local[3];
+      local[down] = face;
+      local[a] = sa * half[a];
+      local[b] = sb * half[b];
+      const double x = pose.x + r[0] * local[0] + r[1] * local[1] + r[2] * local[2];
+      const double y = pose.y + r[3] * local[0] + r[4] * local[1] + r[5] * local[2];
+      const double z = pose.z + r[6] * local[0] + r[7] * local[1] + r[8] * local[2];
+      const auto h = elevation_.heightAt(x, y);
+      if (!h) return GroundVerdict::NoGround;
+      lowest = std::min(lowest, z - *h);
+    }
+  }
+  if (std::abs(lowest) > settings_.groundBand) return GroundVerdict::OutOfBand;
   // The angle between the box's z axis and the world's: cos = cos(pitch) cos(roll).
   const double tilt = std::acos(std::clamp(std::cos(pose.pitch) * std::cos(pose.roll), -1.0, 1.0));
   if (tilt > maxSlope_) return GroundVerdict::Tilted;

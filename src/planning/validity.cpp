@@ -9,6 +9,7 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 
 #include "voxbench/planning/space.hpp"
+#include "voxbench/planning/terrain.hpp"
 
 namespace voxbench::planning {
 namespace ob = ompl::base;
@@ -87,7 +88,10 @@ unsigned int motionSteps(const PlanningContext& ctx, const ob::State* a, const o
   // Box-centre travel plus the arc swept by the box's far corner when turning in place.
   const double travel = metricDistance(ctx, a, b);
   if (centreTravel != nullptr) *centreTravel = travel;
-  const double sweep = travel + rotationAngle(ctx, a, b) * boxRadius;
+  double sweep = travel + rotationAngle(ctx, a, b) * boxRadius;
+  // On terrain a planar state's centre follows the ground, which rises at most max_slope under a
+  // valid state: horizontal steps of resolution * cos(max_slope) are at most `resolution` along it.
+  if (ctx.terrain != nullptr && config::isPlanar(ctx.type)) sweep /= std::cos(ctx.terrain->maxSlopeRadians());
   return std::max(1u, static_cast<unsigned int>(std::ceil(sweep / resolution)));
 }
 

@@ -19,6 +19,7 @@
 #include "voxbench/planning/metrics.hpp"
 #include "voxbench/planning/space.hpp"
 #include "voxbench/planning/terrain.hpp"
+#include "voxbench/planning/validity.hpp"
 
 namespace voxbench {
 namespace {
@@ -136,6 +137,22 @@ TEST(Terrain, Se3StaysWithinTheGroundBandAndTiltsAtMostMaxSlope) {
   EXPECT_EQ(t.judge({5, 0, 0.3, 0, 0, 0}), planning::GroundVerdict::NoGround);
 }
 
+// The band is judged at the box's lowest face, corner by corner, not under its centre.
+TEST(Terrain, Se3JudgesTheBandAtTheBoxsLowestCornersAndNeedsGroundUnderEach) {
+  const env::Map map = groundMap(0.1, -2, 2, -2, 2, [](double, double) { return 0.0; });
+  const auto t = model(map, settings(20, 0.2), {1.0, 0.6, 0.4});
+  // Level, its underside 0.35 above the ground: out of the 0.3 band.
+  EXPECT_EQ(t.judge({0, 0, 0.55, 0, 0, 0}), planning::GroundVerdict::OutOfBand);
+  // Pitched 15 degrees at the same height: its lowest corner is 0.55 - 0.5 sin 15 - 0.2 cos 15 =
+  // 0.23 above the ground.
+  EXPECT_EQ(t.judge({0, 0, 0.55, 0, 15 * kDeg, 0}), planning::GroundVerdict::Ok);
+  // Its centre over the ground, but a corner beyond the map's edge at x = 2.
+  EXPECT_EQ(t.judge({1.4, 0, 0.45, 0, 0, 0}), planning::GroundVerdict::Ok);
+  EXPECT_EQ(t.judge({1.7, 0, 0.45, 0, 0, 0}), planning::GroundVerdict::NoGround);
+  // Turned 90 degrees, the same centre keeps its 0.3 m half-width inside.
+  EXPECT_EQ(t.judge({1.6, 0, 0.45, 0, 0, M_PI / 2}), planning::GroundVerdict::Ok);
+}
+
 TEST(Terrain, NoGroundUnderTheBoundsIsAnErrorThatSaysWhere) {
   const env::Map map = groundMap(0.1, 10, 12, -1, 1, [](double, double) { return 0.0; });
   config::BenchmarkConfig cfg;
@@ -232,6 +249,27 @@ TEST_F(RampWorld, FixedZFindsNoPathAndTerrainClimbsTheRamp) {
   EXPECT_GT(planning::metricLength(*ctx, path), planning::metricLength(*flat, path) + 0.05);
 }
 
+// On the ramp a motion is checked at least every motion_check_resolution along the ground.
+TEST_F(RampWorld, MotionsAreCheckedAtTheResolutionAlongTheGround) {
+  const config::BenchmarkConfig c = cfg(config::GroundModel::Terrain);
+  auto terrain = planning::makeTerrain(map_, c);
+  ASSERT_TRUE(terrain.ok()) << terrain.error().describe();
+  collision::FclChecker checker(map_, c.robotBody);
+  auto ctx = planning::makeContext(SpaceType::SE2, c, checker, 0.1, terrain.value().get());
+  ob::ScopedState<> a(ctx->space), b(ctx->space);
+  planning::setPose(*ctx, {1.5, 0, 0.45, 0, 0, 0}, a.get());  // up the ramp's 11 degrees
+  planning::setPose(*ctx, {4.5, 0, 0.45, 0, 0, 0}, b.get());
+  const unsigned steps = planning::motionSteps(*ctx, a.get(), b.get(), 0.1, 0.0);
+  const double along = planning::groundDistance(*ctx, a.get(), b.get());
+  EXPECT_GT(along, 3.0 * 1.015) << "the ramp lengthens the motion";
+  EXPECT_GE(steps * 0.1, along) << steps << " steps for " << along << " m along the ground";
+  // On the flat part of the map the step count is within the 1 / cos(max_slope) allowance.
+  planning::setPose(*ctx, {5.5, 0, 0.45, 0, 0, 0}, a.get());
+  planning::setPose(*ctx, {8.5, 0, 0.45, 0, 0, 0}, b.get());
+  EXPECT_EQ(planning::motionSteps(*ctx, a.get(), b.get(), 0.1, 0.0),
+            static_cast<unsigned>(std::ceil(3.0 / 0.1 / std::cos(20 * kDeg))));
+}
+
 TEST_F(RampWorld, AStoredTrialsPathCarriesTheTiltedGroundPoses) {
   config::BenchmarkConfig c = cfg(config::GroundModel::Terrain);
   c.interpolationParameter = 200;
@@ -273,7 +311,8 @@ TEST(TerrainConfig, ThePaperWorldConfigsLoadWithGroundUnderTheirBounds) {
     ASSERT_TRUE(c.ok()) << c.error().describe();
     EXPECT_EQ(c->groundModel, config::GroundModel::Terrain) << name;
     EXPECT_DOUBLE_EQ(c->minStartGoalDistance, 85.0) << name;
-    EXPECT_DOUBLE_EQ(c->bounds.maxx - c->bounds.minx, 196.0) << name;
+    EXPECT_DOUBLE_EQ(c->bounds.maxx - c->bounds.minx, 200.0) << name;
+    EXPECT_DOUBLE_EQ(c->bounds.maxy - c->bounds.miny, 100.0) << name;
     auto map = env::loadMap(c->octomapFile);
     ASSERT_TRUE(map.ok()) << map.error().describe();
     auto terrain = planning::makeTerrain(map.value(), c.value());
@@ -313,6 +352,17 @@ TEST(TerrainConfig, ZeroOrNegativeTerrainValuesAreErrorsWithFileAndLine) {
       << all;
   EXPECT_NE(all.find("t.yaml:5: terrain.max_step: expected a positive number of metres"), std::string::npos)
       << all;
+  // The other two keys, zero and negative.
+  auto other = config::parseConfig(
+      "ground_model: terrain\nterrain:\n  max_slope: 0\n  ground_band: -1\noctomap_file: m.bt\n"
+      "selected_planners: [RRTstar]\n",
+      "t.yaml", ".", {false});
+  ASSERT_FALSE(other.ok());
+  const std::string both = other.error().describe();
+  EXPECT_NE(both.find("t.yaml:3: terrain.max_slope: expected"), std::string::npos) << both;
+  EXPECT_NE(both.find("t.yaml:4: terrain.ground_band: expected a positive number of metres"),
+            std::string::npos)
+      << both;
   auto bad = config::parseConfig("ground_model: hover\noctomap_file: m.bt\nselected_planners: [RRTstar]\n",
                                  "t.yaml", ".", {false});
   ASSERT_FALSE(bad.ok());

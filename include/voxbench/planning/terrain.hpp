@@ -51,13 +51,16 @@ class TerrainModel {
   /// (a step > max_step); collisions are left to the caller.
   [[nodiscard]] GroundPose place(double x, double y, double yaw) const;
 
-  /// SE3: Ok when the box's underside is within ground_band of the ground under its centre and
-  /// the box tilts at most max_slope (collisions left to the caller).
+  /// SE3: Ok when the box's lowest corner is within ground_band of the ground under that corner
+  /// (NoGround where there is none) and the box tilts at most max_slope (collisions left to the
+  /// caller).
   [[nodiscard]] GroundVerdict judge(const core::Pose& pose) const;
 
   [[nodiscard]] const env::ElevationMap& elevation() const noexcept { return elevation_; }
   [[nodiscard]] const config::TerrainSettings& settings() const noexcept { return settings_; }
   [[nodiscard]] const core::BoxSize& box() const noexcept { return box_; }
+  /// max_slope in radians.
+  [[nodiscard]] double maxSlopeRadians() const noexcept { return maxSlope_; }
 
  private:
   env::ElevationMap elevation_;
