@@ -1,4 +1,4 @@
-// `voxbench bench bounds --config CONFIG [--problems N] [--map MAP] [--cell-size M] [--results DB]`:
+// `voxbench bench bounds --config CONFIG [--problems N] [--map MAP] [--cell-size M] [--results DB] [--each]`:
 // the certified lower bound (docs/bounds.md) on N seeded start/goal pairs per state space of a
 // config (valid poses, no planner): the time to build the space's grid (once) and the search's per
 // problem, how it was computed, and how far it rises above the obstacle-free distance. With
@@ -29,6 +29,7 @@ struct BoundsArgs {
   std::string config, map, results;
   int problems = 10;
   double cellSize = 0.0;
+  bool each = false;
 };
 
 int benchBounds(const BoundsArgs& args) {
@@ -94,6 +95,7 @@ int benchBounds(const BoundsArgs& args) {
     std::mt19937_64 rng(bench::problemSeed(cfg.value(), space, 0));
     const bounds::Relaxation relaxation = bounds::prepareRelaxation(map, cfg.value(), space, options);
     std::vector<double> seconds, ratio, gaps;
+    std::vector<std::string> lines;
     int fallbacks = 0;
     std::string slowest;
     double slowestSeconds = -1;
@@ -114,6 +116,14 @@ int benchBounds(const BoundsArgs& args) {
       }
       const bounds::LowerBound lb = bounds::computeLowerBound(relaxation, pose.first, pose.second);
       if (std::isfinite(upper) && lb.metres > 0) gaps.push_back(upper / lb.metres - 1);
+      if (args.each) {
+        char line[512];
+        std::snprintf(line, sizeof line, "  %-6s %4d %9.3f %9.3f %9.3f %8.2f%%  %s", spaceStr.c_str(), k,
+                      lb.freeSpaceMetres, lb.metres, upper,
+                      std::isfinite(upper) && lb.metres > 0 ? 100 * (upper / lb.metres - 1) : std::nan(""),
+                      lb.method.c_str());
+        lines.emplace_back(line);
+      }
       seconds.push_back(lb.seconds);
       if (lb.freeSpaceMetres - cfg->goalTolerance > 0)
         ratio.push_back(lb.metres / (lb.freeSpaceMetres - cfg->goalTolerance));
@@ -128,6 +138,11 @@ int benchBounds(const BoundsArgs& args) {
     std::printf("%-7s %8d %9d %9.3f %9.3f %9.3f %12.4f %12.4f %11s  %s\n", spaceStr.c_str(), count, fallbacks,
                 relaxation.seconds(), nearestRankQuantile(seconds, 0.5), maxOf(seconds),
                 nearestRankQuantile(ratio, 0.5), maxOf(ratio), gapText, slowest.c_str());
+    if (args.each) {
+      std::printf("  %-6s %4s %9s %9s %9s %9s  %s\n", "space", "idx", "free_m", "lower_m", "upper_m", "gap",
+                  "method");
+      for (const std::string& line : lines) std::printf("%s\n", line.c_str());
+    }
   }
   return kExitOk;
 }
@@ -145,6 +160,7 @@ void addBenchBoundsCommand(CLI::App& app, int& exitCode) {
       ->capture_default_str();
   cmd->add_option("--results", args->results,
                   "Results database: bound its problems, and print the gap to their best known paths");
+  cmd->add_flag("--each", args->each, "Also print every problem's bound, best known path and gap");
   cmd->callback([args, &exitCode] { exitCode = benchBounds(*args); });
 }
 

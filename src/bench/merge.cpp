@@ -93,6 +93,7 @@ core::Status mergeBounds(std::vector<Part>& parts, ResultStore& out) {
       if (std::isfinite(b.upper) && !(b.upper >= m.upper)) {
         m.upper = b.upper;
         m.upperSource = b.upperSource;
+        m.upperPath = std::move(b.upperPath);
       }
     }
   }

@@ -113,7 +113,7 @@ CREATE TABLE IF NOT EXISTS vb_rejected
   (id INTEGER PRIMARY KEY AUTOINCREMENT, space TEXT, idx INTEGER, attempt INTEGER, reason TEXT);
 CREATE TABLE IF NOT EXISTS vb_bounds
   (space TEXT NOT NULL, idx INTEGER NOT NULL, lower_bound REAL, lower_bound_method TEXT,
-   lower_bound_seconds REAL, upper_bound REAL, upper_bound_source TEXT, gap REAL,
+   lower_bound_seconds REAL, upper_bound REAL, upper_bound_source TEXT, gap REAL, upper_bound_path TEXT,
    PRIMARY KEY (space, idx));
 )SQL";
 
@@ -371,9 +371,11 @@ core::Status ResultStore::createSchema() {
   if (schema) schema = exec(std::string(kSchema) + problemsTableSql() + runsTableSql());
   if (!schema)
     return core::Error{path_.string() + ": cannot create the results schema: " + schema.error().message};
-  // Databases from before vb_paths.interpolated and runs.cores get the columns (empty for their runs).
+  // Databases from before vb_paths.interpolated, runs.cores and vb_bounds.upper_bound_path get the
+  // columns (empty for their rows).
   for (const auto& [table, column] : {std::pair<const char*, const char*>{"vb_paths", "interpolated"},
-                                      std::pair<const char*, const char*>{"runs", "cores"}}) {
+                                      std::pair<const char*, const char*>{"runs", "cores"},
+                                      std::pair<const char*, const char*>{"vb_bounds", "upper_bound_path"}}) {
     if (hasColumn(table, column)) continue;
     if (auto s = exec(std::string("ALTER TABLE ") + table + " ADD COLUMN " + column + " TEXT;"); !s) {
       return s.error();
@@ -637,7 +639,7 @@ core::Status ResultStore::putBounds(const ProblemBounds& b) {
   Stmt q(
       db_,
       "INSERT OR REPLACE INTO vb_bounds (space, idx, lower_bound, lower_bound_method, lower_bound_seconds, "
-      "upper_bound, upper_bound_source, gap) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+      "upper_bound, upper_bound_source, gap, upper_bound_path) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!q.ok()) return sqlError("cannot write vb_bounds");
   q.bind(1, b.space);
   q.bindInt(2, b.index);
@@ -647,6 +649,7 @@ core::Status ResultStore::putBounds(const ProblemBounds& b) {
   q.bind(6, b.upper);
   q.bind(7, b.upperSource);
   q.bind(8, b.gap());
+  q.bind(9, posesToJson(b.upperPath));
   if (q.step() != SQLITE_DONE) return sqlError("cannot write vb_bounds");
   return {};
 }
@@ -656,10 +659,12 @@ core::Result<std::vector<ProblemBounds>> ResultStore::bounds() {
   Stmt exists(db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'vb_bounds'");
   if (!exists.ok()) return sqlError("cannot read the schema");
   if (exists.step() != SQLITE_ROW) return out;  // a database from before the bounds
+  // Read-only databases from before upper_bound_path read it empty.
+  const bool withPath = hasColumn("vb_bounds", "upper_bound_path");
   Stmt q(db_,
-         "SELECT space, idx, lower_bound, lower_bound_method, lower_bound_seconds, upper_bound, "
-         "upper_bound_source "
-         "FROM vb_bounds ORDER BY space, idx");
+         std::string("SELECT space, idx, lower_bound, lower_bound_method, lower_bound_seconds, upper_bound, "
+                     "upper_bound_source, ") +
+             (withPath ? "upper_bound_path" : "''") + " FROM vb_bounds ORDER BY space, idx");
   if (!q.ok()) return sqlError("cannot read vb_bounds");
   while (q.step() == SQLITE_ROW) {
     ProblemBounds b;
@@ -670,6 +675,13 @@ core::Result<std::vector<ProblemBounds>> ResultStore::bounds() {
     b.lowerSeconds = q.real(4);
     b.upper = q.real(5);
     b.upperSource = q.text(6);
+    if (const std::string path = q.text(7); !path.empty()) {
+      auto poses = posesFromJson(path);
+      if (!poses)
+        return core::Error{path_.string() + ": vb_bounds.upper_bound_path of " + b.space + " problem " +
+                           std::to_string(b.index) + ": " + poses.error().message};
+      b.upperPath = std::move(poses.value());
+    }
     out.push_back(std::move(b));
   }
   return out;

@@ -128,10 +128,12 @@ Relaxation prepareRelaxation(const env::Map& map, const config::BenchmarkConfig&
   r->radius = radius;
   double cell = options.cellSize > 0 ? options.cellSize : map.resolution() / 2;
   const config::Bounds& b = config.bounds;
-  // Checked states lie in the bounds; a validated motion's centre is within `slack` of one.
-  const double xmin = b.minx - slack, xmax = b.maxx + slack, ymin = b.miny - slack, ymax = b.maxy + slack;
-  const double zlo = planar ? config.robotZ - box.z / 2 : b.minz - slack;
-  const double zhi = planar ? config.robotZ + box.z / 2 : b.maxz + slack;
+  // Checked states lie in the bounds. SE2's and SE3's centres move straight between them, so they
+  // stay in the (convex) bounds; a curve's centre is within `slack` of a checked state.
+  const double grow = space == SpaceType::SE2 || space == SpaceType::SE3 ? 0.0 : slack;
+  const double xmin = b.minx - grow, xmax = b.maxx + grow, ymin = b.miny - grow, ymax = b.maxy + grow;
+  const double zlo = planar ? config.robotZ - box.z / 2 : b.minz - grow;
+  const double zhi = planar ? config.robotZ + box.z / 2 : b.maxz + grow;
   // A large domain takes coarser cells (blocking fewer of them), while they stay below the radius.
   double cells = gridCells(xmin, xmax, ymin, ymax, cell);
   while (cells > static_cast<double>(options.maxCells) && 2 * cell < radius) {

@@ -6,8 +6,11 @@
 //                     its source, and the gap between them (vb_bounds).
 //   updateBounds()  - fills them for one space's stored problems and runs.
 //   validPathMetres() - a stored path checked again by the validity checker and motion validator.
+//   goalRegionPrefix() - a path cut where it first enters the goal region.
+//   shortenPath()   - a path shortened by seeded shortcuts between points of it.
 // Lengths are metric (metres the box centre travels), the basis of the normalized length.
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -40,8 +43,12 @@ struct ProblemBounds {
   std::string lowerMethod;  // bounds::LowerBound::method ("fallback ..." when not the grid search)
   double lowerSeconds = std::numeric_limits<double>::quiet_NaN();  // alone: the space's grid and the search
   double upper = std::numeric_limits<double>::quiet_NaN();         // m: the best valid path known
-  /// "ground truth (RRTstar)" or "<planner> run <run>" (the runs.run of that planner's run).
+  /// "ground truth (RRTstar)" or "<planner> run <run>" (the runs.run of that planner's run), then
+  /// " shortened" and/or " to the goal region" when it is that path improved (goalRegionPrefix(),
+  /// shortenPath()).
   std::string upperSource;
+  /// The best known path's states (vb_bounds.upper_bound_path; empty in older databases).
+  std::vector<core::Pose> upperPath;
   /// upper / lower - 1: how far the best known path may be from the optimum at most.
   [[nodiscard]] double gap() const noexcept {
     return lower > 0 && std::isfinite(upper) ? upper / lower - 1.0 : std::numeric_limits<double>::quiet_NaN();
@@ -56,9 +63,27 @@ struct ProblemBounds {
                                                     const std::vector<core::Pose>& path,
                                                     double goalTolerance);
 
+/// `path` up to the first point where it enters the goal region (the space's distance to the goal
+/// at most `goalTolerance`), that point included: the states before it and the point, found along
+/// the motions. Empty when the path enters the region only at its last state, or never. The last
+/// motion is a new one: check the prefix with validPathMetres() before using it.
+[[nodiscard]] std::vector<core::Pose> goalRegionPrefix(const planning::PlanningContext& ctx,
+                                                       const Problem& problem,
+                                                       const std::vector<core::Pose>& path,
+                                                       double goalTolerance);
+
+/// `path` shortened by `attempts` seeded shortcuts: two points of it at random arc lengths are
+/// joined directly when that is shorter in metres and the validity checker and motion validator
+/// pass the two points and the three motions that replace the part between them. Deterministic for
+/// a seed. Check the result with validPathMetres() before using it.
+[[nodiscard]] std::vector<core::Pose> shortenPath(const planning::PlanningContext& ctx,
+                                                  const std::vector<core::Pose>& path, int attempts,
+                                                  std::uint64_t seed);
+
 /// For every stored problem of `space`: computes the lower bound when vb_bounds has none, and the
-/// best valid path among the ground truth's and every exact run's (each validated again), and
-/// stores both. `note` receives one line per problem. Runs in the calling process.
+/// best valid path among the ground truth's and every exact run's (each validated again, and each
+/// also cut where it enters the goal region: goalRegionPrefix()), and stores both. `note` receives one line
+/// per problem. Runs in the calling process.
 [[nodiscard]] core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& config,
                                         const env::Map& map, const collision::CollisionChecker& checker,
                                         const planning::TerrainModel* terrain, config::SpaceType space,
