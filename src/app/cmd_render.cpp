@@ -2,6 +2,7 @@
 // database. `voxbench bench render` (cmd_bench_render.cpp) times the same pipeline.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <tuple>
 
@@ -27,9 +29,23 @@ namespace {
 
 constexpr int kMaxImageSide = 16384;
 
-// Splits "a,b,c" into numbers; errors name the option.
+// "3", "3 or 4", "3, 4 or 6": the counts an error message says were expected.
+std::string countsText(std::initializer_list<std::size_t> counts) {
+  std::string text;
+  std::size_t k = 0;
+  for (const std::size_t c : counts) {
+    if (k > 0) text += k + 1 == counts.size() ? " or " : ", ";
+    text += std::to_string(c);
+    ++k;
+  }
+  return text;
+}
+
+// Splits "a,b,c" into finite numbers, as many as one of `counts`; errors name the option and,
+// when given, the `form` expected.
 core::Result<std::vector<double>> parseNumbers(const std::string& text, const std::string& option,
-                                               std::size_t minCount, std::size_t maxCount) {
+                                               std::initializer_list<std::size_t> counts,
+                                               const std::string& form = {}) {
   std::vector<double> v;
   std::stringstream ss(text);
   std::string item;
@@ -44,48 +60,69 @@ core::Result<std::vector<double>> parseNumbers(const std::string& text, const st
     }
     if (!std::isfinite(v.back())) return core::Error{option + ": '" + item + "' is not finite"};
   }
-  if (v.size() < minCount || v.size() > maxCount) {
-    return core::Error{option + ": expected " + std::to_string(minCount) +
-                       (maxCount > minCount ? ".." + std::to_string(maxCount) : std::string()) +
-                       " comma-separated numbers, got '" + text + "'"};
+  if (std::find(counts.begin(), counts.end(), v.size()) == counts.end()) {
+    return core::Error{option + ": expected " + countsText(counts) + " comma-separated numbers" +
+                       (form.empty() ? std::string() : " (" + form + ")") + ", got '" + text + "'"};
   }
   return v;
 }
 
 core::Result<core::Vec3> parseVec3(const std::string& text, const std::string& option) {
-  auto v = parseNumbers(text, option, 3, 3);
+  auto v = parseNumbers(text, option, {3});
   if (!v) return v.error();
   return core::Vec3{(*v)[0], (*v)[1], (*v)[2]};
 }
 
-core::Result<core::Pose> parsePose(const std::string& text, const std::string& option) {
-  auto v = parseNumbers(text, option, 3, 4);
-  if (!v) return v.error();
+constexpr const char* kPoseForm = "x,y,z[,yaw[,roll,pitch]], angles in radians";
+
+// x,y,z[,yaw[,roll,pitch]]: yaw first, so the older x,y,z,yaw form keeps its meaning.
+core::Pose poseOf(const std::vector<double>& v) {
   core::Pose p;
-  p.x = (*v)[0], p.y = (*v)[1], p.z = (*v)[2];
-  p.yaw = v->size() > 3 ? (*v)[3] : 0.0;
+  p.x = v[0], p.y = v[1], p.z = v[2];
+  if (v.size() > 3) p.yaw = v[3];
+  if (v.size() > 5) p.roll = v[4], p.pitch = v[5];
   return p;
 }
 
-// Reads "x,y,z[,yaw]" lines; blank lines, '#' comments and a non-numeric header line are skipped.
-core::Result<std::vector<core::Vec3>> readPathCsv(const std::string& path) {
+core::Result<core::Pose> parsePose(const std::string& text, const std::string& option) {
+  auto v = parseNumbers(text, option, {3, 4, 6}, kPoseForm);
+  if (!v) return v.error();
+  return poseOf(*v);
+}
+
+// A path file's points and, when its lines carry x,y,z,yaw,roll,pitch, its poses.
+struct PathFile {
+  std::vector<core::Vec3> points;
+  std::vector<core::Pose> poses;  // empty for x,y,z[,yaw] lines
+};
+
+// Reads "x,y,z[,yaw]" or "x,y,z,yaw,roll,pitch" lines (the first data line decides which, for
+// the whole file); blank lines, '#' comments and a non-numeric header line are skipped.
+core::Result<PathFile> readPathCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) return core::Error{"cannot open path file " + path + ": " + std::strerror(errno)};
-  std::vector<core::Vec3> points;
+  PathFile file;
   std::string line;
-  int lineNo = 0;
+  int lineNo = 0, firstLine = 0;
   while (std::getline(in, line)) {
     ++lineNo;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
     if (lineNo == 1 && (std::isalpha(static_cast<unsigned char>(line[first])) != 0)) continue;  // header
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    auto v = parseNumbers(line, path + ":" + std::to_string(lineNo), 3, 4);
+    const std::string where = path + ":" + std::to_string(lineNo);
+    auto v =
+        firstLine == 0 ? parseNumbers(line, where, {3, 4, 6}, "x,y,z[,yaw] or x,y,z,yaw,roll,pitch")
+        : file.poses.empty()
+            ? parseNumbers(line, where, {3, 4}, "x,y,z[,yaw], as line " + std::to_string(firstLine))
+            : parseNumbers(line, where, {6}, "x,y,z,yaw,roll,pitch, as line " + std::to_string(firstLine));
     if (!v) return v.error();
-    points.push_back({(*v)[0], (*v)[1], (*v)[2]});
+    if (firstLine == 0) firstLine = lineNo;
+    file.points.push_back({(*v)[0], (*v)[1], (*v)[2]});
+    if (v->size() == 6) file.poses.push_back(poseOf(*v));
   }
-  if (points.size() < 2) return core::Error{"path file " + path + " has fewer than 2 points"};
-  return points;
+  if (file.points.size() < 2) return core::Error{"path file " + path + " has fewer than 2 points"};
+  return file;
 }
 
 // Fails early (before any rendering) when the PNG could not be written.
@@ -169,13 +206,14 @@ core::Status runRender(const RenderArgs& a) {
     if (!pts) return pts.error();
     render::PathLayer layer;
     layer.label = i < a.labels.size() ? a.labels[i] : std::filesystem::path(a.paths[i]).stem().string();
-    layer.points = std::move(pts.value());
+    layer.points = std::move(pts->points);
     layer.color = render::okabeIto(i);
     pathPoints.insert(pathPoints.end(), layer.points.begin(), layer.points.end());
     if (a.boxStep > 0) {
       render::Color ghost = layer.color;
       ghost.a = 0.35f;
-      auto boxes = render::boxesAlongPath(layer.points, boxSize, ghost, a.boxStep);
+      auto boxes = pts->poses.empty() ? render::boxesAlongPath(layer.points, boxSize, ghost, a.boxStep)
+                                      : render::boxesAlongPath(pts->poses, boxSize, ghost, a.boxStep);
       scene.boxes.insert(scene.boxes.end(), boxes.begin(), boxes.end());
     }
     scene.paths.push_back(std::move(layer));
@@ -340,10 +378,12 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                   "level of detail: 0 = finest cells, L = cells 2^L larger; default: automatic (cells up to "
                   "2.5 px at the target)")
       ->check(CLI::Range(0, 15));
-  cmd->add_option("--path", args->paths, "path CSV (x,y,z[,yaw] per line); repeatable");
+  cmd->add_option("--path", args->paths,
+                  "path CSV, per line x,y,z[,yaw] or x,y,z,yaw,roll,pitch (radians: --box-step boxes "
+                  "then take these poses, else the path's heading and slope); repeatable");
   cmd->add_option("--label", args->labels, "legend label of the matching --path; repeatable");
-  cmd->add_option("--start", args->start, "start pose x,y,z,yaw (radians)");
-  cmd->add_option("--goal", args->goal, "goal pose x,y,z,yaw (radians)");
+  cmd->add_option("--start", args->start, "start pose x,y,z[,yaw[,roll,pitch]] (radians)");
+  cmd->add_option("--goal", args->goal, "goal pose x,y,z[,yaw[,roll,pitch]] (radians)");
   cmd->add_option("--box", args->box, "robot box extents X,Y,Z (m)")->capture_default_str();
   cmd->add_option("--box-step", args->boxStep, "also draw translucent boxes every STEP m along paths");
   cmd->add_option("--title", args->title, "title drawn at the top");

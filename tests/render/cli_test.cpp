@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "../support/command.hpp"
 
@@ -75,6 +77,67 @@ TEST(RenderCli, ABadPathFileNamesTheLine) {
   const auto r = run("render " + kMap + " --out " + tmpPng("csv").string() + " --path " + csv.string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find(csv.string() + ":2"), std::string::npos) << r.output;
+  std::filesystem::remove(csv);
+}
+
+// Writes `text` to a temporary CSV and returns its path.
+std::filesystem::path writeCsv(const std::string& name, const char* text) {
+  const auto csv = std::filesystem::temp_directory_path() /
+                   ("voxbench-cli-" + std::to_string(::getpid()) + "-" + name + ".csv");
+  FILE* f = fopen(csv.c_str(), "w");
+  fputs(text, f);
+  fclose(f);
+  return csv;
+}
+
+TEST(RenderCli, APoseOfFiveOrSevenNumbersOrNotFiniteFailsNamingTheForm) {
+  const auto out = tmpPng("pose");
+  for (const auto& [option, numbers] :
+       {std::pair{"--start", "1,2,1,0,0.1"}, std::pair{"--goal", "1,2,1,0,0.1,0.2,0.3"}}) {
+    const auto r = run("render " + kMap + " --out " + out.string() + " --width 64 --height 48 " + option +
+                       "=" + numbers);
+    EXPECT_EQ(r.code, 1) << option;
+    EXPECT_NE(r.output.find(std::string(option) +
+                            ": expected 3, 4 or 6 comma-separated numbers "
+                            "(x,y,z[,yaw[,roll,pitch]], angles in radians), got '" +
+                            numbers + "'"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  const auto r =
+      run("render " + kMap + " --out " + out.string() + " --width 64 --height 48 --start=1,2,1,0,nan,0");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("--start: 'nan' is not finite"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(RenderCli, APathLineWithTheWrongColumnCountNamesTheFileAndLine) {
+  // Five numbers is no form; a pose line among point lines (or the reverse) mixes two forms.
+  for (const auto& [name, text, where, expected] :
+       {std::tuple{"five", "x,y,z,yaw,roll\n0,0,1,0,0.1\n1,0,1\n", ":2", "expected 3, 4 or 6"},
+        std::tuple{"mixed", "x,y,z\n0,0,1\n1,0,1\n2,0,1,0,0.1,0.2\n", ":4", "expected 3 or 4"},
+        std::tuple{"poses", "0,0,1,0,0,0\n\n1,0,1\n", ":3",
+                   "expected 6 comma-separated numbers "
+                   "(x,y,z,yaw,roll,pitch, as line 1)"}}) {
+    const auto csv = writeCsv(name, text);
+    const auto r = run("render " + kMap + " --out " + tmpPng(name).string() + " --path " + csv.string());
+    EXPECT_EQ(r.code, 1) << name;
+    EXPECT_NE(r.output.find(csv.string() + where + ": " + expected), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(tmpPng(name)));
+    std::filesystem::remove(csv);
+  }
+}
+
+TEST(RenderCli, TiltedPosesAndPathsAreDrawn) {
+  const auto csv = writeCsv("tilted", "# x,y,z,yaw,roll,pitch\n-3,-3,1,0,0,-0.3\n0,-3,2,0,0.2,-0.3\n");
+  const auto out = tmpPng("tilted");
+  const auto r =
+      run("render " + kMap + " --out " + out.string() +
+          " --width 96 --height 64 --start=-3,-3,1,0,0.1,-0.3 --box-step 1 --path " + csv.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove(out);
   std::filesystem::remove(csv);
 }
 

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <cmath>
+
 #include "voxbench/render/scene.hpp"
 #include "voxbench/render/voxel_mesh.hpp"
 
@@ -183,6 +185,43 @@ TEST(BoxesAlongPath, PlacesBoxesEveryStepWithTheSegmentYaw) {
   EXPECT_NEAR(boxes[1].pose.yaw, 0.0, 1e-9);
   EXPECT_NEAR(boxes[3].pose.y, 1.0, 1e-9);
   EXPECT_NEAR(boxes[3].pose.yaw, M_PI / 2, 1e-9);
+  for (const BoxInstance& b : boxes) {
+    EXPECT_EQ(b.pose.pitch, 0.0) << "a flat path keeps its boxes level";
+    EXPECT_EQ(b.pose.roll, 0.0);
+  }
+}
+
+TEST(BoxesAlongPath, AClimbingPathPitchesItsBoxesNoseUp) {
+  // Heading -y, rising 1 m per 4 m: pitch = -atan(1/4), as planning/terrain.cpp stores it.
+  const std::vector<core::Vec3> pts{{1, 0, 0.5}, {1, -4, 1.5}, {1, -8, 1.5}};
+  const auto boxes = boxesAlongPath(pts, {}, kStartColor, 1.0);
+  ASSERT_GE(boxes.size(), 9u);
+  const double expected = -std::atan(0.25);
+  EXPECT_NEAR(boxes[0].pose.pitch, expected, 1e-12);
+  EXPECT_NEAR(boxes[2].pose.pitch, expected, 1e-12);
+  EXPECT_NEAR(boxes[2].pose.yaw, -M_PI / 2, 1e-12);
+  EXPECT_EQ(boxes[2].pose.roll, 0.0);
+  EXPECT_NEAR(boxes.back().pose.pitch, 0.0, 1e-12) << "the plateau is level";
+  // The box's front (+x body axis, R's first column: z component -sin(pitch)) points up the slope.
+  const auto r = core::rotation(boxes[2].pose);
+  EXPECT_NEAR(r[6], 1.0 / std::sqrt(17.0), 1e-12);
+  EXPECT_NEAR(r[3], -4.0 / std::sqrt(17.0), 1e-12);
+  // Descending the same ramp pitches the other way.
+  const std::vector<core::Vec3> down{pts[1], pts[0]};
+  EXPECT_NEAR(boxesAlongPath(down, {}, kStartColor, 1.0)[1].pose.pitch, -expected, 1e-12);
+}
+
+TEST(BoxesAlongPath, PosesKeepTheirRollAndPitch) {
+  const std::vector<core::Pose> poses{{0, 0, 1, 0.1, -0.2, 0.0}, {2, 0, 1, 0.3, -0.4, 0.5}};
+  const auto boxes = boxesAlongPath(poses, {0.5, 0.5, 0.5}, kStartColor, 1.0);
+  ASSERT_EQ(boxes.size(), 3u);  // 0, 1, end
+  EXPECT_EQ(boxes[0].pose, poses[0]);
+  EXPECT_NEAR(boxes[1].pose.x, 1.0, 1e-12);
+  EXPECT_NEAR(boxes[1].pose.roll, 0.2, 1e-12);
+  EXPECT_NEAR(boxes[1].pose.pitch, -0.3, 1e-12);
+  EXPECT_NEAR(boxes[1].pose.yaw, 0.25, 1e-12) << "the poses' own heading, not the travel's (0)";
+  EXPECT_EQ(boxes[2].pose, poses[1]);
+  EXPECT_EQ(boxes[2].size.x, 0.5);
 }
 
 }  // namespace

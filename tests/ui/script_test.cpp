@@ -158,5 +158,19 @@ TEST(ArcLengthPose, HalfTheArcLengthOfAnLShapedPathIsItsCorner) {
   EXPECT_EQ(arcLengthPose(path, 2.0), path.back());
 }
 
+TEST(ArcLengthPose, InterpolatesRollAndPitchBetweenTiltedPoses) {
+  // A terrain trial's stored poses: climbing (front up, pitch < 0) onto a side slope (roll).
+  const std::vector<core::Pose> path{{0, 0, 0.5, 0.0, -0.2, 0.0}, {4, 0, 1.5, 0.1, 0.0, 0.0}};
+  const core::Pose q = arcLengthPose(path, 0.25);
+  EXPECT_NEAR(q.x, 1.0, 1e-12);
+  EXPECT_NEAR(q.z, 0.75, 1e-12);
+  EXPECT_NEAR(q.roll, 0.025, 1e-12);
+  EXPECT_NEAR(q.pitch, -0.15, 1e-12);
+  const core::Pose mid = arcLengthPose(path, 0.5);
+  EXPECT_NEAR(mid.roll, 0.05, 1e-12);
+  EXPECT_NEAR(mid.pitch, -0.1, 1e-12);
+  EXPECT_EQ(arcLengthPose(path, 1.0), path.back());
+}
+
 }  // namespace
 }  // namespace voxbench::ui

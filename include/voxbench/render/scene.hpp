@@ -7,7 +7,8 @@
 //   SceneStyle  - colour range of heights, line width, cell edges (the background is a
 //                 FrameOptions setting: it is cleared before any scene is drawn).
 //   Scene       - the map switch, boxes and paths of one picture.
-//   boxesAlongPath() - robot boxes every `step` metres along a path, oriented by its yaw.
+//   boxesAlongPath() - robot boxes every `step` metres along a path: from points, heading and
+//                      pitched by the path's travel; from poses, oriented as the poses are.
 //
 // The map itself is uploaded once with Renderer::setMap(); a Scene only says whether to show it.
 #include <limits>
@@ -55,9 +56,17 @@ struct Scene {
   SceneStyle style;
 };
 
-/// Boxes every `step` metres along `points` (first and last included), yaw from each
-/// segment's direction, translucent `color`.
+/// Boxes every `step` metres along `points` (first and last included), in `color`. Each box
+/// takes its segment's direction: yaw its heading, pitch = -atan(rise / run) (the terrain
+/// model's sign: a climbing box has its front raised), roll 0. The last box takes the last
+/// segment's.
 [[nodiscard]] std::vector<BoxInstance> boxesAlongPath(const std::vector<core::Vec3>& points,
+                                                      const core::BoxSize& size, Color color, double step);
+
+/// The same steps along the positions of `poses`, each box oriented as the poses at its
+/// segment's ends, interpolated (roll and pitch linearly, yaw along the shorter turn): the
+/// stored tilted poses of a terrain trial are drawn as stored.
+[[nodiscard]] std::vector<BoxInstance> boxesAlongPath(const std::vector<core::Pose>& poses,
                                                       const core::BoxSize& size, Color color, double step);
 
 }  // namespace voxbench::render
