@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../support/command.hpp"
@@ -231,6 +232,52 @@ TEST(ReplayGl, AReplayFrameMatchesItsGolden) {
   EXPECT_TRUE(fs::exists(d / "frames/0000.png"));
   EXPECT_TRUE(fs::exists(d / "frames/0002.png"));
   expectGolden(d / "frames/0001.png", "replay_SE2_p0_r1_frame1.png");
+  fs::remove_all(d);
+}
+
+TEST(ReplayGl, ARobotOnTiltedStoredPosesIsDrawnTilted) {
+  // small.db with every stored pose rolled 0.3 and pitched -0.4 (front up), as the terrain
+  // ground model stores them; the same name, so the title matches.
+  const fs::path d = outDir("replay-tilted");
+  const fs::path tilted = d / "small.db";
+  fs::copy_file(kDb, tilted, fs::copy_options::overwrite_existing);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(tilted.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db,
+                              "UPDATE vb_paths SET states = (SELECT json_group_array(json(json_set(value, "
+                              "'$[3]', 0.3, '$[4]', -0.4))) FROM json_each(vb_paths.states))",
+                              nullptr, nullptr, &err);
+  EXPECT_EQ(rc, SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+  const std::string states = " FROM vb_paths, json_each(vb_paths.states) s";
+  EXPECT_GT(sqlColumn("SELECT count(*)" + states, tilted.string()), std::vector<double>{0.0});
+  EXPECT_EQ(sqlColumn("SELECT count(*)" + states +
+                          " WHERE json_extract(s.value, '$[3]') != 0.3 OR "
+                          "json_extract(s.value, '$[4]') != -0.4",
+                      tilted.string()),
+            std::vector<double>{0.0});
+  for (const auto& [file, dir] : {std::pair{kDb, d / "level"}, std::pair{tilted.string(), d / "tilted"}}) {
+    const auto r =
+        run("replay " + file + " " + kMap + " --space SE2 --problem 0 --run 1 --planners RRTstar " +
+            "--frames 3 --pitch 25 --width 480 --height 270 --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  auto image = [&](const std::string& which, const std::string& name) {
+    auto img = voxbench::render::readPng(d / which / name);
+    EXPECT_TRUE(img) << img.error().describe();
+    return img ? std::move(*img) : voxbench::render::Image(1, 1);
+  };
+  const voxbench::render::CompareOptions exact{30, 0.0, 255.0};
+  // Without the robot the pictures are the same; with it, the tilted box covers other pixels.
+  const auto still = voxbench::render::compareImages(image("tilted", "replay_SE2_p0_r1.png"),
+                                                     image("level", "replay_SE2_p0_r1.png"), exact);
+  EXPECT_TRUE(still.passed) << still.summary(exact);
+  const auto robot = voxbench::render::compareImages(image("tilted", "frames/0001.png"),
+                                                     image("level", "frames/0001.png"), exact);
+  EXPECT_GT(robot.differingPixels, 60u) << robot.summary(exact);
+  EXPECT_LT(robot.differingPixels, 2000u) << "only the robot box differs: " << robot.summary(exact);
   fs::remove_all(d);
 }
 
