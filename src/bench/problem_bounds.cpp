@@ -21,6 +21,8 @@ namespace ob = ompl::base;
 namespace {
 // Shortcut attempts on each problem's best known path (about a second with FCL on the paper configs).
 constexpr int kShortenAttempts = 2000;
+// Metres an improved path must gain to be named so (below it, rounding).
+constexpr double kMinGain = 1e-4;
 }  // namespace
 
 std::optional<double> validPathMetres(const planning::PlanningContext& ctx, const Problem& problem,
@@ -160,13 +162,16 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
   auto ctx = planning::makeContext(space, config, checker, map.resolution(), terrain);
   bounds::LowerBoundOptions options;
   options.motionSlack = ctx->motionResolution / 2;
-  std::optional<bounds::Relaxation> relaxation;  // built once, for the first problem without a bound
+  std::optional<bounds::Relaxation> relaxation;  // built once per space, for the first problem
   for (const Problem& p : problems.value()) {
     if (p.space != spaceStr) continue;
-    ProblemBounds b = known.count(p.index) ? known[p.index] : ProblemBounds{};
+    // The stored best path is a candidate again (a merged or earlier one); the lower bound is this
+    // voxbench's, also for a database an older one made.
+    const ProblemBounds previous = known.count(p.index) ? known[p.index] : ProblemBounds{};
+    ProblemBounds b;
     b.space = spaceStr;
     b.index = p.index;
-    if (!std::isfinite(b.lower)) {
+    {
       if (!relaxation) relaxation.emplace(bounds::prepareRelaxation(map, config, space, options));
       const bounds::LowerBound lb = bounds::computeLowerBound(*relaxation, p.start, p.goal);
       b.lower = lb.metres;
@@ -194,7 +199,7 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
         if (improve < 1) return better;
         const std::vector<core::Pose> prefix = goalRegionPrefix(*ctx, p, path, config.goalTolerance);
         if (prefix.empty()) return better;
-        if (auto m = validPathMetres(*ctx, p, prefix, config.goalTolerance); m && *m < b.upper) {
+        if (auto m = validPathMetres(*ctx, p, prefix, config.goalTolerance); m && *m < b.upper - kMinGain) {
           b.upper = *m;
           b.upperSource = source + " to the goal region";
           b.upperPath = prefix;
@@ -210,6 +215,7 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
           bestSource = source;
         }
       };
+      if (!previous.upperPath.empty()) keep(previous.upperPath, previous.upperSource);
       keep(gtPath, "ground truth (" + p.gtPlanner + ")");
       for (const StoredRun& r : runs.value()) {
         const RunRecord& rec = r.record;
@@ -217,20 +223,32 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
           continue;
         keep(rec.path, rec.planner + " run " + std::to_string(rec.runIndex));
       }
-      if (improve >= 2 && best != nullptr)
-        consider(shortenPath(*ctx, *best, kShortenAttempts, p.seed), bestSource + " shortened");
+      if (improve >= 2 && best != nullptr) {
+        // The source of the path it came from, named once: "RRTstar run 2 shortened".
+        std::string from = bestSource.substr(0, bestSource.find(" to the goal region"));
+        if (from.size() < 10 || from.compare(from.size() - 10, 10, " shortened") != 0) from += " shortened";
+        const double before = b.upper;
+        const std::vector<core::Pose> shorter = shortenPath(*ctx, *best, kShortenAttempts, p.seed);
+        const ProblemBounds kept = b;
+        consider(shorter, from);
+        if (!(b.upper < before - kMinGain)) b = kept;
+      }
     };
     // OMPL 1.5.2's Dubins and Reeds-Shepp curves abort on some pairs of states (assertions): there
     // the new motions are tried in a child first, and made here only when it finishes.
     const bool curves = space == config::SpaceType::Dubins || space == config::SpaceType::Reeds;
     int improve = 2;
-    while (curves && improve > 0 &&
-           core::runBounded([&] { findUpper(improve); }, {std::chrono::seconds(300), std::size_t{1} << 30}) !=
-               core::BoundedEnd::Finished) {
+    while (curves && improve > 0) {
+      const core::BoundedEnd end =
+          core::runBounded([&] { findUpper(improve); }, {std::chrono::seconds(300), std::size_t{1} << 30});
+      if (end == core::BoundedEnd::Finished) break;
       --improve;
+      const char* how = end == core::BoundedEnd::Crashed    ? "crashed in a child (an OMPL assertion)"
+                        : end == core::BoundedEnd::TimedOut ? "took over 300 s in a child"
+                                                            : "ran out of memory in a child";
       note(spaceStr + " problem " + std::to_string(p.index) + ": " +
-           (improve == 1 ? "shortening the best known path" : "cutting the paths at the goal region") +
-           " crashed in a child (an OMPL assertion); left out");
+           (improve == 1 ? "shortening the best known path" : "cutting the paths at the goal region") + " " +
+           how + "; left out");
     }
     findUpper(improve);
     if (auto s = store.putBounds(b); !s) return s.error();

@@ -189,8 +189,9 @@ LowerBound computeLowerBound(const Relaxation& relaxation, const core::Pose& sta
   std::string notes;
   // A valid start's cell is never blocked; free it anyway should the checker disagree.
   {
-    const int si = static_cast<int>(std::floor(grid.gx(start.x))),
-              sj = static_cast<int>(std::floor(grid.gy(start.y)));
+    // A start on the grid's far edge (the bounds' maximum) lies in the last cell.
+    const int si = std::min(static_cast<int>(std::floor(grid.gx(start.x))), grid.nx - 1),
+              sj = std::min(static_cast<int>(std::floor(grid.gy(start.y))), grid.ny - 1);
     if (grid.isBlocked(si, sj)) {
       notes += " start-cell-freed";
       if (si >= 0 && sj >= 0 && si < grid.nx && sj < grid.ny) grid.set(si, sj, false);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <string>
 
@@ -169,45 +170,65 @@ core::Result<MapHeader> readMapHeader(const fs::path& path, bool binary) {
   }
   MapHeader h;
   h.fileBytes = static_cast<std::uint64_t>(st.st_size);
-  for (int n = 0; n < kMaxHeaderLines; ++n) {
-    if (!headerLine(in, line, tooLong)) {
-      if (tooLong) {
-        return Error{name + ": OctoMap header line " + std::to_string(n + 2) + " is longer than " +
-                     std::to_string(kMaxHeaderLine) + " characters"};
-      }
-      return Error{name + ": truncated OctoMap header (no 'data' line)"};
+  // OctoMap's AbstractOcTree::readHeader reads whitespace-separated tokens across lines (so "id"
+  // at a line's end takes the next line's first word), skips the rest of the line after "data", a
+  // '#' token or an unknown keyword, and reads size as an unsigned int: the same walk here, so that
+  // the data starts where octomap's reader starts it. Bounded: tokens and skipped lines.
+  const auto tooLongError = [&] {
+    return Error{name + ": OctoMap header: a word or line longer than " + std::to_string(kMaxHeaderLine) +
+                 " characters"};
+  };
+  auto word = [&](std::string& out) {
+    in >> std::setw(static_cast<int>(kMaxHeaderLine)) >> out;
+    return out.size() < kMaxHeaderLine;
+  };
+  auto skipLine = [&] {
+    for (std::size_t k = 0; k <= kMaxHeaderLine; ++k) {
+      const int c = in.get();
+      if (!in.good() || c == '\n') return true;
     }
-    std::istringstream words(line);
-    std::string token;
-    while (words >> token) {
-      if (token[0] == '#') break;
-      if (token == "data") {
-        if (h.id.empty()) return Error{name + ": OctoMap header has no 'id' line"};
-        if (h.id == "1") h.id = "OcTree";
-        if (!(h.resolution >= kMinResolution && h.resolution <= kMaxResolution)) {
-          std::ostringstream e;
-          e << name << ": OctoMap header: res " << h.resolution << " m, expected a leaf size from "
-            << kMinResolution << " to " << kMaxResolution << " m";
-          return Error{e.str()};
-        }
-        h.dataOffset = static_cast<std::uint64_t>(in.tellg());
-        return h;
+    return false;
+  };
+  std::string token;
+  unsigned size = 0;
+  for (int n = 0; n < kMaxHeaderLines * 8 && in.good(); ++n) {
+    if (!word(token)) return tooLongError();
+    if (token == "data") {
+      if (!skipLine()) return tooLongError();
+      h.nodes = size;
+      if (h.id.empty()) return Error{name + ": OctoMap header has no 'id' line"};
+      if (h.id == "1") h.id = "OcTree";
+      if (!(h.resolution >= kMinResolution && h.resolution <= kMaxResolution)) {
+        std::ostringstream e;
+        e << name << ": OctoMap header: res " << h.resolution << " m, expected a leaf size from "
+          << kMinResolution << " to " << kMaxResolution << " m";
+        return Error{e.str()};
       }
-      if (token == "id") {
-        words >> h.id;
-      } else if (token == "res") {
-        words >> h.resolution;
-      } else if (token == "size") {
-        unsigned long long size = 0;
-        words >> size;
-        h.nodes = static_cast<std::size_t>(size);
+      if (!in.good()) return Error{name + ": truncated OctoMap header (nothing after its 'data' line)"};
+      h.dataOffset = static_cast<std::uint64_t>(in.tellg());
+      return h;
+    }
+    if (token.compare(0, 1, "#") == 0) {
+      if (!skipLine()) return tooLongError();
+    } else if (token == "id") {
+      if (!word(h.id)) return tooLongError();
+    } else if (token == "size" || token == "res") {
+      if (token == "size") {
+        in >> size;
       } else {
-        break;  // an unknown keyword: octomap skips the line
+        in >> h.resolution;
       }
+      if (in.fail() && !in.eof()) {
+        return Error{name + ": OctoMap header: '" + token + "' is not followed by a number" +
+                     (token == "size" ? " (an unsigned int)" : "")};
+      }
+    } else if (!skipLine()) {  // an unknown keyword: octomap skips the line
+      return tooLongError();
     }
   }
-  return Error{name + ": OctoMap header has no 'data' line within " + std::to_string(kMaxHeaderLines) +
-               " lines"};
+  if (!in.good()) return Error{name + ": truncated OctoMap header (no 'data' line)"};
+  return Error{name + ": OctoMap header has no 'data' line within " + std::to_string(kMaxHeaderLines * 8) +
+               " words"};
 }
 
 OccupiedLeaves collectOccupiedLeaves(const octomap::OcTree& tree) {

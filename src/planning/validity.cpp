@@ -89,8 +89,9 @@ unsigned int motionSteps(const PlanningContext& ctx, const ob::State* a, const o
   const double travel = metricDistance(ctx, a, b);
   if (centreTravel != nullptr) *centreTravel = travel;
   double sweep = travel + rotationAngle(ctx, a, b) * boxRadius;
-  // On terrain a planar state's centre follows the ground, which rises at most max_slope under a
-  // valid state: horizontal steps of resolution * cos(max_slope) are at most `resolution` along it.
+  // On terrain a planar state's centre follows the ground, whose fitted plane under a valid state
+  // rises at most max_slope: horizontal steps of resolution * cos(max_slope) are at most
+  // `resolution` along such ground (a step between columns, up to max_step, can add more).
   if (ctx.terrain != nullptr && config::isPlanar(ctx.type)) sweep /= std::cos(ctx.terrain->maxSlopeRadians());
   return std::max(1u, static_cast<unsigned int>(std::ceil(sweep / resolution)));
 }

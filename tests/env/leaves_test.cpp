@@ -175,7 +175,8 @@ TEST(LoadBounds, AHeaderLineWithoutEndIsRefusedAfterFourKilobytes) {
   std::ofstream(path, std::ios::binary) << "# Octomap OcTree binary file\n# " << std::string(1 << 20, 'x');
   auto map = env::loadMap(path);
   ASSERT_FALSE(map.ok());
-  EXPECT_EQ(map.error().message, path.string() + ": OctoMap header line 2 is longer than 4096 characters");
+  EXPECT_EQ(map.error().message,
+            path.string() + ": OctoMap header: a word or line longer than 4096 characters");
   std::ofstream(dir / "first.bt", std::ios::binary) << std::string(1 << 20, '#');
   auto first = env::loadMap(dir / "first.bt");
   ASSERT_FALSE(first.ok());
@@ -229,7 +230,7 @@ TEST(LoadBounds, AnOtFileNestedBelowDepthSixteenOrCutShortIsRefusedBeforeOctomap
 
 TEST(LoadBounds, AResolutionOutsideTheKeySpacesRangeIsRefused) {
   testing::TempDir dir;
-  for (const char* res : {"1e-30", "1e30", "0", "nan"}) {
+  for (const char* res : {"1e-30", "1e30", "0"}) {
     const fs::path path = dir / "res.bt";
     std::ofstream(path, std::ios::binary | std::ios::trunc)
         << "# Octomap OcTree binary file\nid OcTree\nsize 1\nres " << res << "\ndata\n"
@@ -239,6 +240,30 @@ TEST(LoadBounds, AResolutionOutsideTheKeySpacesRangeIsRefused) {
     EXPECT_NE(map.error().message.find("expected a leaf size from 0.0001 to 1000 m"), std::string::npos)
         << map.error().message;
   }
+  const fs::path path = dir / "nan.bt";
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      << "# Octomap OcTree binary file\nid OcTree\nsize 1\nres nan\ndata\n"
+      << std::string(2, '\0');
+  auto map = env::loadMap(path);
+  ASSERT_FALSE(map.ok());
+  EXPECT_NE(map.error().message.find("'res' is not followed by a number"), std::string::npos)
+      << map.error().message;
+}
+
+// OctoMap reads its header word by word across lines: "id" at a line's end takes the next line's
+// first word, so the data starts after a later "data". The loader must start it there too (a
+// fuzzer's file whose two headers let octomap recurse without end past what the loader checked).
+TEST(LoadBounds, TheHeaderIsReadWordByWordAsOctomapReadsIt) {
+  testing::TempDir dir;
+  const fs::path path = dir / "two.ot";
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      << "# Octomap OcTree file\nid OcTree\nsize 1\nres 0.5 and more words\nid\ndata\n"
+      << std::string(20, '\0') << "\nid OcTree\nsize 1\nres 0.5\ndata\n"
+      << std::string(64, '\x03');
+  auto map = env::loadMap(path);
+  ASSERT_FALSE(map.ok());
+  EXPECT_NE(map.error().message.find("truncated or corrupt OctoMap data"), std::string::npos)
+      << map.error().message;
 }
 
 TEST(LoadBounds, AMapBeyondTheMemoryLimitIsRefusedWithTheEstimateBeforeBuilding) {

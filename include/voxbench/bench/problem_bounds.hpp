@@ -80,9 +80,11 @@ struct ProblemBounds {
                                                   const std::vector<core::Pose>& path, int attempts,
                                                   std::uint64_t seed);
 
-/// For every stored problem of `space`: computes the lower bound when vb_bounds has none, and the
+/// For every stored problem of `space`: computes the lower bound (again, when vb_bounds has one:
+/// a database resumed by a newer voxbench gets this one's), and the
 /// best valid path among the ground truth's and every exact run's (each validated again, and each
-/// also cut where it enters the goal region: goalRegionPrefix()), and stores both. `note` receives one line
+/// also cut where it enters the goal region: goalRegionPrefix(); the best one shortened, and the
+/// best path vb_bounds already has a candidate too), and stores both. `note` receives one line
 /// per problem. Runs in the calling process.
 [[nodiscard]] core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& config,
                                         const env::Map& map, const collision::CollisionChecker& checker,
