@@ -171,13 +171,11 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
     ProblemBounds b;
     b.space = spaceStr;
     b.index = p.index;
-    {
-      if (!relaxation) relaxation.emplace(bounds::prepareRelaxation(map, config, space, options));
-      const bounds::LowerBound lb = bounds::computeLowerBound(*relaxation, p.start, p.goal);
-      b.lower = lb.metres;
-      b.lowerMethod = lb.method;
-      b.lowerSeconds = lb.seconds + relaxation->seconds();  // what it costs alone
-    }
+    if (!relaxation) relaxation.emplace(bounds::prepareRelaxation(map, config, space, options));
+    const bounds::LowerBound lb = bounds::computeLowerBound(*relaxation, p.start, p.goal);
+    b.lower = lb.metres;
+    b.lowerMethod = lb.method;
+    b.lowerSeconds = lb.seconds + relaxation->seconds();  // what it costs alone
     // The raw path: the motions the ground-truth validator accepted (old databases: the drawn one).
     const std::vector<core::Pose>& gtPath = p.gtRawPath.empty() ? p.gtPath : p.gtRawPath;
     // `improve`: each valid path is also cut where it enters the goal region, and the best one is
@@ -226,7 +224,7 @@ core::Status updateBounds(ResultStore& store, const config::BenchmarkConfig& con
       if (improve >= 2 && best != nullptr) {
         // The source of the path it came from, named once: "RRTstar run 2 shortened".
         std::string from = bestSource.substr(0, bestSource.find(" to the goal region"));
-        if (from.size() < 10 || from.compare(from.size() - 10, 10, " shortened") != 0) from += " shortened";
+        if (!from.ends_with(" shortened")) from += " shortened";
         const double before = b.upper;
         const std::vector<core::Pose> shorter = shortenPath(*ctx, *best, kShortenAttempts, p.seed);
         const ProblemBounds kept = b;

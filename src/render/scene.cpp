@@ -63,14 +63,7 @@ std::vector<BoxInstance> boxesAlongPath(const std::vector<core::Vec3>& points, c
 std::vector<BoxInstance> boxesAlongPath(const std::vector<core::Pose>& poses, const core::BoxSize& size,
                                         Color color, double step) {
   auto orient = [&](std::size_t i, double t) {
-    if (i + 1 >= poses.size()) return poses[i];
-    const core::Pose& a = poses[i];
-    const core::Pose& b = poses[i + 1];
-    core::Pose p;
-    p.roll = a.roll + t * (b.roll - a.roll);
-    p.pitch = a.pitch + t * (b.pitch - a.pitch);
-    p.yaw = a.yaw + t * std::remainder(b.yaw - a.yaw, 2 * M_PI);  // the poses' own headings
-    return p;
+    return i + 1 >= poses.size() ? poses[i] : core::interpolatePose(poses[i], poses[i + 1], t);
   };
   return stepAlong(
       poses.size(),

@@ -52,17 +52,7 @@ core::Pose arcLengthPose(const std::vector<core::Pose>& path, double t) {
     const double seg = dist(path[i - 1], path[i]);
     if (target <= seg || i + 1 == path.size()) {
       const double u = seg > 0 ? std::clamp(target / seg, 0.0, 1.0) : 0.0;
-      const core::Pose& a = path[i - 1];
-      const core::Pose& b = path[i];
-      core::Pose p;
-      p.x = a.x + u * (b.x - a.x);
-      p.y = a.y + u * (b.y - a.y);
-      p.z = a.z + u * (b.z - a.z);
-      p.roll = a.roll + u * (b.roll - a.roll);
-      p.pitch = a.pitch + u * (b.pitch - a.pitch);
-      double dy = std::remainder(b.yaw - a.yaw, 2 * M_PI);
-      p.yaw = a.yaw + u * dy;  // the states' own headings (Dubins/Reeds-Shepp paths may reverse)
-      return p;
+      return core::interpolatePose(path[i - 1], path[i], u);
     }
     target -= seg;
   }

@@ -8,6 +8,7 @@
 //   rotation()   - the rotation matrix R = Rz(yaw) * Ry(pitch) * Rx(roll), row-major
 //                  (rotationFromSinCos(): the same from the angles' sines and cosines).
 //   quaternion() - the same rotation as a unit quaternion in (w, x, y, z) order.
+//   interpolatePose() - the pose at a fraction between two poses (for drawing paths).
 #include <array>
 #include <cmath>
 
@@ -82,6 +83,19 @@ struct QuaternionWxyz {
   const double pitch = std::abs(sinp) >= 1.0 ? std::copysign(M_PI / 2, sinp) : std::asin(sinp);
   const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
   return {roll, pitch, yaw};
+}
+
+/// The pose at fraction `u` from `a` to `b`: position, roll and pitch linearly, yaw along the
+/// shorter turn (the poses' own headings: DUBINS and REEDS paths may reverse).
+[[nodiscard]] inline Pose interpolatePose(const Pose& a, const Pose& b, double u) noexcept {
+  Pose p;
+  p.x = a.x + u * (b.x - a.x);
+  p.y = a.y + u * (b.y - a.y);
+  p.z = a.z + u * (b.z - a.z);
+  p.roll = a.roll + u * (b.roll - a.roll);
+  p.pitch = a.pitch + u * (b.pitch - a.pitch);
+  p.yaw = a.yaw + u * std::remainder(b.yaw - a.yaw, 2 * M_PI);
+  return p;
 }
 
 }  // namespace voxbench::core
